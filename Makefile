@@ -1,0 +1,50 @@
+# LiveCanvas for Blender. The two commands a user needs:
+#   make demo   set up, build, and render the demo animation into out/demo/
+#   make test   set up, build, and run every test (native, pure Python, inside Blender)
+# and for performance work:
+#   make bench  run the benchmarks, writing out/bench/results.json
+
+BLENDER ?= blender
+# Debian's Python: the one Blender runs, with python3-numpy and python3-pytest.
+PYTHON  ?= /usr/bin/python3
+BUILD   ?= build
+JOBS    ?= $(shell nproc)
+
+.PHONY: all setup build test test-native test-python test-blender demo bench docs-images clean
+
+all: build
+
+setup:
+	bash scripts/setup.sh
+
+# The module must match the Python inside Blender, so ask Blender which one it runs.
+$(BUILD)/CMakeCache.txt:
+	@ver=$$($(BLENDER) -b --factory-startup --python-expr "import sys; print('LCPY=%d.%d' % sys.version_info[:2])" 2>/dev/null | sed -n 's/^LCPY=//p'); \
+	test -n "$$ver" || { echo "could not ask '$(BLENDER)' for its Python version"; exit 1; }; \
+	echo "Blender runs Python $$ver"; \
+	cmake -S . -B $(BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Release -DLIVECANVAS_PYTHON_VERSION=$$ver \
+	      -DPython3_EXECUTABLE=/usr/bin/python$$ver
+
+build: setup $(BUILD)/CMakeCache.txt
+	cmake --build $(BUILD) -j $(JOBS)
+
+test: build
+	$(MAKE) --no-print-directory test-native test-python test-blender
+
+test-native:
+	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
+
+test-python:
+	$(PYTHON) -m pytest -q addon/livecanvas/core/tests
+
+test-blender:
+	BLENDER=$(BLENDER) $(PYTHON) blender_tests/run.py --build $(BUILD)
+
+demo: build
+	BLENDER=$(BLENDER) $(PYTHON) scripts/render_demo.py --build $(BUILD) --out out/demo
+
+bench: build
+	BLENDER=$(BLENDER) $(PYTHON) scripts/run_bench.py --build $(BUILD) --out out/bench
+
+clean:
+	rm -rf $(BUILD) out

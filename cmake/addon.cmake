@@ -1,0 +1,23 @@
+# The pybind11 module, built for the Python that the target Blender runs, and the add-on folder
+# `livecanvas` assembled around it (build/blender_scripts/addons/livecanvas) plus an installable
+# zip (build/livecanvas.zip).
+find_package(Python3 ${LIVECANVAS_PYTHON_VERSION} EXACT REQUIRED COMPONENTS Interpreter Development.Module)
+find_package(pybind11 CONFIG REQUIRED)
+
+# A unique name: no other add-on or package ships a module called this.
+pybind11_add_module(livecanvas_native MODULE native/python/bindings.cpp)
+target_link_libraries(livecanvas_native PRIVATE livecanvas_core)
+
+set(LIVECANVAS_ADDON_DIR ${CMAKE_BINARY_DIR}/blender_scripts/addons/livecanvas)
+set_target_properties(livecanvas_native PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${LIVECANVAS_ADDON_DIR})
+
+file(GLOB_RECURSE LIVECANVAS_ADDON_SOURCES CONFIGURE_DEPENDS
+  ${CMAKE_SOURCE_DIR}/addon/livecanvas/*.py ${CMAKE_SOURCE_DIR}/addon/livecanvas/*.toml)
+add_custom_target(addon ALL
+  COMMAND ${CMAKE_COMMAND} -E copy_directory ${CMAKE_SOURCE_DIR}/addon/livecanvas ${LIVECANVAS_ADDON_DIR}
+  COMMAND ${CMAKE_COMMAND} -E rm -rf ${LIVECANVAS_ADDON_DIR}/__pycache__ ${LIVECANVAS_ADDON_DIR}/core/__pycache__
+  COMMAND ${CMAKE_COMMAND} -E chdir ${CMAKE_BINARY_DIR}/blender_scripts/addons
+          ${CMAKE_COMMAND} -E tar cf ${CMAKE_BINARY_DIR}/livecanvas.zip --format=zip livecanvas
+  DEPENDS livecanvas_native ${LIVECANVAS_ADDON_SOURCES}
+  COMMENT "Assembling the livecanvas add-on and livecanvas.zip"
+  VERBATIM)

@@ -1,0 +1,18 @@
+#pragma once
+// A region is the area enclosed by one or more closed boundary loops (thesis §3.1 item 2).
+// Loops are filled even-odd: a loop nested inside an odd number of other loops is a hole.
+#include <Eigen/Core>
+#include <vector>
+
+namespace livecanvas {
+
+// One closed loop: #P by 2 points, the closing edge (last → first) is implicit.
+using Loop = Eigen::Matrix<double, Eigen::Dynamic, 2, Eigen::RowMajor>;
+
+// All loops of one region, in any orientation and any order.
+using Region = std::vector<Loop>;
+
+// Signed area of a loop by the shoelace formula: positive for counter-clockwise loops.
+double signed_area(const Loop& loop);
+
+}  // namespace livecanvas

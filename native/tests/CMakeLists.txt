@@ -1,0 +1,10 @@
+add_executable(livecanvas_tests
+  test_validate_region.cpp
+  test_mesh_region.cpp
+  test_region_boolean.cpp
+  test_trace_alpha_contours.cpp
+  test_composite_faces.cpp
+)
+target_link_libraries(livecanvas_tests PRIVATE livecanvas_core GTest::gtest_main)
+include(GoogleTest)
+gtest_discover_tests(livecanvas_tests)

@@ -1,0 +1,30 @@
+#!/usr/bin/env bash
+# Installs everything LiveCanvas needs to build, test, render the demo and run benchmarks
+# on Debian 12. Idempotent: packages already present are skipped, so a second run is quick.
+set -euo pipefail
+
+packages=(
+  build-essential cmake ninja-build ccache pkg-config
+  blender python3-numpy python3-pytest
+  libcgal-dev libeigen3-dev libgmp-dev libmpfr-dev libboost-dev
+  pybind11-dev python3-dev
+  libopenimageio-dev
+  libgtest-dev libbenchmark-dev
+  ffmpeg zip
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+
+if [ "${#missing[@]}" -gt 0 ]; then
+  echo "setup: installing ${missing[*]}"
+  sudo_cmd=""
+  [ "$(id -u)" -ne 0 ] && sudo_cmd="sudo"
+  export DEBIAN_FRONTEND=noninteractive
+  $sudo_cmd apt-get update -q
+  $sudo_cmd apt-get install -y -q --no-install-recommends "${missing[@]}"
+else
+  echo "setup: all packages present"
+fi
