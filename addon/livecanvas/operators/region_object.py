@@ -1,0 +1,49 @@
+"""Creating LiveCanvas region objects from native mesh data, in bulk (foreach_set)."""
+import bpy
+import numpy as np
+
+
+def build_mesh(name, vertices_xy, triangles, uv=None):
+    """A new mesh datablock from (V, 2) positions in the local XY plane and (F, 3) triangles;
+    `uv` (V, 2), if given, becomes the UV map "LiveCanvas"."""
+    vertices_xy = np.asarray(vertices_xy, dtype=np.float64)
+    triangles = np.asarray(triangles, dtype=np.int32).reshape(-1, 3)
+    mesh = bpy.data.meshes.new(name)
+    co = np.zeros((len(vertices_xy), 3), dtype=np.float32)
+    co[:, :2] = vertices_xy
+    mesh.vertices.add(len(co))
+    mesh.vertices.foreach_set("co", co.ravel())
+    mesh.loops.add(triangles.size)
+    mesh.loops.foreach_set("vertex_index", triangles.ravel())
+    mesh.polygons.add(len(triangles))
+    mesh.polygons.foreach_set("loop_start", np.arange(0, triangles.size, 3, dtype=np.int32))
+    try:  # Blender 3.x stores loop_total; 4.x derives it from loop_start
+        mesh.polygons.foreach_set("loop_total", np.full(len(triangles), 3, dtype=np.int32))
+    except (AttributeError, TypeError, RuntimeError):
+        pass
+    mesh.update(calc_edges=True)
+    if uv is not None:
+        layer = mesh.uv_layers.new(name="LiveCanvas")
+        layer.data.foreach_set("uv", np.asarray(uv, dtype=np.float32)[triangles.ravel()].ravel())
+    mesh.validate()
+    return mesh
+
+
+def add_region_object(context, name, mesh, matrix_world, color=None, density=None, seed=None):
+    """Links a new LiveCanvas region object into the active collection and selects it."""
+    obj = bpy.data.objects.new(name, mesh)
+    obj.matrix_world = matrix_world
+    settings = obj.livecanvas
+    settings.is_region = True
+    if color is not None:
+        settings.color = color
+    if density is not None:
+        settings.density = density
+    if seed is not None:
+        settings.seed = seed
+    context.collection.objects.link(obj)
+    for other in context.selected_objects:
+        other.select_set(False)
+    obj.select_set(True)
+    context.view_layer.objects.active = obj
+    return obj

@@ -1,0 +1,54 @@
+"""bpy → numpy: reads what a frame needs from the evaluated depsgraph, in bulk (foreach_get).
+
+Nothing here writes ID data: this runs during renders.
+"""
+import numpy as np
+
+from .core.camera import project_to_pixels
+from .core.render_plan import DrawItem, visible_triangles
+
+
+def mesh_arrays(mesh):
+    """(V, 3) float64 vertex positions and (F, 3) int32 triangles of a mesh."""
+    vertices = np.empty(len(mesh.vertices) * 3, dtype=np.float64)
+    mesh.vertices.foreach_get("co", vertices)
+    mesh.calc_loop_triangles()
+    triangles = np.empty(len(mesh.loop_triangles) * 3, dtype=np.int32)
+    mesh.loop_triangles.foreach_get("vertices", triangles)
+    return vertices.reshape(-1, 3), triangles.reshape(-1, 3)
+
+
+def matrix_array(matrix):
+    return np.array([list(row) for row in matrix], dtype=np.float64)
+
+
+def camera_matrices(depsgraph, camera, width, height):
+    """(view, projection) of the scene camera for a render of width x height pixels."""
+    render = depsgraph.scene.render
+    projection = camera.calc_matrix_camera(
+        depsgraph, x=width, y=height, scale_x=render.pixel_aspect_x, scale_y=render.pixel_aspect_y)
+    return matrix_array(camera.matrix_world.inverted()), matrix_array(projection)
+
+
+def draw_items(depsgraph, view, projection, width, height):
+    """A DrawItem for every LiveCanvas region object the depsgraph renders."""
+    items = []
+    for instance in depsgraph.object_instances:
+        obj = instance.object
+        if obj.type != "MESH" or not obj.original.livecanvas.is_region:
+            continue
+        settings = obj.original.livecanvas
+        mesh = obj.to_mesh()
+        try:
+            points, triangles = mesh_arrays(mesh)
+        finally:
+            obj.to_mesh_clear()
+        model = matrix_array(instance.matrix_world)
+        pixels, _, in_front = project_to_pixels(points, model, view, projection, width, height)
+        _, origin_depth, _ = project_to_pixels(np.zeros((1, 3)), model, view, projection, width, height)
+        name = obj.name if not instance.is_instance else f"{obj.name}[{instance.random_id}]"
+        items.append(DrawItem(
+            name=name, order_offset=settings.order_offset, depth=float(origin_depth[0]),
+            pixels=pixels, triangles=visible_triangles(triangles, in_front),
+            color=tuple(settings.color)))
+    return items
