@@ -13,8 +13,6 @@ from .region_object import add_region_object, build_mesh
 def image_alpha(image):
     """(H, W) float32 alpha, row 0 at the bottom (Blender's pixel order)."""
     width, height = image.size
-    if width == 0 or height == 0:
-        raise LiveCanvasError(f"image '{image.name}' has no pixels (is its file missing?)")
     rgba = np.empty(width * height * 4, dtype=np.float32)
     image.pixels.foreach_get(rgba)
     return np.ascontiguousarray(rgba.reshape(height, width, 4)[:, :, 3])
@@ -65,7 +63,7 @@ class LIVECANVAS_OT_mesh_from_image(MeshSettingsProperties, bpy.types.Operator):
         try:
             width_px, height_px = image.size
             if width_px == 0 or height_px == 0:
-                raise LiveCanvasError(f"image '{image.name}' has no pixels (is its file missing?)")
+                raise LiveCanvasError("it has no pixels (is its file missing?)")
             scale = self.size / max(width_px, height_px)
             sx, sy = width_px * scale, height_px * scale
             if self.mode == "GRID":
@@ -76,7 +74,7 @@ class LIVECANVAS_OT_mesh_from_image(MeshSettingsProperties, bpy.types.Operator):
                 loops_px = native().trace_alpha_contours(image_alpha(image), self.threshold, self.tolerance)
                 wm.progress_update(1)
                 if not loops_px:
-                    raise LiveCanvasError(f"image '{image.name}' has no pixels with alpha >= {self.threshold:g}")
+                    raise LiveCanvasError(f"no pixels with alpha >= {self.threshold:g}")
                 result = native().mesh_region([loop * scale for loop in loops_px], **arguments)
                 vertices, triangles = result["vertices"], result["triangles"]
                 summary = mesh_report(result)

@@ -1,0 +1,143 @@
+"""A small test harness for code that must run inside Blender.
+
+A test file defines `test_*` functions and ends with `harness.run(globals())`. Each test gets a
+fresh empty scene with the add-on enabled; a failing assert is reported with its traceback and
+makes Blender exit with status 1 (the runner passes --python-exit-code 1).
+"""
+import os
+import subprocess
+import sys
+import tempfile
+import traceback
+
+import addon_utils
+import bpy
+import numpy as np
+
+
+def fresh_scene():
+    bpy.ops.wm.read_factory_settings(use_empty=True)
+    addon_utils.enable("livecanvas", default_set=True, handle_error=_raise)
+
+
+def _raise(error):
+    raise error
+
+
+def tmp_dir():
+    path = tempfile.mkdtemp(dir=os.environ.get("LIVECANVAS_TEST_TMP"))
+    return path
+
+
+def run(namespace):
+    tests = [(name, fn) for name, fn in sorted(namespace.items()) if name.startswith("test_") and callable(fn)]
+    passed = failed = 0
+    for name, fn in tests:
+        try:
+            fresh_scene()
+            fn()
+        except Exception:
+            failed += 1
+            print(f"FAIL {name}")
+            print("  " + traceback.format_exc().replace("\n", "\n  "))
+        else:
+            passed += 1
+            print(f"PASS {name}")
+    print(f"HARNESS {passed} passed, {failed} failed", flush=True)
+    sys.exit(1 if failed else 0)
+
+
+def expect_error(fragment, fn, *args, **kwargs):
+    """Calls an operator expecting an ERROR report containing `fragment` (bpy.ops raises
+    RuntimeError for those); returns the message."""
+    try:
+        fn(*args, **kwargs)
+    except RuntimeError as error:
+        message = str(error)
+        assert fragment in message, f"expected {fragment!r} in error, got {message!r}"
+        return message
+    raise AssertionError(f"expected an error containing {fragment!r}, the operator succeeded")
+
+
+# --- scene builders ---------------------------------------------------------------------------
+
+def circle_curve(name, radius, location=(0.0, 0.0, 0.0), splines=None):
+    """A poly curve of one or more circles [(cx, cy, r, n), ...] (several splines = holes)."""
+    curve = bpy.data.curves.new(name, "CURVE")
+    curve.dimensions = "2D"
+    for cx, cy, r, n in splines or [(0.0, 0.0, radius, 64)]:
+        spline = curve.splines.new("POLY")
+        spline.points.add(n - 1)
+        t = np.arange(n) * 2 * np.pi / n
+        co = np.stack([cx + r * np.cos(t), cy + r * np.sin(t), np.zeros(n), np.ones(n)], 1)
+        spline.points.foreach_set("co", co.ravel())
+        spline.use_cyclic_u = True
+    obj = bpy.data.objects.new(name, curve)
+    obj.location = location
+    bpy.context.scene.collection.objects.link(obj)
+    return obj
+
+
+def make_active(*objects):
+    for o in bpy.context.view_layer.objects:
+        o.select_set(False)
+    for o in objects:
+        o.select_set(True)
+    bpy.context.view_layer.objects.active = objects[0]
+
+
+def mesh_area(obj):
+    mesh = obj.data
+    co = np.empty(len(mesh.vertices) * 3)
+    mesh.vertices.foreach_get("co", co)
+    co = co.reshape(-1, 3)
+    mesh.calc_loop_triangles()
+    tri = np.empty(len(mesh.loop_triangles) * 3, dtype=np.int64)
+    mesh.loop_triangles.foreach_get("vertices", tri)
+    tri = tri.reshape(-1, 3)
+    a, b, c = co[tri[:, 0]], co[tri[:, 1]], co[tri[:, 2]]
+    return 0.5 * np.abs(np.cross(b - a, c - a)[:, 2]).sum()
+
+
+def ortho_camera(scale, size=(200, 200), location=(0.0, 0.0, 10.0)):
+    data = bpy.data.cameras.new("Camera")
+    data.type = "ORTHO"
+    data.ortho_scale = scale
+    cam = bpy.data.objects.new("Camera", data)
+    cam.location = location
+    bpy.context.scene.collection.objects.link(cam)
+    scene = bpy.context.scene
+    scene.camera = cam
+    scene.render.engine = "LIVECANVAS"
+    scene.render.resolution_x, scene.render.resolution_y = size
+    scene.render.resolution_percentage = 100
+    scene.view_settings.view_transform = "Standard"
+    return cam
+
+
+def render_exr(path):
+    """Renders the current frame to a float EXR and returns (H, W, 4) linear RGBA, bottom row first."""
+    scene = bpy.context.scene
+    scene.render.image_settings.file_format = "OPEN_EXR"
+    scene.render.image_settings.color_depth = "32"
+    scene.render.filepath = path
+    bpy.ops.render.render(write_still=True)
+    image = bpy.data.images.load(path)
+    w, h = image.size
+    px = np.empty(w * h * 4, dtype=np.float32)
+    image.pixels.foreach_get(px)
+    bpy.data.images.remove(image)
+    return px.reshape(h, w, 4)
+
+
+def farm_env():
+    """Environment for a separate `blender -b file.blend ...` process, as on a render farm:
+    a user config in which the add-on is enabled (made once per test run)."""
+    config = os.path.join(os.environ["LIVECANVAS_TEST_TMP"], "farm-config")
+    env = dict(os.environ, BLENDER_USER_CONFIG=config)
+    if not os.path.exists(os.path.join(config, "userpref.blend")):
+        os.makedirs(config, exist_ok=True)
+        subprocess.run([bpy.app.binary_path, "-b", "--python-expr",
+                        "import addon_utils, bpy; addon_utils.enable('livecanvas', default_set=True); "
+                        "bpy.ops.wm.save_userpref()"], env=env, check=True, capture_output=True)
+    return env

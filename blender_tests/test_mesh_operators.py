@@ -1,0 +1,174 @@
+import math
+import os
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import bpy  # noqa: E402
+import numpy as np  # noqa: E402
+import harness  # noqa: E402
+from harness import circle_curve, expect_error, make_active, mesh_area  # noqa: E402
+
+
+def ngon_area(r, n):
+    return 0.5 * n * r * r * math.sin(2 * math.pi / n)
+
+
+def test_curve_with_hole_meshes_to_exact_area():
+    src = harness.circle_curve("Ring", 0, splines=[(0, 0, 2.0, 96), (0.3, 0.2, 0.8, 48)])
+    make_active(src)
+    assert bpy.ops.livecanvas.mesh_from_region(density=150, lloyd_iterations=30, seed=3) == {"FINISHED"}
+    obj = bpy.context.active_object
+    assert obj is not src and obj.livecanvas.is_region
+    assert src.name in bpy.data.objects  # the source is kept
+    expected = ngon_area(2.0, 96) - ngon_area(0.8, 48)
+    assert abs(mesh_area(obj) - expected) / expected < 1e-6, (mesh_area(obj), expected)
+    # Nothing inside the hole.
+    co = np.empty(len(obj.data.vertices) * 3)
+    obj.data.vertices.foreach_get("co", co)
+    co = co.reshape(-1, 3)
+    obj.data.calc_loop_triangles()
+    tri = np.empty(len(obj.data.loop_triangles) * 3, dtype=np.int64)
+    obj.data.loop_triangles.foreach_get("vertices", tri)
+    centroids = co[tri.reshape(-1, 3)].mean(axis=1)
+    assert np.all(np.hypot(centroids[:, 0] - 0.3, centroids[:, 1] - 0.2) > 0.79)
+    assert abs(len(co) - 150 * expected) < 0.02 * 150 * expected
+
+
+def test_same_seed_same_mesh_and_transform_follows_source():
+    src = circle_curve("C", 1.0, location=(3, 1, 0))
+    make_active(src)
+    bpy.ops.livecanvas.mesh_from_region(seed=5)
+    a = bpy.context.active_object
+    make_active(src)
+    bpy.ops.livecanvas.mesh_from_region(seed=5)
+    b = bpy.context.active_object
+    ca, cb = (np.empty(len(o.data.vertices) * 3) for o in (a, b))
+    a.data.vertices.foreach_get("co", ca)
+    b.data.vertices.foreach_get("co", cb)
+    assert ca.tobytes() == cb.tobytes()
+    assert tuple(a.location) == (3, 1, 0)
+
+
+def test_bezier_curve_and_vertex_budget():
+    bpy.ops.curve.primitive_bezier_circle_add(radius=1.5)
+    src = bpy.context.active_object
+    assert bpy.ops.livecanvas.mesh_from_region(method="BUDGET", vertex_budget=800) == {"FINISHED"}
+    obj = bpy.context.active_object
+    assert abs(len(obj.data.vertices) - 800) <= 8
+    assert abs(mesh_area(obj) - math.pi * 1.5 ** 2) < 0.01 * math.pi * 1.5 ** 2
+    assert src.name in bpy.data.objects
+
+
+def test_mesh_boundary_loops_become_region():
+    bpy.ops.mesh.primitive_grid_add(x_subdivisions=4, y_subdivisions=4, size=2.0)
+    assert bpy.ops.livecanvas.mesh_from_region(density=100) == {"FINISHED"}
+    assert abs(mesh_area(bpy.context.active_object) - 4.0) / 4.0 < 1e-6
+
+
+def test_grease_pencil_stroke_becomes_region():
+    gp = bpy.data.grease_pencils.new("GP")
+    layer = gp.layers.new("L")
+    frame = layer.frames.new(bpy.context.scene.frame_current)
+    stroke = frame.strokes.new()
+    stroke.points.add(4)
+    stroke.points.foreach_set("co", [0, 0, 0, 2, 0, 0, 2, 1, 0, 0, 1, 0])
+    obj = bpy.data.objects.new("GP", gp)
+    bpy.context.scene.collection.objects.link(obj)
+    make_active(obj)
+    assert bpy.ops.livecanvas.mesh_from_region(density=200) == {"FINISHED"}
+    assert abs(mesh_area(bpy.context.active_object) - 2.0) / 2.0 < 1e-6
+
+
+def test_bad_regions_give_clear_errors_and_change_nothing():
+    curve = bpy.data.curves.new("Bow", "CURVE")
+    spline = curve.splines.new("POLY")
+    spline.points.add(3)
+    spline.points.foreach_set("co", [0, 0, 0, 1, 1, 1, 0, 1, 1, 0, 0, 1, 0, 1, 0, 1])
+    spline.use_cyclic_u = True
+    bow = bpy.data.objects.new("Bow", curve)
+    bpy.context.scene.collection.objects.link(bow)
+    make_active(bow)
+    before = set(bpy.data.objects.keys())
+    expect_error("crosses itself", bpy.ops.livecanvas.mesh_from_region)
+    # Duplicate consecutive points: refused, or dropped with repair.
+    spline.points.foreach_set("co", [0, 0, 0, 1, 1, 0, 0, 1, 1, 0, 0, 1, 1, 1, 0, 1])
+    expect_error("duplicate consecutive points", bpy.ops.livecanvas.mesh_from_region)
+    assert bpy.ops.livecanvas.mesh_from_region(repair=True) == {"FINISHED"}
+    make_active(bow)
+    spline.points.foreach_set("co", [0, 0, 0, 1, 1, 0, 0, 1, float("nan"), 1, 0, 1, 0, 1, 0, 1])
+    expect_error("non-finite", bpy.ops.livecanvas.mesh_from_region)
+    spline.points.foreach_set("co", [0, 0, 0, 1, 1, 1, 0, 1, 2, 2, 0, 1, 3, 3, 0, 1])
+    expect_error("doubles back", bpy.ops.livecanvas.mesh_from_region)
+    spline.points.foreach_set("co", [0, 0, 0, 1, 1, 0, 0, 1, 1, 1, 0, 1, 0, 1, 0, 1])
+    expect_error("vertex budget 0 is too small", bpy.ops.livecanvas.mesh_from_region, method="BUDGET", vertex_budget=0)
+    expect_error("over the limit", bpy.ops.livecanvas.mesh_from_region, method="BUDGET", vertex_budget=10**9)
+    expect_error("the limit is", bpy.ops.livecanvas.mesh_from_region, density=1e9)
+    assert set(bpy.data.objects.keys()) - before == {"Bow_LiveCanvas"}  # only the repaired one
+
+
+def test_tilted_source_is_refused():
+    src = circle_curve("C", 1.0)
+    src.data.dimensions = "3D"
+    src.data.splines[0].points[3].co.z = 0.5
+    make_active(src)
+    expect_error("not flat", bpy.ops.livecanvas.mesh_from_region)
+
+
+def _squares():
+    a = circle_curve("A", 0, splines=[(0, 0, 1, 4)])  # a diamond of "radius" 1: area 2
+    b = circle_curve("B", 0, splines=[(0, 0, 1, 4)], location=(1, 0, 0))
+    return a, b
+
+
+def test_region_boolean_union_intersection_difference():
+    a, b = _squares()
+    # Diamonds |x|+|y|<=1 and |x-1|+|y|<=1 overlap in a square of area 0.5.
+    expected = {"UNION": 3.5, "INTERSECTION": 0.5, "DIFFERENCE": 1.5}
+    for op, area in expected.items():
+        make_active(a, b)
+        assert bpy.ops.livecanvas.region_boolean(operation=op, density=300) == {"FINISHED"}, op
+        out = bpy.context.active_object
+        assert out.livecanvas.is_region and out.name.startswith("A_")
+        # Blender stores positions in float32: relative error about 1e-8.
+        assert abs(mesh_area(out) - area) / area < 1e-6, (op, mesh_area(out))
+
+
+def test_region_boolean_needs_two_regions_and_reports_empty():
+    a, b = _squares()
+    make_active(a)
+    expect_error("select exactly two regions", bpy.ops.livecanvas.region_boolean)
+    b.location = (5, 0, 0)
+    make_active(a, b)
+    expect_error("is empty", bpy.ops.livecanvas.region_boolean, operation="INTERSECTION")
+
+
+def _disc_image(name, size=64, radius=20):
+    image = bpy.data.images.new(name, size, size, alpha=True)
+    y, x = np.mgrid[0:size, 0:size] + 0.5
+    alpha = (np.hypot(x - size / 2, y - size / 2) <= radius).astype(np.float32)
+    rgba = np.ones((size, size, 4), np.float32)
+    rgba[:, :, 3] = alpha
+    image.pixels.foreach_set(rgba.ravel())
+    return image
+
+
+def test_mesh_from_image_grid_and_silhouette():
+    image = _disc_image("Disc")
+    assert bpy.ops.livecanvas.mesh_from_image(image="Disc", mode="GRID", columns=8, size=2.0) == {"FINISHED"}
+    grid = bpy.context.active_object
+    assert len(grid.data.vertices) == 81 and abs(mesh_area(grid) - 4.0) / 4.0 < 1e-6
+    assert "LiveCanvas" in grid.data.uv_layers
+    assert bpy.ops.livecanvas.mesh_from_image(image="Disc", mode="SILHOUETTE", size=2.0, density=200) == {"FINISHED"}
+    sil = bpy.context.active_object
+    expected = math.pi * (20 / 32) ** 2  # radius 20 px of 64 px across 2 units
+    assert abs(mesh_area(sil) - expected) < 0.03 * expected, (mesh_area(sil), expected)
+
+
+def test_mesh_from_image_errors():
+    expect_error("no image named", bpy.ops.livecanvas.mesh_from_image, image="Nope")
+    empty = bpy.data.images.new("Clear", 8, 8, alpha=True)
+    empty.pixels.foreach_set(np.zeros(8 * 8 * 4, np.float32))
+    expect_error("image 'Clear': no pixels with alpha", bpy.ops.livecanvas.mesh_from_image, image="Clear", mode="SILHOUETTE")
+
+
+harness.run(globals())

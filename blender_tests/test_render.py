@@ -1,0 +1,135 @@
+import glob
+import math
+import os
+import subprocess
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import bpy  # noqa: E402
+import numpy as np  # noqa: E402
+import harness  # noqa: E402
+from harness import circle_curve, make_active, mesh_area, ortho_camera, render_exr  # noqa: E402
+
+PX_PER_UNIT = 50.0  # ortho scale 4 over 200 px
+
+
+def region(name, radius=1.0, location=(0.0, 0.0, 0.0), color=(0.2, 0.5, 0.8, 1.0), n=96):
+    src = circle_curve(name + "_src", radius, splines=[(0, 0, radius, n)])
+    make_active(src)
+    bpy.ops.livecanvas.mesh_from_region(density=80)
+    obj = bpy.context.active_object
+    obj.name = name
+    obj.location = location
+    obj.livecanvas.color = color
+    src.hide_render = True
+    return obj
+
+
+def test_faces_fill_the_disc_with_the_object_colour():
+    ortho_camera(4.0)
+    bpy.context.scene.render.film_transparent = True
+    obj = region("Disc")
+    px = render_exr(os.path.join(harness.tmp_dir(), "disc.exr"))
+    assert px.shape == (200, 200, 4)
+    coverage = px[:, :, 3].sum()
+    expected = mesh_area(obj) * PX_PER_UNIT ** 2
+    assert abs(coverage - expected) < 0.003 * expected, (coverage, expected)
+    y, x = np.mgrid[0:200, 0:200] + 0.5
+    r = np.hypot(x - 100, y - 100)
+    inside, outside = r < PX_PER_UNIT - 1.5, r > PX_PER_UNIT + 1.5
+    assert np.allclose(px[inside], [0.2, 0.5, 0.8, 1.0], atol=1e-6), "interior not flat-filled (seams?)"
+    assert not px[outside].any()
+
+
+def test_paper_colour_and_resolution_percentage():
+    ortho_camera(4.0)
+    scene = bpy.context.scene
+    scene.render.resolution_percentage = 50
+    scene.livecanvas.paper_color = (0.9, 0.1, 0.3)
+    region("Disc")
+    px = render_exr(os.path.join(harness.tmp_dir(), "paper.exr"))
+    assert px.shape == (100, 100, 4)
+    assert np.allclose(px[0, 0], [0.9, 0.1, 0.3, 1.0], atol=1e-6)
+    assert np.allclose(px[50, 50], [0.2, 0.5, 0.8, 1.0], atol=1e-6)
+
+
+def test_draw_order_depth_and_order_offset():
+    ortho_camera(4.0)
+    region("Far", location=(-0.3, 0, -1), color=(1, 0, 0, 1))
+    near = region("Near", location=(0.3, 0, 0), color=(0, 1, 0, 1))
+    path = os.path.join(harness.tmp_dir(), "order.exr")
+    px = render_exr(path)
+    assert np.allclose(px[100, 100, :3], [0, 1, 0], atol=1e-6), "the nearer object must be on top"
+    near.livecanvas.order_offset = -1
+    px = render_exr(path)
+    assert np.allclose(px[100, 100, :3], [1, 0, 0], atol=1e-6), "a lower order offset draws underneath"
+
+
+def test_perspective_camera_centres_the_disc():
+    cam = ortho_camera(4.0)
+    cam.data.type = "PERSP"
+    bpy.context.scene.render.film_transparent = True
+    region("Disc")
+    px = render_exr(os.path.join(harness.tmp_dir(), "persp.exr"))
+    alpha = px[:, :, 3]
+    y, x = np.mgrid[0:200, 0:200] + 0.5
+    cx, cy = (alpha * x).sum() / alpha.sum(), (alpha * y).sum() / alpha.sum()
+    assert abs(cx - 100) < 0.05 and abs(cy - 100) < 0.05
+    # 50 mm lens on a 36 mm sensor, 10 units away: radius 1 → 1 / 10 * 50 / 36 * 200 px
+    radius = 50 / 36 * 200 / 10
+    assert abs(alpha.sum() - math.pi * radius ** 2) < 0.01 * math.pi * radius ** 2
+
+
+def _save_animation(directory, nan=False):
+    ortho_camera(4.0)
+    scene = bpy.context.scene
+    scene.render.film_transparent = True
+    obj = region("Ball", radius=0.5)
+    for frame, x in ((1, -1.0), (3, 1.0)):
+        obj.location.x = x
+        obj.keyframe_insert("location", index=0, frame=frame)
+    for fc in obj.animation_data.action.fcurves:
+        for key in fc.keyframe_points:
+            key.interpolation = "LINEAR"
+    if nan:
+        co = np.empty(len(obj.data.vertices) * 3, np.float32)
+        obj.data.vertices.foreach_get("co", co)
+        co[4] = np.nan
+        obj.data.vertices.foreach_set("co", co)
+    scene.frame_start, scene.frame_end = 1, 3
+    scene.render.image_settings.file_format = "OPEN_EXR"
+    scene.render.filepath = os.path.join(directory, "frame_")
+    path = os.path.join(directory, "shot.blend")
+    bpy.ops.wm.save_as_mainfile(filepath=path)
+    return path
+
+
+def test_blender_b_animation_writes_frames_that_follow_keyframes():
+    directory = harness.tmp_dir()
+    blend = _save_animation(directory)
+    proc = subprocess.run([bpy.app.binary_path, "-b", blend, "-a"], env=harness.farm_env(),
+                          capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stdout[-2000:] + proc.stderr[-2000:]
+    frames = sorted(glob.glob(os.path.join(directory, "frame_*.exr")))
+    assert [os.path.basename(f) for f in frames] == ["frame_0001.exr", "frame_0002.exr", "frame_0003.exr"]
+    y, x = np.mgrid[0:200, 0:200] + 0.5
+    for path, expected_x in zip(frames, (-1.0, 0.0, 1.0)):
+        image = bpy.data.images.load(path)
+        px = np.empty(200 * 200 * 4, np.float32)
+        image.pixels.foreach_get(px)
+        alpha = px.reshape(200, 200, 4)[:, :, 3]
+        cx = (alpha * x).sum() / alpha.sum()
+        assert abs(cx - (100 + PX_PER_UNIT * expected_x)) < 0.05, (path, cx)
+
+
+def test_fatal_error_fails_blender_b_and_saves_no_frame():
+    directory = harness.tmp_dir()
+    blend = _save_animation(directory, nan=True)
+    proc = subprocess.run([bpy.app.binary_path, "-b", blend, "-f", "2"], env=harness.farm_env(),
+                          capture_output=True, text=True)
+    assert proc.returncode == 1, proc.returncode
+    assert "LiveCanvas: object 'Ball': vertex" in proc.stdout + proc.stderr
+    assert not glob.glob(os.path.join(directory, "frame_*")), "a failed frame must not be saved"
+
+
+harness.run(globals())
