@@ -10,7 +10,7 @@ PYTHON  ?= /usr/bin/python3
 BUILD   ?= build
 JOBS    ?= $(shell nproc)
 
-.PHONY: all setup build test test-native test-python test-blender demo bench docs-images clean
+.PHONY: all setup build test test-native test-sanitize test-python test-blender demo bench docs-images clean
 
 all: build
 
@@ -29,10 +29,20 @@ build: setup $(BUILD)/CMakeCache.txt
 	cmake --build $(BUILD) -j $(JOBS)
 
 test: build
-	$(MAKE) --no-print-directory test-native test-python test-blender
+	$(MAKE) --no-print-directory test-native test-sanitize test-python test-blender
 
 test-native:
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
+
+# The native tests again, built with AddressSanitizer and UndefinedBehaviorSanitizer.
+# UBSan's vptr check is off: CGAL's arrangement iterators (used by the Boolean set operations)
+# downcast face handles by design, which that check reports inside CGAL's own headers.
+test-sanitize:
+	cmake -S . -B $(BUILD)-sanitize -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+	      -DLIVECANVAS_BUILD_PYTHON=OFF -DLIVECANVAS_BUILD_BENCH=OFF \
+	      -DCMAKE_CXX_FLAGS="-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize=vptr -fno-sanitize-recover=undefined"
+	cmake --build $(BUILD)-sanitize -j $(JOBS)
+	cd $(BUILD)-sanitize && ctest --output-on-failure -j $(JOBS)
 
 test-python:
 	$(PYTHON) -m pytest -q addon/livecanvas/core/tests
@@ -47,4 +57,4 @@ bench: build
 	BLENDER=$(BLENDER) $(PYTHON) scripts/run_bench.py --build $(BUILD) --out out/bench
 
 clean:
-	rm -rf $(BUILD) out
+	rm -rf $(BUILD) $(BUILD)-sanitize out

@@ -1,0 +1,75 @@
+"""Builds the demo scene inside Blender and renders it: a ball region that bounces across the
+frame over a few key frames, drawn by the LIVECANVAS engine in the FACES style.
+
+Run by scripts/render_demo.py:  blender -b --factory-startup --python demo_scene.py -- OUT_DIR
+"""
+import os
+import sys
+
+import addon_utils
+import bpy
+
+
+def keyframes(obj, keys):
+    for frame, (x, y) in keys:
+        obj.location = (x, y, 0.0)
+        obj.keyframe_insert("location", frame=frame)
+
+
+def region_from_curve(curve_obj, color, density, seed=0):
+    for o in bpy.context.view_layer.objects:
+        o.select_set(False)
+    curve_obj.select_set(True)
+    bpy.context.view_layer.objects.active = curve_obj
+    result = bpy.ops.livecanvas.mesh_from_region(density=density, seed=seed)
+    assert result == {"FINISHED"}, result
+    obj = bpy.context.active_object
+    obj.livecanvas.color = color
+    curve_obj.hide_render = curve_obj.hide_viewport = True
+    return obj
+
+
+def main(out_dir):
+    bpy.ops.wm.read_factory_settings(use_empty=True)
+    addon_utils.enable("livecanvas", default_set=True)
+    scene = bpy.context.scene
+    scene.render.engine = "LIVECANVAS"
+    scene.render.resolution_x, scene.render.resolution_y = 960, 540
+    scene.render.resolution_percentage = 100
+    scene.frame_start, scene.frame_end = 1, 48
+    scene.render.fps = 24
+    scene.view_settings.view_transform = "Standard"
+    scene.livecanvas.paper_color = (0.93, 0.90, 0.82)
+
+    cam_data = bpy.data.cameras.new("Camera")
+    cam_data.type = "ORTHO"
+    cam_data.ortho_scale = 16.0
+    camera = bpy.data.objects.new("Camera", cam_data)
+    camera.location = (0.0, 0.0, 10.0)
+    scene.collection.objects.link(camera)
+    scene.camera = camera
+
+    bpy.ops.curve.primitive_bezier_circle_add(radius=1.0)
+    ball = region_from_curve(bpy.context.active_object, (0.80, 0.18, 0.10, 1.0), density=120, seed=1)
+    ball.name = "Ball"
+    # Three bounces from left to right; the floor is at y = -3.
+    keys = [(1, (-6.5, 2.5)), (9, (-4.5, -2.0)), (17, (-2.0, 1.2)), (25, (0.5, -2.0)),
+            (33, (2.8, 0.4)), (41, (5.0, -2.0)), (48, (6.5, -1.2))]
+    keyframes(ball, keys)
+
+    bpy.ops.mesh.primitive_plane_add(size=1.0)
+    floor_src = bpy.context.active_object
+    floor_src.scale = (16.0, 2.5, 1.0)
+    bpy.ops.object.transform_apply(scale=True)
+    floor_src.location = (0.0, -4.25, -1.0)
+    floor = region_from_curve(floor_src, (0.25, 0.35, 0.30, 1.0), density=4)
+    floor.name = "Floor"
+
+    os.makedirs(out_dir, exist_ok=True)
+    scene.render.image_settings.file_format = "PNG"
+    scene.render.filepath = os.path.join(out_dir, "frame_")
+    bpy.ops.wm.save_as_mainfile(filepath=os.path.join(out_dir, "demo.blend"))
+    bpy.ops.render.render(animation=True)
+
+
+main(sys.argv[sys.argv.index("--") + 1])

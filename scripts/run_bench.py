@@ -1,0 +1,65 @@
+#!/usr/bin/env python3
+"""`make bench`: runs the native Google Benchmark suite and the Blender-side benchmarks, and
+writes out/bench/results.json as {"<name>": {"ours_ms", "peer_ms", "speedup", "notes"}}
+(speedup = peer_ms / ours_ms), plus the raw native JSON beside it."""
+import argparse
+import json
+import os
+import subprocess
+import sys
+import tempfile
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+
+def native_results(build, out):
+    raw = os.path.join(out, "native.json")
+    subprocess.run([os.path.join(build, "native", "bench", "livecanvas_bench"), f"--benchmark_out={raw}",
+                    "--benchmark_out_format=json", "--benchmark_min_time=1"], check=True)
+    with open(raw) as f:
+        runs = {b["name"]: b for b in json.load(f)["benchmarks"]}
+    ms = lambda name: runs[name]["real_time"]  # units are milliseconds (set in the bench)
+    ours, peer = runs["BM_lloyd_ours_10k"], runs["BM_lloyd_cgal_10k"]
+    return {
+        "lloyd_10k_vs_cgal": {
+            "ours_ms": round(ms("BM_lloyd_ours_10k"), 3),
+            "peer_ms": round(ms("BM_lloyd_cgal_10k"), 3),
+            "speedup": round(ms("BM_lloyd_cgal_10k") / ms("BM_lloyd_ours_10k"), 3),
+            "notes": (f"30 Lloyd iterations on a 10k-vertex disc: our region-confined Lloyd (whole mesh_region) "
+                      f"min angle {ours['min_angle_deg']:.1f} deg vs CGAL lloyd_optimize_mesh_2 from the same "
+                      f"boundary and start points (CDT + Lloyd) min angle {peer['min_angle_deg']:.1f} deg"),
+        }
+    }
+
+
+def blender_results(build, out):
+    path = os.path.join(out, "blender.json")
+    with tempfile.TemporaryDirectory(prefix="livecanvas-bench-") as config:
+        env = dict(os.environ, BLENDER_USER_SCRIPTS=os.path.abspath(os.path.join(build, "blender_scripts")),
+                   BLENDER_USER_CONFIG=config)
+        subprocess.run([os.environ.get("BLENDER", "blender"), "-b", "--factory-startup", "--python-exit-code", "1",
+                        "--python", os.path.join(ROOT, "scripts", "bench_blender.py"), "--", path], env=env, check=True,
+                       stdout=subprocess.DEVNULL)
+    with open(path) as f:
+        return json.load(f)
+
+
+def main():
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--build", default="build")
+    parser.add_argument("--out", default="out/bench")
+    args = parser.parse_args()
+    os.makedirs(args.out, exist_ok=True)
+    results = {}
+    results.update(native_results(args.build, args.out))
+    results.update(blender_results(args.build, args.out))
+    with open(os.path.join(args.out, "results.json"), "w") as f:
+        json.dump(results, f, indent=2, sort_keys=True)
+    print(f"{'benchmark':28} {'ours ms':>10} {'peer ms':>10} {'speedup':>8}")
+    for name, r in sorted(results.items()):
+        print(f"{name:28} {r['ours_ms']:10.2f} {r['peer_ms']:10.2f} {r['speedup']:8.2f}")
+    print(f"wrote {os.path.join(args.out, 'results.json')}")
+
+
+if __name__ == "__main__":
+    sys.exit(main())
