@@ -56,5 +56,9 @@ demo: build
 bench: build
 	BLENDER=$(BLENDER) $(PYTHON) scripts/run_bench.py --build $(BUILD) --out out/bench
 
+# The pictures in docs/, rendered by the project itself.
+docs-images: build
+	$(PYTHON) scripts/make_doc_images.py --build $(BUILD) --out docs/images
+
 clean:
 	rm -rf $(BUILD) $(BUILD)-sanitize out

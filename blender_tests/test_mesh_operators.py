@@ -57,6 +57,11 @@ def test_bezier_curve_and_vertex_budget():
     assert abs(len(obj.data.vertices) - 800) <= 8
     assert abs(mesh_area(obj) - math.pi * 1.5 ** 2) < 0.01 * math.pi * 1.5 ** 2
     assert src.name in bpy.data.objects
+    make_active(src)
+    assert bpy.ops.livecanvas.mesh_from_region(method="BUDGET", vertex_budget=100, boundary="UNIFORM") == {"FINISHED"}
+    coarse = bpy.context.active_object
+    assert abs(len(coarse.data.vertices) - 100) <= 2
+    assert abs(mesh_area(coarse) - math.pi * 1.5 ** 2) < 0.03 * math.pi * 1.5 ** 2
 
 
 def test_mesh_boundary_loops_become_region():

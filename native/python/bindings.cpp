@@ -67,7 +67,7 @@ PYBIND11_MODULE(livecanvas_native, m) {
 
   m.def("mesh_region",
         [](const py::sequence& loops, double density, std::int64_t vertex_budget, int lloyd_iterations,
-           std::uint64_t seed, double edge_length, bool repair) {
+           std::uint64_t seed, double edge_length, bool repair, const std::string& boundary) {
           const Region r = to_region(loops);
           MeshRegionSettings s;
           s.density = density;
@@ -76,6 +76,9 @@ PYBIND11_MODULE(livecanvas_native, m) {
           s.seed = seed;
           s.edge_length = edge_length;
           s.repair = repair;
+          if (boundary == "EXACT") s.boundary = BoundaryMode::Exact;
+          else if (boundary == "UNIFORM") s.boundary = BoundaryMode::Uniform;
+          else throw std::invalid_argument("boundary must be EXACT or UNIFORM, not '" + boundary + "'");
           RegionMesh mesh;
           {
             py::gil_scoped_release release;
@@ -94,7 +97,7 @@ PYBIND11_MODULE(livecanvas_native, m) {
         },
         py::arg("loops"), py::arg("density") = 0.0, py::arg("vertex_budget") = 0,
         py::arg("lloyd_iterations") = 30, py::arg("seed") = 0, py::arg("edge_length") = 0.0,
-        py::arg("repair") = false,
+        py::arg("repair") = false, py::arg("boundary") = "EXACT",
         "Thesis Algorithm 4: a triangle mesh of the region. Returns a dict with vertices (V, 2), "
         "triangles (F, 3), boundary_vertex_count, region_area, mesh_area, min_angle_degrees, "
         "lloyd_energy, lloyd_iterations_run.");

@@ -203,10 +203,19 @@ LloydReport lloyd_solve(const LloydData& data, int iterations, Loop& sites) {
       }
       if (!(area2 > 0.0)) continue;
       energy += e;
-      const double cx = sx + mx / (3.0 * area2), cy = sy + my / (3.0 * area2);
+      double cx = sx + mx / (3.0 * area2), cy = sy + my / (3.0 * area2);
       if (lloyd_point_forbidden(data, cx, cy)) {
+        // Go as far towards the centroid as the disks allow (bisection on the segment; the
+        // site itself is allowed). The cell stays convex, so every point tried is inside it.
         ++report.refused_moves;
-        continue;
+        double lo = 0.0, hi = 1.0;
+        for (int step = 0; step < 8; ++step) {
+          const double mid = 0.5 * (lo + hi);
+          (lloyd_point_forbidden(data, sx + mid * (cx - sx), sy + mid * (cy - sy)) ? hi : lo) = mid;
+        }
+        if (lo == 0.0) continue;
+        cx = sx + lo * (cx - sx);
+        cy = sy + lo * (cy - sy);
       }
       moved2 = std::max(moved2, (cx - sx) * (cx - sx) + (cy - sy) * (cy - sy));
       sites(id, 0) = cx;

@@ -69,7 +69,16 @@ RegionMesh mesh_region(const Region& input, const MeshRegionSettings& settings) 
          " vertices on the boundary");
   }
   Region resampled;
-  for (const Loop& loop : region) resampled.push_back(resample_loop(loop, h));
+  for (const Loop& loop : region)
+    resampled.push_back(settings.boundary == BoundaryMode::Exact ? resample_loop(loop, h) : resample_loop_uniform(loop, h));
+  if (settings.boundary == BoundaryMode::Uniform) {
+    try {
+      validate_region(resampled);
+    } catch (const std::invalid_argument& e) {
+      fail(std::string("uniform boundary resampling at edge length ") + std::to_string(h) +
+           " breaks the outline (" + e.what() + "); use the exact boundary or a higher density");
+    }
+  }
 
   LloydData lloyd;
   Eigen::Index boundary_points = 0;
@@ -83,7 +92,7 @@ RegionMesh mesh_region(const Region& input, const MeshRegionSettings& settings) 
   Loop sites(interior, 2);
   std::int64_t placed = 0;
   for (int round = 0; round < 8 && placed < interior; ++round) {
-    const Loop draw = random_points_in_region(region, interior - placed, round == 0 ? settings.seed : round_seed(settings.seed, round));
+    const Loop draw = random_points_in_region(resampled, interior - placed, round == 0 ? settings.seed : round_seed(settings.seed, round));
     for (Eigen::Index i = 0; i < draw.rows(); ++i) {
       if (!lloyd_point_forbidden(lloyd, draw(i, 0), draw(i, 1))) sites.row(placed++) = draw.row(i);
     }
@@ -112,7 +121,7 @@ RegionMesh mesh_region(const Region& input, const MeshRegionSettings& settings) 
     if (remap[i] >= 0) mesh.vertices.row(remap[i]) = points.row(i);
   mesh.triangles.resize(tris.rows(), 3);
   for (Eigen::Index k = 0; k < tris.size(); ++k) mesh.triangles.data()[k] = remap[tris.data()[k]];
-  mesh.region_area = area;
+  mesh.region_area = area;  // of the input; with a uniform boundary the mesh's may differ slightly
   mesh.mesh_area = total_area(mesh.vertices, mesh.triangles);
   mesh.min_angle_degrees = min_angle_degrees(mesh.vertices, mesh.triangles);
   mesh.lloyd_energy = report.energy;

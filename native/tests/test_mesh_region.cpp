@@ -128,3 +128,28 @@ TEST(MeshRegion, ThinSliverStillMeshesExactly) {
   const RegionMesh m = mesh_region({l}, budget(400));
   EXPECT_NEAR(m.mesh_area, m.region_area, 1e-9 * m.region_area);
 }
+
+TEST(MeshRegion, UniformBoundaryGivesBetterTrianglesOnDenseOutlines) {
+  // A finely sampled outline meshed coarsely: keeping every input point leaves thin triangles
+  // along the boundary; uniform resampling spaces the boundary like the interior.
+  const Region r = {circle(0, 0, 10, 96), circle(3, 2, 3.5, 48)};
+  MeshRegionSettings exact = budget(300, 30, 0), uniform = exact;
+  uniform.boundary = BoundaryMode::Uniform;
+  const RegionMesh a = mesh_region(r, exact), b = mesh_region(r, uniform);
+  std::cout << "300-vertex disc with hole: min angle exact boundary " << a.min_angle_degrees
+            << " deg, uniform boundary " << b.min_angle_degrees << " deg\n";
+  EXPECT_GT(b.min_angle_degrees, a.min_angle_degrees + 5.0);
+  EXPECT_GE(b.min_angle_degrees, 20.0);
+  EXPECT_NEAR(b.mesh_area, b.region_area, 0.02 * b.region_area);
+}
+
+TEST(MeshRegion, UniformBoundaryKeepsCornersExactly) {
+  Loop l(6, 2);  // an L shape, with extra collinear points on its long edge
+  l << 0, 0, 2, 0, 4, 0, 4, 1, 1, 1, 0, 1;
+  Loop el(6, 2);
+  el << 0, 0, 4, 0, 4, 1, 1, 1, 1, 3, 0, 3;
+  MeshRegionSettings s = budget(400);
+  s.boundary = BoundaryMode::Uniform;
+  EXPECT_NEAR(mesh_region({l}, s).mesh_area, 4.0, 1e-9);
+  EXPECT_NEAR(mesh_region({el}, s).mesh_area, 4.0 + 2.0, 1e-9);
+}

@@ -22,6 +22,12 @@ class MeshSettingsProperties:
     seed: IntProperty(
         name="Seed", default=0, min=0,
         description="Random seed: the same region, settings and seed give the same mesh")
+    boundary: EnumProperty(
+        name="Boundary", default="EXACT",
+        items=[("EXACT", "Exact", "Keep every outline point and split long edges: the mesh has the region's exact shape"),
+               ("UNIFORM", "Uniform", "Space boundary points evenly between corners: better triangles for finely "
+                                      "sampled outlines at low density, curves slightly cut")],
+        description="How the outline is resampled to the mesh's edge length")
     repair: BoolProperty(
         name="Repair", default=False,
         description="Drop duplicate consecutive points and degenerate loops instead of refusing them "
@@ -29,13 +35,14 @@ class MeshSettingsProperties:
 
     def mesh_arguments(self):
         return dict(mesh_arguments(self.method, self.density, self.vertex_budget, self.lloyd_iterations, self.seed),
-                    repair=self.repair)
+                    repair=self.repair, boundary=self.boundary)
 
     def draw_mesh_settings(self, layout):
         layout.prop(self, "method")
         layout.prop(self, "density" if self.method == "DENSITY" else "vertex_budget")
         layout.prop(self, "lloyd_iterations")
         layout.prop(self, "seed")
+        layout.prop(self, "boundary")
         layout.prop(self, "repair")
 
 

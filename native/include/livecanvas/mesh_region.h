@@ -10,6 +10,12 @@
 
 namespace livecanvas {
 
+enum class BoundaryMode {
+  Exact,    // every input point stays, long edges are split: the mesh has the region's exact area
+  Uniform,  // evenly spaced points between corners (resample_loop_uniform): better triangles
+            // for finely sampled outlines, at the cost of a slightly cut curve
+};
+
 struct MeshRegionSettings {
   double density = 0.0;             // vertices per unit area (used when vertex_budget is 0)
   std::int64_t vertex_budget = 0;   // total vertices wanted; 0 = use density
@@ -17,6 +23,7 @@ struct MeshRegionSettings {
   std::uint64_t seed = 0;           // random seed; same inputs + seed → same mesh, bit for bit
   double edge_length = 0.0;         // boundary edge length; 0 = derived from the vertex spacing
   bool repair = false;              // drop duplicate points and degenerate loops before checking
+  BoundaryMode boundary = BoundaryMode::Exact;
   std::int64_t max_vertices = 2000000;  // larger requests are refused with a clear error
 };
 

@@ -1,0 +1,110 @@
+#!/usr/bin/env python3
+"""Regenerates the pictures in docs/images/ with the project's own native library (meshing,
+booleans, tracing and the FACES rasteriser). Run with `make docs-images`.
+
+Triangles are drawn shrunk towards their centroids, so the paper between them shows the mesh
+edges, and coloured by their smallest angle (red = thin, green = near-equilateral).
+"""
+import argparse
+import os
+import struct
+import sys
+import zlib
+
+import numpy as np
+
+PAPER = (0.94, 0.92, 0.87)
+
+
+def write_png(path, frame):
+    """frame: (H, W, 4) premultiplied linear float, row 0 at the bottom → 8-bit sRGB PNG."""
+    rgb = np.clip(frame[::-1, :, :3], 0.0, 1.0)
+    srgb = np.where(rgb <= 0.0031308, rgb * 12.92, 1.055 * np.power(rgb, 1 / 2.4) - 0.055)
+    data = (srgb * 255 + 0.5).astype(np.uint8)
+    h, w = data.shape[:2]
+    raw = b"".join(b"\x00" + data[y].tobytes() for y in range(h))
+    chunk = lambda tag, body: struct.pack(">I", len(body)) + tag + body + struct.pack(">I", zlib.crc32(tag + body) & 0xFFFFFFFF)
+    with open(path, "wb") as f:
+        f.write(b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", w, h, 8, 2, 0, 0, 0))
+                + chunk(b"IDAT", zlib.compress(raw, 9)) + chunk(b"IEND", b""))
+
+
+def linear(c):
+    c = np.asarray(c, float)
+    return np.where(c <= 0.04045, c / 12.92, ((c + 0.055) / 1.055) ** 2.4)
+
+
+def min_angles(v, f):
+    p = v[f]
+    angles = []
+    for k in range(3):
+        a, b, c = p[:, k], p[:, (k + 1) % 3], p[:, (k + 2) % 3]
+        u, w = b - a, c - a
+        angles.append(np.degrees(np.arctan2(np.abs(u[:, 0] * w[:, 1] - u[:, 1] * w[:, 0]), (u * w).sum(1))))
+    return np.min(angles, axis=0)
+
+
+def draw_mesh(lc, mesh_v, mesh_f, size, bounds, shrink=0.8):
+    (x0, y0), (x1, y1) = bounds
+    scale = min(size[0] / (x1 - x0), size[1] / (y1 - y0))
+    px = (np.asarray(mesh_v) - [x0, y0]) * scale
+    f = np.asarray(mesh_f)
+    centroid = px[f].mean(axis=1, keepdims=True)
+    shrunk = (centroid + shrink * (px[f] - centroid)).reshape(-1, 2)
+    tris = np.arange(len(shrunk), dtype=np.int32).reshape(-1, 3)
+    t = np.clip(min_angles(np.asarray(mesh_v), f) / 60.0, 0, 1)[:, None]
+    bad, good = linear([0.85, 0.2, 0.15]), linear([0.2, 0.55, 0.35])
+    colors = np.hstack([(1 - t) * bad + t * good, np.ones((len(f), 1))]).astype(np.float32)
+    frame = np.zeros((size[1], size[0], 4), np.float32)
+    frame[:, :, :3] = PAPER
+    frame[:, :, 3] = 1
+    lc.composite_faces(frame, shrunk, tris, colors, 4)
+    return frame
+
+
+def disc(cx, cy, r, n):
+    t = np.arange(n) * 2 * np.pi / n
+    return np.stack([cx + r * np.cos(t), cy + r * np.sin(t)], 1)
+
+
+def square(x0, y0, x1, y1):
+    return np.array([[x0, y0], [x1, y0], [x1, y1], [x0, y1]], float)
+
+
+def main():
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--build", default="build")
+    parser.add_argument("--out", default="docs/images")
+    args = parser.parse_args()
+    sys.path.insert(0, os.path.join(args.build, "blender_scripts", "addons", "livecanvas"))
+    import livecanvas_native as lc
+
+    os.makedirs(args.out, exist_ok=True)
+    region = [disc(0, 0, 10, 96), disc(3, 2, 3.5, 48)]
+    bounds = ((-10.5, -10.5), (10.5, 10.5))
+    report = []
+    for iterations in (0, 30):
+        m = lc.mesh_region(region, vertex_budget=800, lloyd_iterations=iterations, seed=2)
+        write_png(os.path.join(args.out, f"mesh_lloyd_{iterations}.png"), draw_mesh(lc, m["vertices"], m["triangles"], (320, 320), bounds))
+        report.append(f"lloyd {iterations}: {len(m['vertices'])} vertices, min angle {m['min_angle_degrees']:.1f} deg")
+    a = [square(-6, -4, 2, 4)]
+    b = [disc(2, 0, 4.5, 64)]
+    for op in ("UNION", "INTERSECTION", "DIFFERENCE"):
+        loops = lc.region_boolean(a, b, op)
+        m = lc.mesh_region(loops, vertex_budget=500, seed=1)
+        write_png(os.path.join(args.out, f"boolean_{op.lower()}.png"),
+                  draw_mesh(lc, m["vertices"], m["triangles"], (260, 200), ((-7, -5), (7, 5))))
+        report.append(f"{op.lower()}: area {m['mesh_area']:.3f}")
+    # A silhouette: a star-shaped alpha mask traced, simplified and meshed.
+    y, x = np.mgrid[0:200, 0:200] + 0.5
+    ang = np.arctan2(y - 100, x - 100)
+    alpha = (np.hypot(x - 100, y - 100) < 60 + 25 * np.cos(5 * ang)).astype(np.float32)
+    loops = lc.trace_alpha_contours(alpha, 0.5, 1.0)
+    m = lc.mesh_region(loops, vertex_budget=600, seed=4)
+    write_png(os.path.join(args.out, "silhouette_star.png"), draw_mesh(lc, m["vertices"], m["triangles"], (300, 300), ((10, 10), (190, 190))))
+    report.append(f"silhouette: {len(loops)} loop(s), {len(m['vertices'])} vertices")
+    print("\n".join(report))
+
+
+if __name__ == "__main__":
+    main()
