@@ -28,7 +28,8 @@ def main():
     passed = failed = 0
     with tempfile.TemporaryDirectory(prefix="livecanvas-blender-tests-") as config:
         env = dict(os.environ, BLENDER_USER_SCRIPTS=scripts, BLENDER_USER_CONFIG=config,
-                   LIVECANVAS_TEST_TMP=config, PYTHONDONTWRITEBYTECODE="1")
+                   LIVECANVAS_TEST_TMP=config, PYTHONDONTWRITEBYTECODE="1",
+                   LIVECANVAS_ZIP=os.path.abspath(os.path.join(args.build, "livecanvas.zip")))
         for path in sorted(glob.glob(os.path.join(HERE, "test_*.py"))):
             if args.k not in os.path.basename(path):
                 continue
