@@ -80,6 +80,22 @@ def test_perspective_camera_centres_the_disc():
     assert abs(alpha.sum() - math.pi * radius ** 2) < 0.01 * math.pi * radius ** 2
 
 
+def test_animated_colour_is_rendered_at_each_frame():
+    ortho_camera(4.0)
+    obj = region("Disc")
+    for frame, color in ((1, (1.0, 0.0, 0.0, 1.0)), (11, (0.0, 0.0, 1.0, 1.0))):
+        obj.livecanvas.color = color
+        obj.keyframe_insert('livecanvas.color', frame=frame)
+    for fc in obj.animation_data.action.fcurves:
+        for key in fc.keyframe_points:
+            key.interpolation = "LINEAR"
+    path = os.path.join(harness.tmp_dir(), "anim.exr")
+    for frame, expected in ((1, [1.0, 0.0, 0.0]), (6, [0.5, 0.0, 0.5]), (11, [0.0, 0.0, 1.0])):
+        bpy.context.scene.frame_set(frame)
+        px = render_exr(path)
+        assert np.allclose(px[100, 100, :3], expected, atol=1e-5), (frame, px[100, 100])
+
+
 def _save_animation(directory, nan=False):
     ortho_camera(4.0)
     scene = bpy.context.scene

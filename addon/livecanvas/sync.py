@@ -35,9 +35,10 @@ def draw_items(depsgraph, view, projection, width, height):
     items = []
     for instance in depsgraph.object_instances:
         obj = instance.object
-        if obj.type != "MESH" or not obj.original.livecanvas.is_region:
+        # The evaluated copy's settings: those carry this frame's animated values.
+        if obj.type != "MESH" or not obj.livecanvas.is_region:
             continue
-        settings = obj.original.livecanvas
+        settings = obj.livecanvas
         mesh = obj.to_mesh()
         try:
             points, triangles = mesh_arrays(mesh)
