@@ -12,6 +12,11 @@ add_library(livecanvas_core STATIC
   src/region_boolean.cpp
   src/trace_alpha_contours.cpp
   src/composite_faces.cpp
+  src/handles.cpp
+  src/arap.cpp
+  src/thin_plate_spline.cpp
+  src/feature_warp.cpp
+  src/deformer.cpp
 )
 target_include_directories(livecanvas_core PUBLIC include PRIVATE src)
 target_link_libraries(livecanvas_core PUBLIC Eigen3::Eigen PRIVATE CGAL::CGAL)

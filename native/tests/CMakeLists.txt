@@ -4,6 +4,7 @@ add_executable(livecanvas_tests
   test_region_boolean.cpp
   test_trace_alpha_contours.cpp
   test_composite_faces.cpp
+  test_deformers.cpp
 )
 target_link_libraries(livecanvas_tests PRIVATE livecanvas_core GTest::gtest_main)
 include(GoogleTest)

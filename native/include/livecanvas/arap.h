@@ -1,0 +1,55 @@
+#pragma once
+// As-rigid-as-possible shape manipulation, Igarashi et al. 2005, exactly as thesis §3.3.3:
+//   step 1, scale-free construction (eq. 3.9–3.17): minimise Σ |v2' − v2_desired|² over every
+//     triangle and each of its vertices, with G' = A_fᵀA_f factored once;
+//   step 2, scale adjustment (eq. 3.18–3.26): fit each rest triangle to its step-1 triangle
+//     (F⁻¹ precomputed per triangle), scale it back to rest size, then join the fitted
+//     triangles by least squares on their edge vectors with H' factored once, x and y solved
+//     separately.
+// Sparse Cholesky (Eigen SimplicialLDLT): memory linear in the mesh.
+#include "livecanvas/handles.h"
+
+#include <Eigen/Dense>
+#include <Eigen/Sparse>
+#include <Eigen/SparseCholesky>
+#include <memory>
+
+namespace livecanvas {
+
+struct ArapData {
+  int vertex_count = 0;
+  std::vector<int> free_of;       // #V: index among free vertices, or -1 for constrained
+  std::vector<int> constrained;   // #C constrained vertex indices
+  Triangles3 triangles;           // non-degenerate triangles used
+  int skipped_degenerate = 0;     // zero-area triangles left out of the energy
+  // Step 1: G' f = −B c over interleaved (x, y) coordinates.
+  std::shared_ptr<Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>> step1;
+  Eigen::SparseMatrix<double> step1_b;
+  // Step 2: per triangle, (MᵀM)⁻¹Mᵀ (4 by 6) for the fit, the relative coordinates and the
+  // rest length of edge 0–1.
+  std::vector<Eigen::Matrix<double, 4, 6>> fit;
+  Eigen::Matrix<double, Eigen::Dynamic, 2, Eigen::RowMajor> rel;  // #F by 2 (x01, y01)
+  Eigen::VectorXd rest_length;
+  std::shared_ptr<Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>> step2;
+  Eigen::SparseMatrix<double> edge_free_t;  // L_fᵀ: #free by 3#F
+  Eigen::SparseMatrix<double> edge_constrained_t_d;  // D = L_fᵀ L_c: #free by #C
+};
+
+// Inputs:
+//   V            #V by 2 rest positions
+//   F            #F by 3 triangles
+//   constrained  #C vertex indices (distinct, at least 2 not coincident)
+// Throws std::invalid_argument when part of the mesh is not reached by any constrained vertex
+// (the system would be singular) or inputs are malformed.
+void arap_precompute(const Vertices2& V, const Triangles3& F, const std::vector<int>& constrained, ArapData& data);
+
+// Inputs:
+//   targets  #C by 2 positions of the constrained vertices
+// Output:
+//   U        #V by 2
+void arap_solve(const ArapData& data, const Vertices2& targets, Vertices2& U);
+
+// The step-1 (rotation + uniform scale only) result, for tests and pictures.
+void arap_solve_scale_free(const ArapData& data, const Vertices2& targets, Vertices2& U);
+
+}  // namespace livecanvas

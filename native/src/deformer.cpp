@@ -1,0 +1,91 @@
+#include "livecanvas/deformer.h"
+
+#include <stdexcept>
+#include <string>
+
+namespace livecanvas {
+namespace {
+
+Eigen::RowVector2d handle_centroid(const Vertices2& points, const HandleLayout& layout, int h, bool by_vertex_index) {
+  Eigen::RowVector2d sum(0.0, 0.0);
+  for (int k = layout.first[h]; k < layout.first[h + 1]; ++k) sum += points.row(by_vertex_index ? layout.constrained[k] : k);
+  return sum / static_cast<double>(layout.first[h + 1] - layout.first[h]);
+}
+
+Eigen::Matrix<double, Eigen::Dynamic, 4, Eigen::RowMajor> lines_between(const DeformerData& d, const Vertices2& points, bool rest) {
+  const auto& pairs = d.feature_pairs;
+  Eigen::Matrix<double, Eigen::Dynamic, 4, Eigen::RowMajor> lines(pairs.size(), 4);
+  for (std::size_t l = 0; l < pairs.size(); ++l) {
+    lines.block<1, 2>(l, 0) = handle_centroid(points, d.layout, pairs[l].first, rest);
+    lines.block<1, 2>(l, 2) = handle_centroid(points, d.layout, pairs[l].second, rest);
+  }
+  return lines;
+}
+
+void apply(const Eigen::Matrix<double, 2, 3>& T, const Vertices2& rest, Vertices2& U) {
+  U = (rest * T.leftCols<2>().transpose()).rowwise() + T.col(2).transpose();
+}
+
+}  // namespace
+
+void deformer_precompute(DeformerKind kind, const Vertices2& V, const Triangles3& F, const HandleSets& handles,
+                         const DeformerSettings& settings, DeformerData& data) {
+  if (!V.allFinite()) throw std::invalid_argument("a rest vertex is not finite");
+  data = DeformerData();
+  data.kind = kind;
+  data.rest = V;
+  data.layout = layout_handles(V, handles);
+  const int h_count = static_cast<int>(handles.size());
+  data.single_handle = h_count == 1;
+  if (data.single_handle) return;  // the handle's own map moves everything
+  Vertices2 controls(data.layout.constrained.size(), 2);
+  for (std::size_t k = 0; k < data.layout.constrained.size(); ++k) controls.row(k) = V.row(data.layout.constrained[k]);
+  switch (kind) {
+    case DeformerKind::Arap:
+      arap_precompute(V, F, data.layout.constrained, data.arap);
+      break;
+    case DeformerKind::Tps:
+      tps_precompute(V, controls, settings.tps_regularization, data.tps);
+      break;
+    case DeformerKind::Feature: {
+      data.feature_pairs = settings.feature_lines;
+      if (data.feature_pairs.empty())
+        for (int h = 0; h + 1 < h_count; ++h) data.feature_pairs.emplace_back(h, h + 1);
+      for (const auto& [p, q] : data.feature_pairs) {
+        if (p < 0 || q < 0 || p >= h_count || q >= h_count || p == q)
+          throw std::invalid_argument("feature line (" + std::to_string(p) + ", " + std::to_string(q) + ") must join two different handles");
+      }
+      feature_warp_precompute(V, lines_between(data, V, true), settings.feature, data.feature);
+      break;
+    }
+  }
+}
+
+void deformer_solve(const DeformerData& data, const Vertices2& targets, Vertices2& U) {
+  if (targets.rows() != static_cast<Eigen::Index>(data.layout.constrained.size()))
+    throw std::invalid_argument("need " + std::to_string(data.layout.constrained.size()) + " handle vertex targets, got " +
+                                std::to_string(targets.rows()));
+  if (!targets.allFinite()) throw std::invalid_argument("a handle target is not finite");
+  if (data.single_handle) {
+    Vertices2 rest(targets.rows(), 2);
+    for (Eigen::Index k = 0; k < targets.rows(); ++k) rest.row(k) = data.rest.row(data.layout.constrained[k]);
+    apply(fit_affine(rest, targets), data.rest, U);
+    return;
+  }
+  switch (data.kind) {
+    case DeformerKind::Arap: arap_solve(data.arap, targets, U); break;
+    case DeformerKind::Tps: tps_solve(data.tps, targets, U); break;
+    case DeformerKind::Feature: feature_warp_solve(data.feature, lines_between(data, targets, false), U); break;
+  }
+}
+
+void deformer_solve_transforms(const DeformerData& data, const HandleTransforms& transforms, Vertices2& U) {
+  const Vertices2 targets = handle_targets(data.rest, data.layout, transforms);
+  if (data.single_handle) {
+    apply(transforms.topRows<2>(), data.rest, U);
+    return;
+  }
+  deformer_solve(data, targets, U);
+}
+
+}  // namespace livecanvas

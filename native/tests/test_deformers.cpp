@@ -1,0 +1,249 @@
+#include "livecanvas/deformer.h"
+#include "livecanvas/mesh_region.h"
+#include "shapes.h"
+
+#include <gtest/gtest.h>
+
+using namespace livecanvas;
+using namespace livecanvas::test;
+
+namespace {
+
+struct Bar {
+  Vertices2 V;
+  Triangles3 F;
+  HandleSets handles;  // 0: left end, 1: right end, 2: a middle patch
+};
+
+Bar bar(double length = 10.0, int vertices = 600) {
+  MeshRegionSettings s;
+  s.vertex_budget = vertices;
+  s.seed = 3;
+  const RegionMesh m = mesh_region({rectangle(0, 0, length, 1)}, s);
+  Bar b{m.vertices, m.triangles, HandleSets(3)};
+  for (Eigen::Index i = 0; i < b.V.rows(); ++i) {
+    if (b.V(i, 0) < 0.6) b.handles[0].push_back(static_cast<int>(i));
+    else if (b.V(i, 0) > length - 0.6) b.handles[1].push_back(static_cast<int>(i));
+    else if (std::abs(b.V(i, 0) - length / 2) < 0.3) b.handles[2].push_back(static_cast<int>(i));
+  }
+  return b;
+}
+
+Eigen::Matrix<double, 2, 3> rigid(double angle, double tx, double ty, double scale = 1.0) {
+  Eigen::Matrix<double, 2, 3> T;
+  T << scale * std::cos(angle), -scale * std::sin(angle), tx, scale * std::sin(angle), scale * std::cos(angle), ty;
+  return T;
+}
+
+HandleTransforms same_for_all(const Eigen::Matrix<double, 2, 3>& T, int handles) {
+  HandleTransforms out(2 * handles, 3);
+  for (int h = 0; h < handles; ++h) out.middleRows<2>(2 * h) = T;
+  return out;
+}
+
+Vertices2 apply(const Eigen::Matrix<double, 2, 3>& T, const Vertices2& V) {
+  return (V * T.leftCols<2>().transpose()).rowwise() + T.col(2).transpose();
+}
+
+// Mean relative change of edge lengths: 0 for a rigid motion.
+double edge_distortion(const Vertices2& rest, const Vertices2& U, const Triangles3& F) {
+  double sum = 0.0;
+  for (Eigen::Index f = 0; f < F.rows(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      const int i = F(f, k), j = F(f, (k + 1) % 3);
+      const double r = (rest.row(i) - rest.row(j)).norm();
+      sum += std::abs((U.row(i) - U.row(j)).norm() - r) / r;
+    }
+  return sum / (3.0 * F.rows());
+}
+
+Vertices2 solve(DeformerKind kind, const Bar& b, const HandleTransforms& T, const DeformerSettings& s = {}) {
+  DeformerData d;
+  deformer_precompute(kind, b.V, b.F, b.handles, s, d);
+  Vertices2 U;
+  deformer_solve_transforms(d, T, U);
+  return U;
+}
+
+}  // namespace
+
+TEST(Deformers, RigidMotionOfAllHandlesIsReproducedExactly) {
+  const Bar b = bar();
+  const Eigen::Matrix<double, 2, 3> T = rigid(0.7, 3.0, -2.0);
+  const Vertices2 expected = apply(T, b.V);
+  for (DeformerKind kind : {DeformerKind::Arap, DeformerKind::Tps, DeformerKind::Feature}) {
+    const Vertices2 U = solve(kind, b, same_for_all(T, 3));
+    EXPECT_LT((U - expected).cwiseAbs().maxCoeff(), 1e-9) << "deformer " << static_cast<int>(kind) << " off by "
+                                                          << (U - expected).cwiseAbs().maxCoeff();
+  }
+}
+
+TEST(Deformers, SingleHandleMovesTheMeshWithItsOwnMap) {
+  Bar b = bar();
+  b.handles = {b.handles[2]};
+  const Eigen::Matrix<double, 2, 3> T = rigid(1.2, -1.0, 4.0, 1.5);  // rotation and scale
+  for (DeformerKind kind : {DeformerKind::Arap, DeformerKind::Tps, DeformerKind::Feature}) {
+    const Vertices2 U = solve(kind, b, T);
+    EXPECT_LT((U - apply(T, b.V)).cwiseAbs().maxCoeff(), 1e-12);
+  }
+}
+
+TEST(Deformers, TpsInterpolatesControlsAndReproducesAffineMaps) {
+  const Bar b = bar();
+  DeformerData d;
+  deformer_precompute(DeformerKind::Tps, b.V, b.F, b.handles, {}, d);
+  // Arbitrary targets: the control points land exactly on them.
+  Vertices2 targets(d.layout.constrained.size(), 2);
+  for (Eigen::Index k = 0; k < targets.rows(); ++k)
+    targets.row(k) = b.V.row(d.layout.constrained[k]) + Eigen::RowVector2d(std::sin(3.0 * k), std::cos(5.0 * k));
+  Vertices2 U;
+  deformer_solve(d, targets, U);
+  for (Eigen::Index k = 0; k < targets.rows(); ++k) EXPECT_LT((U.row(d.layout.constrained[k]) - targets.row(k)).norm(), 1e-8);
+  // An affine (shearing, non-uniformly scaling) map of the controls is reproduced everywhere.
+  Eigen::Matrix<double, 2, 3> A;
+  A << 1.3, 0.4, 2.0, -0.2, 0.7, 1.0;
+  deformer_solve(d, apply(A, Vertices2(targets.rows(), 2) = [&] {
+                   Vertices2 r(targets.rows(), 2);
+                   for (Eigen::Index k = 0; k < r.rows(); ++k) r.row(k) = b.V.row(d.layout.constrained[k]);
+                   return r;
+                 }()),
+                 U);
+  EXPECT_LT((U - apply(A, b.V)).cwiseAbs().maxCoeff(), 1e-8);
+}
+
+TEST(Deformers, SingleFeatureLineGivesASimilarityTransform) {
+  Bar b = bar();
+  b.handles = {b.handles[0], b.handles[1]};
+  HandleTransforms T(4, 3);
+  T.topRows<2>() = rigid(0.0, 0.0, 0.0);
+  T.bottomRows<2>() = rigid(0.0, -2.0, 3.0);  // the right end moves: the line rotates and shrinks
+  DeformerSettings settings;
+  settings.feature.uniform_scale = true;
+  DeformerData d;
+  deformer_precompute(DeformerKind::Feature, b.V, b.F, b.handles, settings, d);
+  Vertices2 U;
+  deformer_solve_transforms(d, T, U);
+  // The similarity that maps the rest line onto the moved line.
+  const Eigen::RowVector2d ps = d.feature.lines.block<1, 2>(0, 0), qs = d.feature.lines.block<1, 2>(0, 2);
+  const Eigen::RowVector2d pd = ps, qd = qs + Eigen::RowVector2d(-2.0, 3.0);
+  Vertices2 line_rest(2, 2), line_target(2, 2);
+  line_rest << ps, qs;
+  line_target << pd, qd;
+  const Eigen::Matrix<double, 2, 3> S = fit_affine(line_rest, line_target);
+  EXPECT_NEAR(S(0, 0), S(1, 1), 1e-12);
+  EXPECT_NEAR(S(0, 1), -S(1, 0), 1e-12);
+  EXPECT_LT((U - apply(S, b.V)).cwiseAbs().maxCoeff(), 1e-9);
+
+  // As in the thesis (eq. 3.6), a line that keeps its length maps the mesh rigidly ...
+  const double angle = 0.4;
+  Eigen::Matrix<double, 2, 3> R = rigid(angle, 0.0, 0.0);
+  R.col(2) = ps.transpose() - R.leftCols<2>() * ps.transpose();  // rotate about ps
+  T.topRows<2>() = R;
+  T.bottomRows<2>() = R;
+  deformer_precompute(DeformerKind::Feature, b.V, b.F, b.handles, {}, d);
+  deformer_solve_transforms(d, T, U);
+  EXPECT_LT((U - apply(R, b.V)).cwiseAbs().maxCoeff(), 1e-9);
+  // ... and a stretched one keeps distances from the line (the thesis's Beier–Neely).
+  T.topRows<2>() = rigid(0.0, 0.0, 0.0);
+  T.bottomRows<2>() = rigid(0.0, 5.0, 0.0);  // stretch along the bar
+  deformer_solve_transforms(d, T, U);
+  const Eigen::RowVector2d q2 = qs + Eigen::RowVector2d(5.0, 0.0);
+  auto signed_distance = [](const Eigen::RowVector2d& x, const Eigen::RowVector2d& p, const Eigen::RowVector2d& q) {
+    const Eigen::RowVector2d e = (q - p).normalized();
+    return (x - p)(0) * -e(1) + (x - p)(1) * e(0);
+  };
+  for (Eigen::Index i = 0; i < b.V.rows(); ++i)
+    EXPECT_NEAR(signed_distance(U.row(i), ps, q2), signed_distance(b.V.row(i), ps, qs), 1e-9);
+}
+
+TEST(Deformers, ArapKeepsShapesBetterThanTpsOnABentBar) {
+  const Bar b = bar();
+  HandleTransforms T(6, 3);
+  T.middleRows<2>(0) = rigid(0.0, 0.0, 0.0);
+  // Bend: the right end swings up by 90° about the bar's middle, the middle patch stays.
+  const Eigen::Vector2d pivot(5.0, 0.5);
+  Eigen::Matrix<double, 2, 3> R = rigid(M_PI / 2, 0.0, 0.0);
+  R.col(2) = pivot - R.leftCols<2>() * pivot;
+  T.middleRows<2>(2) = R;
+  T.middleRows<2>(4) = rigid(0.0, 0.0, 0.0);
+  const Vertices2 arap = solve(DeformerKind::Arap, b, T), tps = solve(DeformerKind::Tps, b, T);
+  const double da = edge_distortion(b.V, arap, b.F), dt = edge_distortion(b.V, tps, b.F);
+  std::cout << "bent bar, mean edge-length distortion: ARAP " << da << ", TPS " << dt << "\n";
+  EXPECT_LT(da, 0.5 * dt);
+}
+
+TEST(Deformers, ArapScaleAdjustmentUndoesStepOneScaling) {
+  // Pulling the two ends apart: step 1 (rotation + uniform scale) inflates the middle, step 2
+  // brings the triangles back towards rest size.
+  const Bar b = bar();
+  HandleTransforms T(6, 3);
+  T.middleRows<2>(0) = rigid(0.0, -1.0, 0.0);
+  T.middleRows<2>(2) = rigid(0.0, 1.0, 0.0);
+  T.middleRows<2>(4) = rigid(0.0, 0.0, 0.0);
+  DeformerData d;
+  deformer_precompute(DeformerKind::Arap, b.V, b.F, b.handles, {}, d);
+  const Vertices2 targets = handle_targets(b.V, d.layout, T);
+  Vertices2 step1, full;
+  arap_solve_scale_free(d.arap, targets, step1);
+  arap_solve(d.arap, targets, full);
+  EXPECT_LT(edge_distortion(b.V, full, b.F), edge_distortion(b.V, step1, b.F));
+}
+
+TEST(Deformers, ClearErrorsForBadHandles) {
+  const Bar b = bar();
+  DeformerData d;
+  auto message = [&](DeformerKind kind, const HandleSets& h) -> std::string {
+    try {
+      deformer_precompute(kind, b.V, b.F, h, {}, d);
+    } catch (const std::invalid_argument& e) {
+      return e.what();
+    }
+    return "";
+  };
+  EXPECT_NE(message(DeformerKind::Arap, {b.handles[0], {}}).find("handle 1 has no vertices"), std::string::npos);
+  EXPECT_NE(message(DeformerKind::Arap, {b.handles[0], {b.handles[0][0]}}).find("is in two handles (0 and 1)"), std::string::npos);
+  EXPECT_NE(message(DeformerKind::Arap, {{0}, {0 + 100000}}).find("but the mesh has"), std::string::npos);
+  EXPECT_NE(message(DeformerKind::Tps, {{b.handles[0][0]}, {b.handles[1][0]}}).find("TPS needs at least 3"), std::string::npos);
+  EXPECT_EQ(message(DeformerKind::Arap, {{b.handles[0][0]}, {b.handles[1][0]}}), "");  // two points fix ARAP
+  // Coincident handles.
+  Bar twin = b;
+  twin.V.row(1) = twin.V.row(0);
+  try {
+    deformer_precompute(DeformerKind::Arap, twin.V, twin.F, {{0}, {1}}, {}, d);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("same point"), std::string::npos);
+  }
+}
+
+TEST(Deformers, ArapRefusesAPieceWithoutHandles) {
+  // Two disjoint squares, handles only on the first.
+  MeshRegionSettings s;
+  s.vertex_budget = 200;
+  const RegionMesh m = mesh_region({rectangle(0, 0, 1, 1), rectangle(3, 0, 4, 1)}, s);
+  HandleSets h(2);
+  for (Eigen::Index i = 0; i < m.vertices.rows(); ++i) {
+    if (m.vertices(i, 0) < 0.2) h[0].push_back(static_cast<int>(i));
+    if (m.vertices(i, 0) > 0.8 && m.vertices(i, 0) < 1.5) h[1].push_back(static_cast<int>(i));
+  }
+  DeformerData d;
+  try {
+    deformer_precompute(DeformerKind::Arap, m.vertices, m.triangles, h, {}, d);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("not held by any handle"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Deformers, ArapSkipsZeroAreaTriangles) {
+  Bar b = bar(10.0, 300);
+  Triangles3 F(b.F.rows() + 1, 3);
+  F.topRows(b.F.rows()) = b.F;
+  F.row(b.F.rows()) << b.F(0, 0), b.F(0, 0), b.F(0, 1);  // degenerate
+  DeformerData d;
+  deformer_precompute(DeformerKind::Arap, b.V, F, b.handles, {}, d);
+  EXPECT_EQ(d.arap.skipped_degenerate, 1);
+  Vertices2 U;
+  deformer_solve_transforms(d, same_for_all(rigid(0.3, 1, 1), 3), U);
+  EXPECT_TRUE(U.allFinite());
+}
