@@ -1,7 +1,31 @@
 """Settings that affect a render live here, in PropertyGroups on ID data, so they are saved in
 the .blend, animatable where it makes sense, and the same on a render farm."""
 import bpy
-from bpy.props import BoolProperty, EnumProperty, FloatProperty, FloatVectorProperty, IntProperty, PointerProperty
+from bpy.props import (BoolProperty, CollectionProperty, EnumProperty, FloatProperty, FloatVectorProperty,
+                       IntProperty, PointerProperty, StringProperty)
+
+
+def _touch(self, context):
+    """Settings that change the deformer: let the live deformation recompute."""
+    from . import deform
+
+    deform.invalidate()
+
+
+class LiveCanvasHandle(bpy.types.PropertyGroup):
+    """A control handle: a vertex group moved rigidly by a handle object (thesis control points)."""
+
+    object: PointerProperty(name="Handle Object", type=bpy.types.Object,
+                            description="The object (usually an Empty) whose transform moves the group")
+    vertex_group: StringProperty(name="Vertex Group", description="Vertices this handle moves")
+    rest_matrix: FloatVectorProperty(
+        name="Rest Matrix", size=(4, 4), subtype="MATRIX", options=set(),
+        description="The handle's matrix relative to the region object when it was bound")
+
+
+class LiveCanvasFeatureLine(bpy.types.PropertyGroup):
+    start: IntProperty(name="From Handle", min=0, update=_touch)
+    end: IntProperty(name="To Handle", min=0, default=1, update=_touch)
 
 
 class LiveCanvasObjectSettings(bpy.types.PropertyGroup):
@@ -19,6 +43,30 @@ class LiveCanvasObjectSettings(bpy.types.PropertyGroup):
                            description="Vertices per unit area used when the mesh was generated")
     seed: IntProperty(name="Seed", default=0, min=0, options=set(),  # seeds are never animatable
                       description="Random seed used when the mesh was generated")
+    # Deformation (thesis §3.3): handles move the mesh, the deformer fills in the rest.
+    deformer: EnumProperty(
+        name="Deformer", default="ARAP", update=_touch,
+        items=[("NONE", "None", "The mesh stays at rest"),
+               ("ARAP", "As Rigid As Possible", "Igarashi et al. 2005: keeps triangles' shapes; for characters"),
+               ("TPS", "Thin-Plate Spline", "A smooth warp through every handle vertex; for morphs"),
+               ("FEATURE", "Feature Lines", "Beier–Neely warp along lines between handles; for morphs")],
+        description="How the handles deform the mesh")
+    handles: CollectionProperty(type=LiveCanvasHandle)
+    active_handle: IntProperty(name="Active Handle", default=0, min=0)
+    tps_regularization: FloatProperty(
+        name="Regularization", default=0.0, min=0.0, soft_max=1.0, update=_touch,
+        description="TPS smoothing λ: 0 passes exactly through the handles, larger values relax them")
+    feature_a: FloatProperty(name="a", default=0.05, min=1e-6, soft_max=10.0, update=_touch,
+                             description="Feature lines: smoothness; larger a lessens the effect of distance")
+    feature_b: FloatProperty(name="b", default=2.0, min=0.0, soft_max=4.0, update=_touch,
+                             description="Feature lines: how fast a line's influence falls off with distance")
+    feature_p: FloatProperty(name="p", default=0.5, min=0.0, soft_max=1.0, update=_touch,
+                             description="Feature lines: how much a line's length adds to its weight (0 = all equal)")
+    feature_uniform_scale: BoolProperty(
+        name="Uniform Scale", default=False, update=_touch,
+        description="Feature lines: scale distances from a line when it stretches (one line then gives a similarity)")
+    feature_lines: CollectionProperty(type=LiveCanvasFeatureLine,
+                                      description="Pairs of handles; empty = consecutive handles, as the prototype did")
 
 
 class LiveCanvasSceneSettings(bpy.types.PropertyGroup):
@@ -32,7 +80,7 @@ class LiveCanvasSceneSettings(bpy.types.PropertyGroup):
         description="Coverage samples per pixel for filled faces")
 
 
-_classes = (LiveCanvasObjectSettings, LiveCanvasSceneSettings)
+_classes = (LiveCanvasHandle, LiveCanvasFeatureLine, LiveCanvasObjectSettings, LiveCanvasSceneSettings)
 
 
 def register():

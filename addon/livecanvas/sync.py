@@ -4,7 +4,10 @@ Nothing here writes ID data: this runs during renders.
 """
 import numpy as np
 
+from . import deform
 from .core.camera import project_to_pixels
+from .core.errors import LiveCanvasError
+from .core.planar import matrix_array
 from .core.render_plan import DrawItem, visible_triangles
 
 
@@ -16,10 +19,6 @@ def mesh_arrays(mesh):
     triangles = np.empty(len(mesh.loop_triangles) * 3, dtype=np.int32)
     mesh.loop_triangles.foreach_get("vertices", triangles)
     return vertices.reshape(-1, 3), triangles.reshape(-1, 3)
-
-
-def matrix_array(matrix):
-    return np.array([list(row) for row in matrix], dtype=np.float64)
 
 
 def camera_matrices(depsgraph, camera, width, height):
@@ -44,6 +43,16 @@ def draw_items(depsgraph, view, projection, width, height):
             points, triangles = mesh_arrays(mesh)
         finally:
             obj.to_mesh_clear()
+        if deform.has_deformation(obj.original):
+            # The render computes the deformation from its own depsgraph's handle transforms,
+            # so a frame never depends on what the live handlers last wrote.
+            if len(points) != len(obj.original.data.vertices):
+                raise LiveCanvasError(f"object '{obj.name}': a modifier changes its vertex count; "
+                                      "LiveCanvas deformation needs the mesh as it is")
+            try:
+                points = deform.deformed_positions(obj.original, depsgraph, triangles)
+            except (LiveCanvasError, ValueError) as error:
+                raise LiveCanvasError(f"object '{obj.name}': {error}") from None
         model = matrix_array(instance.matrix_world)
         pixels, _, in_front = project_to_pixels(points, model, view, projection, width, height)
         _, origin_depth, _ = project_to_pixels(np.zeros((1, 3)), model, view, projection, width, height)

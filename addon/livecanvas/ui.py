@@ -44,6 +44,47 @@ class LIVECANVAS_PT_object(bpy.types.Panel):
         layout.prop(settings, "order_offset")
 
 
+class LIVECANVAS_UL_handles(bpy.types.UIList):
+    def draw_item(self, context, layout, data, item, icon, active_data, active_property, index=0):
+        row = layout.row(align=True)
+        row.label(text=item.vertex_group or "(no group)", icon="EMPTY_DATA")
+        row.prop(item, "object", text="")
+
+
+class LIVECANVAS_PT_deform(bpy.types.Panel):
+    bl_label = "Handles and Deformer"
+    bl_space_type = "PROPERTIES"
+    bl_region_type = "WINDOW"
+    bl_context = "object"
+    bl_parent_id = "LIVECANVAS_PT_object"
+
+    def draw(self, context):
+        from . import deform
+
+        obj = context.object
+        settings = obj.livecanvas
+        layout = self.layout
+        layout.prop(settings, "deformer")
+        if settings.deformer == "TPS":
+            layout.prop(settings, "tps_regularization")
+        elif settings.deformer == "FEATURE":
+            row = layout.row(align=True)
+            for name in ("feature_a", "feature_b", "feature_p"):
+                row.prop(settings, name)
+            layout.prop(settings, "feature_uniform_scale")
+        row = layout.row()
+        row.template_list("LIVECANVAS_UL_handles", "", settings, "handles", settings, "active_handle", rows=3)
+        column = row.column(align=True)
+        column.operator("livecanvas.add_handle", icon="ADD", text="")
+        column.operator("livecanvas.remove_handle", icon="REMOVE", text="")
+        column.operator("livecanvas.select_handle", icon="RESTRICT_SELECT_OFF", text="")
+        column.operator("livecanvas.rebind_handle", icon="FILE_REFRESH", text="")
+        layout.operator("livecanvas.bake_deformation", icon="SHAPEKEY_DATA")
+        error = deform.last_error(obj)
+        if error:
+            layout.label(text=error, icon="ERROR")
+
+
 class LIVECANVAS_PT_tools(bpy.types.Panel):
     bl_label = "LiveCanvas"
     bl_space_type = "VIEW_3D"
@@ -58,9 +99,11 @@ class LIVECANVAS_PT_tools(bpy.types.Panel):
         row = layout.row(align=True)
         for op, icon in (("UNION", "SELECT_EXTEND"), ("INTERSECTION", "SELECT_INTERSECT"), ("DIFFERENCE", "SELECT_SUBTRACT")):
             row.operator("livecanvas.region_boolean", text=op.title(), icon=icon).operation = op
+        layout.operator("livecanvas.add_handle", icon="EMPTY_DATA")
+        layout.operator_menu_enum("livecanvas.timing_preset", "preset", icon="IPO_EASE_IN_OUT")
 
 
-_classes = (LIVECANVAS_PT_render, LIVECANVAS_PT_object, LIVECANVAS_PT_tools)
+_classes = (LIVECANVAS_PT_render, LIVECANVAS_PT_object, LIVECANVAS_UL_handles, LIVECANVAS_PT_deform, LIVECANVAS_PT_tools)
 
 
 def register():

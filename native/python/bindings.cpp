@@ -6,6 +6,7 @@
 #include <pybind11/stl.h>
 
 #include "livecanvas/composite_faces.h"
+#include "livecanvas/deformer.h"
 #include "livecanvas/mesh_region.h"
 #include "livecanvas/oriented_region.h"
 #include "livecanvas/region_boolean.h"
@@ -46,9 +47,80 @@ BooleanOperation to_operation(const std::string& name) {
   throw std::invalid_argument("operation must be UNION, INTERSECTION or DIFFERENCE, not '" + name + "'");
 }
 
+DeformerKind to_kind(const std::string& name) {
+  if (name == "ARAP") return DeformerKind::Arap;
+  if (name == "TPS") return DeformerKind::Tps;
+  if (name == "FEATURE") return DeformerKind::Feature;
+  throw std::invalid_argument("deformer must be ARAP, TPS or FEATURE, not '" + name + "'");
+}
+
+HandleSets to_handles(const py::sequence& handles) {
+  HandleSets out;
+  for (std::size_t h = 0; h < handles.size(); ++h) {
+    auto a = py::array_t<int, py::array::c_style | py::array::forcecast>::ensure(handles[h]);
+    if (!a || a.ndim() != 1) throw std::invalid_argument("handle " + std::to_string(h) + " must be a 1D array of vertex indices");
+    out.emplace_back(a.data(), a.data() + a.shape(0));
+  }
+  return out;
+}
+
+}  // namespace
+
+namespace {
+
+void bind_deformer(py::module_& m) {
+  py::class_<DeformerData, std::shared_ptr<DeformerData>>(m, "Deformer",
+      "One of the thesis's mesh deformers (ARAP, TPS, FEATURE), precomputed for a rest mesh and a set of handles.")
+      .def(py::init([](const std::string& kind, const Points& vertices, const Tris& triangles, const py::sequence& handles,
+                       double tps_regularization, double feature_a, double feature_b, double feature_p,
+                       bool feature_uniform_scale, const std::vector<std::pair<int, int>>& feature_lines) {
+             const DeformerKind k = to_kind(kind);
+             const HandleSets h = to_handles(handles);
+             DeformerSettings s;
+             s.tps_regularization = tps_regularization;
+             s.feature.a = feature_a;
+             s.feature.b = feature_b;
+             s.feature.p = feature_p;
+             s.feature.uniform_scale = feature_uniform_scale;
+             s.feature_lines = feature_lines;
+             auto data = std::make_shared<DeformerData>();
+             py::gil_scoped_release release;
+             deformer_precompute(k, vertices, triangles, h, s, *data);
+             return data;
+           }),
+           py::arg("kind"), py::arg("vertices"), py::arg("triangles"), py::arg("handles"),
+           py::arg("tps_regularization") = 0.0, py::arg("feature_a") = 0.05, py::arg("feature_b") = 2.0,
+           py::arg("feature_p") = 0.5, py::arg("feature_uniform_scale") = false,
+           py::arg("feature_lines") = std::vector<std::pair<int, int>>{})
+      .def("solve", [](const DeformerData& d, const Points& targets) {
+             Points U;
+             {
+               py::gil_scoped_release release;
+               deformer_solve(d, targets, U);
+             }
+             return U;
+           }, py::arg("targets"), "Deformed (V, 2) vertices from (C, 2) targets of the handle vertices, handle by handle.")
+      .def("solve_transforms", [](const DeformerData& d, py::array_t<double, py::array::c_style | py::array::forcecast> t) {
+             if (t.ndim() != 3 || t.shape(1) != 2 || t.shape(2) != 3) throw std::invalid_argument("transforms must have shape (H, 2, 3)");
+             const HandleTransforms T = Eigen::Map<const HandleTransforms>(t.data(), 2 * t.shape(0), 3);
+             Points U;
+             {
+               py::gil_scoped_release release;
+               deformer_solve_transforms(d, T, U);
+             }
+             return U;
+           }, py::arg("transforms"), "Deformed (V, 2) vertices from each handle's 2x3 affine map rest → now, shape (H, 2, 3).")
+      .def_property_readonly("vertex_count", [](const DeformerData& d) { return d.rest.rows(); })
+      .def_property_readonly("handle_count", [](const DeformerData& d) { return d.layout.first.size() - 1; })
+      .def_property_readonly("constrained", [](const DeformerData& d) { return d.layout.constrained; })
+      .def_property_readonly("skipped_degenerate", [](const DeformerData& d) { return d.arap.skipped_degenerate; })
+      .def_property_readonly("feature_lines", [](const DeformerData& d) { return d.feature_pairs; });
+}
+
 }  // namespace
 
 PYBIND11_MODULE(livecanvas_native, m) {
+  bind_deformer(m);
   m.doc() = "LiveCanvas native library: region meshing, region booleans, tracing, rendering";
   m.attr("__version__") = "0.1.0";
 

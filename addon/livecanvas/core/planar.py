@@ -27,3 +27,8 @@ def flat_xy(points, what, tolerance=1e-5):
             f"{what} is not flat in its local XY plane (z varies by {spread:.4g}); "
             "LiveCanvas regions are 2D")
     return np.ascontiguousarray(points[:, :2])
+
+
+def matrix_array(matrix):
+    """A 4x4 matrix (mathutils.Matrix or nested rows) as a float64 numpy array, row by row."""
+    return np.array([list(row) for row in matrix], dtype=np.float64)

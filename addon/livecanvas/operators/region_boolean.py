@@ -5,7 +5,7 @@ from bpy.props import EnumProperty
 from ..core.errors import LiveCanvasError
 from ..core.planar import transform_points
 from ..engine import native
-from ..sync import matrix_array
+from ..core.planar import matrix_array
 from .mesh_settings_props import MeshSettingsProperties, mesh_report
 from .region_object import add_region_object, build_mesh
 from .region_sources import SOURCE_TYPES, region_loops

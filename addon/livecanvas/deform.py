@@ -1,0 +1,211 @@
+"""Live deformation: handle transforms → native deformer → the mesh's "LiveCanvas" shape key.
+
+The rest mesh is the Basis shape key; the deformed positions go into a shape key named
+"LiveCanvas" (value 1), so the evaluated mesh — viewport, Workbench, EEVEE, exporters — holds
+the deformation after `scene.frame_set(f)` or while a handle is dragged. During a render
+nothing is written: the render engine calls `deformed_positions` itself with the render's
+depsgraph.
+
+Precomputed deformers are cached per object and rebuilt only when the rest mesh, the handle
+vertex sets or the deformer settings change.
+"""
+import hashlib
+
+import bpy
+import numpy as np
+
+from .core.errors import LiveCanvasError
+from .core.handle_math import local_affine, stack_affines
+from .engine import native
+from .core.planar import matrix_array
+
+SHAPE_KEY = "LiveCanvas"
+
+_cache = {}        # original object pointer → (key, Deformer)
+_written = {}      # original object pointer → bytes of the last positions written
+_errors = {}       # original object name → message of the last failure
+_rendering = False
+
+
+def invalidate():
+    _cache.clear()
+    _written.clear()
+
+
+def last_error(obj):
+    return _errors.get(obj.name)
+
+
+def has_deformation(obj):
+    settings = obj.livecanvas
+    return obj.type == "MESH" and settings.is_region and settings.deformer != "NONE" and len(settings.handles) > 0
+
+
+def rest_positions(mesh):
+    """(V, 3) rest positions: the Basis shape key when there is one, else the vertices."""
+    source = mesh.shape_keys.reference_key.data if mesh.shape_keys else mesh.vertices
+    co = np.empty(len(mesh.vertices) * 3, dtype=np.float64)
+    source.foreach_get("co", co)
+    return co.reshape(-1, 3)
+
+
+def handle_vertex_sets(obj):
+    """Vertex indices of each handle's group, in handle order (LiveCanvasError when broken)."""
+    groups = {g.name: g.index for g in obj.vertex_groups}
+    wanted = {}
+    for i, handle in enumerate(obj.livecanvas.handles):
+        if handle.object is None:
+            raise LiveCanvasError(f"handle {i} ('{handle.vertex_group}') has lost its handle object; re-bind or remove it")
+        if handle.vertex_group not in groups:
+            raise LiveCanvasError(f"handle {i}: vertex group '{handle.vertex_group}' is missing (renamed or deleted?)")
+        wanted[groups[handle.vertex_group]] = i
+    members = [[] for _ in obj.livecanvas.handles]
+    for v in obj.data.vertices:
+        for g in v.groups:
+            if g.group in wanted and g.weight > 0.0:
+                members[wanted[g.group]].append(v.index)
+    for i, m in enumerate(members):
+        if not m:
+            raise LiveCanvasError(f"handle {i} ('{obj.livecanvas.handles[i].vertex_group}') has no vertices")
+    return [np.array(m, dtype=np.int32) for m in members]
+
+
+def _triangles(mesh):
+    mesh.calc_loop_triangles()
+    tri = np.empty(len(mesh.loop_triangles) * 3, dtype=np.int32)
+    mesh.loop_triangles.foreach_get("vertices", tri)
+    return tri.reshape(-1, 3)
+
+
+def _deformer(obj, rest, triangles, handles):
+    s = obj.livecanvas
+    lines = [(l.start, l.end) for l in s.feature_lines]
+    settings = (s.deformer, s.tps_regularization, s.feature_a, s.feature_b, s.feature_p, s.feature_uniform_scale, tuple(lines))
+    digest = hashlib.blake2b(digest_size=16)
+    for array in (rest, triangles, *handles):
+        digest.update(np.ascontiguousarray(array).tobytes())
+        digest.update(b"|")
+    key = (digest.digest(), settings)
+    cached = _cache.get(obj.as_pointer())
+    if cached is not None and cached[0] == key:
+        return cached[1]
+    deformer = native().Deformer(
+        s.deformer, np.ascontiguousarray(rest[:, :2]), triangles, handles, tps_regularization=s.tps_regularization,
+        feature_a=s.feature_a, feature_b=s.feature_b, feature_p=s.feature_p,
+        feature_uniform_scale=s.feature_uniform_scale, feature_lines=lines)
+    _cache[obj.as_pointer()] = (key, deformer)
+    return deformer
+
+
+def handle_affines(obj, depsgraph):
+    """(H, 2, 3) handle maps rest → now in the object's local XY, from evaluated transforms."""
+    obj_matrix = matrix_array(obj.evaluated_get(depsgraph).matrix_world)
+    affines = []
+    for handle in obj.livecanvas.handles:
+        current = matrix_array(handle.object.evaluated_get(depsgraph).matrix_world)
+        rest = matrix_array(handle.rest_matrix)
+        affines.append(local_affine(obj_matrix, current, rest))
+    return stack_affines(affines)
+
+
+def deformed_positions(obj, depsgraph, triangles=None):
+    """(V, 3) deformed positions of an original object's mesh at the depsgraph's frame."""
+    mesh = obj.data
+    rest = rest_positions(mesh)
+    tris = _triangles(mesh) if triangles is None else triangles
+    deformer = _deformer(obj, rest, tris, handle_vertex_sets(obj))
+    xy = deformer.solve_transforms(handle_affines(obj, depsgraph))
+    out = rest.copy()
+    out[:, :2] = xy
+    return out
+
+
+def ensure_shape_keys(obj):
+    """Basis (the rest pose) and the "LiveCanvas" key that holds the deformation."""
+    if obj.data.shape_keys is None:
+        obj.shape_key_add(name="Basis", from_mix=False)
+    key = obj.data.shape_keys.key_blocks.get(SHAPE_KEY)
+    if key is None:
+        key = obj.shape_key_add(name=SHAPE_KEY, from_mix=False)
+        key.value = 1.0
+    return key
+
+
+def update_object(obj, depsgraph):
+    """Writes the deformation of one object into its shape key; returns True if it changed."""
+    try:
+        positions = deformed_positions(obj, depsgraph)
+    except (LiveCanvasError, ValueError) as error:
+        if _errors.get(obj.name) != str(error):
+            print(f"LiveCanvas: '{obj.name}': {error}")
+        _errors[obj.name] = str(error)
+        return False
+    _errors.pop(obj.name, None)
+    flat = positions.astype(np.float32).ravel()
+    data = flat.tobytes()
+    if _written.get(obj.as_pointer()) == data:
+        return False
+    key = ensure_shape_keys(obj)
+    key.data.foreach_set("co", flat)
+    obj.data.update()
+    _written[obj.as_pointer()] = data
+    return True
+
+
+def update_scene(scene, depsgraph):
+    if _rendering:
+        return  # a render computes the deformation itself and must not see ID data change
+    for obj in scene.objects:
+        if has_deformation(obj):
+            update_object(obj, depsgraph)
+
+
+@bpy.app.handlers.persistent
+def _on_depsgraph_update(scene, depsgraph):
+    update_scene(scene, depsgraph)
+
+
+@bpy.app.handlers.persistent
+def _on_frame_change(scene, depsgraph):
+    update_scene(scene, depsgraph)
+
+
+@bpy.app.handlers.persistent
+def _on_render_start(*_args):
+    global _rendering
+    _rendering = True
+
+
+@bpy.app.handlers.persistent
+def _on_render_end(*_args):
+    global _rendering
+    _rendering = False
+
+
+@bpy.app.handlers.persistent
+def _on_load(*_args):
+    invalidate()
+    _errors.clear()
+
+
+_HANDLERS = (
+    (bpy.app.handlers.depsgraph_update_post, _on_depsgraph_update),
+    (bpy.app.handlers.frame_change_post, _on_frame_change),
+    (bpy.app.handlers.render_init, _on_render_start),
+    (bpy.app.handlers.render_complete, _on_render_end),
+    (bpy.app.handlers.render_cancel, _on_render_end),
+    (bpy.app.handlers.load_post, _on_load),
+)
+
+
+def register():
+    for handlers, fn in _HANDLERS:
+        if fn not in handlers:
+            handlers.append(fn)
+
+
+def unregister():
+    for handlers, fn in _HANDLERS:
+        if fn in handlers:
+            handlers.remove(fn)
+    invalidate()

@@ -1,0 +1,247 @@
+import math
+import os
+import subprocess
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import bpy  # noqa: E402
+import numpy as np  # noqa: E402
+from mathutils import Matrix  # noqa: E402
+import harness  # noqa: E402
+from harness import make_active, ortho_camera, render_exr  # noqa: E402
+
+
+def bar_region(deformer="ARAP"):
+    """A 4 x 1 bar region (centred at the origin) with handles on both ends."""
+    curve = harness.circle_curve("Bar", 0, splines=[(0, 0, 1, 4)])
+    spline = curve.data.splines[0]
+    spline.points.foreach_set("co", [-2, -0.5, 0, 1, 2, -0.5, 0, 1, 2, 0.5, 0, 1, -2, 0.5, 0, 1])
+    make_active(curve)
+    assert bpy.ops.livecanvas.mesh_from_region(method="BUDGET", vertex_budget=600, seed=1) == {"FINISHED"}
+    obj = bpy.context.active_object
+    obj.livecanvas.deformer = deformer
+    curve.hide_render = True
+    return obj
+
+
+def positions(obj, evaluated=True):
+    depsgraph = bpy.context.evaluated_depsgraph_get()
+    mesh = obj.evaluated_get(depsgraph).data if evaluated else obj.data
+    co = np.empty(len(mesh.vertices) * 3)
+    mesh.vertices.foreach_get("co", co)
+    return co.reshape(-1, 3)
+
+
+def add_handle(obj, mask):
+    make_active(obj)
+    sel = mask(positions(obj, evaluated=False))
+    obj.data.vertices.foreach_set("select", sel)
+    # Clear edge and face selection too, or edit mode would flush it back onto their vertices.
+    obj.data.edges.foreach_set("select", np.zeros(len(obj.data.edges), bool))
+    obj.data.polygons.foreach_set("select", np.zeros(len(obj.data.polygons), bool))
+    bpy.ops.object.mode_set(mode="EDIT")
+    assert bpy.ops.livecanvas.add_handle() == {"FINISHED"}
+    bpy.ops.object.mode_set(mode="OBJECT")
+    return obj.livecanvas.handles[-1].object, np.flatnonzero(sel)
+
+
+def update():
+    # The first update moves the handle and lets the handler write; the second evaluates it.
+    bpy.context.view_layer.update()
+    bpy.context.view_layer.update()
+
+
+def test_add_handle_makes_group_empty_and_shape_keys():
+    obj = bar_region()
+    empty, verts = add_handle(obj, lambda p: p[:, 0] < -1.8)
+    handle = obj.livecanvas.handles[0]
+    assert handle.vertex_group in obj.vertex_groups
+    assert empty.type == "EMPTY" and empty.parent == obj
+    rest = positions(obj, evaluated=False)
+    assert np.allclose(np.array(empty.matrix_world.translation)[:2], rest[verts, :2].mean(axis=0), atol=1e-6)
+    assert obj.data.shape_keys.key_blocks.keys() == ["Basis", "LiveCanvas"]
+
+
+def test_translating_all_handles_moves_the_mesh_exactly():
+    for kind in ("ARAP", "TPS", "FEATURE"):
+        harness.fresh_scene()
+        obj = bar_region(kind)
+        left, _ = add_handle(obj, lambda p: p[:, 0] < -1.8)
+        right, _ = add_handle(obj, lambda p: (p[:, 0] > 1.8) & (p[:, 1] > 0))
+        mid, _ = add_handle(obj, lambda p: np.abs(p[:, 0]) < 0.15)
+        rest = positions(obj)
+        for h in (left, right, mid):
+            h.location.x += 0.5
+            h.location.y -= 0.25
+        update()
+        moved = positions(obj)
+        assert np.allclose(moved - rest, [0.5, -0.25, 0.0], atol=1e-5), (kind, np.abs(moved - rest - [0.5, -0.25, 0]).max())
+
+
+def test_single_handle_rotation_turns_the_mesh_rigidly():
+    obj = bar_region()
+    handle, verts = add_handle(obj, lambda p: p[:, 0] < -1.8)
+    rest = positions(obj)
+    pivot = np.array(handle.matrix_world.translation)
+    handle.rotation_euler.z = math.pi / 2
+    update()
+    moved = positions(obj)
+    expected = (rest - pivot) @ np.array([[0, 1, 0], [-1, 0, 0], [0, 0, 1]]) + pivot
+    assert np.allclose(moved, expected, atol=1e-5)
+
+
+def test_keyed_rotation_is_rigid_mid_tween_and_equals_the_solve():
+    obj = bar_region()
+    left, _ = add_handle(obj, lambda p: p[:, 0] < -1.8)
+    right, rverts = add_handle(obj, lambda p: p[:, 0] > 1.8)
+    for frame, angle in ((1, 0.0), (25, math.pi / 2)):
+        right.rotation_euler.z = angle
+        right.keyframe_insert("rotation_euler", index=2, frame=frame)
+    scene = bpy.context.scene
+    scene.frame_set(13)
+    moved = positions(obj)
+    rest = positions(obj, evaluated=False)
+    # The right patch is turned by the interpolated angle, rigidly: its shape is kept.
+    patch_rest, patch_now = rest[rverts, :2], moved[rverts, :2]
+    d_rest = np.linalg.norm(patch_rest[:, None] - patch_rest[None], axis=2)
+    d_now = np.linalg.norm(patch_now[:, None] - patch_now[None], axis=2)
+    assert np.abs(d_rest - d_now).max() < 1e-5
+    angle = right.matrix_world.to_euler().z
+    assert 0.1 < angle < math.pi / 2 - 0.1
+    # And the whole mesh equals a direct solve at the handle's frame-13 transform.
+    from livecanvas import engine
+    from livecanvas.deform import handle_vertex_sets
+
+    lc = engine.native()
+    mesh = obj.data
+    mesh.calc_loop_triangles()
+    tri = np.empty(len(mesh.loop_triangles) * 3, np.int32)
+    mesh.loop_triangles.foreach_get("vertices", tri)
+    d = lc.Deformer("ARAP", np.ascontiguousarray(rest[:, :2]), tri.reshape(-1, 3), handle_vertex_sets(obj))
+    inv = obj.matrix_world.inverted()
+    affines = []
+    for h in obj.livecanvas.handles:
+        t = (inv @ h.object.matrix_world) @ h.rest_matrix.inverted()
+        affines.append([[t[0][0], t[0][1], t[0][3]], [t[1][0], t[1][1], t[1][3]]])
+    expected = d.solve_transforms(np.array(affines))
+    assert np.abs(moved[:, :2] - expected).max() < 1e-5
+
+
+def test_broken_handles_report_and_keep_the_mesh():
+    from livecanvas import deform
+
+    obj = bar_region()
+    left, _ = add_handle(obj, lambda p: p[:, 0] < -1.8)
+    right, _ = add_handle(obj, lambda p: p[:, 0] > 1.8)
+    right.location.x += 1.0
+    update()
+    before = positions(obj)
+    obj.vertex_groups.remove(obj.vertex_groups[obj.livecanvas.handles[1].vertex_group])
+    right.location.x += 1.0
+    update()
+    assert "is missing" in deform.last_error(obj)
+    assert np.allclose(positions(obj), before)  # nothing lost: the last good deformation stays
+    bpy.data.objects.remove(left)
+    update()
+    assert "lost its handle object" in deform.last_error(obj)
+    assert harness.expect_error  # the operator below reports in words too
+    make_active(obj)
+    obj.livecanvas.active_handle = 0
+    assert bpy.ops.livecanvas.remove_handle() == {"FINISHED"}
+    assert bpy.ops.livecanvas.remove_handle() == {"FINISHED"}
+    update()
+    rest = positions(obj, evaluated=False)
+    assert np.allclose(positions(obj), rest)  # no handles: the mesh is at rest
+
+
+def test_vertex_in_two_handles_is_refused():
+    obj = bar_region()
+    add_handle(obj, lambda p: p[:, 0] < -1.8)
+    make_active(obj)
+    obj.data.vertices.foreach_set("select", positions(obj, evaluated=False)[:, 0] < -1.5)
+    obj.data.polygons.foreach_set("select", np.zeros(len(obj.data.polygons), bool))
+    bpy.ops.object.mode_set(mode="EDIT")
+    harness.expect_error("already belongs to handle", bpy.ops.livecanvas.add_handle)
+    bpy.ops.object.mode_set(mode="OBJECT")
+
+
+def test_timing_presets_shape_the_tween():
+    from livecanvas.core.timing import PRESETS, evaluate
+
+    empty = bpy.data.objects.new("E", None)
+    bpy.context.scene.collection.objects.link(empty)
+    for frame, x in ((1, 0.0), (25, 10.0)):
+        empty.location.x = x
+        empty.keyframe_insert("location", index=0, frame=frame)
+    make_active(empty)
+    fc = empty.animation_data.action.fcurves[0]
+    for k in fc.keyframe_points:
+        k.select_control_point = True
+    assert bpy.ops.livecanvas.timing_preset(preset="EASE_IN_OUT") == {"FINISHED"}
+    x1, y1, x2, y2 = PRESETS["EASE_IN_OUT"]
+    for frame in (4, 7, 13, 19):
+        expected = 10 * evaluate(x1, y1, x2, y2, (frame - 1) / 24)
+        assert abs(fc.evaluate(frame) - expected) < 0.02, (frame, fc.evaluate(frame), expected)
+    assert bpy.ops.livecanvas.timing_preset(preset="CONSTANT") == {"FINISHED"}
+    assert fc.evaluate(20) == 0.0
+    assert bpy.ops.livecanvas.timing_preset(preset="LINEAR") == {"FINISHED"}
+    assert abs(fc.evaluate(7) - 2.5) < 1e-6
+    for k in fc.keyframe_points:
+        k.select_control_point = False
+    harness.expect_error("no selected keys", bpy.ops.livecanvas.timing_preset, preset="LINEAR")
+
+
+def test_bake_deformation_into_keyed_shape_keys():
+    obj = bar_region()
+    add_handle(obj, lambda p: p[:, 0] < -1.8)
+    right, _ = add_handle(obj, lambda p: p[:, 0] > 1.8)
+    for frame, y in ((1, 0.0), (3, 1.0)):
+        right.location.y = y
+        right.keyframe_insert("location", index=1, frame=frame)
+    scene = bpy.context.scene
+    scene.frame_set(2)
+    live = positions(obj)
+    make_active(obj)
+    assert bpy.ops.livecanvas.bake_deformation(frame_start=1, frame_end=3) == {"FINISHED"}
+    assert obj.livecanvas.deformer == "NONE"
+    names = obj.data.shape_keys.key_blocks.keys()
+    assert names == ["Basis", "LiveCanvas_0001", "LiveCanvas_0002", "LiveCanvas_0003"], names
+    scene.frame_set(1)
+    scene.frame_set(2)
+    assert np.allclose(positions(obj), live, atol=1e-5)
+
+
+def test_render_computes_deformation_from_the_frame_alone():
+    directory = harness.tmp_dir()
+    ortho_camera(8.0)
+    scene = bpy.context.scene
+    scene.render.film_transparent = True
+    obj = bar_region()
+    left, _ = add_handle(obj, lambda p: p[:, 0] < -1.8)
+    right, _ = add_handle(obj, lambda p: p[:, 0] > 1.8)
+    for h in (left, right):
+        y0 = h.location.y  # the handle's rest position: keys move it up by 2 over the shot
+        for frame, y in ((1, y0), (25, y0 + 2.0)):
+            h.location.y = y
+            h.keyframe_insert("location", index=1, frame=frame)
+        for fc in h.animation_data.action.fcurves:
+            for k in fc.keyframe_points:
+                k.interpolation = "LINEAR"
+    scene.frame_set(1)  # the live shape key now holds frame 1
+    scene.render.image_settings.file_format = "OPEN_EXR"
+    scene.render.filepath = os.path.join(directory, "f_")
+    blend = os.path.join(directory, "deform.blend")
+    bpy.ops.wm.save_as_mainfile(filepath=blend)
+    proc = subprocess.run([bpy.app.binary_path, "-b", blend, "-f", "13"], env=harness.farm_env(), capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stdout[-2000:]
+    image = bpy.data.images.load(os.path.join(directory, "f_0013.exr"))
+    px = np.empty(200 * 200 * 4, np.float32)
+    image.pixels.foreach_get(px)
+    alpha = px.reshape(200, 200, 4)[:, :, 3]
+    y = np.mgrid[0:200, 0:200][0] + 0.5
+    cy = (alpha * y).sum() / alpha.sum()
+    rows = np.flatnonzero(alpha.max(axis=1) > 0.5)
+    assert abs(cy - (100 + 25 * 1.0)) < 0.1, (cy, rows.min(), rows.max(), alpha.sum())  # both ends up by 1 unit at frame 13 (25 px per unit)
+
+
+harness.run(globals())
