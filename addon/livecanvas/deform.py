@@ -6,8 +6,9 @@ the deformation after `scene.frame_set(f)` or while a handle is dragged. During 
 nothing is written: the render engine calls `deformed_positions` itself with the render's
 depsgraph.
 
-Precomputed deformers are cached per object and rebuilt only when the rest mesh, the handle
-vertex sets or the deformer settings change.
+Precomputed deformers are cached per object and rebuilt only when the rest mesh, the handles
+or the deformer settings change. Which vertices a handle's group holds is read when the
+deformer is rebuilt: after reassigning group members, press Re-bind.
 """
 import hashlib
 
@@ -21,7 +22,7 @@ from .core.planar import matrix_array
 
 SHAPE_KEY = "LiveCanvas"
 
-_cache = {}        # original object pointer → (key, Deformer)
+_cache = {}        # original object pointer → _Prepared
 _written = {}      # original object pointer → bytes of the last positions written
 _errors = {}       # original object name → message of the last failure
 _rendering = False
@@ -77,31 +78,52 @@ def _triangles(mesh):
     return tri.reshape(-1, 3)
 
 
-def _deformer(obj, rest, triangles, handles):
-    s = obj.livecanvas
-    lines = [(l.start, l.end) for l in s.feature_lines]
-    settings = (s.deformer, s.tps_regularization, s.feature_a, s.feature_b, s.feature_p, s.feature_uniform_scale, tuple(lines))
-    digest = hashlib.blake2b(digest_size=16)
-    for array in (rest, triangles, *handles):
-        digest.update(np.ascontiguousarray(array).tobytes())
-        digest.update(b"|")
-    key = (digest.digest(), settings)
+class _Prepared:
+    """A precomputed deformer and what it was built from."""
+
+    def __init__(self, signature, digest, deformer):
+        self.signature, self.digest, self.deformer = signature, digest, deformer
+        self.last_input = None   # (rest digest, handle maps) of the last solve
+        self.last_output = None
+
+
+def _signature(obj):
+    """What, besides the rest positions, a precomputed deformer depends on. Cheap to compute:
+    the vertex-group scan and triangulation only run when this or the rest pose changes."""
+    mesh, s = obj.data, obj.livecanvas
+    groups = obj.vertex_groups
+    handles = tuple((h.vertex_group, groups[h.vertex_group].index if h.vertex_group in groups else -1,
+                     h.object.name if h.object else None) for h in s.handles)
+    lines = tuple((l.start, l.end) for l in s.feature_lines)
+    return (len(mesh.vertices), len(mesh.polygons), len(mesh.loops), handles, s.deformer, s.tps_regularization,
+            s.feature_a, s.feature_b, s.feature_p, s.feature_uniform_scale, lines)
+
+
+def _prepare(obj, rest, triangles=None):
+    signature = _signature(obj)
+    digest = hashlib.blake2b(np.ascontiguousarray(rest).tobytes(), digest_size=16).digest()
     cached = _cache.get(obj.as_pointer())
-    if cached is not None and cached[0] == key:
-        return cached[1]
+    if cached is not None and cached.signature == signature and cached.digest == digest:
+        return cached
+    s = obj.livecanvas
+    tris = _triangles(obj.data) if triangles is None else triangles
     deformer = native().Deformer(
-        s.deformer, np.ascontiguousarray(rest[:, :2]), triangles, handles, tps_regularization=s.tps_regularization,
-        feature_a=s.feature_a, feature_b=s.feature_b, feature_p=s.feature_p,
-        feature_uniform_scale=s.feature_uniform_scale, feature_lines=lines)
-    _cache[obj.as_pointer()] = (key, deformer)
-    return deformer
+        s.deformer, np.ascontiguousarray(rest[:, :2]), tris, handle_vertex_sets(obj),
+        tps_regularization=s.tps_regularization, feature_a=s.feature_a, feature_b=s.feature_b,
+        feature_p=s.feature_p, feature_uniform_scale=s.feature_uniform_scale,
+        feature_lines=[(l.start, l.end) for l in s.feature_lines])
+    prepared = _Prepared(signature, digest, deformer)
+    _cache[obj.as_pointer()] = prepared
+    return prepared
 
 
 def handle_affines(obj, depsgraph):
     """(H, 2, 3) handle maps rest → now in the object's local XY, from evaluated transforms."""
     obj_matrix = matrix_array(obj.evaluated_get(depsgraph).matrix_world)
     affines = []
-    for handle in obj.livecanvas.handles:
+    for i, handle in enumerate(obj.livecanvas.handles):
+        if handle.object is None:
+            raise LiveCanvasError(f"handle {i} ('{handle.vertex_group}') has lost its handle object; re-bind or remove it")
         current = matrix_array(handle.object.evaluated_get(depsgraph).matrix_world)
         rest = matrix_array(handle.rest_matrix)
         affines.append(local_affine(obj_matrix, current, rest))
@@ -110,14 +132,16 @@ def handle_affines(obj, depsgraph):
 
 def deformed_positions(obj, depsgraph, triangles=None):
     """(V, 3) deformed positions of an original object's mesh at the depsgraph's frame."""
-    mesh = obj.data
-    rest = rest_positions(mesh)
-    tris = _triangles(mesh) if triangles is None else triangles
-    deformer = _deformer(obj, rest, tris, handle_vertex_sets(obj))
-    xy = deformer.solve_transforms(handle_affines(obj, depsgraph))
+    rest = rest_positions(obj.data)
+    affines = handle_affines(obj, depsgraph)
+    prepared = _prepare(obj, rest, triangles)
+    key = (prepared.digest, affines.tobytes())
+    if prepared.last_input == key:  # e.g. the update our own shape-key write triggered
+        return prepared.last_output.copy()
     out = rest.copy()
-    out[:, :2] = xy
-    return out
+    out[:, :2] = prepared.deformer.solve_transforms(affines)
+    prepared.last_input, prepared.last_output = key, out
+    return out.copy()
 
 
 def ensure_shape_keys(obj):
