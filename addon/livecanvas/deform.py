@@ -45,9 +45,9 @@ def has_deformation(obj):
 def rest_positions(mesh):
     """(V, 3) rest positions: the Basis shape key when there is one, else the vertices."""
     source = mesh.shape_keys.reference_key.data if mesh.shape_keys else mesh.vertices
-    co = np.empty(len(mesh.vertices) * 3, dtype=np.float64)
+    co = np.empty(len(mesh.vertices) * 3, dtype=np.float32)  # Blender's own type: a bulk copy
     source.foreach_get("co", co)
-    return co.reshape(-1, 3)
+    return co.reshape(-1, 3).astype(np.float64)
 
 
 def handle_vertex_sets(obj):

@@ -1,5 +1,6 @@
 #include "livecanvas/arap.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -7,29 +8,72 @@
 namespace livecanvas {
 namespace {
 
-using Sparse = Eigen::SparseMatrix<double>;
-using Triplet = Eigen::Triplet<double>;
-
 // Relative coordinates of v2 in the frame of edge v0 → v1 (eq. 3.9), ⊥ = 90° anti-clockwise.
 Eigen::Vector2d relative(const Eigen::Vector2d& v0, const Eigen::Vector2d& v1, const Eigen::Vector2d& v2) {
   const Eigen::Vector2d e = v1 - v0, d = v2 - v0, perp(-e(1), e(0));
   return Eigen::Vector2d(d.dot(e), d.dot(perp)) / e.squaredNorm();
 }
 
-void factor(const Sparse& m, std::shared_ptr<Eigen::SimplicialLDLT<Sparse>>& out, const char* step) {
-  out = std::make_shared<Eigen::SimplicialLDLT<Sparse>>(m);
-  bool ok = out->info() == Eigen::Success;
-  if (ok) {
-    // A semi-definite G' factors "successfully" with zero pivots; those mean a part of the mesh
-    // that no handle holds in place.
-    const Eigen::VectorXd d = out->vectorD();
-    ok = d.size() == 0 || d.minCoeff() > 1e-12 * std::max(1.0, d.cwiseAbs().maxCoeff());
+[[noreturn]] void unheld(const char* step) {
+  throw std::invalid_argument(std::string("ARAP ") + step +
+                              ": part of the mesh is not held by any handle (each separate piece of the mesh "
+                              "needs a handle, and a piece needs two handle vertices to fix its rotation)");
+}
+
+template <typename Scalar>
+void factor(const Eigen::SparseMatrix<Scalar>& m, std::shared_ptr<Eigen::SimplicialLDLT<Eigen::SparseMatrix<Scalar>>>& out,
+            const char* step) {
+  out = std::make_shared<Eigen::SimplicialLDLT<Eigen::SparseMatrix<Scalar>>>(m);
+  if (out->info() != Eigen::Success) unheld(step);
+  // A semi-definite matrix factors "successfully" with zero pivots; those mean a part of the
+  // mesh that no handle holds in place.
+  const Eigen::VectorXd d = out->vectorD().real();  // vectorD() returns a temporary
+  if (d.size() && !(d.minCoeff() > 1e-12 * std::max(1.0, d.cwiseAbs().maxCoeff()))) unheld(step);
+}
+
+// The sparsity of both systems: free vertex i couples with free vertex j when they share a
+// triangle edge (and with itself). Entries are found by binary search in sorted rows and
+// summed in place, so assembly is one pass over the triangles.
+struct Pattern {
+  std::vector<int> start;    // #rows + 1
+  std::vector<int> column;   // sorted within each row
+  int find(int row, int col) const {
+    const auto first = column.begin() + start[row], last = column.begin() + start[row + 1];
+    return static_cast<int>(std::lower_bound(first, last, col) - column.begin());
   }
-  if (!ok) {
-    throw std::invalid_argument(std::string("ARAP ") + step +
-                                ": part of the mesh is not held by any handle (each separate piece of the mesh "
-                                "needs a handle, and a piece needs two handle vertices to fix its rotation)");
+};
+
+Pattern pattern(const Triangles3& T, const std::vector<int>& row_of, const std::vector<int>& col_of, int rows, bool diagonal) {
+  std::vector<std::vector<int>> cols(rows);
+  for (Eigen::Index t = 0; t < T.rows(); ++t)
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b) {
+        const int r = row_of[T(t, a)], c = col_of[T(t, b)];
+        if (r >= 0 && c >= 0 && (a != b || diagonal)) cols[r].push_back(c);
+      }
+  Pattern p;
+  p.start.push_back(0);
+  for (auto& row : cols) {
+    std::sort(row.begin(), row.end());
+    row.erase(std::unique(row.begin(), row.end()), row.end());
+    p.column.insert(p.column.end(), row.begin(), row.end());
+    p.start.push_back(static_cast<int>(p.column.size()));
   }
+  return p;
+}
+
+// A compressed row matrix as an Eigen matrix: Eigen is column-major, so store the transpose
+// (for the Hermitian G' that is its conjugate; callers pass conjugated values).
+template <typename Scalar>
+Eigen::SparseMatrix<Scalar> to_sparse(const Pattern& p, const std::vector<Scalar>& values, int rows, int cols) {
+  Eigen::SparseMatrix<Scalar> m(cols, rows);  // column r of m = row r of the matrix
+  m.reserve(static_cast<Eigen::Index>(values.size()));
+  std::vector<Eigen::Triplet<Scalar>> triplets;
+  triplets.reserve(values.size());
+  for (int r = 0; r < rows; ++r)
+    for (int k = p.start[r]; k < p.start[r + 1]; ++k) triplets.emplace_back(p.column[k], r, values[k]);
+  m.setFromTriplets(triplets.begin(), triplets.end());
+  return m;
 }
 
 }  // namespace
@@ -42,13 +86,12 @@ void arap_precompute(const Vertices2& V, const Triangles3& F, const std::vector<
   data = ArapData();
   data.vertex_count = n;
   data.constrained = constrained;
-  data.free_of.assign(n, 0);
-  for (int c : constrained) data.free_of[c] = -1;
+  data.constrained_of.assign(n, -1);
+  for (std::size_t k = 0; k < constrained.size(); ++k) data.constrained_of[constrained[k]] = static_cast<int>(k);
+  data.free_of.assign(n, -1);
   int m = 0;
   for (int i = 0; i < n; ++i)
-    if (data.free_of[i] >= 0) data.free_of[i] = m++;
-  std::vector<int> constrained_of(n, -1);
-  for (std::size_t k = 0; k < constrained.size(); ++k) constrained_of[constrained[k]] = static_cast<int>(k);
+    if (data.constrained_of[i] < 0) data.free_of[i] = m++;
   const int c = static_cast<int>(constrained.size());
 
   // Keep triangles with area; zero-area ones have no shape to preserve.
@@ -65,40 +108,45 @@ void arap_precompute(const Vertices2& V, const Triangles3& F, const std::vector<
   const Triangles3& T = data.triangles;
   const int t_count = static_cast<int>(T.rows());
 
-  // Step 1. Each (triangle, corner) gives a 2-row residual r = v2 − (1−x01)v0 − x01 v1 − y01⊥(v1 − v0),
-  // linear in the interleaved coordinates; split into free (A_f) and constrained (A_c) columns.
-  std::vector<Triplet> af, ac;
-  int row = 0;
-  auto put = [&](int r, int vertex, int axis, double value) {
-    if (data.free_of[vertex] >= 0) af.emplace_back(r, 2 * data.free_of[vertex] + axis, value);
-    else ac.emplace_back(r, 2 * constrained_of[vertex] + axis, value);
+  const Pattern ff = pattern(T, data.free_of, data.free_of, m, true);
+  const Pattern fc = pattern(T, data.free_of, data.constrained_of, m, false);
+
+  // Step 1: per (triangle, corner), r = Σ z_j v_j with z = (−(1−x) + iy, −x − iy, 1) for
+  // (v0, v1, v2), and |r|² adds conj(z_j)·z_k to entry (j, k).
+  std::vector<Complex> g_ff(ff.column.size()), g_fc(fc.column.size());
+  // Step 2b: every triangle edge (i, j) adds |v_i − v_j − e|²: +1 on both diagonals, −1 off.
+  std::vector<double> h_ff(ff.column.size()), h_fc(fc.column.size());
+  auto add = [&](int vi, int vj, Complex g, double h) {
+    const int r = data.free_of[vi];
+    if (r < 0) return;
+    if (data.free_of[vj] >= 0) {
+      const int k = ff.find(r, data.free_of[vj]);
+      g_ff[k] += g;
+      h_ff[k] += h;
+    } else {
+      const int k = fc.find(r, data.constrained_of[vj]);
+      g_fc[k] += g;
+      h_fc[k] += h;
+    }
   };
   for (int t = 0; t < t_count; ++t) {
-    for (int k = 0; k < 3; ++k) {
-      const int i0 = T(t, k), i1 = T(t, (k + 1) % 3), i2 = T(t, (k + 2) % 3);
-      const Eigen::Vector2d r = relative(V.row(i0), V.row(i1), V.row(i2));
-      const double x = r(0), y = r(1);
-      // x row: v2x − (1−x)v0x − x v1x + y v1y − y v0y
-      put(row, i2, 0, 1.0);
-      put(row, i0, 0, -(1.0 - x));
-      put(row, i1, 0, -x);
-      put(row, i1, 1, y);
-      put(row, i0, 1, -y);
-      // y row: v2y − (1−x)v0y − x v1y − y v1x + y v0x
-      put(row + 1, i2, 1, 1.0);
-      put(row + 1, i0, 1, -(1.0 - x));
-      put(row + 1, i1, 1, -x);
-      put(row + 1, i1, 0, -y);
-      put(row + 1, i0, 0, y);
-      row += 2;
+    for (int corner = 0; corner < 3; ++corner) {
+      const int v[3] = {T(t, corner), T(t, (corner + 1) % 3), T(t, (corner + 2) % 3)};
+      const Eigen::Vector2d r = relative(V.row(v[0]), V.row(v[1]), V.row(v[2]));
+      const Complex z[3] = {Complex(-(1.0 - r(0)), r(1)), Complex(-r(0), -r(1)), Complex(1.0, 0.0)};
+      for (int j = 0; j < 3; ++j)
+        for (int k = 0; k < 3; ++k) add(v[j], v[k], std::conj(z[j]) * z[k], 0.0);
+      const int i = v[0], j = v[1];  // edge corner → corner + 1
+      add(i, i, 0.0, 1.0);
+      add(j, j, 0.0, 1.0);
+      add(i, j, 0.0, -1.0);
+      add(j, i, 0.0, -1.0);
     }
   }
-  Sparse A_f(row, 2 * m), A_c(row, 2 * c);
-  A_f.setFromTriplets(af.begin(), af.end());
-  A_c.setFromTriplets(ac.begin(), ac.end());
-  const Sparse A_ft = A_f.transpose();
-  factor(Sparse(A_ft * A_f), data.step1, "step 1");
-  data.step1_b = A_ft * A_c;
+  // Row-major storage of a Hermitian matrix read as column-major is its conjugate.
+  for (Complex& g : g_ff) g = std::conj(g);
+  factor(to_sparse(ff, g_ff, m, m), data.step1, "step 1");
+  data.step1_b = Eigen::SparseMatrix<Complex>(to_sparse(fc, g_fc, m, c).transpose());
 
   // Step 2a. The fit (eq. 3.19–3.21): v0f = w0..1, v1f = w2..3, v2f = (1−x)v0f + x v1f + y⊥(v1f − v0f).
   data.fit.resize(t_count);
@@ -119,36 +167,21 @@ void arap_precompute(const Vertices2& V, const Triangles3& F, const std::vector<
     data.rel.row(t) << x, y;
     data.rest_length(t) = (V.row(T(t, 1)) - V.row(T(t, 0))).norm();
   }
-
-  // Step 2b. Edge-vector least squares (eq. 3.22–3.26), one scalar system for x and for y.
-  std::vector<Triplet> lf, lc;
-  for (int t = 0; t < t_count; ++t) {
-    for (int k = 0; k < 3; ++k) {
-      const int r = 3 * t + k, i = T(t, k), j = T(t, (k + 1) % 3);
-      for (auto [vertex, sign] : {std::pair<int, double>{i, 1.0}, {j, -1.0}}) {
-        if (data.free_of[vertex] >= 0) lf.emplace_back(r, data.free_of[vertex], sign);
-        else lc.emplace_back(r, constrained_of[vertex], sign);
-      }
-    }
-  }
-  Sparse L_f(3 * t_count, m), L_c(3 * t_count, c);
-  L_f.setFromTriplets(lf.begin(), lf.end());
-  L_c.setFromTriplets(lc.begin(), lc.end());
-  data.edge_free_t = L_f.transpose();
-  factor(Sparse(data.edge_free_t * L_f), data.step2, "step 2");
-  data.edge_constrained_t_d = data.edge_free_t * L_c;
+  factor(to_sparse(ff, h_ff, m, m), data.step2, "step 2");
+  data.step2_d = Eigen::SparseMatrix<double>(to_sparse(fc, h_fc, m, c).transpose());
 }
 
 void arap_solve_scale_free(const ArapData& data, const Vertices2& targets, Vertices2& U) {
   if (targets.rows() != static_cast<Eigen::Index>(data.constrained.size()))
     throw std::invalid_argument("ARAP: need " + std::to_string(data.constrained.size()) + " targets, got " + std::to_string(targets.rows()));
   if (!targets.allFinite()) throw std::invalid_argument("ARAP: a target is not finite");
-  const Eigen::Map<const Eigen::VectorXd> cvec(targets.data(), targets.size());  // interleaved x, y
-  const Eigen::VectorXd f = data.step1->solve(-(data.step1_b * cvec));
+  Eigen::VectorXcd cz(targets.rows());
+  for (Eigen::Index k = 0; k < targets.rows(); ++k) cz(k) = Complex(targets(k, 0), targets(k, 1));
+  const Eigen::VectorXcd f = data.step1->solve(-(data.step1_b * cz));
   U.resize(data.vertex_count, 2);
   for (int i = 0; i < data.vertex_count; ++i) {
     const int k = data.free_of[i];
-    if (k >= 0) U.row(i) << f(2 * k), f(2 * k + 1);
+    if (k >= 0) U.row(i) << f(k).real(), f(k).imag();
   }
   for (std::size_t k = 0; k < data.constrained.size(); ++k) U.row(data.constrained[k]) = targets.row(k);
 }
@@ -157,9 +190,10 @@ void arap_solve(const ArapData& data, const Vertices2& targets, Vertices2& U) {
   Vertices2 mid;
   arap_solve_scale_free(data, targets, mid);
   const Triangles3& T = data.triangles;
-  const Eigen::Index t_count = T.rows();
-  Eigen::MatrixXd edges(3 * t_count, 2);  // fitted, rescaled edge vectors
-  for (Eigen::Index t = 0; t < t_count; ++t) {
+  const int m = static_cast<int>(data.step2->rows());
+  // Right-hand side L_fᵀ e − D c, accumulated edge by edge from the fitted, rescaled triangles.
+  Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(m, 2);
+  for (Eigen::Index t = 0; t < T.rows(); ++t) {
     Eigen::Matrix<double, 6, 1> v;
     v << mid(T(t, 0), 0), mid(T(t, 0), 1), mid(T(t, 1), 0), mid(T(t, 1), 1), mid(T(t, 2), 0), mid(T(t, 2), 1);
     const Eigen::Vector4d w = data.fit[t] * v;
@@ -172,16 +206,20 @@ void arap_solve(const ArapData& data, const Vertices2& targets, Vertices2& U) {
     // Congruent to the rest triangle: scale about the centroid to the rest edge length.
     const double length = e.norm();
     const double s = length > 0.0 ? data.rest_length(t) / length : 1.0;
-    for (int k = 0; k < 3; ++k) edges.row(3 * t + k) = (s * (p[k] - p[(k + 1) % 3])).transpose();
+    for (int k = 0; k < 3; ++k) {
+      const Eigen::RowVector2d edge = (s * (p[k] - p[(k + 1) % 3])).transpose();
+      const int fi = data.free_of[T(t, k)], fj = data.free_of[T(t, (k + 1) % 3)];
+      if (fi >= 0) rhs.row(fi) += edge;
+      if (fj >= 0) rhs.row(fj) -= edge;
+    }
   }
-  const Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, 2, Eigen::RowMajor>> c(targets.data(), targets.rows(), 2);
+  const Eigen::MatrixXd c = targets;
+  rhs -= data.step2_d * c;
+  // x and y are independent (eq. 3.26): one solve with two right-hand sides reads the factor once.
+  const Eigen::MatrixXd f = data.step2->solve(rhs);
   U = mid;
-  for (int axis = 0; axis < 2; ++axis) {
-    const Eigen::VectorXd rhs = data.edge_free_t * edges.col(axis) - data.edge_constrained_t_d * c.col(axis);
-    const Eigen::VectorXd f = data.step2->solve(rhs);
-    for (int i = 0; i < data.vertex_count; ++i)
-      if (data.free_of[i] >= 0) U(i, axis) = f(data.free_of[i]);
-  }
+  for (int i = 0; i < data.vertex_count; ++i)
+    if (data.free_of[i] >= 0) U.row(i) = f.row(data.free_of[i]);
 }
 
 }  // namespace livecanvas

@@ -69,7 +69,8 @@ void tps_solve(const TpsData& data, const Vertices2& targets, Vertices2& U) {
   if (targets.rows() != c) throw std::invalid_argument("TPS: need " + std::to_string(c) + " targets, got " + std::to_string(targets.rows()));
   if (!targets.allFinite()) throw std::invalid_argument("TPS: a target is not finite");
   if (data.evaluation.size()) {
-    U = data.evaluation * targets;
+    const Eigen::MatrixXd t = targets;  // column-major: the product streams E's columns
+    U = data.evaluation * t;
     return;
   }
   Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(c + 3, 2);

@@ -12,27 +12,34 @@
 #include <Eigen/Dense>
 #include <Eigen/Sparse>
 #include <Eigen/SparseCholesky>
+#include <complex>
 #include <memory>
 
 namespace livecanvas {
+
+// Step 1 is complex-linear: with points as complex numbers, ⊥ is multiplication by i, and
+// eq. 3.10's residual is v2 − (1 − x01 − i·y01)·v0 − (x01 + i·y01)·v1. G' is then a Hermitian
+// #free by #free complex matrix on the mesh's edge pattern, assembled directly (no A, no AᵀA).
+using Complex = std::complex<double>;
 
 struct ArapData {
   int vertex_count = 0;
   std::vector<int> free_of;       // #V: index among free vertices, or -1 for constrained
   std::vector<int> constrained;   // #C constrained vertex indices
+  std::vector<int> constrained_of;  // #V: index among constrained vertices, or -1
   Triangles3 triangles;           // non-degenerate triangles used
   int skipped_degenerate = 0;     // zero-area triangles left out of the energy
-  // Step 1: G' f = −B c over interleaved (x, y) coordinates.
-  std::shared_ptr<Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>> step1;
-  Eigen::SparseMatrix<double> step1_b;
-  // Step 2: per triangle, (MᵀM)⁻¹Mᵀ (4 by 6) for the fit, the relative coordinates and the
-  // rest length of edge 0–1.
+  // Step 1 (eq. 3.16–3.17): G' f = −B c, complex.
+  std::shared_ptr<Eigen::SimplicialLDLT<Eigen::SparseMatrix<Complex>>> step1;
+  Eigen::SparseMatrix<Complex> step1_b;  // #free by #C
+  // Step 2a: per triangle, (MᵀM)⁻¹Mᵀ (4 by 6) for the fit (eq. 3.21), the relative coordinates
+  // and the rest length of edge 0–1.
   std::vector<Eigen::Matrix<double, 4, 6>> fit;
   Eigen::Matrix<double, Eigen::Dynamic, 2, Eigen::RowMajor> rel;  // #F by 2 (x01, y01)
   Eigen::VectorXd rest_length;
+  // Step 2b (eq. 3.26): H' f = L_fᵀ e − D c, real, x and y as two right-hand sides.
   std::shared_ptr<Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>> step2;
-  Eigen::SparseMatrix<double> edge_free_t;  // L_fᵀ: #free by 3#F
-  Eigen::SparseMatrix<double> edge_constrained_t_d;  // D = L_fᵀ L_c: #free by #C
+  Eigen::SparseMatrix<double> step2_d;  // D: #free by #C
 };
 
 // Inputs:
