@@ -71,6 +71,52 @@ def square(x0, y0, x1, y1):
     return np.array([[x0, y0], [x1, y0], [x1, y1], [x0, y1]], float)
 
 
+def edge_distortion(rest, now, tris):
+    total = 0.0
+    for k in range(3):
+        i, j = tris[:, k], tris[:, (k + 1) % 3]
+        r = np.linalg.norm(rest[i] - rest[j], axis=1)
+        total += np.sum(np.abs(np.linalg.norm(now[i] - now[j], axis=1) - r) / r)
+    return total / (3 * len(tris))
+
+
+def draw_deformed(lc, v, f, handles, size, bounds):
+    """The mesh as in draw_mesh, with handle vertices drawn as dark squares."""
+    frame = draw_mesh(lc, v, f, size, bounds)
+    (x0, y0), (x1, y1) = bounds
+    scale = min(size[0] / (x1 - x0), size[1] / (y1 - y0))
+    marks = []
+    for h in handles:
+        for p in (v[h] - [x0, y0]) * scale:
+            marks += [p + d for d in ([-1.5, -1.5], [1.5, -1.5], [1.5, 1.5], [-1.5, 1.5])]
+    if marks:
+        pts = np.array(marks)
+        quads = np.arange(len(pts)).reshape(-1, 4)
+        tris = np.concatenate([quads[:, [0, 1, 2]], quads[:, [0, 2, 3]]]).astype(np.int32)
+        lc.composite_faces(frame, pts, tris, np.tile(np.float32([0.05, 0.05, 0.1, 1]), (len(tris), 1)), 4)
+    return frame
+
+
+def deformer_images(lc, out):
+    """A 10 x 1 bar with handles at both ends and the middle; the right end swung up 90°."""
+    bar = np.array([[0, 0], [10, 0], [10, 1], [0, 1]], float)
+    m = lc.mesh_region([bar], vertex_budget=700, seed=3)
+    v, f = m["vertices"], m["triangles"]
+    handles = [np.flatnonzero(v[:, 0] < 0.6), np.flatnonzero(v[:, 0] > 9.4), np.flatnonzero(np.abs(v[:, 0] - 5) < 0.3)]
+    c, s_ = 0.0, 1.0  # 90° about (5, 0.5)
+    swing = np.array([[[1, 0, 0], [0, 1, 0]], [[c, -s_, 5 - c * 5 + s_ * 0.5], [s_, c, 0.5 - s_ * 5 - c * 0.5]],
+                      [[1, 0, 0], [0, 1, 0]]], float)
+    bounds, size = ((-0.5, -0.8), (10.5, 6.2)), (330, 210)
+    report = []
+    write_png(os.path.join(out, "deform_rest.png"), draw_deformed(lc, v, f, handles, size, bounds))
+    for kind in ("ARAP", "TPS", "FEATURE"):
+        d = lc.Deformer(kind, v, f, [h.astype(np.int32) for h in handles], feature_a=0.5)
+        u = d.solve_transforms(swing)
+        write_png(os.path.join(out, f"deform_{kind.lower()}.png"), draw_deformed(lc, u, f, handles, size, bounds))
+        report.append(f"{kind}: mean edge-length distortion {edge_distortion(v, u, f):.4f}")
+    return report
+
+
 def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--build", default="build")
@@ -103,6 +149,7 @@ def main():
     m = lc.mesh_region(loops, vertex_budget=600, seed=4)
     write_png(os.path.join(args.out, "silhouette_star.png"), draw_mesh(lc, m["vertices"], m["triangles"], (300, 300), ((10, 10), (190, 190))))
     report.append(f"silhouette: {len(loops)} loop(s), {len(m['vertices'])} vertices")
+    report += deformer_images(lc, args.out)
     print("\n".join(report))
 
 

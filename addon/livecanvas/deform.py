@@ -26,6 +26,7 @@ _cache = {}        # original object pointer → _Prepared
 _written = {}      # original object pointer → bytes of the last positions written
 _errors = {}       # original object name → message of the last failure
 _rendering = False
+_just_written = set()  # pointers of the objects, meshes and keys our last write touched
 
 
 def invalidate():
@@ -173,12 +174,31 @@ def update_object(obj, depsgraph):
     key.data.foreach_set("co", flat)
     obj.data.update()
     _written[obj.as_pointer()] = data
+    _just_written.update((obj.as_pointer(), obj.data.as_pointer(), obj.data.shape_keys.as_pointer()))
+    return True
+
+
+def _only_our_write(depsgraph):
+    """True when an update carries nothing but the geometry our last write changed: nothing a
+    deformation depends on has moved, so there is nothing to solve."""
+    if not _just_written:
+        return False
+    for update in depsgraph.updates:
+        original = getattr(update.id, "original", update.id)
+        if isinstance(original, bpy.types.Scene):
+            continue
+        if update.is_updated_transform or original.as_pointer() not in _just_written:
+            return False
     return True
 
 
 def update_scene(scene, depsgraph):
     if _rendering:
         return  # a render computes the deformation itself and must not see ID data change
+    if _only_our_write(depsgraph):
+        _just_written.clear()
+        return
+    _just_written.clear()
     for obj in scene.objects:
         if has_deformation(obj):
             update_object(obj, depsgraph)
@@ -191,6 +211,7 @@ def _on_depsgraph_update(scene, depsgraph):
 
 @bpy.app.handlers.persistent
 def _on_frame_change(scene, depsgraph):
+    _just_written.clear()  # a new frame: always solve
     update_scene(scene, depsgraph)
 
 
@@ -204,6 +225,7 @@ def _on_render_start(*_args):
 def _on_render_end(*_args):
     global _rendering
     _rendering = False
+_just_written = set()  # pointers of the objects, meshes and keys our last write touched
 
 
 @bpy.app.handlers.persistent

@@ -128,19 +128,26 @@ void lloyd_precompute(const Region& region, int max_splits, LloydData& data) {
   data.unprotected_segments = unprotected;
 }
 
-bool lloyd_point_forbidden(const LloydData& d, double x, double y) {
+namespace {
+
+// Index of a diametral disk holding (x, y) strictly inside, or -1.
+int containing_disk(const LloydData& d, double x, double y) {
   const double fx = (x - d.origin(0)) / d.cell, fy = (y - d.origin(1)) / d.cell;
-  if (!(fx >= 0.0 && fy >= 0.0)) return false;
+  if (!(fx >= 0.0 && fy >= 0.0)) return -1;
   const int cx = static_cast<int>(fx), cy = static_cast<int>(fy);
-  if (cx >= d.nx || cy >= d.ny) return false;
+  if (cx >= d.nx || cy >= d.ny) return -1;
   const std::size_t c = static_cast<std::size_t>(cy) * d.nx + cx;
   for (int k = d.cell_start[c]; k < d.cell_start[c + 1]; ++k) {
     const int i = d.cell_disks[k];
     const double dx = x - d.disk_centres(i, 0), dy = y - d.disk_centres(i, 1);
-    if (dx * dx + dy * dy < d.disk_radius2(i)) return true;
+    if (dx * dx + dy * dy < d.disk_radius2(i)) return i;
   }
-  return false;
+  return -1;
 }
+
+}  // namespace
+
+bool lloyd_point_forbidden(const LloydData& d, double x, double y) { return containing_disk(d, x, y) >= 0; }
 
 LloydReport lloyd_solve(const LloydData& data, int iterations, Loop& sites) {
   if (iterations < 0) throw std::invalid_argument("lloyd_solve: iterations must be >= 0");
@@ -204,18 +211,26 @@ LloydReport lloyd_solve(const LloydData& data, int iterations, Loop& sites) {
       if (!(area2 > 0.0)) continue;
       energy += e;
       double cx = sx + mx / (3.0 * area2), cy = sy + my / (3.0 * area2);
-      if (lloyd_point_forbidden(data, cx, cy)) {
-        // Go as far towards the centroid as the disks allow (bisection on the segment; the
-        // site itself is allowed). The cell stays convex, so every point tried is inside it.
+      if (const int disk = containing_disk(data, cx, cy); disk >= 0) {
+        // The centroid is off limits: take the nearest allowed point instead, just outside the
+        // disk along the ray from its centre, if that point is still inside the site's own
+        // (convex) cell and so inside the region. Refusing the move outright can leave a site
+        // stuck in the wedge beside a boundary vertex, making a thin triangle.
         ++report.refused_moves;
-        double lo = 0.0, hi = 1.0;
-        for (int step = 0; step < 8; ++step) {
-          const double mid = 0.5 * (lo + hi);
-          (lloyd_point_forbidden(data, sx + mid * (cx - sx), sy + mid * (cy - sy)) ? hi : lo) = mid;
+        const double mx0 = data.disk_centres(disk, 0), my0 = data.disk_centres(disk, 1);
+        const double dx = cx - mx0, dy = cy - my0, dist = std::sqrt(dx * dx + dy * dy);
+        if (!(dist > 0.0)) continue;
+        const double reach = std::sqrt(data.disk_radius2(disk)) * (1.0 + 1e-9) / dist;
+        const double px = mx0 + dx * reach, py = my0 + dy * reach;
+        bool inside = !lloyd_point_forbidden(data, px, py);
+        for (std::size_t k = 0; k < ring.size() && inside; ++k) {
+          const K::Point_2& p = *ring[k];
+          const K::Point_2& q = *ring[(k + 1) % ring.size()];
+          inside = (q.x() - p.x()) * (py - p.y()) - (q.y() - p.y()) * (px - p.x()) >= 0.0;
         }
-        if (lo == 0.0) continue;
-        cx = sx + lo * (cx - sx);
-        cy = sy + lo * (cy - sy);
+        if (!inside) continue;
+        cx = px;
+        cy = py;
       }
       moved2 = std::max(moved2, (cx - sx) * (cx - sx) + (cy - sy) * (cy - sy));
       sites(id, 0) = cx;
