@@ -1,5 +1,6 @@
 """Builds the demo scene inside Blender and renders it: a ball region that bounces across the
-frame over a few key frames, drawn by the LIVECANVAS engine in the FACES style.
+frame over a few key frames and squashes on each landing (two ARAP handles), drawn by the
+LIVECANVAS engine in the FACES style.
 
 Run by scripts/render_demo.py:  blender -b --factory-startup --python demo_scene.py -- OUT_DIR
 """
@@ -29,6 +30,33 @@ def region_from_curve(curve_obj, color, density, seed=0):
     return obj
 
 
+def add_handle(obj, select):
+    """Makes the vertices where select(x, y) holds a handle, through the real operator."""
+    mesh = obj.data
+    co = [v.co for v in mesh.vertices]
+    mesh.vertices.foreach_set("select", [bool(select(c.x, c.y)) for c in co])
+    mesh.edges.foreach_set("select", [False] * len(mesh.edges))
+    mesh.polygons.foreach_set("select", [False] * len(mesh.polygons))
+    bpy.context.view_layer.objects.active = obj
+    bpy.ops.object.mode_set(mode="EDIT")
+    assert bpy.ops.livecanvas.add_handle() == {"FINISHED"}
+    bpy.ops.object.mode_set(mode="OBJECT")
+    return obj.livecanvas.handles[-1].object
+
+
+def squash_on_landings(handles, landings):
+    """Keys the handles to squash the ball on each landing (top down, sides out) and back to
+    rest three frames either side. handles: {name: (object, (dx, dy) at full squash)}."""
+    for obj, (dx, dy) in handles.values():
+        rest = obj.location.copy()
+        for frame in landings:
+            for f, amount in ((frame - 3, 0.0), (frame, 1.0), (frame + 3, 0.0)):
+                obj.location.x = rest.x + dx * amount
+                obj.location.y = rest.y + dy * amount
+                obj.keyframe_insert("location", frame=f)
+        obj.location = rest
+
+
 def main(out_dir):
     bpy.ops.wm.read_factory_settings(use_empty=True)
     addon_utils.enable("livecanvas", default_set=True)
@@ -56,6 +84,13 @@ def main(out_dir):
     keys = [(1, (-6.5, 2.5)), (9, (-4.5, -2.0)), (17, (-2.0, 1.2)), (25, (0.5, -2.0)),
             (33, (2.8, 0.4)), (41, (5.0, -2.0)), (48, (6.5, -1.2))]
     keyframes(ball, keys)
+    # Squash and stretch: the bottom of the ball stays, its top comes down on each landing.
+    ball.livecanvas.deformer = "ARAP"
+    squash = {
+        "bottom": (add_handle(ball, lambda x, y: y < -0.85), (0.0, 0.0)),
+        "top": (add_handle(ball, lambda x, y: y > 0.85), (0.0, -0.25)),
+    }
+    squash_on_landings(squash, (9, 25, 41))
 
     bpy.ops.mesh.primitive_plane_add(size=1.0)
     floor_src = bpy.context.active_object

@@ -3,6 +3,7 @@
 #include "shapes.h"
 
 #include <gtest/gtest.h>
+#include <random>
 
 using namespace livecanvas;
 using namespace livecanvas::test;
@@ -246,4 +247,78 @@ TEST(Deformers, ArapSkipsZeroAreaTriangles) {
   Vertices2 U;
   deformer_solve_transforms(d, same_for_all(rigid(0.3, 1, 1), 3), U);
   EXPECT_TRUE(U.allFinite());
+}
+
+namespace {
+
+// The thesis's energies, written out directly: E1 (eq. 3.11 over every triangle corner) and
+// E2 (eq. 3.22 against the fitted, rescaled step-1 triangles).
+double energy1(const Vertices2& V, const Triangles3& F, const Vertices2& U) {
+  double total = 0.0;
+  for (Eigen::Index t = 0; t < F.rows(); ++t)
+    for (int k = 0; k < 3; ++k) {
+      const int i0 = F(t, k), i1 = F(t, (k + 1) % 3), i2 = F(t, (k + 2) % 3);
+      const Eigen::Vector2d es = V.row(i1) - V.row(i0), ds = V.row(i2) - V.row(i0), ps(-es(1), es(0));
+      const double x = ds.dot(es) / es.squaredNorm(), y = ds.dot(ps) / es.squaredNorm();
+      const Eigen::Vector2d e = U.row(i1) - U.row(i0), p(-e(1), e(0));
+      total += (Eigen::Vector2d(U.row(i2) - U.row(i0)) - x * e - y * p).squaredNorm();
+    }
+  return total;
+}
+
+double energy2(const ArapData& d, const Vertices2& mid, const Vertices2& U) {
+  double e = 0.0;
+  for (Eigen::Index t = 0; t < d.triangles.rows(); ++t) {
+    Eigen::Matrix<double, 6, 1> v;
+    for (int k = 0; k < 3; ++k) v.segment<2>(2 * k) = mid.row(d.triangles(t, k)).transpose();
+    const Eigen::Vector4d w = d.fit[t] * v;
+    Eigen::Vector2d p[3];
+    p[0] = w.head<2>();
+    p[1] = w.tail<2>();
+    const Eigen::Vector2d ed = p[1] - p[0];
+    p[2] = p[0] + d.rel(t, 0) * ed + d.rel(t, 1) * Eigen::Vector2d(-ed(1), ed(0));
+    const double s = d.rest_length(t) / ed.norm();
+    for (int k = 0; k < 3; ++k) {
+      const Eigen::Vector2d a = U.row(d.triangles(t, k)), b = U.row(d.triangles(t, (k + 1) % 3));
+      e += ((a - b) - s * (p[k] - p[(k + 1) % 3])).squaredNorm();
+    }
+  }
+  return e;
+}
+
+}  // namespace
+
+TEST(Deformers, ArapStepsMinimiseTheThesisEnergies) {
+  // A disc squashed between two rigid caps; any small move of the free vertices must raise
+  // each step's energy.
+  MeshRegionSettings s;
+  s.density = 120;
+  s.seed = 1;
+  const RegionMesh m = mesh_region({circle(0, 0, 1, 48)}, s);
+  std::vector<int> caps;
+  for (Eigen::Index i = 0; i < m.vertices.rows(); ++i)
+    if (std::abs(m.vertices(i, 1)) > 0.8) caps.push_back(static_cast<int>(i));
+  ArapData d;
+  arap_precompute(m.vertices, m.triangles, caps, d);
+  Vertices2 targets(caps.size(), 2);
+  for (std::size_t k = 0; k < caps.size(); ++k) {
+    targets.row(k) = m.vertices.row(caps[k]);
+    if (targets(k, 1) > 0) targets(k, 1) -= 0.4;
+  }
+  Vertices2 mid, U;
+  arap_solve_scale_free(d, targets, mid);
+  arap_solve(d, targets, U);
+  const double e1 = energy1(m.vertices, m.triangles, mid), e2 = energy2(d, mid, U);
+  std::mt19937 random(5);
+  std::normal_distribution<double> noise(0.0, 1e-3);
+  for (int trial = 0; trial < 10; ++trial) {
+    Vertices2 a = mid, b = U;
+    for (Eigen::Index i = 0; i < a.rows(); ++i)
+      if (d.free_of[i] >= 0) {
+        a.row(i) += Eigen::RowVector2d(noise(random), noise(random));
+        b.row(i) += Eigen::RowVector2d(noise(random), noise(random));
+      }
+    EXPECT_GT(energy1(m.vertices, m.triangles, a), e1);
+    EXPECT_GT(energy2(d, mid, b), e2);
+  }
 }
