@@ -154,6 +154,27 @@ def test_broken_handles_report_and_keep_the_mesh():
     assert np.allclose(positions(obj), rest)  # no handles: the mesh is at rest
 
 
+def test_feature_lines_choose_which_handles_drive_the_warp():
+    from livecanvas import deform
+
+    obj = bar_region("FEATURE")
+    add_handle(obj, lambda p: p[:, 0] < -1.8)
+    mid, _ = add_handle(obj, lambda p: np.abs(p[:, 0]) < 0.15)
+    right, _ = add_handle(obj, lambda p: p[:, 0] > 1.8)
+    make_active(obj)
+    harness.expect_error("two different handles", bpy.ops.livecanvas.feature_line_add, start=1, end=1)
+    assert bpy.ops.livecanvas.feature_line_add(start=0, end=2) == {"FINISHED"}
+    right.location.y += 0.5
+    update()
+    assert deform.last_error(obj) is None, deform.last_error(obj)
+    assert deform._cache[obj.as_pointer()].deformer.feature_lines == [(0, 2)]
+    moved = positions(obj)
+    assert moved[:, 1].max() > 0.9  # the right end rose with its handle
+    assert bpy.ops.livecanvas.feature_line_remove() == {"FINISHED"}
+    update()
+    assert deform._cache[obj.as_pointer()].deformer.feature_lines == [(0, 1), (1, 2)]
+
+
 def test_vertex_in_two_handles_is_refused():
     obj = bar_region()
     add_handle(obj, lambda p: p[:, 0] < -1.8)

@@ -21,10 +21,11 @@ if "bpy" in locals():  # "Reload Scripts": pick up edited modules
 import bpy  # noqa: E402
 
 from . import deform, properties, render_engine, ui  # noqa: E402
-from .operators import bake, handles, mesh_from_image, mesh_from_region, region_boolean, timing  # noqa: E402
+from .operators import (bake, feature_lines, handles, mesh_from_image, mesh_from_region,  # noqa: E402
+                        region_boolean, timing)
 
-_modules = (properties, mesh_from_region, mesh_from_image, region_boolean, handles, timing, bake, deform,
-            render_engine, ui)
+_modules = (properties, mesh_from_region, mesh_from_image, region_boolean, handles, feature_lines, timing, bake,
+            deform, render_engine, ui)
 
 
 def register():

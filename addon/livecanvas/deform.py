@@ -34,6 +34,14 @@ def invalidate():
     _written.clear()
 
 
+def refresh(obj):
+    """Forget precomputed deformers and re-evaluate obj, so a settings or handle change shows
+    at once instead of at the next handle move."""
+    invalidate()
+    _just_written.clear()
+    obj.update_tag()
+
+
 def last_error(obj):
     return _errors.get(obj.name)
 

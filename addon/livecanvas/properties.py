@@ -9,7 +9,7 @@ def _touch(self, context):
     """Settings that change the deformer: let the live deformation recompute."""
     from . import deform
 
-    deform.invalidate()
+    deform.refresh(self.id_data)
 
 
 class LiveCanvasHandle(bpy.types.PropertyGroup):

@@ -72,6 +72,15 @@ class LIVECANVAS_PT_deform(bpy.types.Panel):
             for name in ("feature_a", "feature_b", "feature_p"):
                 row.prop(settings, name)
             layout.prop(settings, "feature_uniform_scale")
+            box = layout.box()
+            box.label(text="Feature lines" if settings.feature_lines else "Feature lines: consecutive handles")
+            for line in settings.feature_lines:
+                row = box.row(align=True)
+                row.prop(line, "start")
+                row.prop(line, "end")
+            row = box.row(align=True)
+            row.operator("livecanvas.feature_line_add", icon="ADD")
+            row.operator("livecanvas.feature_line_remove", icon="REMOVE")
         row = layout.row()
         row.template_list("LIVECANVAS_UL_handles", "", settings, "handles", settings, "active_handle", rows=3)
         column = row.column(align=True)

@@ -74,7 +74,7 @@ class LIVECANVAS_OT_add_handle(bpy.types.Operator):
             bind_handle(obj, handle)
             obj.livecanvas.active_handle = len(obj.livecanvas.handles) - 1
             deform.ensure_shape_keys(obj)
-            deform.invalidate()
+            deform.refresh(obj)
         finally:
             bpy.ops.object.mode_set(mode="EDIT")
         self.report({"INFO"}, f"Handle '{name}': {len(indices)} vertices")
@@ -118,7 +118,7 @@ class LIVECANVAS_OT_remove_handle(bpy.types.Operator):
             bpy.data.objects.remove(handle.object)
         settings.handles.remove(index)
         settings.active_handle = max(0, min(settings.active_handle, len(settings.handles) - 1))
-        deform.invalidate()
+        deform.refresh(obj)
         if len(settings.handles) == 0 and obj.data.shape_keys and deform.SHAPE_KEY in obj.data.shape_keys.key_blocks:
             obj.shape_key_remove(obj.data.shape_keys.key_blocks[deform.SHAPE_KEY])  # back to rest
         self.report({"INFO"}, f"Removed handle '{name}'")
@@ -144,7 +144,7 @@ class LIVECANVAS_OT_rebind_handle(bpy.types.Operator):
             self.report({"ERROR"}, "the handle has no object; pick one in the handle list first")
             return {"CANCELLED"}
         bind_handle(obj, handle)
-        deform.invalidate()
+        deform.refresh(obj)
         self.report({"INFO"}, f"Re-bound '{handle.vertex_group}' at its current transform")
         return {"FINISHED"}
 

@@ -1,0 +1,80 @@
+"""Feature lines for the FEATURE deformer: pairs of handles (default: consecutive handles).
+
+livecanvas.feature_line_add     adds a line between two handles
+livecanvas.feature_line_remove  removes one (with none left, consecutive handles are used)
+"""
+import bpy
+from bpy.props import IntProperty
+
+from .. import deform
+
+
+def _region(context):
+    obj = context.active_object
+    return obj if obj is not None and obj.type == "MESH" and obj.livecanvas.is_region else None
+
+
+class LIVECANVAS_OT_feature_line_add(bpy.types.Operator):
+    """Add a feature line between two handles of the active region"""
+
+    bl_idname = "livecanvas.feature_line_add"
+    bl_label = "Add Feature Line"
+    bl_options = {"REGISTER", "UNDO"}
+
+    start: IntProperty(name="From Handle", default=0, min=0)
+    end: IntProperty(name="To Handle", default=1, min=0)
+
+    @classmethod
+    def poll(cls, context):
+        obj = _region(context)
+        return obj is not None and len(obj.livecanvas.handles) >= 2
+
+    def execute(self, context):
+        obj = _region(context)
+        count = len(obj.livecanvas.handles)
+        if self.start == self.end or max(self.start, self.end) >= count:
+            self.report({"ERROR"}, f"a feature line joins two different handles among 0…{count - 1}")
+            return {"CANCELLED"}
+        line = obj.livecanvas.feature_lines.add()
+        line.start, line.end = self.start, self.end
+        deform.refresh(obj)
+        return {"FINISHED"}
+
+
+class LIVECANVAS_OT_feature_line_remove(bpy.types.Operator):
+    """Remove a feature line (with none left, consecutive handles are joined)"""
+
+    bl_idname = "livecanvas.feature_line_remove"
+    bl_label = "Remove Feature Line"
+    bl_options = {"REGISTER", "UNDO"}
+
+    index: IntProperty(name="Index", default=-1, description="Line to remove (-1 = the last)")
+
+    @classmethod
+    def poll(cls, context):
+        obj = _region(context)
+        return obj is not None and len(obj.livecanvas.feature_lines) > 0
+
+    def execute(self, context):
+        obj = _region(context)
+        lines = obj.livecanvas.feature_lines
+        index = len(lines) - 1 if self.index < 0 else self.index
+        if not 0 <= index < len(lines):
+            self.report({"ERROR"}, f"no feature line {index}")
+            return {"CANCELLED"}
+        lines.remove(index)
+        deform.refresh(obj)
+        return {"FINISHED"}
+
+
+_classes = (LIVECANVAS_OT_feature_line_add, LIVECANVAS_OT_feature_line_remove)
+
+
+def register():
+    for cls in _classes:
+        bpy.utils.register_class(cls)
+
+
+def unregister():
+    for cls in reversed(_classes):
+        bpy.utils.unregister_class(cls)
