@@ -7,11 +7,7 @@ import bpy
 from bpy.props import IntProperty
 
 from .. import deform
-
-
-def _region(context):
-    obj = context.active_object
-    return obj if obj is not None and obj.type == "MESH" and obj.livecanvas.is_region else None
+from .region_object import active_region
 
 
 class LIVECANVAS_OT_feature_line_add(bpy.types.Operator):
@@ -26,11 +22,11 @@ class LIVECANVAS_OT_feature_line_add(bpy.types.Operator):
 
     @classmethod
     def poll(cls, context):
-        obj = _region(context)
+        obj = active_region(context)
         return obj is not None and len(obj.livecanvas.handles) >= 2
 
     def execute(self, context):
-        obj = _region(context)
+        obj = active_region(context)
         count = len(obj.livecanvas.handles)
         if self.start == self.end or max(self.start, self.end) >= count:
             self.report({"ERROR"}, f"a feature line joins two different handles among 0…{count - 1}")
@@ -52,11 +48,11 @@ class LIVECANVAS_OT_feature_line_remove(bpy.types.Operator):
 
     @classmethod
     def poll(cls, context):
-        obj = _region(context)
+        obj = active_region(context)
         return obj is not None and len(obj.livecanvas.feature_lines) > 0
 
     def execute(self, context):
-        obj = _region(context)
+        obj = active_region(context)
         lines = obj.livecanvas.feature_lines
         index = len(lines) - 1 if self.index < 0 else self.index
         if not 0 <= index < len(lines):

@@ -10,11 +10,7 @@ import numpy as np
 from bpy.props import BoolProperty, FloatProperty, IntProperty
 
 from .. import deform
-
-
-def _region(context):
-    obj = context.active_object
-    return obj if obj is not None and obj.type == "MESH" and obj.livecanvas.is_region else None
+from .region_object import active_region
 
 
 def bind_handle(obj, handle):
@@ -33,10 +29,10 @@ class LIVECANVAS_OT_add_handle(bpy.types.Operator):
 
     @classmethod
     def poll(cls, context):
-        return _region(context) is not None and context.mode == "EDIT_MESH"
+        return active_region(context) is not None and context.mode == "EDIT_MESH"
 
     def execute(self, context):
-        obj = _region(context)
+        obj = active_region(context)
         bpy.ops.object.mode_set(mode="OBJECT")  # flush the edit-mode selection into the mesh
         try:
             mesh = obj.data
@@ -99,11 +95,11 @@ class LIVECANVAS_OT_remove_handle(bpy.types.Operator):
 
     @classmethod
     def poll(cls, context):
-        obj = _region(context)
+        obj = active_region(context)
         return obj is not None and len(obj.livecanvas.handles) > 0
 
     def execute(self, context):
-        obj = _region(context)
+        obj = active_region(context)
         settings = obj.livecanvas
         index = settings.active_handle if self.index < 0 else self.index
         if not 0 <= index < len(settings.handles):
@@ -134,11 +130,11 @@ class LIVECANVAS_OT_rebind_handle(bpy.types.Operator):
 
     @classmethod
     def poll(cls, context):
-        obj = _region(context)
+        obj = active_region(context)
         return obj is not None and len(obj.livecanvas.handles) > 0
 
     def execute(self, context):
-        obj = _region(context)
+        obj = active_region(context)
         handle = obj.livecanvas.handles[obj.livecanvas.active_handle]
         if handle.object is None:
             self.report({"ERROR"}, "the handle has no object; pick one in the handle list first")
@@ -158,11 +154,11 @@ class LIVECANVAS_OT_select_handle(bpy.types.Operator):
 
     @classmethod
     def poll(cls, context):
-        obj = _region(context)
+        obj = active_region(context)
         return obj is not None and len(obj.livecanvas.handles) > 0 and context.mode == "OBJECT"
 
     def execute(self, context):
-        obj = _region(context)
+        obj = active_region(context)
         handle = obj.livecanvas.handles[obj.livecanvas.active_handle]
         if handle.object is None:
             self.report({"ERROR"}, "the handle has no object")

@@ -47,3 +47,9 @@ def add_region_object(context, name, mesh, matrix_world, color=None, density=Non
     obj.select_set(True)
     context.view_layer.objects.active = obj
     return obj
+
+
+def active_region(context):
+    """The active object when it is a LiveCanvas region mesh, else None."""
+    obj = context.active_object
+    return obj if obj is not None and obj.type == "MESH" and obj.livecanvas.is_region else None
