@@ -59,6 +59,7 @@ bench: build
 # The pictures in docs/, rendered by the project itself.
 docs-images: build
 	$(PYTHON) scripts/make_doc_images.py --build $(BUILD) --out docs/images
+	BLENDER=$(BLENDER) bash scripts/make_ui_screenshots.sh $(BUILD) docs/images
 
 clean:
 	rm -rf $(BUILD) $(BUILD)-sanitize out

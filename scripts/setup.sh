@@ -10,7 +10,7 @@ packages=(
   pybind11-dev python3-dev
   libopenimageio-dev
   libgtest-dev libbenchmark-dev
-  ffmpeg zip
+  ffmpeg zip xvfb xauth
 )
 
 missing=()

@@ -1,0 +1,41 @@
+"""Builds a small scene for the UI screenshots (run in `blender -b`): a meshed circle with two
+handles, the right one moved and turned. Saved to the path after `--`."""
+import sys
+
+import addon_utils
+import bpy
+import numpy as np
+
+
+def select_vertices(mesh, mask):
+    mesh.vertices.foreach_set("select", mask)
+    mesh.edges.foreach_set("select", np.zeros(len(mesh.edges), bool))
+    mesh.polygons.foreach_set("select", np.zeros(len(mesh.polygons), bool))
+
+
+def main(path):
+    bpy.ops.wm.read_factory_settings(use_empty=False)
+    addon_utils.enable("livecanvas", default_set=True)
+    for obj in list(bpy.data.objects):
+        bpy.data.objects.remove(obj)
+    bpy.ops.curve.primitive_bezier_circle_add(radius=1)
+    bpy.ops.livecanvas.mesh_from_region(density=150)
+    region = bpy.context.active_object
+    co = np.empty(len(region.data.vertices) * 3)
+    region.data.vertices.foreach_get("co", co)
+    co = co.reshape(-1, 3)
+    for mask in (co[:, 0] < -0.8, co[:, 0] > 0.8):
+        select_vertices(region.data, mask)
+        bpy.ops.object.mode_set(mode="EDIT")
+        bpy.ops.livecanvas.add_handle()
+        bpy.ops.object.mode_set(mode="OBJECT")
+    moved = region.livecanvas.handles[1].object
+    moved.location.x += 0.6
+    moved.rotation_euler.z = 0.6
+    bpy.context.scene.render.engine = "LIVECANVAS"
+    bpy.context.view_layer.update()
+    bpy.context.view_layer.update()
+    bpy.ops.wm.save_as_mainfile(filepath=path)
+
+
+main(sys.argv[sys.argv.index("--") + 1])
