@@ -175,6 +175,21 @@ def test_feature_lines_choose_which_handles_drive_the_warp():
     assert deform._cache[obj.as_pointer()].deformer.feature_lines == [(0, 1), (1, 2)]
 
 
+def test_edit_mode_leaves_the_mesh_alone_until_object_mode():
+    obj = bar_region()
+    left, _ = add_handle(obj, lambda p: p[:, 0] < -1.8)
+    right, _ = add_handle(obj, lambda p: p[:, 0] > 1.8)
+    make_active(obj)
+    bpy.ops.object.mode_set(mode="EDIT")
+    right.location.y += 0.5
+    left.location.y += 0.5
+    bpy.context.view_layer.update()
+    bpy.ops.object.mode_set(mode="OBJECT")
+    update()
+    rest = positions(obj, evaluated=False)
+    assert np.allclose(positions(obj) - rest, [0.0, 0.5, 0.0], atol=1e-5)  # caught up on leaving
+
+
 def test_vertex_in_two_handles_is_refused():
     obj = bar_region()
     add_handle(obj, lambda p: p[:, 0] < -1.8)

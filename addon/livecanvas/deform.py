@@ -208,7 +208,9 @@ def update_scene(scene, depsgraph):
         return
     _just_written.clear()
     for obj in scene.objects:
-        if has_deformation(obj):
+        # In Edit Mode the mesh lives in a BMesh and the user is editing the rest pose:
+        # leave its data alone until they are back in Object Mode.
+        if has_deformation(obj) and obj.mode != "EDIT":
             update_object(obj, depsgraph)
 
 
