@@ -114,12 +114,4 @@ class LIVECANVAS_PT_tools(bpy.types.Panel):
 
 _classes = (LIVECANVAS_PT_render, LIVECANVAS_PT_object, LIVECANVAS_UL_handles, LIVECANVAS_PT_deform, LIVECANVAS_PT_tools)
 
-
-def register():
-    for cls in _classes:
-        bpy.utils.register_class(cls)
-
-
-def unregister():
-    for cls in reversed(_classes):
-        bpy.utils.unregister_class(cls)
+register, unregister = bpy.utils.register_classes_factory(_classes)

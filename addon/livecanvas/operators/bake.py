@@ -65,9 +65,4 @@ class LIVECANVAS_OT_bake_deformation(bpy.types.Operator):
         return {"FINISHED"}
 
 
-def register():
-    bpy.utils.register_class(LIVECANVAS_OT_bake_deformation)
-
-
-def unregister():
-    bpy.utils.unregister_class(LIVECANVAS_OT_bake_deformation)
+register, unregister = bpy.utils.register_classes_factory((LIVECANVAS_OT_bake_deformation,))

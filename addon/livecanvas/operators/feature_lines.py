@@ -65,12 +65,4 @@ class LIVECANVAS_OT_feature_line_remove(bpy.types.Operator):
 
 _classes = (LIVECANVAS_OT_feature_line_add, LIVECANVAS_OT_feature_line_remove)
 
-
-def register():
-    for cls in _classes:
-        bpy.utils.register_class(cls)
-
-
-def unregister():
-    for cls in reversed(_classes):
-        bpy.utils.unregister_class(cls)
+register, unregister = bpy.utils.register_classes_factory(_classes)

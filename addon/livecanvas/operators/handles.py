@@ -10,7 +10,7 @@ import numpy as np
 from bpy.props import BoolProperty, FloatProperty, IntProperty
 
 from .. import deform
-from .region_object import active_region
+from .region_object import active_region, active_region_with_handles
 
 
 def bind_handle(obj, handle):
@@ -95,8 +95,7 @@ class LIVECANVAS_OT_remove_handle(bpy.types.Operator):
 
     @classmethod
     def poll(cls, context):
-        obj = active_region(context)
-        return obj is not None and len(obj.livecanvas.handles) > 0
+        return active_region_with_handles(context) is not None
 
     def execute(self, context):
         obj = active_region(context)
@@ -130,8 +129,7 @@ class LIVECANVAS_OT_rebind_handle(bpy.types.Operator):
 
     @classmethod
     def poll(cls, context):
-        obj = active_region(context)
-        return obj is not None and len(obj.livecanvas.handles) > 0
+        return active_region_with_handles(context) is not None
 
     def execute(self, context):
         obj = active_region(context)
@@ -154,8 +152,7 @@ class LIVECANVAS_OT_select_handle(bpy.types.Operator):
 
     @classmethod
     def poll(cls, context):
-        obj = active_region(context)
-        return obj is not None and len(obj.livecanvas.handles) > 0 and context.mode == "OBJECT"
+        return active_region_with_handles(context) is not None and context.mode == "OBJECT"
 
     def execute(self, context):
         obj = active_region(context)
@@ -172,12 +169,4 @@ class LIVECANVAS_OT_select_handle(bpy.types.Operator):
 
 _classes = (LIVECANVAS_OT_add_handle, LIVECANVAS_OT_remove_handle, LIVECANVAS_OT_rebind_handle, LIVECANVAS_OT_select_handle)
 
-
-def register():
-    for cls in _classes:
-        bpy.utils.register_class(cls)
-
-
-def unregister():
-    for cls in reversed(_classes):
-        bpy.utils.unregister_class(cls)
+register, unregister = bpy.utils.register_classes_factory(_classes)

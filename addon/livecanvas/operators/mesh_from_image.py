@@ -93,9 +93,4 @@ class LIVECANVAS_OT_mesh_from_image(MeshSettingsProperties, bpy.types.Operator):
         return {"FINISHED"}
 
 
-def register():
-    bpy.utils.register_class(LIVECANVAS_OT_mesh_from_image)
-
-
-def unregister():
-    bpy.utils.unregister_class(LIVECANVAS_OT_mesh_from_image)
+register, unregister = bpy.utils.register_classes_factory((LIVECANVAS_OT_mesh_from_image,))

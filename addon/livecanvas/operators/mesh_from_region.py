@@ -45,9 +45,4 @@ class LIVECANVAS_OT_mesh_from_region(MeshSettingsProperties, bpy.types.Operator)
         return {"FINISHED"}
 
 
-def register():
-    bpy.utils.register_class(LIVECANVAS_OT_mesh_from_region)
-
-
-def unregister():
-    bpy.utils.unregister_class(LIVECANVAS_OT_mesh_from_region)
+register, unregister = bpy.utils.register_classes_factory((LIVECANVAS_OT_mesh_from_region,))

@@ -83,9 +83,4 @@ class LIVECANVAS_OT_region_boolean(MeshSettingsProperties, bpy.types.Operator):
         return {"FINISHED"}
 
 
-def register():
-    bpy.utils.register_class(LIVECANVAS_OT_region_boolean)
-
-
-def unregister():
-    bpy.utils.unregister_class(LIVECANVAS_OT_region_boolean)
+register, unregister = bpy.utils.register_classes_factory((LIVECANVAS_OT_region_boolean,))

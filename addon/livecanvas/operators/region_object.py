@@ -53,3 +53,9 @@ def active_region(context):
     """The active object when it is a LiveCanvas region mesh, else None."""
     obj = context.active_object
     return obj if obj is not None and obj.type == "MESH" and obj.livecanvas.is_region else None
+
+
+def active_region_with_handles(context):
+    """The active LiveCanvas region when it has at least one handle, else None."""
+    obj = active_region(context)
+    return obj if obj is not None and len(obj.livecanvas.handles) > 0 else None

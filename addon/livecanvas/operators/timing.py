@@ -78,9 +78,4 @@ class LIVECANVAS_OT_timing_preset(bpy.types.Operator):
         return max(0, len(keys) - 1)
 
 
-def register():
-    bpy.utils.register_class(LIVECANVAS_OT_timing_preset)
-
-
-def unregister():
-    bpy.utils.unregister_class(LIVECANVAS_OT_timing_preset)
+register, unregister = bpy.utils.register_classes_factory((LIVECANVAS_OT_timing_preset,))
