@@ -190,6 +190,29 @@ def test_edit_mode_leaves_the_mesh_alone_until_object_mode():
     assert np.allclose(positions(obj) - rest, [0.0, 0.5, 0.0], atol=1e-5)  # caught up on leaving
 
 
+def test_rest_pose_edits_are_picked_up_though_the_rest_is_cached():
+    # The per-frame path keeps the rest pose it read; changing the Basis, from Edit Mode or a
+    # script, must still reach the next solve.
+    obj = bar_region()
+    left, _ = add_handle(obj, lambda p: p[:, 0] < -1.8)
+    right, _ = add_handle(obj, lambda p: p[:, 0] > 1.8)
+    right.location.x += 0.3
+    update()
+    before = positions(obj)
+    basis = obj.data.shape_keys.reference_key
+    co = np.empty(len(basis.data) * 3, dtype=np.float32)
+    basis.data.foreach_get("co", co)
+    basis.data.foreach_set("co", (co.reshape(-1, 3) + [0.0, 1.0, 0.0]).ravel())
+    obj.data.update()
+    update()
+    # Every vertex, handle ones included, rests 1 higher: the deformation moves up by 1.
+    assert np.allclose(positions(obj) - before, [0.0, 1.0, 0.0], atol=1e-5)
+    right.location.x += 0.3  # and the following drags solve from the new rest too
+    update()
+    moved = positions(obj)
+    assert moved[:, 1].min() > before[:, 1].min() + 0.9
+
+
 def test_vertex_in_two_handles_is_refused():
     obj = bar_region()
     add_handle(obj, lambda p: p[:, 0] < -1.8)

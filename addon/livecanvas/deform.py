@@ -10,8 +10,6 @@ Precomputed deformers are cached per object and rebuilt only when the rest mesh,
 or the deformer settings change. Which vertices a handle's group holds is read when the
 deformer is rebuilt: after reassigning group members, press Re-bind.
 """
-import hashlib
-
 import bpy
 import numpy as np
 
@@ -26,19 +24,19 @@ _cache = {}        # original object pointer → _Prepared
 _written = {}      # original object pointer → bytes of the last positions written
 _errors = {}       # original object name → message of the last failure
 _rendering = False
-_just_written = set()  # pointers of the objects, meshes and keys our last write touched
+_rest_changed = set()  # pointers of meshes and shape keys whose geometry someone else changed
 
 
 def invalidate():
     _cache.clear()
     _written.clear()
+    _rest_changed.clear()
 
 
 def refresh(obj):
     """Forget precomputed deformers and re-evaluate obj, so a settings or handle change shows
     at once instead of at the next handle move."""
     invalidate()
-    _just_written.clear()
     obj.update_tag()
 
 
@@ -51,12 +49,18 @@ def has_deformation(obj):
     return obj.type == "MESH" and settings.is_region and settings.deformer != "NONE" and len(settings.handles) > 0
 
 
-def rest_positions(mesh):
-    """(V, 3) rest positions: the Basis shape key when there is one, else the vertices."""
+def rest_positions_f32(mesh):
+    """(V, 3) float32 rest positions, Blender's own type (a bulk copy): the Basis shape key when
+    there is one, else the vertices."""
     source = mesh.shape_keys.reference_key.data if mesh.shape_keys else mesh.vertices
-    co = np.empty(len(mesh.vertices) * 3, dtype=np.float32)  # Blender's own type: a bulk copy
+    co = np.empty(len(mesh.vertices) * 3, dtype=np.float32)
     source.foreach_get("co", co)
-    return co.reshape(-1, 3).astype(np.float64)
+    return co.reshape(-1, 3)
+
+
+def rest_positions(mesh):
+    """(V, 3) float64 rest positions (see rest_positions_f32)."""
+    return rest_positions_f32(mesh).astype(np.float64)
 
 
 def handle_vertex_sets(obj):
@@ -90,10 +94,22 @@ def _triangles(mesh):
 class _Prepared:
     """A precomputed deformer and what it was built from."""
 
-    def __init__(self, signature, digest, deformer):
-        self.signature, self.digest, self.deformer = signature, digest, deformer
-        self.last_input = None   # (rest digest, handle maps) of the last solve
-        self.last_output = None
+    def __init__(self, signature, rest, deformer, mesh):
+        self.signature, self.rest, self.deformer = signature, rest, deformer
+        self.mesh_pointer = mesh.as_pointer()
+        # The deformed positions, float32 (V, 3) like Blender's: the solve writes x and y in
+        # place and z stays the rest's, so a frame allocates nothing mesh-sized.
+        self.positions = rest.copy()
+        self.last_affines = None  # handle maps of the last solve
+
+    def solve(self, affines):
+        """positions for these handle maps; the last result again when they have not changed
+        (e.g. the update our own shape-key write triggered)."""
+        key = affines.tobytes()
+        if self.last_affines != key:
+            self.deformer.solve_transforms(affines, out=self.positions)
+            self.last_affines = key
+        return self.positions
 
 
 def _signature(obj):
@@ -109,19 +125,19 @@ def _signature(obj):
 
 
 def _prepare(obj, rest, triangles=None):
+    """The cached deformer for obj, rebuilt when its rest pose (float32 (V, 3)) or settings changed."""
     signature = _signature(obj)
-    digest = hashlib.blake2b(np.ascontiguousarray(rest).tobytes(), digest_size=16).digest()
     cached = _cache.get(obj.as_pointer())
-    if cached is not None and cached.signature == signature and cached.digest == digest:
+    if cached is not None and cached.signature == signature and np.array_equal(cached.rest, rest):
         return cached
     s = obj.livecanvas
     tris = _triangles(obj.data) if triangles is None else triangles
     deformer = native().Deformer(
-        s.deformer, np.ascontiguousarray(rest[:, :2]), tris, handle_vertex_sets(obj),
+        s.deformer, np.ascontiguousarray(rest[:, :2], dtype=np.float64), tris, handle_vertex_sets(obj),
         tps_regularization=s.tps_regularization, feature_a=s.feature_a, feature_b=s.feature_b,
         feature_p=s.feature_p, feature_uniform_scale=s.feature_uniform_scale,
         feature_lines=[(l.start, l.end) for l in s.feature_lines])
-    prepared = _Prepared(signature, digest, deformer)
+    prepared = _Prepared(signature, rest, deformer, obj.data)
     _cache[obj.as_pointer()] = prepared
     return prepared
 
@@ -139,18 +155,34 @@ def handle_affines(obj, depsgraph):
     return stack_affines(affines)
 
 
-def deformed_positions(obj, depsgraph, triangles=None):
-    """(V, 3) deformed positions of an original object's mesh at the depsgraph's frame."""
-    rest = rest_positions(obj.data)
+def _cached_rest(obj):
+    """The rest pose the cached deformer was built from, while nothing can have changed it:
+    the Basis is only read back when a depsgraph update says someone else changed the mesh's
+    or its shape keys' geometry (edit mode, a script, an operator). Reading the Basis costs as
+    much as the rest of a 10k-vertex frame's Python side."""
+    prepared = _cache.get(obj.as_pointer())
+    mesh = obj.data
+    if prepared is None or prepared.mesh_pointer != mesh.as_pointer() or mesh.as_pointer() in _rest_changed:
+        return None
+    if mesh.shape_keys is not None and mesh.shape_keys.as_pointer() in _rest_changed:
+        return None
+    return prepared.rest
+
+
+def _deformed_f32(obj, depsgraph, triangles=None, trust_cached_rest=False):
+    rest = _cached_rest(obj) if trust_cached_rest else None
+    if rest is None:
+        rest = rest_positions_f32(obj.data)
+        _rest_changed.discard(obj.data.as_pointer())
+        if obj.data.shape_keys is not None:
+            _rest_changed.discard(obj.data.shape_keys.as_pointer())
     affines = handle_affines(obj, depsgraph)
-    prepared = _prepare(obj, rest, triangles)
-    key = (prepared.digest, affines.tobytes())
-    if prepared.last_input == key:  # e.g. the update our own shape-key write triggered
-        return prepared.last_output.copy()
-    out = rest.copy()
-    out[:, :2] = prepared.deformer.solve_transforms(affines)
-    prepared.last_input, prepared.last_output = key, out
-    return out.copy()
+    return _prepare(obj, rest, triangles).solve(affines)
+
+
+def deformed_positions(obj, depsgraph, triangles=None):
+    """(V, 3) float64 deformed positions of an original object's mesh at the depsgraph's frame."""
+    return _deformed_f32(obj, depsgraph, triangles).astype(np.float64)
 
 
 def ensure_shape_keys(obj):
@@ -164,54 +196,49 @@ def ensure_shape_keys(obj):
     return key
 
 
-def update_object(obj, depsgraph):
-    """Writes the deformation of one object into its shape key; returns True if it changed."""
+def update_object(obj, depsgraph, trust_cached_rest=False):
+    """Writes the deformation of one object into its shape key; returns True if it changed.
+    trust_cached_rest: the caller has passed this depsgraph's updates to note_rest_changes."""
     try:
-        positions = deformed_positions(obj, depsgraph)
+        positions = _deformed_f32(obj, depsgraph, trust_cached_rest=trust_cached_rest)
     except (LiveCanvasError, ValueError) as error:
         if _errors.get(obj.name) != str(error):
             print(f"LiveCanvas: '{obj.name}': {error}")
         _errors[obj.name] = str(error)
         return False
     _errors.pop(obj.name, None)
-    flat = positions.astype(np.float32).ravel()
-    data = flat.tobytes()
+    data = positions.tobytes()
     if _written.get(obj.as_pointer()) == data:
         return False
     key = ensure_shape_keys(obj)
-    key.data.foreach_set("co", flat)
+    key.data.foreach_set("co", positions.ravel())
     obj.data.update()
     _written[obj.as_pointer()] = data
-    _just_written.update((obj.as_pointer(), obj.data.as_pointer(), obj.data.shape_keys.as_pointer()))
     return True
 
 
-def _only_our_write(depsgraph):
-    """True when an update carries nothing but the geometry our last write changed: nothing a
-    deformation depends on has moved, so there is nothing to solve."""
-    if not _just_written:
-        return False
+def note_rest_changes(depsgraph):
+    """Remembers the meshes and shape keys whose geometry this update changed. Our own
+    shape-key write is evaluated in the same update call, after the handlers, so it never shows
+    here in Blender 3.4; where it does, the rest pose is read once more and, found unchanged,
+    neither the solve nor the write is repeated."""
     for update in depsgraph.updates:
-        original = getattr(update.id, "original", update.id)
-        if isinstance(original, bpy.types.Scene):
+        if not update.is_updated_geometry:
             continue
-        if update.is_updated_transform or original.as_pointer() not in _just_written:
-            return False
-    return True
+        original = getattr(update.id, "original", update.id)
+        if isinstance(original, (bpy.types.Mesh, bpy.types.Key)):
+            _rest_changed.add(original.as_pointer())
 
 
 def update_scene(scene, depsgraph):
     if _rendering:
         return  # a render computes the deformation itself and must not see ID data change
-    if _only_our_write(depsgraph):
-        _just_written.clear()
-        return
-    _just_written.clear()
+    note_rest_changes(depsgraph)
     for obj in scene.objects:
         # In Edit Mode the mesh lives in a BMesh and the user is editing the rest pose:
         # leave its data alone until they are back in Object Mode.
         if has_deformation(obj) and obj.mode != "EDIT":
-            update_object(obj, depsgraph)
+            update_object(obj, depsgraph, trust_cached_rest=True)
 
 
 @bpy.app.handlers.persistent
@@ -221,7 +248,6 @@ def _on_depsgraph_update(scene, depsgraph):
 
 @bpy.app.handlers.persistent
 def _on_frame_change(scene, depsgraph):
-    _just_written.clear()  # a new frame: always solve
     update_scene(scene, depsgraph)
 
 
@@ -235,13 +261,17 @@ def _on_render_start(*_args):
 def _on_render_end(*_args):
     global _rendering
     _rendering = False
-_just_written = set()  # pointers of the objects, meshes and keys our last write touched
 
 
 @bpy.app.handlers.persistent
 def _on_load(*_args):
     invalidate()
     _errors.clear()
+
+
+@bpy.app.handlers.persistent
+def _on_undo(*_args):
+    invalidate()  # undo restores ID data behind the depsgraph's back: read everything afresh
 
 
 _HANDLERS = (
@@ -251,6 +281,8 @@ _HANDLERS = (
     (bpy.app.handlers.render_complete, _on_render_end),
     (bpy.app.handlers.render_cancel, _on_render_end),
     (bpy.app.handlers.load_post, _on_load),
+    (bpy.app.handlers.undo_post, _on_undo),
+    (bpy.app.handlers.redo_post, _on_undo),
 )
 
 

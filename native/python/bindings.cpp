@@ -100,16 +100,39 @@ void bind_deformer(py::module_& m) {
              }
              return U;
            }, py::arg("targets"), "Deformed (V, 2) vertices from (C, 2) targets of the handle vertices, handle by handle.")
-      .def("solve_transforms", [](const DeformerData& d, py::array_t<double, py::array::c_style | py::array::forcecast> t) {
+      .def("solve_transforms", [](const DeformerData& d, py::array_t<double, py::array::c_style | py::array::forcecast> t,
+                                  py::object out) -> py::object {
              if (t.ndim() != 3 || t.shape(1) != 2 || t.shape(2) != 3) throw std::invalid_argument("transforms must have shape (H, 2, 3)");
              const HandleTransforms T = Eigen::Map<const HandleTransforms>(t.data(), 2 * t.shape(0), 3);
-             Points U;
+             if (out.is_none()) {
+               Points U;
+               {
+                 py::gil_scoped_release release;
+                 deformer_solve_transforms(d, T, U);
+               }
+               return py::cast(std::move(U));
+             }
+             // The per-frame path: x and y straight into the caller's float32 (V, 3) positions,
+             // ready for foreach_set, with no fresh arrays (see SolveScratch in arap.cpp).
+             auto a = py::array_t<float, py::array::c_style>::ensure(out);  // a copy unless out fits as it is
+             if (!a || a.ptr() != out.ptr() || a.ndim() != 2 || a.shape(1) != 3 ||
+                 a.shape(0) != d.rest.rows() || !a.writeable())
+               throw std::invalid_argument("out must be a writable C-contiguous float32 array of shape (" +
+                                           std::to_string(d.rest.rows()) + ", 3)");
+             float* dst = a.mutable_data();
              {
                py::gil_scoped_release release;
+               thread_local Points U;
                deformer_solve_transforms(d, T, U);
+               for (Eigen::Index i = 0; i < U.rows(); ++i) {
+                 dst[3 * i] = static_cast<float>(U(i, 0));
+                 dst[3 * i + 1] = static_cast<float>(U(i, 1));
+               }
              }
-             return U;
-           }, py::arg("transforms"), "Deformed (V, 2) vertices from each handle's 2x3 affine map rest → now, shape (H, 2, 3).")
+             return out;
+           }, py::arg("transforms"), py::arg("out") = py::none(),
+           "Deformed vertices from each handle's 2x3 affine map rest → now, shape (H, 2, 3): a new (V, 2) float64 "
+           "array, or with out= x and y written into a float32 (V, 3) array (z left alone), which is returned.")
       .def_property_readonly("vertex_count", [](const DeformerData& d) { return d.rest.rows(); })
       .def_property_readonly("handle_count", [](const DeformerData& d) { return d.layout.first.size() - 1; })
       .def_property_readonly("constrained", [](const DeformerData& d) { return d.layout.constrained; })

@@ -149,55 +149,106 @@ void arap_precompute(const Vertices2& V, const Triangles3& F, const std::vector<
   data.step1_b = Eigen::SparseMatrix<Complex>(to_sparse(fc, g_fc, m, c).transpose());
 
   // Step 2a. The fit (eq. 3.19–3.21): v0f = w0..1, v1f = w2..3, v2f = (1−x)v0f + x v1f + y⊥(v1f − v0f).
-  data.fit.resize(t_count);
   data.rel.resize(t_count, 2);
+  data.fit_shrink.resize(t_count);
   data.rest_length.resize(t_count);
   for (int t = 0; t < t_count; ++t) {
     const Eigen::Vector2d r = relative(V.row(T(t, 0)), V.row(T(t, 1)), V.row(T(t, 2)));
     const double x = r(0), y = r(1);
-    Eigen::Matrix<double, 6, 4> M;
-    M << 1, 0, 0, 0,
-         0, 1, 0, 0,
-         0, 0, 1, 0,
-         0, 0, 0, 1,
-         1 - x, y, x, -y,
-         -y, 1 - x, y, x;
-    const Eigen::Matrix4d normal = M.transpose() * M;
-    data.fit[t] = normal.inverse() * M.transpose();
     data.rel.row(t) << x, y;
+    data.fit_shrink(t) = 1.0 / (1.0 + (1 - x) * (1 - x) + x * x + 2 * y * y);
     data.rest_length(t) = (V.row(T(t, 1)) - V.row(T(t, 0))).norm();
   }
   factor(to_sparse(ff, h_ff, m, m), data.step2, "step 2");
   data.step2_d = Eigen::SparseMatrix<double>(to_sparse(fc, h_fc, m, c).transpose());
 }
 
-void arap_solve_scale_free(const ArapData& data, const Vertices2& targets, Vertices2& U) {
+namespace {
+
+// Per-thread scratch for the per-frame solve. Blender allocates with jemalloc, which hands
+// large blocks back to the OS quickly: fresh 100-KB temporaries every frame cost page faults
+// that doubled the solve time inside Blender. Buffers here only ever grow.
+struct SolveScratch {
+  Eigen::VectorXcd cz, b1, f1, b2, f2;
+};
+
+SolveScratch& scratch() {
+  thread_local SolveScratch s;
+  return s;
+}
+
+inline Complex conj_value(Complex z) { return std::conj(z); }
+inline double conj_value(double x) { return x; }
+
+// x = A⁻¹ x in place for A = Pᵀ L D Lᴴ P as SimplicialLDLT factored it (L unit lower, stored
+// strictly below the diagonal). The values are complex even for the real step-2 factor: x and
+// y ride as x + iy, so one pass over L solves both (Eigen's own solve walks L once per column,
+// and the solve is bound by reading L from memory).
+template <typename Scalar>
+void ldlt_solve_in_place(const Eigen::SimplicialLDLT<Eigen::SparseMatrix<Scalar>>& f, Eigen::VectorXcd& x,
+                         Eigen::VectorXcd& work) {
+  const auto& L = f.matrixL().nestedExpression();
+  const auto* start = L.outerIndexPtr();
+  const auto* row = L.innerIndexPtr();
+  const Scalar* value = L.valuePtr();
+  const auto& D = f.vectorD();
+  const Eigen::Index n = L.cols();
+  work = f.permutationP() * x;
+  for (Eigen::Index j = 0; j < n; ++j) {  // L y = b, column by column
+    const Complex yj = work[j];
+    for (auto k = start[j]; k < start[j + 1]; ++k) work[row[k]] -= value[k] * yj;
+  }
+  for (Eigen::Index j = 0; j < n; ++j) work[j] /= std::real(D[j]);  // D is real: A is Hermitian
+  for (Eigen::Index j = n - 1; j >= 0; --j) {  // Lᴴ x = y, a dot product per column
+    Complex sum = work[j];
+    for (auto k = start[j]; k < start[j + 1]; ++k) sum -= conj_value(value[k]) * work[row[k]];
+    work[j] = sum;
+  }
+  x = f.permutationPinv() * work;
+}
+
+void check_targets(const ArapData& data, const Vertices2& targets) {
   if (targets.rows() != static_cast<Eigen::Index>(data.constrained.size()))
     throw std::invalid_argument("ARAP: need " + std::to_string(data.constrained.size()) + " targets, got " + std::to_string(targets.rows()));
   if (!targets.allFinite()) throw std::invalid_argument("ARAP: a target is not finite");
-  Eigen::VectorXcd cz(targets.rows());
-  for (Eigen::Index k = 0; k < targets.rows(); ++k) cz(k) = Complex(targets(k, 0), targets(k, 1));
-  const Eigen::VectorXcd f = data.step1->solve(-(data.step1_b * cz));
+}
+
+// Step 1 into U (#V by 2): the free vertices from G' f = −B c, the constrained ones copied.
+void step1(const ArapData& data, const Vertices2& targets, SolveScratch& s, Vertices2& U) {
+  s.cz.resize(targets.rows());
+  for (Eigen::Index k = 0; k < targets.rows(); ++k) s.cz(k) = Complex(targets(k, 0), targets(k, 1));
+  s.b1.noalias() = data.step1_b * s.cz;
+  s.b1 = -s.b1;
+  ldlt_solve_in_place(*data.step1, s.b1, s.f1);
   U.resize(data.vertex_count, 2);
   for (int i = 0; i < data.vertex_count; ++i) {
     const int k = data.free_of[i];
-    if (k >= 0) U.row(i) << f(k).real(), f(k).imag();
+    if (k >= 0) U.row(i) << s.b1(k).real(), s.b1(k).imag();
   }
   for (std::size_t k = 0; k < data.constrained.size(); ++k) U.row(data.constrained[k]) = targets.row(k);
 }
 
+}  // namespace
+
+void arap_solve_scale_free(const ArapData& data, const Vertices2& targets, Vertices2& U) {
+  check_targets(data, targets);
+  step1(data, targets, scratch(), U);
+}
+
 void arap_solve(const ArapData& data, const Vertices2& targets, Vertices2& U) {
-  Vertices2 mid;
-  arap_solve_scale_free(data, targets, mid);
+  check_targets(data, targets);
+  SolveScratch& s = scratch();
+  step1(data, targets, s, U);  // U holds the step-1 result until the free rows are overwritten
+  const Vertices2& mid = U;
   const Triangles3& T = data.triangles;
-  const int m = static_cast<int>(data.step2->rows());
   // Right-hand side L_fᵀ e − D c, accumulated edge by edge from the fitted, rescaled triangles.
-  Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(m, 2);
+  s.b2.noalias() = data.step2_d * s.cz;  // x and y packed as x + iy
+  s.b2 = -s.b2;
   for (Eigen::Index t = 0; t < T.rows(); ++t) {
     Eigen::Matrix<double, 6, 1> v;
     v << mid(T(t, 0), 0), mid(T(t, 0), 1), mid(T(t, 1), 0), mid(T(t, 1), 1), mid(T(t, 2), 0), mid(T(t, 2), 1);
-    const Eigen::Vector4d w = data.fit[t] * v;
     const double x = data.rel(t, 0), y = data.rel(t, 1);
+    const Eigen::Vector4d w = arap_fit_triangle(x, y, data.fit_shrink(t), v);
     Eigen::Vector2d p[3];
     p[0] << w(0), w(1);
     p[1] << w(2), w(3);
@@ -205,21 +256,21 @@ void arap_solve(const ArapData& data, const Vertices2& targets, Vertices2& U) {
     p[2] = p[0] + x * e + y * Eigen::Vector2d(-e(1), e(0));
     // Congruent to the rest triangle: scale about the centroid to the rest edge length.
     const double length = e.norm();
-    const double s = length > 0.0 ? data.rest_length(t) / length : 1.0;
+    const double scale = length > 0.0 ? data.rest_length(t) / length : 1.0;
     for (int k = 0; k < 3; ++k) {
-      const Eigen::RowVector2d edge = (s * (p[k] - p[(k + 1) % 3])).transpose();
+      const Eigen::Vector2d d = scale * (p[k] - p[(k + 1) % 3]);
+      const Complex edge(d(0), d(1));
       const int fi = data.free_of[T(t, k)], fj = data.free_of[T(t, (k + 1) % 3)];
-      if (fi >= 0) rhs.row(fi) += edge;
-      if (fj >= 0) rhs.row(fj) -= edge;
+      if (fi >= 0) s.b2[fi] += edge;
+      if (fj >= 0) s.b2[fj] -= edge;
     }
   }
-  const Eigen::MatrixXd c = targets;
-  rhs -= data.step2_d * c;
-  // x and y are independent (eq. 3.26): one solve with two right-hand sides reads the factor once.
-  const Eigen::MatrixXd f = data.step2->solve(rhs);
-  U = mid;
-  for (int i = 0; i < data.vertex_count; ++i)
-    if (data.free_of[i] >= 0) U.row(i) = f.row(data.free_of[i]);
+  // x and y are independent (eq. 3.26): solved together, packed, in one pass over the factor.
+  ldlt_solve_in_place(*data.step2, s.b2, s.f2);
+  for (int i = 0; i < data.vertex_count; ++i) {
+    const int k = data.free_of[i];
+    if (k >= 0) U.row(i) << s.b2(k).real(), s.b2(k).imag();
+  }
 }
 
 }  // namespace livecanvas

@@ -266,12 +266,24 @@ double energy1(const Vertices2& V, const Triangles3& F, const Vertices2& U) {
   return total;
 }
 
+// Eq. 3.21 solved as written: the least-squares fit through the 6 by 4 matrix M.
+Eigen::Vector4d fit_by_normal_equations(double x, double y, const Eigen::Matrix<double, 6, 1>& v) {
+  Eigen::Matrix<double, 6, 4> M;
+  M << 1, 0, 0, 0,
+       0, 1, 0, 0,
+       0, 0, 1, 0,
+       0, 0, 0, 1,
+       1 - x, y, x, -y,
+       -y, 1 - x, y, x;
+  return (M.transpose() * M).inverse() * M.transpose() * v;
+}
+
 double energy2(const ArapData& d, const Vertices2& mid, const Vertices2& U) {
   double e = 0.0;
   for (Eigen::Index t = 0; t < d.triangles.rows(); ++t) {
     Eigen::Matrix<double, 6, 1> v;
     for (int k = 0; k < 3; ++k) v.segment<2>(2 * k) = mid.row(d.triangles(t, k)).transpose();
-    const Eigen::Vector4d w = d.fit[t] * v;
+    const Eigen::Vector4d w = fit_by_normal_equations(d.rel(t, 0), d.rel(t, 1), v);
     Eigen::Vector2d p[3];
     p[0] = w.head<2>();
     p[1] = w.tail<2>();
@@ -320,5 +332,19 @@ TEST(Deformers, ArapStepsMinimiseTheThesisEnergies) {
       }
     EXPECT_GT(energy1(m.vertices, m.triangles, a), e1);
     EXPECT_GT(energy2(d, mid, b), e2);
+  }
+}
+
+TEST(Deformers, ArapClosedFormFitMatchesTheNormalEquations) {
+  // F⁻¹ = I − (aaᵀ + bbᵀ)/(1 + |a|²) must give eq. 3.21's least-squares fit for any triangle.
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-3.0, 3.0);
+  for (int trial = 0; trial < 200; ++trial) {
+    const double x = u(rng), y = u(rng);
+    Eigen::Matrix<double, 6, 1> v;
+    for (int k = 0; k < 6; ++k) v(k) = u(rng);
+    const double shrink = 1.0 / (1.0 + (1 - x) * (1 - x) + x * x + 2 * y * y);
+    const Eigen::Vector4d closed = arap_fit_triangle(x, y, shrink, v), direct = fit_by_normal_equations(x, y, v);
+    EXPECT_LT((closed - direct).norm(), 1e-12 * (1.0 + direct.norm())) << "x=" << x << " y=" << y;
   }
 }

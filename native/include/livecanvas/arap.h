@@ -32,15 +32,27 @@ struct ArapData {
   // Step 1 (eq. 3.16–3.17): G' f = −B c, complex.
   std::shared_ptr<Eigen::SimplicialLDLT<Eigen::SparseMatrix<Complex>>> step1;
   Eigen::SparseMatrix<Complex> step1_b;  // #free by #C
-  // Step 2a: per triangle, (MᵀM)⁻¹Mᵀ (4 by 6) for the fit (eq. 3.21), the relative coordinates
+  // Step 2a: per triangle, the relative coordinates, F⁻¹ in closed form (see arap_fit_triangle)
   // and the rest length of edge 0–1.
-  std::vector<Eigen::Matrix<double, 4, 6>> fit;
   Eigen::Matrix<double, Eigen::Dynamic, 2, Eigen::RowMajor> rel;  // #F by 2 (x01, y01)
+  Eigen::VectorXd fit_shrink;  // #F: 1 / (1 + |a|²)
   Eigen::VectorXd rest_length;
   // Step 2b (eq. 3.26): H' f = L_fᵀ e − D c, real, x and y as two right-hand sides.
   std::shared_ptr<Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>> step2;
   Eigen::SparseMatrix<double> step2_d;  // D: #free by #C
 };
+
+// The fit of eq. 3.21: the v0, v1 (4 values) whose triangle, completed by the rest relative
+// coordinates (x, y), is nearest the step-1 triangle v = (v0, v1, v2) (6 values).
+// With M = [I₄; aᵀ; bᵀ], a = (1−x, y, x, −y), b = (−y, 1−x, y, x): a ⊥ b and |a| = |b|, so
+// F = MᵀM = I + aaᵀ + bbᵀ and F⁻¹ = I − (aaᵀ + bbᵀ)/(1 + |a|²). Precomputing F⁻¹ is then one
+// scalar per triangle (shrink = 1/(1 + |a|²)) instead of a 4 by 6 matrix: the per-frame pass
+// reads 24 bytes per triangle rather than 192, and the solve is bound by memory.
+inline Eigen::Vector4d arap_fit_triangle(double x, double y, double shrink, const Eigen::Matrix<double, 6, 1>& v) {
+  const Eigen::Vector4d a(1 - x, y, x, -y), b(-y, 1 - x, y, x);
+  const Eigen::Vector4d u = v.head<4>() + a * v(4) + b * v(5);  // Mᵀ v
+  return u - shrink * (a * a.dot(u) + b * b.dot(u));
+}
 
 // Inputs:
 //   V            #V by 2 rest positions
