@@ -17,6 +17,10 @@ add_library(livecanvas_core STATIC
   src/thin_plate_spline.cpp
   src/feature_warp.cpp
   src/deformer.cpp
+  src/particles.cpp
+  src/weighted_voronoi_stipples.cpp
+  src/draw_dots.cpp
+  src/draw_lines.cpp
 )
 target_include_directories(livecanvas_core PUBLIC include PRIVATE src)
 target_link_libraries(livecanvas_core PUBLIC Eigen3::Eigen PRIVATE CGAL::CGAL)

@@ -109,7 +109,7 @@ def bind_peer(peer):
     read_evaluated(peer)
 
 
-def frame_times(move, finish, frames=15):
+def frame_times(move, finish, frames=41):
     times = []
     for i in range(frames):
         start = time.perf_counter()
@@ -162,7 +162,7 @@ def deform_benchmarks(lc):
         moved = read_evaluated(ours).reshape(-1, 3)
         assert moved[:, 0].max() > 10.5, "our mesh did not follow the handle"
         note = (f"{count} vertices, one handle of two moved along the bar; peer: Laplacian Deform modifier "
-                f"(Hook-driven anchors, default iterations) on the same mesh and anchors; median of 15 frames, "
+                f"(Hook-driven anchors, default iterations) on the same mesh and anchors; median of 41 frames, "
                 f"both counting until the evaluated mesh holds the positions")
         label = {"10k": "arap_frame_10k", "40k": "arap_frame_40k", "tps10k": "tps_frame_10k",
                  "feature10k": "feature_frame_10k"}[name]

@@ -5,6 +5,9 @@ add_executable(livecanvas_tests
   test_trace_alpha_contours.cpp
   test_composite_faces.cpp
   test_deformers.cpp
+  test_particles.cpp
+  test_weighted_voronoi_stipples.cpp
+  test_draw_dots_lines.cpp
 )
 target_link_libraries(livecanvas_tests PRIVATE livecanvas_core GTest::gtest_main)
 include(GoogleTest)
