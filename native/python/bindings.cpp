@@ -9,6 +9,7 @@
 #include "livecanvas/deformer.h"
 #include "livecanvas/mesh_region.h"
 #include "livecanvas/oriented_region.h"
+#include "livecanvas/particles.h"
 #include "livecanvas/region_boolean.h"
 #include "livecanvas/trace_alpha_contours.h"
 #include "livecanvas/validate_region.h"
@@ -140,10 +141,87 @@ void bind_deformer(py::module_& m) {
       .def_property_readonly("feature_lines", [](const DeformerData& d) { return d.feature_pairs; });
 }
 
+
+// Particles cross the boundary as a dict of arrays, so Python can cache, slice and pickle them.
+py::dict particles_to_dict(Particles p) {
+  py::dict d;
+  d["triangle"] = py::cast(Eigen::VectorXi(std::move(p.triangle)));
+  d["barycentric"] = py::cast(std::move(p.barycentric));
+  d["random"] = py::cast(std::move(p.random));
+  return d;
+}
+
+Particles particles_from_dict(const py::dict& d) {
+  for (const char* key : {"triangle", "barycentric", "random"})
+    if (!d.contains(key)) throw std::invalid_argument(std::string("particles need a '") + key + "' array");
+  Particles p;
+  p.triangle = d["triangle"].cast<Eigen::VectorXi>();
+  p.barycentric = d["barycentric"].cast<Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>>();
+  p.random = d["random"].cast<Eigen::Matrix<float, Eigen::Dynamic, kAttributeCount, Eigen::RowMajor>>();
+  if (p.barycentric.rows() != p.triangle.size() || p.random.rows() != p.triangle.size())
+    throw std::invalid_argument("particles: triangle, barycentric and random must have the same length");
+  return p;
+}
+
+void bind_particles(py::module_& m) {
+  m.def("particles", [](const std::string& kind, const Points& vertices, const Tris& triangles, std::int64_t count,
+                        std::uint64_t seed) {
+          Particles p;
+          {
+            py::gil_scoped_release release;
+            if (kind == "UNIFORM") p = uniform_particles(vertices, triangles, count, seed);
+            else if (kind == "BLUE_NOISE") p = blue_noise_particles(vertices, triangles, count, seed);
+            else throw std::invalid_argument("particle distribution must be UNIFORM or BLUE_NOISE, not '" + kind + "'");
+          }
+          return particles_to_dict(std::move(p));
+        },
+        py::arg("kind"), py::arg("vertices"), py::arg("triangles"), py::arg("count"), py::arg("seed"),
+        "Particles on a rest mesh: {'triangle': (P,) int32, 'barycentric': (P, 3), 'random': (P, 5) float32}.");
+  m.def("select_by_tone", [](const py::dict& particles, const Eigen::VectorXf& darkness, double coverage) {
+          const Particles p = particles_from_dict(particles);
+          Particles kept;
+          {
+            py::gil_scoped_release release;
+            kept = select_by_tone(p, darkness, coverage);
+          }
+          return particles_to_dict(std::move(kept));
+        },
+        py::arg("particles"), py::arg("darkness"), py::arg("coverage"),
+        "The particles kept so that dot coverage follows darkness (0..1), overlap accounted for.");
+  m.def("locate_particles", [](const Points& layout, const Tris& triangles, const Points& points, std::uint64_t seed) {
+          Particles p;
+          {
+            py::gil_scoped_release release;
+            p = locate_particles(layout, triangles, points, seed);
+          }
+          return particles_to_dict(std::move(p));
+        },
+        py::arg("layout"), py::arg("triangles"), py::arg("points"), py::arg("seed"),
+        "Particles at points of a 2D layout of the mesh (per-vertex UVs, say); points outside are dropped.");
+  m.def("map_particles", [](const Points& vertices, const Tris& triangles, const py::dict& particles) {
+          const Particles p = particles_from_dict(particles);
+          Points out;
+          {
+            py::gil_scoped_release release;
+            map_particles(vertices, triangles, p, out);
+          }
+          return out;
+        },
+        py::arg("vertices"), py::arg("triangles"), py::arg("particles"),
+        "(P, 2) positions of the particles on the mesh with these vertex positions.");
+  m.def("triangle_jacobians", [](const Points& rest, const Points& deformed, const Tris& triangles) {
+          py::gil_scoped_release release;
+          return triangle_jacobians(rest, deformed, triangles);
+        },
+        py::arg("rest"), py::arg("deformed"), py::arg("triangles"),
+        "(F, 4) linear part (a00, a01, a10, a11) of each triangle's map rest → deformed.");
+}
+
 }  // namespace
 
 PYBIND11_MODULE(livecanvas_native, m) {
   bind_deformer(m);
+  bind_particles(m);
   m.doc() = "LiveCanvas native library: region meshing, region booleans, tracing, rendering";
   m.attr("__version__") = "0.1.0";
 

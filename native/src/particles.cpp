@@ -1,1 +1,306 @@
-// (being written)
+#include "livecanvas/particles.h"
+
+#include "livecanvas/deterministic_random.h"
+
+#include <Eigen/LU>
+
+#include <algorithm>
+#include <cmath>
+#include <queue>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace livecanvas {
+namespace {
+
+constexpr std::int64_t kMaxParticles = 50'000'000;
+
+void check_mesh(const Vertices2& V, const Triangles3& F, const char* what) {
+  if (!V.allFinite()) throw std::invalid_argument(std::string(what) + ": a vertex is not finite");
+  for (Eigen::Index i = 0; i < F.size(); ++i)
+    if (F.data()[i] < 0 || F.data()[i] >= V.rows())
+      throw std::invalid_argument(std::string(what) + ": a triangle names a vertex out of range");
+}
+
+void check_count(std::int64_t count) {
+  if (count < 0 || count > kMaxParticles)
+    throw std::invalid_argument("particle count must be between 0 and " + std::to_string(kMaxParticles) + ", not " +
+                                std::to_string(count));
+}
+
+double triangle_area(const Vertices2& V, const Triangles3& F, Eigen::Index t) {
+  const Eigen::RowVector2d a = V.row(F(t, 0)), b = V.row(F(t, 1)), c = V.row(F(t, 2));
+  return 0.5 * std::abs((b(0) - a(0)) * (c(1) - a(1)) - (b(1) - a(1)) * (c(0) - a(0)));
+}
+
+void resize(Particles& p, Eigen::Index n) {
+  p.triangle.resize(n);
+  p.barycentric.resize(n, 3);
+  p.random.resize(n, kAttributeCount);
+}
+
+void copy_particle(const Particles& from, Eigen::Index i, Particles& to, Eigen::Index k) {
+  to.triangle(k) = from.triangle(i);
+  to.barycentric.row(k) = from.barycentric.row(i);
+  to.random.row(k) = from.random.row(i);
+}
+
+void fill_attributes(DeterministicRandom& random, Particles& p, Eigen::Index k) {
+  for (int a = 0; a < kAttributeCount; ++a) p.random(k, a) = static_cast<float>(random.uniform());
+}
+
+Eigen::RowVector2d position(const Vertices2& V, const Triangles3& F, const Particles& p, Eigen::Index k) {
+  const int t = p.triangle(k);
+  return p.barycentric(k, 0) * V.row(F(t, 0)) + p.barycentric(k, 1) * V.row(F(t, 1)) + p.barycentric(k, 2) * V.row(F(t, 2));
+}
+
+// Uniform cells over a bounding box, each listing the items whose box touches it.
+struct Grid {
+  double x0 = 0, y0 = 0, cell = 1;
+  int nx = 1, ny = 1;
+  std::vector<int> start, items;
+  int cx(double x) const { return std::clamp(static_cast<int>(std::floor((x - x0) / cell)), 0, nx - 1); }
+  int cy(double y) const { return std::clamp(static_cast<int>(std::floor((y - y0) / cell)), 0, ny - 1); }
+};
+
+// Bins boxes [lo, hi] into a grid of about `cells` cells (a counting sort: items stay in index
+// order within a cell, so every search below visits them deterministically).
+Grid bin_boxes(const Eigen::Matrix<double, Eigen::Dynamic, 4, Eigen::RowMajor>& boxes, double cell, Eigen::RowVector4d bounds) {
+  Grid g;
+  g.x0 = bounds(0);
+  g.y0 = bounds(1);
+  g.cell = cell > 0 ? cell : 1.0;
+  g.nx = std::clamp(static_cast<int>(std::ceil((bounds(2) - bounds(0)) / g.cell)), 1, 1 << 14);
+  g.ny = std::clamp(static_cast<int>(std::ceil((bounds(3) - bounds(1)) / g.cell)), 1, 1 << 14);
+  std::vector<int> count(static_cast<std::size_t>(g.nx) * g.ny + 1, 0);
+  auto each_cell = [&](Eigen::Index i, auto&& fn) {
+    for (int y = g.cy(boxes(i, 1)); y <= g.cy(boxes(i, 3)); ++y)
+      for (int x = g.cx(boxes(i, 0)); x <= g.cx(boxes(i, 2)); ++x) fn(y * g.nx + x);
+  };
+  for (Eigen::Index i = 0; i < boxes.rows(); ++i) each_cell(i, [&](int c) { ++count[c + 1]; });
+  for (std::size_t c = 1; c < count.size(); ++c) count[c] += count[c - 1];
+  g.start = count;
+  g.items.resize(count.back());
+  for (Eigen::Index i = 0; i < boxes.rows(); ++i) each_cell(i, [&](int c) { g.items[count[c]++] = static_cast<int>(i); });
+  return g;
+}
+
+// Stable counting sort by triangle: mapping then reads the mesh in order instead of jumping
+// about it, which is most of its cost. The order of particles means nothing (styles draw them
+// in the order of their own `order` attribute).
+Particles sorted_by_triangle(const Particles& p, int triangles) {
+  std::vector<Eigen::Index> start(static_cast<std::size_t>(triangles) + 1, 0);
+  for (Eigen::Index k = 0; k < p.size(); ++k) ++start[p.triangle(k) + 1];
+  for (std::size_t t = 1; t < start.size(); ++t) start[t] += start[t - 1];
+  Particles out;
+  resize(out, p.size());
+  for (Eigen::Index k = 0; k < p.size(); ++k) copy_particle(p, k, out, start[p.triangle(k)]++);
+  return out;
+}
+
+}  // namespace
+
+Particles uniform_particles(const Vertices2& V, const Triangles3& F, std::int64_t count, std::uint64_t seed) {
+  check_mesh(V, F, "uniform particles");
+  check_count(count);
+  std::vector<double> cumulative(F.rows());
+  double total = 0.0;
+  for (Eigen::Index t = 0; t < F.rows(); ++t) cumulative[t] = total += triangle_area(V, F, t);
+  if (!(total > 0.0)) throw std::invalid_argument("particles: the mesh has no area to place them on");
+  Particles p;
+  resize(p, count);
+  DeterministicRandom random(seed);
+  for (std::int64_t k = 0; k < count; ++k) {
+    // Algorithm 3: a triangle with probability ∝ area (zero-area ones have no interval).
+    const double pick = random.uniform() * total;
+    const auto it = std::upper_bound(cumulative.begin(), cumulative.end(), pick);
+    const int t = static_cast<int>(std::min<std::ptrdiff_t>(it - cumulative.begin(), F.rows() - 1));
+    // Eq. 3.1–3.2: P = (1 − √r1) A + √r1 (1 − r2) B + √r1 r2 C is uniform over the triangle.
+    const double s = std::sqrt(random.uniform()), r2 = random.uniform();
+    p.triangle(k) = t;
+    p.barycentric.row(k) << 1.0 - s, s * (1.0 - r2), s * r2;
+    fill_attributes(random, p, k);
+  }
+  return sorted_by_triangle(p, static_cast<int>(F.rows()));
+}
+
+Particles blue_noise_particles(const Vertices2& V, const Triangles3& F, std::int64_t count, std::uint64_t seed) {
+  check_count(count);
+  if (count > kMaxParticles / 4) throw std::invalid_argument("blue-noise particles: at most " + std::to_string(kMaxParticles / 4));
+  const Particles candidates = uniform_particles(V, F, 4 * count, seed);
+  const Eigen::Index m = candidates.size();
+  if (count == 0) return Particles{};
+  double area = 0.0;
+  for (Eigen::Index t = 0; t < F.rows(); ++t) area += triangle_area(V, F, t);
+  // Yuksel 2015: r_max is the radius of count disks in hexagonal packing over the area;
+  // neighbours within 2 r_max weigh (1 − d / 2r_max)^8, with d clamped below at r_min so that
+  // the weights do not reward clumps that elimination will break anyway.
+  const double r_max = std::sqrt(area / (2.0 * std::sqrt(3.0) * static_cast<double>(count)));
+  const double r_min = r_max * 0.65 * (1.0 - std::pow(static_cast<double>(count) / static_cast<double>(m), 1.5));
+  const double reach = 2.0 * r_max;
+  Vertices2 xy(m, 2);
+  for (Eigen::Index k = 0; k < m; ++k) xy.row(k) = position(V, F, candidates, k);
+  Eigen::Matrix<double, Eigen::Dynamic, 4, Eigen::RowMajor> boxes(m, 4);
+  boxes << xy, xy;
+  const Eigen::RowVector4d bounds(xy.col(0).minCoeff(), xy.col(1).minCoeff(), xy.col(0).maxCoeff(), xy.col(1).maxCoeff());
+  const Grid grid = bin_boxes(boxes, reach, bounds);
+  auto neighbours = [&](Eigen::Index i, auto&& fn) {
+    const int cx = grid.cx(xy(i, 0)), cy = grid.cy(xy(i, 1));
+    for (int y = std::max(0, cy - 1); y <= std::min(grid.ny - 1, cy + 1); ++y)
+      for (int x = std::max(0, cx - 1); x <= std::min(grid.nx - 1, cx + 1); ++x) {
+        const int c = y * grid.nx + x;
+        for (int k = grid.start[c]; k < grid.start[c + 1]; ++k) {
+          const int j = grid.items[k];
+          if (j == i) continue;
+          const double d = (xy.row(i) - xy.row(j)).norm();
+          if (d >= reach) continue;
+          const double w = 1.0 - std::max(d, r_min) / reach, w2 = w * w, w4 = w2 * w2;
+          fn(j, w4 * w4);
+        }
+      }
+  };
+  std::vector<double> weight(m, 0.0);
+  for (Eigen::Index i = 0; i < m; ++i) neighbours(i, [&](int, double w) { weight[i] += w; });
+  // A max-heap with lazy deletion; ties go to the higher index, so the result is one fixed
+  // function of the candidates.
+  std::priority_queue<std::pair<double, int>> heap;
+  for (Eigen::Index i = 0; i < m; ++i) heap.emplace(weight[i], static_cast<int>(i));
+  std::vector<char> alive(m, 1);
+  for (Eigen::Index left = m; left > count;) {
+    const auto [w, i] = heap.top();
+    heap.pop();
+    if (!alive[i] || w != weight[i]) continue;
+    alive[i] = 0;
+    --left;
+    neighbours(i, [&](int j, double wij) {
+      if (!alive[j]) return;
+      weight[j] -= wij;
+      heap.emplace(weight[j], j);
+    });
+  }
+  Particles out;
+  resize(out, count);
+  Eigen::Index k = 0;
+  for (Eigen::Index i = 0; i < m; ++i)
+    if (alive[i]) copy_particle(candidates, i, out, k++);
+  return out;
+}
+
+Particles select_by_tone(const Particles& particles, const Eigen::VectorXf& darkness, double coverage) {
+  if (darkness.size() != particles.size())
+    throw std::invalid_argument("select by tone: need one darkness per particle (" + std::to_string(particles.size()) +
+                                "), got " + std::to_string(darkness.size()));
+  if (!(coverage > 0.0 && coverage < 1.0)) throw std::invalid_argument("select by tone: coverage must be in (0, 1)");
+  if (!darkness.allFinite()) throw std::invalid_argument("select by tone: a darkness value is not finite");
+  const double full = std::log1p(-coverage);
+  Particles out;
+  resize(out, particles.size());
+  Eigen::Index k = 0;
+  for (Eigen::Index i = 0; i < particles.size(); ++i) {
+    const double t = std::clamp(static_cast<double>(darkness(i)), 0.0, 1.0);
+    const double keep = std::log1p(-coverage * t) / full;
+    if (particles.random(i, kKeep) < keep) copy_particle(particles, i, out, k++);
+  }
+  out.triangle.conservativeResize(k);
+  out.barycentric.conservativeResize(k, 3);
+  out.random.conservativeResize(k, kAttributeCount);
+  return out;
+}
+
+Particles locate_particles(const Vertices2& layout, const Triangles3& F, const Vertices2& points, std::uint64_t seed) {
+  check_mesh(layout, F, "locate particles");
+  if (!points.allFinite()) throw std::invalid_argument("locate particles: a point is not finite");
+  if (points.rows() > kMaxParticles) throw std::invalid_argument("locate particles: too many points");
+  Particles out;
+  if (F.rows() == 0 || points.rows() == 0) return out;
+  Eigen::Matrix<double, Eigen::Dynamic, 4, Eigen::RowMajor> boxes(F.rows(), 4);
+  double mean_side = 0.0;
+  for (Eigen::Index t = 0; t < F.rows(); ++t) {
+    const Eigen::RowVector2d a = layout.row(F(t, 0)), b = layout.row(F(t, 1)), c = layout.row(F(t, 2));
+    boxes.row(t) << a.cwiseMin(b).cwiseMin(c), a.cwiseMax(b).cwiseMax(c);
+    mean_side += (boxes(t, 2) - boxes(t, 0)) + (boxes(t, 3) - boxes(t, 1));
+  }
+  mean_side /= 2.0 * static_cast<double>(F.rows());
+  const Eigen::RowVector4d bounds(boxes.col(0).minCoeff(), boxes.col(1).minCoeff(), boxes.col(2).maxCoeff(),
+                                  boxes.col(3).maxCoeff());
+  const Grid grid = bin_boxes(boxes, std::max(mean_side, 1e-12), bounds);
+  resize(out, points.rows());
+  DeterministicRandom random(seed);
+  Eigen::Index k = 0;
+  for (Eigen::Index i = 0; i < points.rows(); ++i) {
+    const double px = points(i, 0), py = points(i, 1);
+    if (px < bounds(0) || px > bounds(2) || py < bounds(1) || py > bounds(3)) continue;
+    const int c = grid.cy(py) * grid.nx + grid.cx(px);
+    for (int e = grid.start[c]; e < grid.start[c + 1]; ++e) {
+      const int t = grid.items[e];
+      const Eigen::RowVector2d a = layout.row(F(t, 0)), b = layout.row(F(t, 1)), d = layout.row(F(t, 2));
+      const double det = (b(0) - a(0)) * (d(1) - a(1)) - (b(1) - a(1)) * (d(0) - a(0));
+      if (det == 0.0) continue;
+      const double u = ((px - a(0)) * (d(1) - a(1)) - (py - a(1)) * (d(0) - a(0))) / det;
+      const double v = ((b(0) - a(0)) * (py - a(1)) - (b(1) - a(1)) * (px - a(0))) / det;
+      const double tol = -1e-12;  // a point on a shared edge belongs to the first triangle found
+      if (u < tol || v < tol || u + v > 1.0 - tol) continue;
+      out.triangle(k) = t;
+      out.barycentric.row(k) << 1.0 - u - v, u, v;
+      fill_attributes(random, out, k);
+      ++k;
+      break;
+    }
+  }
+  out.triangle.conservativeResize(k);
+  out.barycentric.conservativeResize(k, 3);
+  out.random.conservativeResize(k, kAttributeCount);
+  return sorted_by_triangle(out, static_cast<int>(F.rows()));
+}
+
+void map_particles(const Vertices2& V, const Triangles3& F, const Particles& particles, Vertices2& positions) {
+  const Eigen::Index n = particles.size();
+  if (particles.barycentric.rows() != n) throw std::invalid_argument("map particles: barycentric rows do not match");
+  for (Eigen::Index k = 0; k < n; ++k)
+    if (particles.triangle(k) < 0 || particles.triangle(k) >= F.rows())
+      throw std::invalid_argument("map particles: particle " + std::to_string(k) + " names triangle " +
+                                  std::to_string(particles.triangle(k)) + " of a mesh with " + std::to_string(F.rows()));
+  for (Eigen::Index i = 0; i < F.size(); ++i)
+    if (F.data()[i] < 0 || F.data()[i] >= V.rows()) throw std::invalid_argument("map particles: a triangle names a vertex out of range");
+  positions.resize(n, 2);
+  const int* tri = particles.triangle.data();
+  const double* bary = particles.barycentric.data();
+  const int* f = F.data();
+  const double* v = V.data();
+  double* out = positions.data();
+  // One pass, three gathers per particle: the cost of reading the particles.
+  for (Eigen::Index k = 0; k < n; ++k) {
+    const int* c = f + 3 * tri[k];
+    const double* w = bary + 3 * k;
+    const double *a = v + 2 * c[0], *b = v + 2 * c[1], *d = v + 2 * c[2];
+    out[2 * k] = w[0] * a[0] + w[1] * b[0] + w[2] * d[0];
+    out[2 * k + 1] = w[0] * a[1] + w[1] * b[1] + w[2] * d[1];
+  }
+}
+
+Eigen::Matrix<double, Eigen::Dynamic, 4, Eigen::RowMajor> triangle_jacobians(const Vertices2& rest, const Vertices2& deformed,
+                                                                             const Triangles3& F) {
+  if (rest.rows() != deformed.rows()) throw std::invalid_argument("triangle jacobians: rest and deformed vertex counts differ");
+  check_mesh(rest, F, "triangle jacobians");
+  if (!deformed.allFinite()) throw std::invalid_argument("triangle jacobians: a deformed vertex is not finite");
+  Eigen::Matrix<double, Eigen::Dynamic, 4, Eigen::RowMajor> J(F.rows(), 4);
+  for (Eigen::Index t = 0; t < F.rows(); ++t) {
+    Eigen::Matrix2d R, D;
+    R.col(0) = (rest.row(F(t, 1)) - rest.row(F(t, 0))).transpose();
+    R.col(1) = (rest.row(F(t, 2)) - rest.row(F(t, 0))).transpose();
+    D.col(0) = (deformed.row(F(t, 1)) - deformed.row(F(t, 0))).transpose();
+    D.col(1) = (deformed.row(F(t, 2)) - deformed.row(F(t, 0))).transpose();
+    const double det = R.determinant();
+    const double scale = R.cwiseAbs().maxCoeff();
+    if (std::abs(det) <= 1e-14 * scale * scale) {
+      J.row(t) << 1, 0, 0, 1;
+      continue;
+    }
+    const Eigen::Matrix2d A = D * R.inverse();
+    J.row(t) << A(0, 0), A(0, 1), A(1, 0), A(1, 1);
+  }
+  return J;
+}
+
+}  // namespace livecanvas

@@ -1,1 +1,90 @@
-// (being written)
+#pragma once
+// Weighted Voronoi stippling, Secord 2002: Lloyd relaxation of stipples on a density image
+// (density = darkness), each stipple moved to the density-weighted centroid of its Voronoi
+// cell restricted to the image rectangle.
+//
+// The measure. The density is piecewise constant per pixel, and it is integrated along each
+// pixel row's centre line y = j + 0.5, exactly in x (partial pixels at the ends of a cell's
+// span included exactly). This is Secord's row-by-row integration made exact: every mass,
+// centroid and energy below is the exact value for one well-defined measure (up to rounding),
+// so Lloyd relaxation provably never increases the energy
+//   E = ∫ density · |x − nearest stipple|²
+// and the energy vector is a usable convergence signal.
+//
+// Coordinates are pixels: x right, y up, pixel (i, j) covers [i, i+1] × [j, j+1], row 0 at
+// the bottom. Deterministic: the same inputs give the same bits (single-threaded, fixed
+// summation order, DeterministicRandom for every random choice).
+#include <Eigen/Core>
+#include <cstdint>
+#include <vector>
+
+namespace livecanvas {
+
+// #N by 2 stipple positions in pixel coordinates.
+using StipplePoints = Eigen::Matrix<double, Eigen::Dynamic, 2, Eigen::RowMajor>;
+
+struct StippleSettings {
+  // Lloyd iterations to run at most (0 only evaluates the start points).
+  int iterations = 30;
+  // Seed of the initial sampling and of the tiny deterministic nudges that separate
+  // coincident stipples.
+  std::uint64_t seed = 1;
+  // Stop early once no stipple moved more than this in one iteration (pixels); 0 runs all
+  // iterations.
+  double stop_when_moved_below = 0.0;
+};
+
+struct StippleResult {
+  // #N by 2 final stipples, in the order of the start points (for weighted_voronoi_stipples:
+  // the order they were sampled in, bottom row first).
+  StipplePoints points;
+  // #N density integral of each final cell, for dot size by tone; sums to the density
+  // integral of the whole image.
+  Eigen::VectorXd mass;
+  // Lloyd energy at the start of each iteration and after the last one: size
+  // iterations_run + 1, non-increasing.
+  std::vector<double> energy;
+  int iterations_run = 0;
+};
+
+// The weighted Voronoi diagram of given stipples, one Lloyd iteration's worth of work.
+struct StippleCells {
+  // #N by 2 the stipples the cells belong to: the input, except that stipples closer than
+  // 1e-6 px to an earlier one are first nudged apart by about 1e-3 px (this never raises the
+  // energy: the earlier stipple still covers everything the nudged one did).
+  StipplePoints points;
+  // #N by 2 density-weighted centroid of each cell; a cell with zero mass keeps its stipple.
+  StipplePoints centroids;
+  // #N density integral of each cell.
+  Eigen::VectorXd mass;
+  // Lloyd energy of the stipples: Σ over cells of ∫ density · |x − stipple|².
+  double energy = 0.0;
+};
+
+// Samples count stipples from the density (more where it is darker) and relaxes them.
+// Inputs:
+//   density  #H by #W row-major darkness, row 0 at the bottom; finite, >= 0, not all zero;
+//            #H · #W at most 1 << 28
+//   width    #W >= 1
+//   height   #H >= 1
+//   count    number of stipples, 1 to 10'000'000
+//   s        settings
+// Throws std::invalid_argument for bad input.
+StippleResult weighted_voronoi_stipples(const float* density, int width, int height, int count,
+                                        const StippleSettings& s = {});
+
+// Relaxes the given stipples (e.g. a caller's own particles) on the density.
+// Inputs:
+//   density, width, height  as above
+//   start    #N by 2 finite start positions (any; a stipple whose cell misses every dark pixel
+//            stays put), 1 <= #N <= 10'000'000; coincident positions are separated
+//   s        settings (seed drives the separating nudges only)
+StippleResult relax_weighted_voronoi(const float* density, int width, int height, const StipplePoints& start,
+                                     const StippleSettings& s = {});
+
+// The cells of the given stipples on the density (inputs as relax_weighted_voronoi).
+// seed drives the separating nudges.
+StippleCells weighted_voronoi_cells(const float* density, int width, int height, const StipplePoints& points,
+                                    std::uint64_t seed = 1);
+
+}  // namespace livecanvas
