@@ -1,1 +1,395 @@
-// (being written)
+#include "livecanvas/weighted_voronoi_stipples.h"
+
+#include "livecanvas/deterministic_random.h"
+
+#include <CGAL/Delaunay_triangulation_2.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Triangulation_face_base_with_info_2.h>
+#include <CGAL/Triangulation_vertex_base_with_info_2.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+namespace livecanvas {
+namespace {
+
+// Exact predicates keep the triangulation valid whatever the configuration; constructions
+// (circumcentres) may round, which only moves span ends by ~1e-13 px.
+using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+using Vb = CGAL::Triangulation_vertex_base_with_info_2<int, K>;  // stipple index, -1 for guards
+using Fb = CGAL::Triangulation_face_base_with_info_2<int, K>;    // index of its circumcentre
+using Tds = CGAL::Triangulation_data_structure_2<Vb, Fb>;
+using Dt = CGAL::Delaunay_triangulation_2<K, Tds>;
+
+constexpr long long kMaxPixels = 1LL << 28;
+constexpr long long kMaxStipples = 10'000'000;
+constexpr int kMaxIterations = 1'000'000;
+// Start positions beyond this are surely a unit mistake; far-off sites would also cost the
+// circumcentres their precision.
+constexpr double kMaxCoordinate = 1e8;
+// Sites closer than this are separated before triangulating: the Voronoi vertices of a
+// near-coincident pair are constructed from nearly cancelling differences.
+constexpr double kMinSeparation = 1e-6;
+// The first separating nudge; it doubles on every retry, so that even millions of coincident
+// stipples are spread out in a few rounds.
+constexpr double kFirstNudge = 1e-3;
+constexpr int kMaxNudgeRounds = 40;
+
+struct Image {
+  const float* density;
+  int width, height;
+  double total;  // density integral, summed in row-major order
+};
+
+Image checked_image(const float* density, int width, int height) {
+  if (width < 1 || height < 1) {
+    throw std::invalid_argument("weighted Voronoi stipples: the density image must be at least 1 by 1 pixel, got " +
+                                std::to_string(width) + " by " + std::to_string(height));
+  }
+  if (static_cast<long long>(width) * height > kMaxPixels) {
+    throw std::invalid_argument("weighted Voronoi stipples: the density image has more than 2^28 pixels");
+  }
+  if (density == nullptr) throw std::invalid_argument("weighted Voronoi stipples: the density pointer is null");
+  double total = 0.0;
+  for (int j = 0; j < height; ++j) {
+    const float* row = density + static_cast<std::size_t>(j) * width;
+    for (int i = 0; i < width; ++i) {
+      const float v = row[i];
+      // !(v >= 0) also catches NaN.
+      if (!(v >= 0.0f) || !std::isfinite(v)) {
+        std::ostringstream msg;
+        msg << "weighted Voronoi stipples: density must be finite and >= 0, pixel (" << i << ", " << j << ") is " << v;
+        throw std::invalid_argument(msg.str());
+      }
+      total += v;
+    }
+  }
+  if (!(total > 0.0)) throw std::invalid_argument("weighted Voronoi stipples: density is zero everywhere");
+  return {density, width, height, total};
+}
+
+void check_settings(const StippleSettings& s) {
+  if (s.iterations < 0 || s.iterations > kMaxIterations) {
+    throw std::invalid_argument("weighted Voronoi stipples: iterations must be in [0, 1000000], got " +
+                                std::to_string(s.iterations));
+  }
+  if (!(s.stop_when_moved_below >= 0.0) || !std::isfinite(s.stop_when_moved_below)) {
+    throw std::invalid_argument("weighted Voronoi stipples: stop_when_moved_below must be finite and >= 0");
+  }
+}
+
+void check_points(const StipplePoints& p) {
+  if (p.rows() < 1) throw std::invalid_argument("weighted Voronoi stipples: no start points");
+  if (p.rows() > kMaxStipples) {
+    throw std::invalid_argument("weighted Voronoi stipples: more than 10000000 stipples");
+  }
+  for (Eigen::Index i = 0; i < p.rows(); ++i) {
+    for (int c = 0; c < 2; ++c) {
+      if (!std::isfinite(p(i, c)) || std::abs(p(i, c)) > kMaxCoordinate) {
+        throw std::invalid_argument("weighted Voronoi stipples: start point " + std::to_string(i) +
+                                    " is not finite or further than 1e8 px from the origin");
+      }
+    }
+  }
+}
+
+// Draws count stipples with probability proportional to the density, each uniform in its
+// pixel: the distribution rejection sampling gives, but in bounded time (rejection needs
+// max/mean tries per stipple, unbounded for a single dark pixel in a white image) and with no
+// per-pixel memory. Sorted uniform targets in [0, total) are matched to the pixels in one sweep
+// of the cumulative density.
+StipplePoints sample_density(const Image& im, int count, DeterministicRandom& rng) {
+  std::vector<double> targets(static_cast<std::size_t>(count));
+  for (double& t : targets) t = rng.uniform() * im.total;
+  std::sort(targets.begin(), targets.end());
+  StipplePoints p(count, 2);
+  std::size_t next = 0;
+  double cumulative = 0.0;
+  int last_i = 0, last_j = 0;  // the last dark pixel, for targets that rounding left over
+  for (int j = 0; j < im.height && next < targets.size(); ++j) {
+    const float* row = im.density + static_cast<std::size_t>(j) * im.width;
+    for (int i = 0; i < im.width && next < targets.size(); ++i) {
+      if (row[i] <= 0.0f) continue;
+      cumulative += row[i];
+      last_i = i;
+      last_j = j;
+      for (; next < targets.size() && targets[next] < cumulative; ++next) {
+        p(static_cast<Eigen::Index>(next), 0) = i + rng.uniform();
+        p(static_cast<Eigen::Index>(next), 1) = j + rng.uniform();
+      }
+    }
+  }
+  for (; next < targets.size(); ++next) {
+    p(static_cast<Eigen::Index>(next), 0) = last_i + rng.uniform();
+    p(static_cast<Eigen::Index>(next), 1) = last_j + rng.uniform();
+  }
+  return p;
+}
+
+// Reused across iterations so that a relaxation allocates its buffers once.
+class CellBuilder {
+ public:
+  // Computes the cells of pts (nudging near-coincident ones apart, in place) into out.
+  void build(const Image& im, StipplePoints& pts, DeterministicRandom& rng, StippleCells& out) {
+    triangulate(im, pts, rng);
+    circumcentres();
+    const Eigen::Index n = pts.rows();
+    out.centroids.resize(n, 2);
+    out.mass.resize(n);
+    cell_energy_.resize(static_cast<std::size_t>(n));
+    for (Eigen::Index s = 0; s < n; ++s) integrate_cell(im, pts, s, out);
+    // The total in index order, so that the bits do not depend on how the cells were visited.
+    double e = 0.0;
+    for (double v : cell_energy_) e += v;
+    out.energy = e;
+    out.points = pts;
+  }
+
+ private:
+  void triangulate(const Image& im, StipplePoints& pts, DeterministicRandom& rng) {
+    const Eigen::Index n = pts.rows();
+    vertex_of_.assign(static_cast<std::size_t>(n), Dt::Vertex_handle());
+    std::vector<char> nudge(static_cast<std::size_t>(n));
+    double step = kFirstNudge;
+    for (int round = 0;; ++round, step *= 2.0) {
+      // Four guard sites far enough out that every point of the bounding box is nearer to
+      // some stipple than to any guard (guards at c ± 4s, box half-size s): every stipple's
+      // cell is bounded, and no image pixel is lost to a guard.
+      double x0 = 0.0, y0 = 0.0, x1 = im.width, y1 = im.height;
+      for (Eigen::Index i = 0; i < n; ++i) {
+        x0 = std::min(x0, pts(i, 0));
+        x1 = std::max(x1, pts(i, 0));
+        y0 = std::min(y0, pts(i, 1));
+        y1 = std::max(y1, pts(i, 1));
+      }
+      const double cx = 0.5 * (x0 + x1), cy = 0.5 * (y0 + y1);
+      const double g = 4.0 * 0.5 * std::max(x1 - x0, y1 - y0);
+      input_.clear();
+      input_.reserve(static_cast<std::size_t>(n) + 4);
+      for (Eigen::Index i = 0; i < n; ++i) input_.emplace_back(K::Point_2(pts(i, 0), pts(i, 1)), static_cast<int>(i));
+      input_.emplace_back(K::Point_2(cx - g, cy - g), -1);
+      input_.emplace_back(K::Point_2(cx + g, cy - g), -1);
+      input_.emplace_back(K::Point_2(cx + g, cy + g), -1);
+      input_.emplace_back(K::Point_2(cx - g, cy + g), -1);
+      dt_.clear();
+      // The range insertion sorts the sites along a Hilbert curve first: fast point location.
+      dt_.insert(input_.begin(), input_.end());
+
+      std::fill(vertex_of_.begin(), vertex_of_.end(), Dt::Vertex_handle());
+      for (auto v = dt_.finite_vertices_begin(); v != dt_.finite_vertices_end(); ++v) {
+        if (v->info() >= 0) vertex_of_[static_cast<std::size_t>(v->info())] = v;
+      }
+      // An exactly coincident stipple was merged into another vertex: it has none of its own.
+      bool any = false;
+      std::fill(nudge.begin(), nudge.end(), 0);
+      for (std::size_t i = 0; i < nudge.size(); ++i) {
+        if (vertex_of_[i] == Dt::Vertex_handle()) nudge[i] = any = true;
+      }
+      // The nearest neighbour of every site is a Delaunay neighbour, so the edges find every
+      // near-coincident pair.
+      for (auto e = dt_.finite_edges_begin(); e != dt_.finite_edges_end(); ++e) {
+        const auto a = e->first->vertex(Dt::cw(e->second)), b = e->first->vertex(Dt::ccw(e->second));
+        if (a->info() < 0 || b->info() < 0) continue;
+        if (CGAL::squared_distance(a->point(), b->point()) < kMinSeparation * kMinSeparation) {
+          nudge[static_cast<std::size_t>(std::max(a->info(), b->info()))] = any = true;
+        }
+      }
+      if (!any) return;
+      if (round == kMaxNudgeRounds) {
+        throw std::runtime_error("weighted Voronoi stipples: could not separate coincident stipples");
+      }
+      // A random direction per nudged stipple, in index order: deterministic from the seed.
+      for (std::size_t i = 0; i < nudge.size(); ++i) {
+        if (!nudge[i]) continue;
+        const double angle = 2.0 * M_PI * rng.uniform();
+        const double r = step * (0.5 + 0.5 * rng.uniform());
+        pts(static_cast<Eigen::Index>(i), 0) += r * std::cos(angle);
+        pts(static_cast<Eigen::Index>(i), 1) += r * std::sin(angle);
+      }
+    }
+  }
+
+  // One circumcentre per face, stored once: the two cells sharing a Voronoi edge then read
+  // the same two endpoints, cut every row at the same bits, and their spans tile the row.
+  void circumcentres() {
+    ccx_.clear();
+    ccy_.clear();
+    const auto circumcenter = dt_.geom_traits().construct_circumcenter_2_object();
+    for (auto f = dt_.finite_faces_begin(); f != dt_.finite_faces_end(); ++f) {
+      f->info() = static_cast<int>(ccx_.size());
+      const K::Point_2 c = circumcenter(f->vertex(0)->point(), f->vertex(1)->point(), f->vertex(2)->point());
+      ccx_.push_back(c.x());
+      ccy_.push_back(c.y());
+    }
+  }
+
+  void integrate_cell(const Image& im, const StipplePoints& pts, Eigen::Index s, StippleCells& out) {
+    const double px = pts(s, 0), py = pts(s, 1);
+    out.centroids(s, 0) = px;
+    out.centroids(s, 1) = py;
+    out.mass(s) = 0.0;
+    cell_energy_[static_cast<std::size_t>(s)] = 0.0;
+
+    // The cell polygon: circumcentres of the incident faces, counter-clockwise.
+    poly_.clear();
+    const Dt::Vertex_handle v = vertex_of_[static_cast<std::size_t>(s)];
+    auto f = dt_.incident_faces(v), done = f;
+    double ymin = std::numeric_limits<double>::infinity(), ymax = -ymin;
+    do {
+      // Guards enclose every stipple, so this cannot happen; a cell left empty is safe.
+      if (dt_.is_infinite(f)) return;
+      const int c = f->info();
+      poly_.push_back(c);
+      ymin = std::min(ymin, ccy_[static_cast<std::size_t>(c)]);
+      ymax = std::max(ymax, ccy_[static_cast<std::size_t>(c)]);
+    } while (++f != done);
+    if (!std::isfinite(ymin) || !std::isfinite(ymax)) return;  // overflowed construction: leave empty
+
+    // Rows whose centre line y = j + 0.5 the cell meets, by the half-open rule below.
+    const double lo = std::clamp(std::ceil(ymin - 0.5), 0.0, static_cast<double>(im.height));
+    const double hi = std::clamp(std::ceil(ymax - 0.5), 0.0, static_cast<double>(im.height));
+    const int j0 = static_cast<int>(lo), j1 = static_cast<int>(hi);
+    const std::size_t m = poly_.size();
+    const double width = im.width;
+    double mass = 0.0, mx = 0.0, my = 0.0, energy = 0.0;  // moments about the stipple
+    for (int j = j0; j < j1; ++j) {
+      const double yc = j + 0.5;
+      double xl = std::numeric_limits<double>::infinity(), xr = -xl;
+      for (std::size_t t = 0; t < m; ++t) {
+        std::size_t a = static_cast<std::size_t>(poly_[t]), b = static_cast<std::size_t>(poly_[(t + 1) % m]);
+        // Half-open in y, so that a row through a Voronoi vertex is cut once per cell side.
+        if ((ccy_[a] <= yc) == (ccy_[b] <= yc)) continue;
+        if (ccy_[a] > ccy_[b]) std::swap(a, b);  // the same operands in both cells of the edge
+        const double x = ccx_[a] + (yc - ccy_[a]) * (ccx_[b] - ccx_[a]) / (ccy_[b] - ccy_[a]);
+        xl = std::min(xl, x);
+        xr = std::max(xr, x);
+      }
+      // The cell is convex and the rectangle too: clipping the span is clipping the cell.
+      xl = std::max(xl, 0.0);
+      xr = std::min(xr, width);
+      if (!(xl < xr)) continue;
+      double m0 = 0.0, m1 = 0.0, m2 = 0.0;
+      integrate_span(im.density + static_cast<std::size_t>(j) * im.width, im.width, xl, xr, px, m0, m1, m2);
+      const double dy = yc - py;
+      mass += m0;
+      mx += m1;
+      my += dy * m0;
+      energy += m2 + dy * dy * m0;
+    }
+    out.mass(s) = mass;
+    cell_energy_[static_cast<std::size_t>(s)] = energy;
+    if (mass > 0.0) {
+      out.centroids(s, 0) = px + mx / mass;
+      out.centroids(s, 1) = py + my / mass;
+    }
+  }
+
+  // ∫ρ, ∫ρu and ∫ρu² over x in [xl, xr] of one row, u = x − px, exactly for the piecewise
+  // constant ρ. Why per pixel and not Secord's prefix sums: the energy is a small difference
+  // of large prefix moments (x² ~ 1e6 against cell radii² ~ 10), and the cancellation would
+  // swamp the last iterations' energy decrease; moments about the stipple lose nothing, and
+  // need no per-pixel tables (a 2^28-pixel image would need 6 GB of them).
+  static void integrate_span(const float* row, int width, double xl, double xr, double px, double& m0, double& m1,
+                             double& m2) {
+    const int k0 = std::min(static_cast<int>(xl), width - 1);  // xl >= 0: truncation is floor
+    const int k1 = std::max(std::min(static_cast<int>(std::ceil(xr)) - 1, width - 1), k0);
+    auto piece = [&](double rho, double a, double b) {
+      // ∫_a^b u du = (b − a)(a + b)/2 and ∫_a^b u² du = (b − a)(a² + ab + b²)/3, in forms that
+      // do not cancel.
+      const double w = rho * (b - a);
+      m0 += w;
+      m1 += w * 0.5 * (a + b);
+      m2 += w * (a * a + a * b + b * b) * (1.0 / 3.0);
+    };
+    if (k0 == k1) {
+      piece(row[k0], xl - px, xr - px);
+      return;
+    }
+    piece(row[k0], xl - px, (k0 + 1) - px);
+    double s0 = 0.0, s1 = 0.0, s2 = 0.0;
+    for (int k = k0 + 1; k < k1; ++k) {
+      // A whole pixel [u, u + 1]: ∫u = u + 1/2, ∫u² = u² + u + 1/3.
+      const double rho = row[k], u = k - px;
+      s0 += rho;
+      s1 += rho * (u + 0.5);
+      s2 += rho * (u * (u + 1.0) + 1.0 / 3.0);
+    }
+    m0 += s0;
+    m1 += s1;
+    m2 += s2;
+    piece(row[k1], k1 - px, xr - px);
+  }
+
+  Dt dt_;
+  std::vector<std::pair<K::Point_2, int>> input_;
+  std::vector<Dt::Vertex_handle> vertex_of_;
+  std::vector<double> ccx_, ccy_;
+  std::vector<int> poly_;
+  std::vector<double> cell_energy_;
+};
+
+// Seeds the nudge stream apart from the sampling stream, so that the two never repeat.
+DeterministicRandom nudge_random(std::uint64_t seed) { return DeterministicRandom(seed ^ 0x9e3779b97f4a7c15ULL); }
+
+StippleResult relax(const Image& im, StipplePoints pts, const StippleSettings& s) {
+  DeterministicRandom rng = nudge_random(s.seed);
+  CellBuilder builder;
+  StippleCells cells;
+  StippleResult r;
+  r.energy.reserve(static_cast<std::size_t>(s.iterations) + 1);
+  for (int it = 0; it < s.iterations; ++it) {
+    builder.build(im, pts, rng, cells);
+    r.energy.push_back(cells.energy);
+    const double moved2 = (cells.centroids - pts).rowwise().squaredNorm().maxCoeff();
+    pts = cells.centroids;
+    ++r.iterations_run;
+    if (s.stop_when_moved_below > 0.0 && std::sqrt(moved2) < s.stop_when_moved_below) break;
+  }
+  // One more diagram: the energy after the last move and the mass of the final cells.
+  builder.build(im, pts, rng, cells);
+  r.energy.push_back(cells.energy);
+  r.points = std::move(cells.points);
+  r.mass = std::move(cells.mass);
+  return r;
+}
+
+}  // namespace
+
+StippleResult weighted_voronoi_stipples(const float* density, int width, int height, int count,
+                                        const StippleSettings& s) {
+  const Image im = checked_image(density, width, height);
+  check_settings(s);
+  if (count < 1 || count > kMaxStipples) {
+    throw std::invalid_argument("weighted Voronoi stipples: count must be in [1, 10000000], got " +
+                                std::to_string(count));
+  }
+  DeterministicRandom rng(s.seed);
+  return relax(im, sample_density(im, count, rng), s);
+}
+
+StippleResult relax_weighted_voronoi(const float* density, int width, int height, const StipplePoints& start,
+                                     const StippleSettings& s) {
+  const Image im = checked_image(density, width, height);
+  check_settings(s);
+  check_points(start);
+  return relax(im, start, s);
+}
+
+StippleCells weighted_voronoi_cells(const float* density, int width, int height, const StipplePoints& points,
+                                    std::uint64_t seed) {
+  const Image im = checked_image(density, width, height);
+  check_points(points);
+  DeterministicRandom rng = nudge_random(seed);
+  StipplePoints pts = points;
+  StippleCells cells;
+  CellBuilder builder;
+  builder.build(im, pts, rng, cells);
+  return cells;
+}
+
+}  // namespace livecanvas
