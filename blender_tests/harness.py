@@ -99,6 +99,27 @@ def mesh_area(obj):
     return 0.5 * np.abs(np.cross(b - a, c - a)[:, 2]).sum()
 
 
+def positions(obj, evaluated=True):
+    depsgraph = bpy.context.evaluated_depsgraph_get()
+    mesh = obj.evaluated_get(depsgraph).data if evaluated else obj.data
+    co = np.empty(len(mesh.vertices) * 3)
+    mesh.vertices.foreach_get("co", co)
+    return co.reshape(-1, 3)
+
+
+def add_handle(obj, mask):
+    make_active(obj)
+    sel = mask(positions(obj, evaluated=False))
+    obj.data.vertices.foreach_set("select", sel)
+    # Clear edge and face selection too, or edit mode would flush it back onto their vertices.
+    obj.data.edges.foreach_set("select", np.zeros(len(obj.data.edges), bool))
+    obj.data.polygons.foreach_set("select", np.zeros(len(obj.data.polygons), bool))
+    bpy.ops.object.mode_set(mode="EDIT")
+    assert bpy.ops.livecanvas.add_handle() == {"FINISHED"}
+    bpy.ops.object.mode_set(mode="OBJECT")
+    return obj.livecanvas.handles[-1].object, np.flatnonzero(sel)
+
+
 def ortho_camera(scale, size=(200, 200), location=(0.0, 0.0, 10.0)):
     data = bpy.data.cameras.new("Camera")
     data.type = "ORTHO"

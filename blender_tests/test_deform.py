@@ -8,7 +8,7 @@ import bpy  # noqa: E402
 import numpy as np  # noqa: E402
 from mathutils import Matrix  # noqa: E402
 import harness  # noqa: E402
-from harness import make_active, ortho_camera, render_exr  # noqa: E402
+from harness import add_handle, make_active, ortho_camera, positions, render_exr  # noqa: E402
 
 
 def bar_region(deformer="ARAP"):
@@ -22,27 +22,6 @@ def bar_region(deformer="ARAP"):
     obj.livecanvas.deformer = deformer
     curve.hide_render = True
     return obj
-
-
-def positions(obj, evaluated=True):
-    depsgraph = bpy.context.evaluated_depsgraph_get()
-    mesh = obj.evaluated_get(depsgraph).data if evaluated else obj.data
-    co = np.empty(len(mesh.vertices) * 3)
-    mesh.vertices.foreach_get("co", co)
-    return co.reshape(-1, 3)
-
-
-def add_handle(obj, mask):
-    make_active(obj)
-    sel = mask(positions(obj, evaluated=False))
-    obj.data.vertices.foreach_set("select", sel)
-    # Clear edge and face selection too, or edit mode would flush it back onto their vertices.
-    obj.data.edges.foreach_set("select", np.zeros(len(obj.data.edges), bool))
-    obj.data.polygons.foreach_set("select", np.zeros(len(obj.data.polygons), bool))
-    bpy.ops.object.mode_set(mode="EDIT")
-    assert bpy.ops.livecanvas.add_handle() == {"FINISHED"}
-    bpy.ops.object.mode_set(mode="OBJECT")
-    return obj.livecanvas.handles[-1].object, np.flatnonzero(sel)
 
 
 def update():

@@ -181,8 +181,16 @@ def _deformed_f32(obj, depsgraph, triangles=None, trust_cached_rest=False):
 
 
 def deformed_positions(obj, depsgraph, triangles=None):
-    """(V, 3) float64 deformed positions of an original object's mesh at the depsgraph's frame."""
-    return _deformed_f32(obj, depsgraph, triangles).astype(np.float64)
+    """(V, 3) float64 deformed positions of an original object's mesh at the depsgraph's frame.
+    Solved in double precision, unlike the float32 shape key: a render maps particles and
+    strokes from these, and float32 rounding would make a whole-pixel move of every handle
+    shift the picture by not quite whole pixels."""
+    rest = rest_positions_f32(obj.data)
+    affines = handle_affines(obj, depsgraph)
+    prepared = _prepare(obj, rest, triangles)
+    out = rest.astype(np.float64)
+    out[:, :2] = prepared.deformer.solve_transforms(affines)
+    return out
 
 
 def ensure_shape_keys(obj):

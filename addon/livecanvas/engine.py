@@ -32,3 +32,26 @@ def render(engine, depsgraph):
     from .render_frame import render_frame
 
     render_frame(engine, depsgraph)
+
+
+def update_render_passes(engine, scene, view_layer):
+    """Tells the compositor which passes a render will have."""
+    from .render_frame import wanted_passes
+
+    engine.register_pass(scene, view_layer, "Combined", 4, "RGBA", "COLOR")
+    for name, channels, ids, kind in wanted_passes(view_layer):
+        engine.register_pass(scene, view_layer, name, channels, ids, kind)
+
+
+def view_update(engine, context, depsgraph):
+    """Rendered viewport: the scene changed (a handle moved, a frame changed)."""
+    from .viewport import view_update as update
+
+    update(engine, context, depsgraph)
+
+
+def view_draw(engine, context, depsgraph):
+    """Rendered viewport: draw the preview for this view."""
+    from .viewport import view_draw as draw
+
+    draw(engine, context, depsgraph)

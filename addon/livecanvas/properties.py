@@ -28,6 +28,63 @@ class LiveCanvasFeatureLine(bpy.types.PropertyGroup):
     end: IntProperty(name="To Handle", min=0, default=1, update=_touch)
 
 
+class LiveCanvasParticlePass(bpy.types.PropertyGroup):
+    """One set of particles on the rest mesh (thesis §3.1 item 9): born once, carried by the mesh.
+    A painterly look wants several, one per brush size."""
+
+    enabled: BoolProperty(name="Enabled", default=True)
+    distribution: EnumProperty(
+        name="Distribution", default="UNIFORM",
+        items=[("UNIFORM", "Uniform", "Area-weighted random points (thesis Algorithm 3)"),
+               ("BLUE_NOISE", "Blue Noise", "Evenly spread: no two particles close together"),
+               ("TONE", "Tone", "Denser where the tone reference is darker (overlap accounted for)"),
+               ("STIPPLE", "Stipple", "Weighted Voronoi stippling of the tone reference (Secord 2002)")],
+        description="How particles are spread over the mesh")
+    count: IntProperty(name="Count", default=2000, min=0, soft_max=200000, max=50000000, options=set(),
+                       description="Particles in this pass (TONE: before thinning by tone)")
+    seed: IntProperty(name="Seed", default=0, min=0, options=set(),
+                      description="Random seed: the same seed gives the same particles on every machine")
+    coverage: FloatProperty(name="Coverage", default=0.9, min=0.01, max=0.99, options=set(),
+                            description="TONE: fraction of the paper the dots cover where the reference is black")
+    tone_reference: IntProperty(name="Tone Reference", default=0, min=0, options=set(),
+                                description="TONE and STIPPLE: which reference's darkness sets the density")
+    stipple_iterations: IntProperty(name="Iterations", default=30, min=0, max=500, options=set(),
+                                    description="STIPPLE: Lloyd iterations")
+    stipple_resolution: IntProperty(name="Resolution", default=512, min=16, max=4096, options=set(),
+                                    description="STIPPLE: pixels along the longer side of the density image")
+
+
+class LiveCanvasReference(bpy.types.PropertyGroup):
+    """A background reference (thesis §3.1 items 10–11): where strokes take their colour."""
+
+    kind: EnumProperty(
+        name="Kind", default="IMAGE",
+        items=[("IMAGE", "Image", "A Blender image: packed, generated, EXR or on disk"),
+               ("COLOR", "Colour", "One solid colour"),
+               ("LINEAR", "Linear Gradient", "Colour A at Start to colour B at End"),
+               ("RADIAL", "Radial Gradient", "Colour A at Start (the centre) to colour B at the distance of End")])
+    image: PointerProperty(name="Image", type=bpy.types.Image)
+    color: FloatVectorProperty(name="Colour A", subtype="COLOR", size=4, min=0.0, soft_max=1.0,
+                               default=(0.8, 0.3, 0.2, 1.0))
+    color_b: FloatVectorProperty(name="Colour B", subtype="COLOR", size=4, min=0.0, soft_max=1.0,
+                                 default=(0.1, 0.1, 0.4, 1.0))
+    gradient_start: FloatVectorProperty(name="Start", size=2, default=(0.0, 0.5),
+                                        description="Gradient start in the reference's UV space")
+    gradient_end: FloatVectorProperty(name="End", size=2, default=(1.0, 0.5),
+                                      description="Gradient end in the reference's UV space")
+    uv_map: StringProperty(name="UV Map", description="The UV map that places this reference on the mesh")
+    projection: EnumProperty(
+        name="Projection", default="BOUNDS",
+        items=[("BOUNDS", "Object Bounds", "The mesh's bounding box onto the image"),
+               ("CAMERA", "Camera Frame", "The image fills the scene camera's frame")],
+        description="How the UV map is projected")
+    alignment: EnumProperty(
+        name="Alignment", default="FIT",
+        items=[("STRETCH", "Stretch", "Bounds fill the image, aspect ignored"),
+               ("FIT", "Fit", "Bounds inside the image, centred, aspect kept"),
+               ("FILL", "Fill", "Bounds cover the image, centred, aspect kept")])
+
+
 class LiveCanvasObjectSettings(bpy.types.PropertyGroup):
     is_region: BoolProperty(
         name="LiveCanvas Region", default=False,
@@ -35,6 +92,30 @@ class LiveCanvasObjectSettings(bpy.types.PropertyGroup):
     color: FloatVectorProperty(
         name="Color", subtype="COLOR", size=4, min=0.0, soft_max=1.0, default=(0.8, 0.3, 0.2, 1.0),
         description="Fill colour of the FACES style (linear RGBA) until references exist")
+    style: EnumProperty(
+        name="Style", default="FACES",
+        items=[("FACES", "Faces", "Flat-filled triangles"),
+               ("DOTS", "Dots", "A dot per particle, sized and coloured by the references"),
+               ("MESH", "Mesh", "The deformed wireframe, for checking")],
+        description="How the object is drawn")
+    dot_size: FloatProperty(name="Dot Size", default=0.02, min=0.0, soft_max=1.0, unit="LENGTH",
+                            description="DOTS: dot radius in the object's rest units (it scales with the mesh)")
+    dot_size_jitter: FloatProperty(name="Size Jitter", default=0.3, min=0.0, max=1.0, subtype="FACTOR",
+                                   description="DOTS: each dot's own random size variation")
+    dot_size_by_tone: BoolProperty(name="Size by Tone", default=False,
+                                   description="DOTS: darker reference, bigger dot (halftone-like)")
+    color_jitter: FloatProperty(name="Colour Jitter", default=0.0, min=0.0, max=1.0, subtype="FACTOR",
+                                description="Each particle's own random brightness variation")
+    line_width: FloatProperty(name="Line Width", default=1.0, min=0.0, soft_max=10.0,
+                              description="MESH: wire width in pixels")
+    particle_passes: CollectionProperty(type=LiveCanvasParticlePass)
+    active_pass: IntProperty(name="Active Pass", default=0, min=0)
+    references: CollectionProperty(type=LiveCanvasReference)
+    active_reference: IntProperty(name="Active Reference", default=0, min=0)
+    reference_index: FloatProperty(
+        name="Reference", default=0.0, min=0.0, soft_max=8.0,
+        description="Which reference colours the strokes; between two whole values the neighbours blend "
+                    "(key it to morph colours between key frames)")
     order_offset: IntProperty(
         name="Order Offset", default=0,
         description="Draw order: higher offsets draw on top, whatever their depth")
@@ -78,9 +159,19 @@ class LiveCanvasSceneSettings(bpy.types.PropertyGroup):
         items=[("1", "1 sample", "No antialiasing"), ("2", "4 samples", "2 x 2 per pixel"),
                ("4", "16 samples", "4 x 4 per pixel"), ("8", "64 samples", "8 x 8 per pixel")],
         description="Coverage samples per pixel for filled faces")
+    strict_references: BoolProperty(
+        name="Strict References", default=False,
+        description="A missing or unreadable reference image stops the render instead of showing a placeholder")
 
 
-_classes = (LiveCanvasHandle, LiveCanvasFeatureLine, LiveCanvasObjectSettings, LiveCanvasSceneSettings)
+class LiveCanvasViewLayerSettings(bpy.types.PropertyGroup):
+    use_pass_coverage: BoolProperty(
+        name="Stroke Coverage", default=False,
+        description="A pass with the strokes' alpha alone, without the paper, for compositing")
+
+
+_classes = (LiveCanvasHandle, LiveCanvasFeatureLine, LiveCanvasParticlePass, LiveCanvasReference,
+            LiveCanvasObjectSettings, LiveCanvasSceneSettings, LiveCanvasViewLayerSettings)
 
 
 def register():
@@ -88,9 +179,11 @@ def register():
         bpy.utils.register_class(cls)
     bpy.types.Object.livecanvas = PointerProperty(type=LiveCanvasObjectSettings)
     bpy.types.Scene.livecanvas = PointerProperty(type=LiveCanvasSceneSettings)
+    bpy.types.ViewLayer.livecanvas = PointerProperty(type=LiveCanvasViewLayerSettings)
 
 
 def unregister():
+    del bpy.types.ViewLayer.livecanvas
     del bpy.types.Scene.livecanvas
     del bpy.types.Object.livecanvas
     for cls in reversed(_classes):

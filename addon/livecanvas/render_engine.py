@@ -13,6 +13,15 @@ class LiveCanvasRenderEngine(bpy.types.RenderEngine):
     def render(self, depsgraph):
         engine.render(self, depsgraph)
 
+    def update_render_passes(self, scene=None, renderlayer=None):
+        engine.update_render_passes(self, scene, renderlayer)
+
+    def view_update(self, context, depsgraph):
+        engine.view_update(self, context, depsgraph)
+
+    def view_draw(self, context, depsgraph):
+        engine.view_draw(self, context, depsgraph)
+
 
 # Panels that every engine should show (output, format, dimensions, colour management…).
 _COMPATIBLE_PANELS = (

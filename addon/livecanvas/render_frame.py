@@ -1,26 +1,58 @@
-"""One frame of the LIVECANVAS engine: depsgraph → draw items → native FACES → render result.
+"""One frame of the LIVECANVAS engine: depsgraph → draw items → native styles → render result.
 
 Errors the user can fix stop the render with report({'ERROR'}): that makes `blender -b` exit
 with status 1 and keeps a blank frame from being saved as if it had succeeded.
 """
+import time
 import traceback
 
+from .compose import draw_layers
 from .core.camera import render_size
 from .core.errors import LiveCanvasError
-from .core.render_plan import background, check_render_size, draw_order, face_colors
+from .core.render_plan import check_render_size, draw_order
 from .engine import native
+from .references import ReferenceProblem
 from .sync import camera_matrices, draw_items
+
+COVERAGE_PASS = "LC Coverage"
+INDEX_PASS = "IndexOB"
+
+
+def wanted_passes(view_layer):
+    """(name, channels, channel ids, type) of the passes beyond Combined this view layer wants."""
+    passes = []
+    if view_layer.livecanvas.use_pass_coverage:
+        passes.append((COVERAGE_PASS, 1, "A", "VALUE"))
+    if view_layer.use_pass_object_index:
+        passes.append((INDEX_PASS, 1, "X", "VALUE"))
+    return passes
+
+
+def render_threads(render):
+    """Threads Blender's own setting asks for (Render Properties > Performance); the result
+    does not depend on it, only the speed."""
+    return max(1, int(render.threads))
 
 
 def render_frame(engine, depsgraph):
     try:
-        pixels = _draw(engine, depsgraph)
-        if pixels is None:  # cancelled
+        view_layer = depsgraph.view_layer
+        passes = wanted_passes(view_layer)
+        layers = _draw(engine, depsgraph, want_index=any(p[0] == INDEX_PASS for p in passes))
+        if layers is None:  # cancelled
             return
+        scene = depsgraph.scene
+        pixels = layers.combined(scene.livecanvas.paper_color, scene.render.film_transparent)
         height, width = pixels.shape[:2]
-        result = engine.begin_result(0, 0, width, height)
-        # One bulk copy; the render result wants (w*h, 4) rows, bottom row first.
-        result.layers[0].passes["Combined"].rect.foreach_set(pixels.reshape(-1, 4))
+        for name, channels, ids, _ in passes:
+            engine.add_pass(name, channels, ids, layer=view_layer.name)
+        result = engine.begin_result(0, 0, width, height, layer=view_layer.name)
+        layer = result.layers[0]
+        # One bulk copy each; the render result wants (w*h, channels) rows, bottom row first.
+        layer.passes["Combined"].rect.foreach_set(pixels.reshape(-1, 4))
+        for name, _, _, _ in passes:
+            data = layers.strokes[:, :, 3] if name == COVERAGE_PASS else layers.index
+            layer.passes[name].rect.foreach_set(data.reshape(-1, 1))
         engine.end_result(result)
     except LiveCanvasError as error:
         engine.report({"ERROR"}, f"LiveCanvas: {error}")
@@ -29,7 +61,7 @@ def render_frame(engine, depsgraph):
         engine.report({"ERROR"}, f"LiveCanvas: internal error: {type(error).__name__}: {error}")
 
 
-def _draw(engine, depsgraph):
+def _draw(engine, depsgraph, want_index):
     scene = depsgraph.scene
     lc = native()
     width, height = render_size(scene.render.resolution_x, scene.render.resolution_y,
@@ -40,20 +72,21 @@ def _draw(engine, depsgraph):
         raise LiveCanvasError(f"scene '{scene.name}' has no camera to render from")
     camera = camera.evaluated_get(depsgraph)
     view, projection = camera_matrices(depsgraph, camera, width, height)
+    start = time.perf_counter()
     engine.update_stats("", "LiveCanvas: reading the scene")
-    items = draw_order(draw_items(depsgraph, view, projection, width, height))
-    settings = scene.livecanvas
-    frame = background(width, height, settings.paper_color, scene.render.film_transparent)
-    samples = int(settings.samples)
-    for index, item in enumerate(items):
-        if engine.test_break():
-            return None
-        engine.update_stats("", f"LiveCanvas: drawing {item.name} ({index + 1}/{len(items)})")
-        engine.update_progress(index / max(1, len(items)))
-        try:
-            lc.composite_faces(frame, item.pixels, item.triangles,
-                               face_colors(item.color, len(item.triangles)), samples)
-        except ValueError as error:
-            raise LiveCanvasError(f"object '{item.name}': {error}") from None
+    problems = ReferenceProblem(scene.livecanvas.strict_references)
+    items = draw_order(draw_items(depsgraph, view, projection, width, height, problems))
+    for message in problems.messages:
+        engine.report({"WARNING"}, f"LiveCanvas: {message}")
+
+    def progress(number, total, name):
+        engine.update_stats("", f"LiveCanvas: drawing {name} ({number + 1}/{total})")
+        engine.update_progress(number / max(1, total))
+
+    layers = draw_layers(lc, items, width, height, int(scene.livecanvas.samples), render_threads(scene.render),
+                         want_index=want_index, should_stop=engine.test_break, progress=progress)
+    if layers is None:
+        return None
     engine.update_progress(1.0)
-    return frame
+    engine.update_stats("", f"LiveCanvas: {len(items)} objects in {time.perf_counter() - start:.2f} s")
+    return layers

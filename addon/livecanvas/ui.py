@@ -20,6 +20,25 @@ class LIVECANVAS_PT_render(bpy.types.Panel):
         layout.prop(settings, "paper_color")
         layout.prop(settings, "samples")
         layout.prop(context.scene.render, "film_transparent")
+        layout.prop(settings, "strict_references")
+
+
+class LIVECANVAS_PT_passes(bpy.types.Panel):
+    bl_label = "LiveCanvas Passes"
+    bl_space_type = "PROPERTIES"
+    bl_region_type = "WINDOW"
+    bl_context = "view_layer"
+    COMPAT_ENGINES = {"LIVECANVAS"}
+
+    @classmethod
+    def poll(cls, context):
+        return context.engine in cls.COMPAT_ENGINES
+
+    def draw(self, context):
+        layout = self.layout
+        layout.use_property_split = True
+        layout.prop(context.view_layer.livecanvas, "use_pass_coverage")
+        layout.prop(context.view_layer, "use_pass_object_index")
 
 
 class LIVECANVAS_PT_object(bpy.types.Panel):
@@ -40,8 +59,96 @@ class LIVECANVAS_PT_object(bpy.types.Panel):
         layout = self.layout
         layout.use_property_split = True
         layout.active = settings.is_region
+        layout.prop(settings, "style")
         layout.prop(settings, "color")
+        if settings.style == "DOTS":
+            layout.prop(settings, "dot_size")
+            layout.prop(settings, "dot_size_jitter")
+            layout.prop(settings, "dot_size_by_tone")
+            layout.prop(settings, "color_jitter")
+        elif settings.style == "MESH":
+            layout.prop(settings, "line_width")
         layout.prop(settings, "order_offset")
+
+
+class LIVECANVAS_UL_passes(bpy.types.UIList):
+    def draw_item(self, context, layout, data, item, icon, active_data, active_property, index=0):
+        row = layout.row(align=True)
+        row.prop(item, "enabled", text="")
+        row.label(text=f"{item.distribution.replace('_', ' ').title()}: {item.count}", icon="PARTICLES")
+
+
+class LIVECANVAS_PT_particles(bpy.types.Panel):
+    bl_label = "Particles"
+    bl_space_type = "PROPERTIES"
+    bl_region_type = "WINDOW"
+    bl_context = "object"
+    bl_parent_id = "LIVECANVAS_PT_object"
+
+    def draw(self, context):
+        settings = context.object.livecanvas
+        layout = self.layout
+        row = layout.row()
+        row.template_list("LIVECANVAS_UL_passes", "", settings, "particle_passes", settings, "active_pass", rows=2)
+        column = row.column(align=True)
+        column.operator("livecanvas.particle_pass_add", icon="ADD", text="")
+        column.operator("livecanvas.particle_pass_remove", icon="REMOVE", text="")
+        if not settings.particle_passes:
+            return
+        p = settings.particle_passes[min(settings.active_pass, len(settings.particle_passes) - 1)]
+        layout.use_property_split = True
+        layout.prop(p, "distribution")
+        layout.prop(p, "count")
+        layout.prop(p, "seed")
+        if p.distribution in ("TONE", "STIPPLE"):
+            layout.prop(p, "tone_reference")
+        if p.distribution == "TONE":
+            layout.prop(p, "coverage")
+        if p.distribution == "STIPPLE":
+            layout.prop(p, "stipple_iterations")
+            layout.prop(p, "stipple_resolution")
+
+
+class LIVECANVAS_UL_references(bpy.types.UIList):
+    def draw_item(self, context, layout, data, item, icon, active_data, active_property, index=0):
+        icons = {"IMAGE": "IMAGE_DATA", "COLOR": "COLOR", "LINEAR": "IPO_LINEAR", "RADIAL": "SPHERECURVE"}
+        layout.label(text=f"{index}: {item.name}", icon=icons.get(item.kind, "DOT"))
+
+
+class LIVECANVAS_PT_references(bpy.types.Panel):
+    bl_label = "References"
+    bl_space_type = "PROPERTIES"
+    bl_region_type = "WINDOW"
+    bl_context = "object"
+    bl_parent_id = "LIVECANVAS_PT_object"
+
+    def draw(self, context):
+        settings = context.object.livecanvas
+        layout = self.layout
+        row = layout.row()
+        row.template_list("LIVECANVAS_UL_references", "", settings, "references", settings, "active_reference", rows=2)
+        column = row.column(align=True)
+        column.operator_menu_enum("livecanvas.reference_add", "kind", icon="ADD", text="")
+        column.operator("livecanvas.reference_remove", icon="REMOVE", text="")
+        column.operator_menu_enum("livecanvas.reference_project", "source", icon="UV", text="")
+        layout.use_property_split = True
+        layout.prop(settings, "reference_index")
+        if not settings.references:
+            return
+        reference = settings.references[min(settings.active_reference, len(settings.references) - 1)]
+        layout.prop(reference, "kind")
+        if reference.kind == "IMAGE":
+            layout.template_ID(reference, "image", open="image.open")
+        else:
+            layout.prop(reference, "color")
+        if reference.kind in ("LINEAR", "RADIAL"):
+            layout.prop(reference, "color_b")
+            layout.prop(reference, "gradient_start")
+            layout.prop(reference, "gradient_end")
+        if reference.kind != "COLOR":
+            layout.prop_search(reference, "uv_map", context.object.data, "uv_layers")
+            layout.prop(reference, "projection")
+            layout.prop(reference, "alignment")
 
 
 class LIVECANVAS_UL_handles(bpy.types.UIList):
@@ -112,6 +219,8 @@ class LIVECANVAS_PT_tools(bpy.types.Panel):
         layout.operator_menu_enum("livecanvas.timing_preset", "preset", icon="IPO_EASE_IN_OUT")
 
 
-_classes = (LIVECANVAS_PT_render, LIVECANVAS_PT_object, LIVECANVAS_UL_handles, LIVECANVAS_PT_deform, LIVECANVAS_PT_tools)
+_classes = (LIVECANVAS_PT_render, LIVECANVAS_PT_passes, LIVECANVAS_PT_object, LIVECANVAS_UL_handles, LIVECANVAS_PT_deform,
+            LIVECANVAS_UL_passes, LIVECANVAS_PT_particles, LIVECANVAS_UL_references, LIVECANVAS_PT_references,
+            LIVECANVAS_PT_tools)
 
 register, unregister = bpy.utils.register_classes_factory(_classes)

@@ -7,12 +7,15 @@
 
 #include "livecanvas/composite_faces.h"
 #include "livecanvas/deformer.h"
+#include "livecanvas/draw_dots.h"
+#include "livecanvas/draw_lines.h"
 #include "livecanvas/mesh_region.h"
 #include "livecanvas/oriented_region.h"
 #include "livecanvas/particles.h"
 #include "livecanvas/region_boolean.h"
 #include "livecanvas/trace_alpha_contours.h"
 #include "livecanvas/validate_region.h"
+#include "livecanvas/weighted_voronoi_stipples.h"
 
 namespace py = pybind11;
 using namespace livecanvas;
@@ -217,11 +220,73 @@ void bind_particles(py::module_& m) {
         "(F, 4) linear part (a00, a01, a10, a11) of each triangle's map rest → deformed.");
 }
 
+
+using Colors = Eigen::Matrix<float, Eigen::Dynamic, 4, Eigen::RowMajor>;
+
+Frame frame_of(py::array_t<float, py::array::c_style>& frame) {
+  if (frame.ndim() != 3 || frame.shape(2) != 4) throw std::invalid_argument("frame must be a float32 array (H, W, 4)");
+  Frame f;
+  f.height = static_cast<int>(frame.shape(0));
+  f.width = static_cast<int>(frame.shape(1));
+  f.rgba = frame.mutable_data();
+  return f;
+}
+
+void bind_styles(py::module_& m) {
+  m.def("draw_dots",
+        [](py::array_t<float, py::array::c_style> frame, const Points& centers, const Eigen::VectorXd& radii,
+           const Colors& colors, int threads) {
+          Frame f = frame_of(frame);
+          DrawSettings s;
+          s.threads = threads;
+          py::gil_scoped_release release;
+          draw_dots(centers, radii, colors, s, f);
+        },
+        py::arg("frame"), py::arg("centers"), py::arg("radii"), py::arg("colors"), py::arg("threads") = 0,
+        "DOTS style: antialiased discs (exact area coverage) composited in order over a premultiplied RGBA frame "
+        "(H, W, 4) float32, row 0 at the bottom; pixels; bit-identical for any thread count (0 = all cores).");
+  m.def("draw_lines",
+        [](py::array_t<float, py::array::c_style> frame, const Points& a, const Points& b, const Eigen::VectorXd& widths,
+           const Colors& colors, int threads) {
+          Frame f = frame_of(frame);
+          DrawSettings s;
+          s.threads = threads;
+          py::gil_scoped_release release;
+          draw_lines(a, b, widths, colors, s, f);
+        },
+        py::arg("frame"), py::arg("a"), py::arg("b"), py::arg("widths"), py::arg("colors"), py::arg("threads") = 0,
+        "MESH style: antialiased butt-capped lines a[i] → b[i] composited in order over the frame.");
+  m.def("weighted_voronoi_stipples",
+        [](py::array_t<float, py::array::c_style | py::array::forcecast> density, int count, int iterations,
+           std::uint64_t seed) {
+          if (density.ndim() != 2) throw std::invalid_argument("density must be a 2D float32 array (H, W)");
+          StippleSettings s;
+          s.iterations = iterations;
+          s.seed = seed;
+          StippleResult r;
+          {
+            py::gil_scoped_release release;
+            r = weighted_voronoi_stipples(density.data(), static_cast<int>(density.shape(1)),
+                                          static_cast<int>(density.shape(0)), count, s);
+          }
+          py::dict d;
+          d["points"] = py::cast(std::move(r.points));
+          d["mass"] = py::cast(std::move(r.mass));
+          d["energy"] = py::cast(r.energy);
+          d["iterations_run"] = r.iterations_run;
+          return d;
+        },
+        py::arg("density"), py::arg("count"), py::arg("iterations") = 30, py::arg("seed") = 1,
+        "Weighted Voronoi stippling (Secord 2002) of a darkness image (H, W), row 0 at the bottom: "
+        "{'points': (N, 2) px, 'mass': (N,), 'energy': [per iteration], 'iterations_run'}.");
+}
+
 }  // namespace
 
 PYBIND11_MODULE(livecanvas_native, m) {
   bind_deformer(m);
   bind_particles(m);
+  bind_styles(m);
   m.doc() = "LiveCanvas native library: region meshing, region booleans, tracing, rendering";
   m.attr("__version__") = "0.1.0";
 

@@ -39,6 +39,8 @@ constexpr double kMinSeparation = 1e-6;
 // stipples are spread out in a few rounds.
 constexpr double kFirstNudge = 1e-3;
 constexpr int kMaxNudgeRounds = 40;
+// constexpr: CGAL's -frounding-math keeps the compiler from folding a plain 1.0 / 3.0.
+constexpr double kThird = 1.0 / 3.0;
 
 struct Image {
   const float* density;
@@ -131,29 +133,62 @@ StipplePoints sample_density(const Image& im, int count, DeterministicRandom& rn
   return p;
 }
 
+// A Hilbert curve order of the points (16 bits per axis over their bounding box, ties by
+// index). Inserting along it keeps point location short, and it puts the vertices, faces,
+// per-stipple arrays and density rows of consecutive cells near each other in memory: cache
+// misses, not arithmetic, dominate the cost of the cells otherwise.
+std::vector<int> hilbert_order(const StipplePoints& p) {
+  const Eigen::Index n = p.rows();
+  const double x0 = p.col(0).minCoeff(), y0 = p.col(1).minCoeff();
+  const double extent = std::max({p.col(0).maxCoeff() - x0, p.col(1).maxCoeff() - y0, 1e-300});
+  const double scale = 65535.0 / extent;
+  std::vector<std::pair<std::uint32_t, int>> key(static_cast<std::size_t>(n));
+  for (Eigen::Index i = 0; i < n; ++i) {
+    std::uint32_t x = static_cast<std::uint32_t>((p(i, 0) - x0) * scale);
+    std::uint32_t y = static_cast<std::uint32_t>((p(i, 1) - y0) * scale);
+    std::uint32_t d = 0;
+    for (std::uint32_t q = 1u << 15; q > 0; q >>= 1) {
+      const std::uint32_t rx = (x & q) ? 1 : 0, ry = (y & q) ? 1 : 0;
+      d += q * q * ((3 * rx) ^ ry);
+      // Turn the quadrant so that the sub-curve joins its neighbours (only bits below q are
+      // read from here on, so flipping all of them is fine).
+      if (ry == 0) {
+        if (rx == 1) {
+          x = ~x;
+          y = ~y;
+        }
+        std::swap(x, y);
+      }
+    }
+    key[static_cast<std::size_t>(i)] = {d, static_cast<int>(i)};
+  }
+  std::sort(key.begin(), key.end());
+  std::vector<int> order(static_cast<std::size_t>(n));
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = key[i].second;
+  return order;
+}
+
 // Reused across iterations so that a relaxation allocates its buffers once.
 class CellBuilder {
  public:
-  // Computes the cells of pts (nudging near-coincident ones apart, in place) into out.
+  // Computes the cells of pts (nudging near-coincident ones apart, in place) into out. Fastest
+  // when pts is in Hilbert order.
   void build(const Image& im, StipplePoints& pts, DeterministicRandom& rng, StippleCells& out) {
     triangulate(im, pts, rng);
     circumcentres();
     const Eigen::Index n = pts.rows();
     out.centroids.resize(n, 2);
     out.mass.resize(n);
-    cell_energy_.resize(static_cast<std::size_t>(n));
-    for (Eigen::Index s = 0; s < n; ++s) integrate_cell(im, pts, s, out);
-    // The total in index order, so that the bits do not depend on how the cells were visited.
-    double e = 0.0;
-    for (double v : cell_energy_) e += v;
-    out.energy = e;
+    double energy = 0.0;  // summed in index order: the bits depend on nothing else
+    for (Eigen::Index i = 0; i < n; ++i) energy += integrate_cell(im, pts, i, out);
+    out.energy = energy;
     out.points = pts;
   }
 
  private:
   void triangulate(const Image& im, StipplePoints& pts, DeterministicRandom& rng) {
     const Eigen::Index n = pts.rows();
-    vertex_of_.assign(static_cast<std::size_t>(n), Dt::Vertex_handle());
+    vertex_of_.resize(static_cast<std::size_t>(n));
     std::vector<char> nudge(static_cast<std::size_t>(n));
     double step = kFirstNudge;
     for (int round = 0;; ++round, step *= 2.0) {
@@ -169,26 +204,24 @@ class CellBuilder {
       }
       const double cx = 0.5 * (x0 + x1), cy = 0.5 * (y0 + y1);
       const double g = 4.0 * 0.5 * std::max(x1 - x0, y1 - y0);
-      input_.clear();
-      input_.reserve(static_cast<std::size_t>(n) + 4);
-      for (Eigen::Index i = 0; i < n; ++i) input_.emplace_back(K::Point_2(pts(i, 0), pts(i, 1)), static_cast<int>(i));
-      input_.emplace_back(K::Point_2(cx - g, cy - g), -1);
-      input_.emplace_back(K::Point_2(cx + g, cy - g), -1);
-      input_.emplace_back(K::Point_2(cx + g, cy + g), -1);
-      input_.emplace_back(K::Point_2(cx - g, cy + g), -1);
       dt_.clear();
-      // The range insertion sorts the sites along a Hilbert curve first: fast point location.
-      dt_.insert(input_.begin(), input_.end());
-
-      std::fill(vertex_of_.begin(), vertex_of_.end(), Dt::Vertex_handle());
-      for (auto v = dt_.finite_vertices_begin(); v != dt_.finite_vertices_end(); ++v) {
-        if (v->info() >= 0) vertex_of_[static_cast<std::size_t>(v->info())] = v;
-      }
-      // An exactly coincident stipple was merged into another vertex: it has none of its own.
+      const double gx[4] = {cx - g, cx + g, cx + g, cx - g}, gy[4] = {cy - g, cy - g, cy + g, cy + g};
+      for (int k = 0; k < 4; ++k) dt_.insert(K::Point_2(gx[k], gy[k]))->info() = -1;
+      // In index order with the last vertex as the hint: a short walk when pts is sorted.
       bool any = false;
       std::fill(nudge.begin(), nudge.end(), 0);
-      for (std::size_t i = 0; i < nudge.size(); ++i) {
-        if (vertex_of_[i] == Dt::Vertex_handle()) nudge[i] = any = true;
+      Dt::Face_handle hint = dt_.finite_vertices_begin()->face();
+      for (Eigen::Index i = 0; i < n; ++i) {
+        const std::size_t before = dt_.number_of_vertices();
+        const Dt::Vertex_handle v = dt_.insert(K::Point_2(pts(i, 0), pts(i, 1)), hint);
+        hint = v->face();
+        if (dt_.number_of_vertices() == before) {
+          // Exactly on an earlier stipple: CGAL returned that one's vertex.
+          nudge[static_cast<std::size_t>(i)] = any = true;
+          continue;
+        }
+        v->info() = static_cast<int>(i);
+        vertex_of_[static_cast<std::size_t>(i)] = v;
       }
       // The nearest neighbour of every site is a Delaunay neighbour, so the edges find every
       // near-coincident pair.
@@ -228,27 +261,28 @@ class CellBuilder {
     }
   }
 
-  void integrate_cell(const Image& im, const StipplePoints& pts, Eigen::Index s, StippleCells& out) {
+  // The cell of stipple s: its mass and centroid into out, its energy returned.
+  double integrate_cell(const Image& im, const StipplePoints& pts, Eigen::Index s, StippleCells& out) {
     const double px = pts(s, 0), py = pts(s, 1);
     out.centroids(s, 0) = px;
     out.centroids(s, 1) = py;
     out.mass(s) = 0.0;
-    cell_energy_[static_cast<std::size_t>(s)] = 0.0;
 
     // The cell polygon: circumcentres of the incident faces, counter-clockwise.
+    polx_.clear();
     poly_.clear();
-    const Dt::Vertex_handle v = vertex_of_[static_cast<std::size_t>(s)];
-    auto f = dt_.incident_faces(v), done = f;
+    auto f = dt_.incident_faces(vertex_of_[static_cast<std::size_t>(s)]), done = f;
     double ymin = std::numeric_limits<double>::infinity(), ymax = -ymin;
     do {
       // Guards enclose every stipple, so this cannot happen; a cell left empty is safe.
-      if (dt_.is_infinite(f)) return;
-      const int c = f->info();
-      poly_.push_back(c);
-      ymin = std::min(ymin, ccy_[static_cast<std::size_t>(c)]);
-      ymax = std::max(ymax, ccy_[static_cast<std::size_t>(c)]);
+      if (dt_.is_infinite(f)) return 0.0;
+      const std::size_t c = static_cast<std::size_t>(f->info());
+      polx_.push_back(ccx_[c]);
+      poly_.push_back(ccy_[c]);
+      ymin = std::min(ymin, ccy_[c]);
+      ymax = std::max(ymax, ccy_[c]);
     } while (++f != done);
-    if (!std::isfinite(ymin) || !std::isfinite(ymax)) return;  // overflowed construction: leave empty
+    if (!std::isfinite(ymin) || !std::isfinite(ymax)) return 0.0;  // overflowed construction: leave empty
 
     // Rows whose centre line y = j + 0.5 the cell meets, by the half-open rule below.
     const double lo = std::clamp(std::ceil(ymin - 0.5), 0.0, static_cast<double>(im.height));
@@ -260,12 +294,12 @@ class CellBuilder {
     for (int j = j0; j < j1; ++j) {
       const double yc = j + 0.5;
       double xl = std::numeric_limits<double>::infinity(), xr = -xl;
-      for (std::size_t t = 0; t < m; ++t) {
-        std::size_t a = static_cast<std::size_t>(poly_[t]), b = static_cast<std::size_t>(poly_[(t + 1) % m]);
+      for (std::size_t t = 0, prev = m - 1; t < m; prev = t++) {
         // Half-open in y, so that a row through a Voronoi vertex is cut once per cell side.
-        if ((ccy_[a] <= yc) == (ccy_[b] <= yc)) continue;
-        if (ccy_[a] > ccy_[b]) std::swap(a, b);  // the same operands in both cells of the edge
-        const double x = ccx_[a] + (yc - ccy_[a]) * (ccx_[b] - ccx_[a]) / (ccy_[b] - ccy_[a]);
+        if ((poly_[prev] <= yc) == (poly_[t] <= yc)) continue;
+        // Lower end first: the same operands, so the same bits, in both cells of the edge.
+        const std::size_t a = poly_[prev] < poly_[t] ? prev : t, b = a == t ? prev : t;
+        const double x = polx_[a] + (yc - poly_[a]) * (polx_[b] - polx_[a]) / (poly_[b] - poly_[a]);
         xl = std::min(xl, x);
         xr = std::max(xr, x);
       }
@@ -282,11 +316,11 @@ class CellBuilder {
       energy += m2 + dy * dy * m0;
     }
     out.mass(s) = mass;
-    cell_energy_[static_cast<std::size_t>(s)] = energy;
     if (mass > 0.0) {
       out.centroids(s, 0) = px + mx / mass;
       out.centroids(s, 1) = py + my / mass;
     }
+    return energy;
   }
 
   // ∫ρ, ∫ρu and ∫ρu² over x in [xl, xr] of one row, u = x − px, exactly for the piecewise
@@ -304,39 +338,43 @@ class CellBuilder {
       const double w = rho * (b - a);
       m0 += w;
       m1 += w * 0.5 * (a + b);
-      m2 += w * (a * a + a * b + b * b) * (1.0 / 3.0);
+      m2 += w * (a * a + a * b + b * b) * kThird;
     };
     if (k0 == k1) {
       piece(row[k0], xl - px, xr - px);
       return;
     }
     piece(row[k0], xl - px, (k0 + 1) - px);
+    // Whole pixels [u, u + 1]: ∫1 = 1, ∫u = u + 1/2, ∫u² = u² + u + 1/3; the constant terms
+    // are added once after the loop.
     double s0 = 0.0, s1 = 0.0, s2 = 0.0;
     for (int k = k0 + 1; k < k1; ++k) {
-      // A whole pixel [u, u + 1]: ∫u = u + 1/2, ∫u² = u² + u + 1/3.
       const double rho = row[k], u = k - px;
       s0 += rho;
-      s1 += rho * (u + 0.5);
-      s2 += rho * (u * (u + 1.0) + 1.0 / 3.0);
+      s1 += rho * u;
+      s2 += rho * u * u;
     }
     m0 += s0;
-    m1 += s1;
-    m2 += s2;
+    m1 += s1 + 0.5 * s0;
+    m2 += s2 + s1 + kThird * s0;
     piece(row[k1], k1 - px, xr - px);
   }
 
   Dt dt_;
-  std::vector<std::pair<K::Point_2, int>> input_;
   std::vector<Dt::Vertex_handle> vertex_of_;
   std::vector<double> ccx_, ccy_;
-  std::vector<int> poly_;
-  std::vector<double> cell_energy_;
+  std::vector<double> polx_, poly_;  // the current cell's polygon
 };
 
 // Seeds the nudge stream apart from the sampling stream, so that the two never repeat.
 DeterministicRandom nudge_random(std::uint64_t seed) { return DeterministicRandom(seed ^ 0x9e3779b97f4a7c15ULL); }
 
-StippleResult relax(const Image& im, StipplePoints pts, const StippleSettings& s) {
+// Works on the stipples in Hilbert order (see hilbert_order), reported in the caller's order.
+StippleResult relax(const Image& im, const StipplePoints& start, const StippleSettings& s) {
+  const std::vector<int> order = hilbert_order(start);
+  const Eigen::Index n = start.rows();
+  StipplePoints pts(n, 2);
+  for (Eigen::Index i = 0; i < n; ++i) pts.row(i) = start.row(order[static_cast<std::size_t>(i)]);
   DeterministicRandom rng = nudge_random(s.seed);
   CellBuilder builder;
   StippleCells cells;
@@ -346,15 +384,20 @@ StippleResult relax(const Image& im, StipplePoints pts, const StippleSettings& s
     builder.build(im, pts, rng, cells);
     r.energy.push_back(cells.energy);
     const double moved2 = (cells.centroids - pts).rowwise().squaredNorm().maxCoeff();
-    pts = cells.centroids;
+    pts.swap(cells.centroids);
     ++r.iterations_run;
     if (s.stop_when_moved_below > 0.0 && std::sqrt(moved2) < s.stop_when_moved_below) break;
   }
   // One more diagram: the energy after the last move and the mass of the final cells.
   builder.build(im, pts, rng, cells);
   r.energy.push_back(cells.energy);
-  r.points = std::move(cells.points);
-  r.mass = std::move(cells.mass);
+  r.points.resize(n, 2);
+  r.mass.resize(n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const Eigen::Index k = order[static_cast<std::size_t>(i)];
+    r.points.row(k) = cells.points.row(i);
+    r.mass(k) = cells.mass(i);
+  }
   return r;
 }
 
@@ -384,11 +427,25 @@ StippleCells weighted_voronoi_cells(const float* density, int width, int height,
                                     std::uint64_t seed) {
   const Image im = checked_image(density, width, height);
   check_points(points);
+  const std::vector<int> order = hilbert_order(points);
+  const Eigen::Index n = points.rows();
+  StipplePoints pts(n, 2);
+  for (Eigen::Index i = 0; i < n; ++i) pts.row(i) = points.row(order[static_cast<std::size_t>(i)]);
   DeterministicRandom rng = nudge_random(seed);
-  StipplePoints pts = points;
-  StippleCells cells;
+  StippleCells sorted;
   CellBuilder builder;
-  builder.build(im, pts, rng, cells);
+  builder.build(im, pts, rng, sorted);
+  StippleCells cells;
+  cells.points.resize(n, 2);
+  cells.centroids.resize(n, 2);
+  cells.mass.resize(n);
+  cells.energy = sorted.energy;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const Eigen::Index k = order[static_cast<std::size_t>(i)];
+    cells.points.row(k) = sorted.points.row(i);
+    cells.centroids.row(k) = sorted.centroids.row(i);
+    cells.mass(k) = sorted.mass(i);
+  }
   return cells;
 }
 

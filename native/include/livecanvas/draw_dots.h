@@ -59,10 +59,35 @@ void check_frame(const Frame& frame);
 // settings.threads, or the hardware concurrency for 0 (at least 1); throws for negative.
 int thread_count(const DrawSettings& settings);
 
+// Primitives binned by tile, in primitive order: tile t lists items[first[t] .. first[t+1]).
+struct TileBins {
+  std::vector<std::size_t> first;
+  std::vector<int> items;
+};
+
+// Bins primitives 0 … count−1 into `tiles` tiles: visit(k, add) must call add(t) for each
+// tile t that primitive k touches, the same way each time (it is called twice: to count,
+// then to fill, so that the lists are allocated once).
+template <class Visit>
+TileBins bin_by_tile(int tiles, std::size_t count, const Visit& visit) {
+  TileBins bins;
+  bins.first.assign(static_cast<std::size_t>(tiles) + 1, 0);
+  for (std::size_t k = 0; k < count; ++k) visit(k, [&](int t) { ++bins.first[static_cast<std::size_t>(t) + 1]; });
+  for (int t = 0; t < tiles; ++t) bins.first[t + 1] += bins.first[t];
+  bins.items.resize(bins.first.back());
+  std::vector<std::size_t> fill(bins.first.begin(), bins.first.end() - 1);
+  for (std::size_t k = 0; k < count; ++k) visit(k, [&](int t) { bins.items[fill[t]++] = static_cast<int>(k); });
+  return bins;
+}
+
 // Runs work(t) once for every tile t whose bin is not empty, on up to `threads` threads
 // (fewer if threads cannot be started); each tile is done wholly by one thread. work must
 // not throw.
-void run_tiles(const std::vector<std::vector<int>>& bins, int threads, const std::function<void(int)>& work);
+void run_tiles(const TileBins& bins, int threads, const std::function<void(int)>& work);
+
+// Asks for the tile's pixels to be brought into cache: a tile's rows lie far apart in the
+// frame, and waiting for them one miss at a time costs more than the drawing.
+void prefetch_tile(const Frame& frame, int tx0, int tx1, int ty0, int ty1);
 
 // Premultiplied "over" of colour src at coverage cov onto one pixel.
 inline void over(float* dst, const float* src, float cov) {

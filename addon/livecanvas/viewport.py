@@ -1,0 +1,68 @@
+"""The rendered viewport preview (Viewport Shading: Rendered): the same draw items and layers
+as an F12 render, drawn for the 3D View's own view and size, redrawn when the scene or the view
+changes, so scrubbing the timeline or dragging a handle shows the strokes riding the mesh.
+
+The pixels are computed without the GPU (preview_pixels, tested in background mode); only
+view_draw touches the gpu module.
+"""
+import numpy as np
+
+from .compose import draw_layers
+from .core.errors import LiveCanvasError
+from .core.planar import matrix_array
+from .core.render_plan import draw_order
+from .engine import native
+from .references import ReferenceProblem
+from .render_frame import render_threads
+from .sync import draw_items
+
+_previews = {}  # engine pointer → {"key": …, "texture": GPUTexture, "updates": int}
+
+
+def linear_to_display(rgba):
+    """sRGB-encoded copy for the screen (the Standard view transform)."""
+    out = np.array(rgba, dtype=np.float32, copy=True)
+    c = np.clip(out[:, :, :3], 0.0, 1.0)
+    out[:, :, :3] = np.where(c <= 0.0031308, 12.92 * c, 1.055 * np.power(c, 1.0 / 2.4) - 0.055)
+    return out
+
+
+def preview_pixels(depsgraph, view, projection, width, height):
+    """(H, W, 4) float32 linear RGBA of the scene seen through view and projection (4x4)."""
+    scene = depsgraph.scene
+    problems = ReferenceProblem(strict=False)  # the preview warns, it never refuses
+    items = draw_order(draw_items(depsgraph, view, projection, width, height, problems))
+    samples = min(int(scene.livecanvas.samples), 2)  # interactive: 4 coverage samples at most
+    layers = draw_layers(native(), items, width, height, samples, render_threads(scene.render))
+    return layers.combined(scene.livecanvas.paper_color, scene.render.film_transparent)
+
+
+def view_update(engine, context, depsgraph):
+    state = _previews.setdefault(engine.as_pointer(), {"key": None, "texture": None, "updates": 0})
+    state["updates"] += 1  # something in the scene changed: the next draw recomputes
+
+
+def view_draw(engine, context, depsgraph):
+    import gpu
+    from gpu_extras.presets import draw_texture_2d
+
+    state = _previews.setdefault(engine.as_pointer(), {"key": None, "texture": None, "updates": 0})
+    region, rv3d = context.region, context.region_data
+    width, height = region.width, region.height
+    view, projection = matrix_array(rv3d.view_matrix), matrix_array(rv3d.window_matrix)
+    key = (view.tobytes(), projection.tobytes(), width, height, depsgraph.scene.frame_current, state["updates"])
+    if key != state["key"]:
+        try:
+            pixels = linear_to_display(preview_pixels(depsgraph, view, projection, width, height))
+        except LiveCanvasError as error:
+            engine.update_stats("", f"LiveCanvas: {error}")
+            state["key"], state["texture"] = key, None
+            return
+        buffer = gpu.types.Buffer("FLOAT", width * height * 4, pixels.ravel())
+        state["texture"] = gpu.types.GPUTexture((width, height), format="RGBA16F", data=buffer)
+        state["key"] = key
+        engine.update_stats("", "")
+    if state["texture"] is not None:
+        gpu.state.blend_set("ALPHA_PREMULT")
+        draw_texture_2d(state["texture"], (0, 0), width, height)
+        gpu.state.blend_set("NONE")
