@@ -1,6 +1,7 @@
 """Builds the demo scene inside Blender and renders it: a ball region that bounces across the
 frame over a few key frames and squashes on each landing (two ARAP handles), drawn by the
-LIVECANVAS engine in the FACES style.
+LIVECANVAS engine: the ball in the DOTS style, each dot coloured from a beach-ball image
+reference and carried by the mesh, the floor in the FACES style.
 
 Run by scripts/render_demo.py:  blender -b --factory-startup --python demo_scene.py -- OUT_DIR
 """
@@ -9,6 +10,7 @@ import sys
 
 import addon_utils
 import bpy
+import numpy as np
 
 
 def keyframes(obj, keys):
@@ -57,6 +59,21 @@ def squash_on_landings(handles, landings):
         obj.location = rest
 
 
+def beach_ball_image(size=256):
+    """Six coloured segments around a white cap, made here and packed into the .blend."""
+    y, x = (np.mgrid[0:size, 0:size] + 0.5) / size * 2.0 - 1.0
+    colours = np.array([(0.85, 0.10, 0.08), (0.95, 0.75, 0.05), (0.10, 0.35, 0.80),
+                        (0.90, 0.90, 0.85), (0.10, 0.55, 0.25), (0.95, 0.45, 0.05)], np.float32)
+    segment = ((np.arctan2(y, x) + np.pi) / (2 * np.pi) * 6).astype(int) % 6
+    rgb = colours[segment]
+    rgb[np.hypot(x, y) < 0.22] = (0.97, 0.97, 0.95)
+    pixels = np.concatenate([rgb, np.ones((size, size, 1), np.float32)], axis=2)
+    image = bpy.data.images.new("BeachBall", size, size, float_buffer=True)
+    image.pixels.foreach_set(pixels.ravel())
+    image.pack()
+    return image
+
+
 def main(out_dir):
     bpy.ops.wm.read_factory_settings(use_empty=True)
     addon_utils.enable("livecanvas", default_set=True)
@@ -91,6 +108,14 @@ def main(out_dir):
         "top": (add_handle(ball, lambda x, y: y > 0.85), (0.0, -0.25)),
     }
     squash_on_landings(squash, (9, 25, 41))
+    # Dots born once on the ball's rest mesh, coloured by the image where they were born.
+    ball.livecanvas.style = "DOTS"
+    ball.livecanvas.dot_size = 0.075
+    ball.livecanvas.dot_size_jitter = 0.35
+    ball.livecanvas.color_jitter = 0.15
+    bpy.context.view_layer.objects.active = ball
+    assert bpy.ops.livecanvas.particle_pass_add(distribution="BLUE_NOISE", count=1400, seed=2) == {"FINISHED"}
+    assert bpy.ops.livecanvas.reference_add(kind="IMAGE", image=beach_ball_image().name, alignment="FIT") == {"FINISHED"}
 
     bpy.ops.mesh.primitive_plane_add(size=1.0)
     floor_src = bpy.context.active_object
