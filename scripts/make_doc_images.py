@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """Regenerates the pictures in docs/images/ with the project's own native library (meshing,
-booleans, tracing and the FACES rasteriser). Run with `make docs-images`.
+booleans, tracing, deformers, particles, stippling and the FACES and DOTS rasterisers). Run
+with `make docs-images`.
 
 Triangles are drawn shrunk towards their centroids, so the paper between them shows the mesh
 edges, and coloured by their smallest angle (red = thin, green = near-equilateral).
@@ -117,6 +118,67 @@ def deformer_images(lc, out):
     return report
 
 
+def paper(size):
+    frame = np.zeros((size[1], size[0], 4), np.float32)
+    frame[:, :, :3], frame[:, :, 3] = PAPER, 1.0
+    return frame
+
+
+def draw_particles(lc, positions, size, radius, colors=None):
+    frame = paper(size)
+    n = len(positions)
+    if colors is None:
+        colors = np.tile(np.float32([0.08, 0.08, 0.12, 1.0]), (n, 1))
+    lc.draw_dots(frame, np.ascontiguousarray(positions, float), np.full(n, float(radius)),
+                 np.ascontiguousarray(colors, np.float32))
+    return frame
+
+
+def particle_images(lc, out):
+    """The four particle distributions on a square, and the same dots riding a bent bar."""
+    report = []
+    size = (240, 240)
+    m = lc.mesh_region([square(0, 0, 1, 1)], vertex_budget=400, seed=1)
+    v, f = m["vertices"], m["triangles"]
+    to_px = lambda p: p * 220 + 10  # noqa: E731
+    for kind in ("UNIFORM", "BLUE_NOISE"):
+        p = lc.particles(kind, v, f, 1200, 3)
+        write_png(os.path.join(out, f"particles_{kind.lower()}.png"),
+                  draw_particles(lc, to_px(lc.map_particles(v, f, p)), size, 2.2))
+    candidates = lc.particles("UNIFORM", v, f, 6000, 3)
+    xy = lc.map_particles(v, f, candidates)
+    tone = lc.select_by_tone(candidates, xy[:, 0].astype(np.float32), 0.9)
+    write_png(os.path.join(out, "particles_tone.png"), draw_particles(lc, to_px(lc.map_particles(v, f, tone)), size, 2.2))
+    report.append(f"tone: {len(tone['triangle'])} of 6000 kept on a left-to-right ramp")
+    # Stippling: a dark disc and a ramp, 200 x 200 density.
+    y, x = (np.mgrid[0:200, 0:200] + 0.5) / 200
+    density = np.clip(0.15 + 0.6 * x + 0.8 * np.exp(-((x - 0.35) ** 2 + (y - 0.6) ** 2) / 0.02), 0, 1).astype(np.float32)
+    st = lc.weighted_voronoi_stipples(density, 1500, iterations=40, seed=2)
+    write_png(os.path.join(out, "particles_stipple.png"), draw_particles(lc, st["points"] * 1.1 + 10, size, 2.0))
+    e = st["energy"]
+    report.append(f"stipple: energy {e[0]:.4g} -> {e[-1]:.4g} over {st['iterations_run']} iterations")
+    # Coherence: dots coloured by stripes at rest ride an ARAP bend.
+    bar = np.array([[0, 0], [6, 0], [6, 1.2], [0, 1.2]], float)
+    m = lc.mesh_region([bar], vertex_budget=600, seed=3)
+    v, f = m["vertices"], m["triangles"]
+    p = lc.particles("BLUE_NOISE", v, f, 1500, 5)
+    rest_xy = lc.map_particles(v, f, p)
+    stripes = (np.floor(rest_xy[:, 0] * 1.5) % 2).astype(int)
+    palette = np.float32([[0.80, 0.20, 0.12, 1.0], [0.12, 0.30, 0.70, 1.0]])
+    colors = palette[stripes]
+    handles = [np.flatnonzero(v[:, 0] < 0.4).astype(np.int32), np.flatnonzero(v[:, 0] > 5.6).astype(np.int32)]
+    c, s_ = np.cos(1.0), np.sin(1.0)
+    bend = np.array([[[1, 0, 0], [0, 1, 0]], [[c, -s_, 3.0 - 3.0 * c], [s_, c, -1.2 - 3.0 * s_ + 1.5]]], float)
+    bent = lc.Deformer("ARAP", v, f, handles).solve_transforms(bend)
+    for name, verts in (("rest", v), ("bent", bent)):
+        xy = lc.map_particles(verts, f, p)
+        scale = np.sqrt(np.abs(np.linalg.det(lc.triangle_jacobians(v, verts, f).reshape(-1, 2, 2))))[p["triangle"]]
+        frame = paper((300, 240))
+        lc.draw_dots(frame, np.ascontiguousarray((xy - [-0.5, -1.0]) * 40), 0.06 * 40 * scale, colors)
+        write_png(os.path.join(out, f"particles_riding_{name}.png"), frame)
+    return report
+
+
 def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--build", default="build")
@@ -150,6 +212,7 @@ def main():
     write_png(os.path.join(args.out, "silhouette_star.png"), draw_mesh(lc, m["vertices"], m["triangles"], (300, 300), ((10, 10), (190, 190))))
     report.append(f"silhouette: {len(loops)} loop(s), {len(m['vertices'])} vertices")
     report += deformer_images(lc, args.out)
+    report += particle_images(lc, args.out)
     print("\n".join(report))
 
 

@@ -20,7 +20,23 @@ def native_results(build, out):
         runs = {b["name"]: b for b in json.load(f)["benchmarks"]}
     ms = lambda name: runs[name]["real_time"]  # units are milliseconds (set in the bench)
     ours, peer = runs["BM_lloyd_ours_10k"], runs["BM_lloyd_cgal_10k"]
+    stipple_ms = ms("BM_stipple_lloyd_1mpx_20k")
     return {
+        "particle_map_1m": {
+            "ours_ms": round(ms("BM_particle_map_1m"), 3),
+            "peer_ms": round(ms("BM_particle_map_1m_memcpy"), 3),
+            "speedup": round(ms("BM_particle_map_1m_memcpy") / ms("BM_particle_map_1m"), 3),
+            "notes": ("map_particles: 1M particles (triangle + barycentric) onto a deformed 10k-vertex mesh; peer: "
+                      "memcpy of the same input arrays plus the output's bytes (the floor: mapping must read them)"),
+        },
+        "stipple_lloyd_1mpx_20k": {
+            "ours_ms": round(stipple_ms, 3),
+            "peer_ms": None,
+            "speedup": None,
+            "iterations_per_second": round(1000.0 / stipple_ms, 1),
+            "notes": ("one weighted Voronoi stippling Lloyd iteration (Voronoi cells, exact row-integrated centroids) "
+                      "on a 1000 x 1000 density with 20k stipples; target >= 40 iterations per second"),
+        },
         "lloyd_10k_vs_cgal": {
             "ours_ms": round(ms("BM_lloyd_ours_10k"), 3),
             "peer_ms": round(ms("BM_lloyd_cgal_10k"), 3),
@@ -57,7 +73,10 @@ def main():
         json.dump(results, f, indent=2, sort_keys=True)
     print(f"{'benchmark':28} {'ours ms':>10} {'peer ms':>10} {'speedup':>8}")
     for name, r in sorted(results.items()):
-        print(f"{name:28} {r['ours_ms']:10.2f} {r['peer_ms']:10.2f} {r['speedup']:8.2f}")
+        peer = f"{r['peer_ms']:10.2f}" if r["peer_ms"] is not None else f"{'-':>10}"
+        speedup = f"{r['speedup']:8.2f}" if r["speedup"] is not None else f"{'-':>8}"
+        extra = f"  ({r['iterations_per_second']} it/s)" if "iterations_per_second" in r else ""
+        print(f"{name:28} {r['ours_ms']:10.2f} {peer} {speedup}{extra}")
     print(f"wrote {os.path.join(args.out, 'results.json')}")
 
 

@@ -40,25 +40,41 @@ struct Line {
 
 std::int64_t floor_div(std::int64_t k, std::int64_t d) { return k >= 0 ? k / d : -((-k + d - 1) / d); }
 
-// x-extent of the convex quad's part within ylo <= y <= yhi: its vertices there and its
-// edges' crossings of the two lines. False when the quad misses the band.
-bool span_in_band(const double (&q)[4][2], double ylo, double yhi, double& xmin, double& xmax) {
+// The quad's non-horizontal edges, for spans: a horizontal edge's ends belong to its
+// neighbours, which are not horizontal.
+struct Edges {
+  int count = 0;
+  double y_lo[4], y_hi[4], x_at_lo[4], slope[4];  // x = x_at_lo + (y − y_lo) · slope
+  explicit Edges(const double (&q)[4][2]) {
+    for (int k = 0; k < 4; ++k) {
+      const double* p = q[k];
+      const double* r = q[(k + 1) % 4];
+      if (p[1] == r[1]) continue;
+      const double* lo = p[1] < r[1] ? p : r;
+      const double* hi = p[1] < r[1] ? r : p;
+      y_lo[count] = lo[1];
+      y_hi[count] = hi[1];
+      x_at_lo[count] = lo[0];
+      slope[count] = (hi[0] - lo[0]) / (hi[1] - lo[1]);
+      ++count;
+    }
+  }
+};
+
+// x-extent of the convex quad's part within ylo <= y <= yhi: the extreme x of each edge over
+// the y-range it shares with the band (a linear function is extreme at the ends of a range).
+// False when the quad misses the band. Rounding errors (~1e-12 px) are far below the margin
+// callers add, so no pixel with coverage is ever left out.
+bool span_in_band(const Edges& e, double ylo, double yhi, double& xmin, double& xmax) {
   xmin = std::numeric_limits<double>::infinity();
   xmax = -xmin;
-  for (int k = 0; k < 4; ++k) {
-    const double* p = q[k];
-    const double* r = q[(k + 1) % 4];
-    if (p[1] >= ylo && p[1] <= yhi) {
-      xmin = std::min(xmin, p[0]);
-      xmax = std::max(xmax, p[0]);
-    }
-    for (const double c : {ylo, yhi}) {
-      if ((p[1] - c) * (r[1] - c) < 0.0) {
-        const double x = p[0] + (c - p[1]) * (r[0] - p[0]) / (r[1] - p[1]);
-        xmin = std::min(xmin, x);
-        xmax = std::max(xmax, x);
-      }
-    }
+  for (int k = 0; k < e.count; ++k) {
+    const double y0 = std::max(ylo, e.y_lo[k]), y1 = std::min(yhi, e.y_hi[k]);
+    if (y0 > y1) continue;
+    const double xa = e.x_at_lo[k] + (y0 - e.y_lo[k]) * e.slope[k];
+    const double xb = e.x_at_lo[k] + (y1 - e.y_lo[k]) * e.slope[k];
+    xmin = std::min(xmin, std::min(xa, xb));
+    xmax = std::max(xmax, std::max(xa, xb));
   }
   return xmin <= xmax;
 }
@@ -80,29 +96,33 @@ double projected_cdf(double t, double pa, double pb, double inv_pa, double inv_r
 // Area of the pixel square (centred at the origin) where c0 + cx·x + cy·y >= 0 for all four
 // half-planes: Sutherland–Hodgman, then the shoelace formula. Coordinates relative to the
 // pixel keep the products small and the result exact to rounding even far along a line.
-double clipped_square_area(const double (&planes)[4][3]) {
+// Every plane's (cx, cy) is a unit vector whose |components| sum to 2h, so the square's
+// corners reach at most h below c0: a plane with c0 >= h leaves the square whole.
+double clipped_square_area(const double (&planes)[4][3], double h) {
   double poly[2][12][2];
   int count = 4;
   const double square[4][2] = {{-0.5, -0.5}, {0.5, -0.5}, {0.5, 0.5}, {-0.5, 0.5}};
   std::copy(&square[0][0], &square[0][0] + 8, &poly[0][0][0]);
   int cur = 0;
   for (const auto& g : planes) {
+    if (g[0] >= h) continue;
     const int nxt = 1 - cur;
+    double gv[12];
+    for (int k = 0; k < count; ++k) gv[k] = g[0] + g[1] * poly[cur][k][0] + g[2] * poly[cur][k][1];
     int out = 0;
-    for (int k = 0; k < count; ++k) {
-      const double* p = poly[cur][k];
-      const double* r = poly[cur][(k + 1) % count];
-      const double gp = g[0] + g[1] * p[0] + g[2] * p[1];
-      const double gr = g[0] + g[1] * r[0] + g[2] * r[1];
-      if (gp >= 0.0) {
-        poly[nxt][out][0] = p[0];
-        poly[nxt][out][1] = p[1];
-        ++out;
-      }
+    for (int k = 0, m = count - 1; k < count; m = k++) {  // edge m → k
+      const double* p = poly[cur][m];
+      const double* r = poly[cur][k];
+      const double gp = gv[m], gr = gv[k];
       if ((gp >= 0.0) != (gr >= 0.0)) {
         const double f = gp / (gp - gr);
         poly[nxt][out][0] = p[0] + f * (r[0] - p[0]);
         poly[nxt][out][1] = p[1] + f * (r[1] - p[1]);
+        ++out;
+      }
+      if (gr >= 0.0) {
+        poly[nxt][out][0] = r[0];
+        poly[nxt][out][1] = r[1];
         ++out;
       }
     }
@@ -111,11 +131,7 @@ double clipped_square_area(const double (&planes)[4][3]) {
     if (count < 3) return 0.0;
   }
   double twice = 0.0;
-  for (int k = 0; k < count; ++k) {
-    const double* p = poly[cur][k];
-    const double* r = poly[cur][(k + 1) % count];
-    twice += p[0] * r[1] - r[0] * p[1];
-  }
+  for (int k = 0, m = count - 1; k < count; m = k++) twice += poly[cur][m][0] * poly[cur][k][1] - poly[cur][k][0] * poly[cur][m][1];
   return 0.5 * std::abs(twice);
 }
 
@@ -138,7 +154,7 @@ double coverage(const Line& l, double X, double Y) {
       {t, l.ux, l.uy},          // t' >= 0
       {l.len - t, -l.ux, -l.uy},  // t' <= len
   };
-  return clipped_square_area(planes);
+  return clipped_square_area(planes, l.h);
 }
 
 // Integer pixel range [first, last] (local) of a span, widened against rounding.
@@ -151,10 +167,12 @@ void span_pixels(double xmin, double xmax, std::int64_t& first, std::int64_t& la
 void draw_line_in_tile(const Line& l, int tx0, int tx1, int ty0, int ty1, Frame& frame) {
   const int y0 = std::max(l.y0, ty0), y1 = std::min(l.y1, ty1);
   const int cx0 = std::max(l.x0, tx0), cx1 = std::min(l.x1, tx1);
+  if (y0 > y1 || cx0 > cx1) return;
+  const Edges edges(l.quad);
   for (int j = y0; j <= y1; ++j) {
     const double Y = static_cast<double>(j - l.oy);
     double xmin, xmax;
-    if (!span_in_band(l.quad, Y - kSpanMargin, Y + 1.0 + kSpanMargin, xmin, xmax)) continue;
+    if (!span_in_band(edges, Y - kSpanMargin, Y + 1.0 + kSpanMargin, xmin, xmax)) continue;
     std::int64_t first, last;
     span_pixels(xmin, xmax, first, last);
     const int i0 = static_cast<int>(std::max<std::int64_t>(cx0, l.ox + first));
@@ -285,10 +303,11 @@ void draw_lines(const Points& a, const Points& b, const Eigen::VectorXd& widths,
   const int tiles_x = (w + T - 1) / T, tiles_y = (h + T - 1) / T;
   const draw_detail::TileBins bins = draw_detail::bin_by_tile(tiles_x * tiles_y, lines.size(), [&](std::size_t k, auto&& add) {
     const Line& l = lines[k];
+    const Edges edges(l.quad);
     for (int ty = l.y0 / T; ty <= l.y1 / T; ++ty) {
       const int r0 = std::max(l.y0, ty * T), r1 = std::min(l.y1, ty * T + T - 1);
       double xmin, xmax;
-      if (!span_in_band(l.quad, static_cast<double>(r0 - l.oy) - kSpanMargin, static_cast<double>(r1 + 1 - l.oy) + kSpanMargin, xmin, xmax))
+      if (!span_in_band(edges, static_cast<double>(r0 - l.oy) - kSpanMargin, static_cast<double>(r1 + 1 - l.oy) + kSpanMargin, xmin, xmax))
         continue;
       std::int64_t first, last;
       span_pixels(xmin, xmax, first, last);

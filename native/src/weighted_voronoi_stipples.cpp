@@ -8,6 +8,7 @@
 #include <CGAL/Triangulation_vertex_base_with_info_2.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -187,6 +188,7 @@ class CellBuilder {
 
  private:
   void triangulate(const Image& im, StipplePoints& pts, DeterministicRandom& rng) {
+    if (moved_in_place(pts)) return;
     const Eigen::Index n = pts.rows();
     vertex_of_.resize(static_cast<std::size_t>(n));
     std::vector<char> nudge(static_cast<std::size_t>(n));
@@ -204,6 +206,8 @@ class CellBuilder {
       }
       const double cx = 0.5 * (x0 + x1), cy = 0.5 * (y0 + y1);
       const double g = 4.0 * 0.5 * std::max(x1 - x0, y1 - y0);
+      box_ = {x0, y0, x1, y1};
+      built_ = false;
       dt_.clear();
       const double gx[4] = {cx - g, cx + g, cx + g, cx - g}, gy[4] = {cy - g, cy - g, cy + g, cy + g};
       for (int k = 0; k < 4; ++k) dt_.insert(K::Point_2(gx[k], gy[k]))->info() = -1;
@@ -232,7 +236,10 @@ class CellBuilder {
           nudge[static_cast<std::size_t>(std::max(a->info(), b->info()))] = any = true;
         }
       }
-      if (!any) return;
+      if (!any) {
+        built_ = true;
+        return;
+      }
       if (round == kMaxNudgeRounds) {
         throw std::runtime_error("weighted Voronoi stipples: could not separate coincident stipples");
       }
@@ -245,6 +252,60 @@ class CellBuilder {
         pts(static_cast<Eigen::Index>(i), 1) += r * std::sin(angle);
       }
     }
+  }
+
+  // Lloyd moves stipples a little per iteration, and the triangulation of the last iteration
+  // mostly stays Delaunay: move its vertices and restore the Delaunay property by edge flips
+  // (Lawson), several times cheaper than building anew. Possible while every face keeps its
+  // orientation (the mesh is then still a valid triangulation of the same guard square) and
+  // the stipples stay in the box the guards were placed for; false (rebuild) otherwise. The
+  // result is the Delaunay triangulation again, so the cells are the same; only cocircular
+  // ties may split differently, deterministically.
+  bool moved_in_place(const StipplePoints& pts) {
+    const Eigen::Index n = pts.rows();
+    if (!built_ || static_cast<std::size_t>(n) != vertex_of_.size()) return false;
+    for (Eigen::Index i = 0; i < n; ++i) {
+      if (!(pts(i, 0) >= box_[0] && pts(i, 0) <= box_[2] && pts(i, 1) >= box_[1] && pts(i, 1) <= box_[3])) {
+        return false;
+      }
+    }
+    built_ = false;  // until the flips are done
+    for (Eigen::Index i = 0; i < n; ++i) vertex_of_[static_cast<std::size_t>(i)]->set_point(K::Point_2(pts(i, 0), pts(i, 1)));
+    const auto orientation = dt_.geom_traits().orientation_2_object();
+    for (auto f = dt_.finite_faces_begin(); f != dt_.finite_faces_end(); ++f) {
+      if (orientation(f->vertex(0)->point(), f->vertex(1)->point(), f->vertex(2)->point()) != CGAL::LEFT_TURN) {
+        return false;
+      }
+    }
+    flips_.clear();
+    for (auto e = dt_.finite_edges_begin(); e != dt_.finite_edges_end(); ++e) flips_.push_back(*e);
+    while (!flips_.empty()) {
+      const Dt::Face_handle f = flips_.back().first;
+      const int i = flips_.back().second;
+      flips_.pop_back();
+      if (dt_.is_infinite(f->vertex(i))) continue;
+      const Dt::Face_handle fi = f->neighbor(i);
+      const int mi = dt_.tds().mirror_index(f, i);
+      const Dt::Vertex_handle vm = fi->vertex(mi);
+      if (dt_.is_infinite(vm)) continue;
+      // Symbolic perturbation breaks cocircular ties consistently, so the flips terminate.
+      if (dt_.side_of_oriented_circle(f, vm->point(), true) != CGAL::ON_POSITIVE_SIDE) continue;
+      dt_.tds().flip(f, i);
+      // The four outer edges of the flipped quadrilateral, as CGAL's own restore does.
+      flips_.emplace_back(f, i);
+      flips_.emplace_back(f, Dt::cw(i));
+      flips_.emplace_back(fi, Dt::cw(mi));
+      flips_.emplace_back(fi, mi);
+    }
+    for (auto e = dt_.finite_edges_begin(); e != dt_.finite_edges_end(); ++e) {
+      const auto a = e->first->vertex(Dt::cw(e->second)), b = e->first->vertex(Dt::ccw(e->second));
+      if (a->info() >= 0 && b->info() >= 0 &&
+          CGAL::squared_distance(a->point(), b->point()) < kMinSeparation * kMinSeparation) {
+        return false;  // the rebuild nudges them apart
+      }
+    }
+    built_ = true;
+    return true;
   }
 
   // One circumcentre per face, stored once: the two cells sharing a Voronoi edge then read
@@ -361,6 +422,9 @@ class CellBuilder {
   }
 
   Dt dt_;
+  bool built_ = false;            // dt_ triangulates the stipples of the last build
+  std::array<double, 4> box_{};   // x0, y0, x1, y1 the guards were placed for
+  std::vector<Dt::Edge> flips_;
   std::vector<Dt::Vertex_handle> vertex_of_;
   std::vector<double> ccx_, ccy_;
   std::vector<double> polx_, poly_;  // the current cell's polygon

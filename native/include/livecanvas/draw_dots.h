@@ -92,7 +92,13 @@ void prefetch_tile(const Frame& frame, int tx0, int tx1, int ty0, int ty1);
 // Premultiplied "over" of colour src at coverage cov onto one pixel.
 inline void over(float* dst, const float* src, float cov) {
   const float keep = 1.0f - src[3] * cov;
-  for (int k = 0; k < 4; ++k) dst[k] = src[k] * cov + dst[k] * keep;
+  // Spelled out so that the compiler can do the four channels at once.
+  const float r = src[0] * cov + dst[0] * keep, g = src[1] * cov + dst[1] * keep;
+  const float b = src[2] * cov + dst[2] * keep, a = src[3] * cov + dst[3] * keep;
+  dst[0] = r;
+  dst[1] = g;
+  dst[2] = b;
+  dst[3] = a;
 }
 
 }  // namespace draw_detail
