@@ -1,5 +1,6 @@
 """Builds a small scene for the UI screenshots (run in `blender -b`): a meshed circle with two
-handles, the right one moved and turned. Saved to the path after `--`."""
+handles, the right one moved and turned, drawn with DOTS coloured by a radial gradient
+reference. Saved to the path after `--`."""
 import sys
 
 import addon_utils
@@ -32,7 +33,15 @@ def main(path):
     moved = region.livecanvas.handles[1].object
     moved.location.x += 0.6
     moved.rotation_euler.z = 0.6
+    region.livecanvas.style = "DOTS"
+    region.livecanvas.dot_size = 0.035
+    bpy.ops.livecanvas.particle_pass_add(distribution="BLUE_NOISE", count=1500, seed=1)
+    bpy.ops.livecanvas.reference_add(kind="RADIAL")
+    reference = region.livecanvas.references[0]
+    reference.color, reference.color_b = (0.95, 0.75, 0.1, 1.0), (0.7, 0.05, 0.1, 1.0)
+    reference.gradient_start, reference.gradient_end = (0.5, 0.5), (0.5, 1.0)
     bpy.context.scene.render.engine = "LIVECANVAS"
+    bpy.context.scene.view_settings.view_transform = "Standard"
     bpy.context.view_layer.update()
     bpy.context.view_layer.update()
     bpy.ops.wm.save_as_mainfile(filepath=path)

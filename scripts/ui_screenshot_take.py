@@ -54,6 +54,14 @@ def step_viewport():
 
 def shot_viewport():
     bpy.ops.screen.screenshot(filepath=os.path.join(OUT, "ui_viewport_deformed.png"))
+    for area in bpy.context.screen.areas:
+        if area.type == "VIEW_3D":
+            area.spaces[0].shading.type = "RENDERED"  # the LIVECANVAS preview (view_draw)
+    bpy.app.timers.register(shot_rendered, first_interval=2.0)
+
+
+def shot_rendered():
+    bpy.ops.screen.screenshot(filepath=os.path.join(OUT, "ui_viewport_rendered.png"))
     bpy.ops.wm.quit_blender()
 
 

@@ -19,14 +19,6 @@ from .sync import draw_items
 _previews = {}  # engine pointer → {"key": …, "texture": GPUTexture, "updates": int}
 
 
-def linear_to_display(rgba):
-    """sRGB-encoded copy for the screen (the Standard view transform)."""
-    out = np.array(rgba, dtype=np.float32, copy=True)
-    c = np.clip(out[:, :, :3], 0.0, 1.0)
-    out[:, :, :3] = np.where(c <= 0.0031308, 12.92 * c, 1.055 * np.power(c, 1.0 / 2.4) - 0.055)
-    return out
-
-
 def preview_pixels(depsgraph, view, projection, width, height):
     """(H, W, 4) float32 linear RGBA of the scene seen through view and projection (4x4)."""
     scene = depsgraph.scene
@@ -53,7 +45,8 @@ def view_draw(engine, context, depsgraph):
     key = (view.tobytes(), projection.tobytes(), width, height, depsgraph.scene.frame_current, state["updates"])
     if key != state["key"]:
         try:
-            pixels = linear_to_display(preview_pixels(depsgraph, view, projection, width, height))
+            # Linear values: Blender colour-manages the viewport with the scene's view transform.
+            pixels = np.ascontiguousarray(preview_pixels(depsgraph, view, projection, width, height))
         except LiveCanvasError as error:
             engine.update_stats("", f"LiveCanvas: {error}")
             state["key"], state["texture"] = key, None

@@ -152,17 +152,23 @@ void draw_dot_in_tile(const Dot& d, int tx0, int tx1, int ty0, int ty1, Frame& f
     const Corner& c0 = cy[j - y0];
     const Corner& c1 = cy[j - y0 + 1];
     float* row = frame.rgba + (static_cast<std::size_t>(j) * frame.width) * 4;
-    auto boundary = [&](int i) {
-      const Corner& e0 = cx[i - x0];
-      const Corner& e1 = cx[i - x0 + 1];
-      const double area = corner_area(e1, c1, r2, quarter) - corner_area(e0, c1, r2, quarter) -
-                          corner_area(e1, c0, r2, quarter) + corner_area(e0, c0, r2, quarter);
-      const float c = static_cast<float>(std::min(1.0, area));
-      if (c > 0.0f) draw_detail::over(row + static_cast<std::size_t>(i) * 4, d.color, c);
+    // Boundary pixels [from, to): each corner's P is computed once and handed on to the next
+    // pixel of the run (the same value it would get computed afresh).
+    auto boundary_run = [&](int from, int to) {
+      if (from >= to) return;
+      double p0 = corner_area(cx[from - x0], c0, r2, quarter), p1 = corner_area(cx[from - x0], c1, r2, quarter);
+      for (int i = from; i < to; ++i) {
+        const Corner& e1 = cx[i - x0 + 1];
+        const double q0 = corner_area(e1, c0, r2, quarter), q1 = corner_area(e1, c1, r2, quarter);
+        const float c = static_cast<float>(std::min(1.0, q1 - p1 - q0 + p0));
+        if (c > 0.0f) draw_detail::over(row + static_cast<std::size_t>(i) * 4, d.color, c);
+        p0 = q0;
+        p1 = q1;
+      }
     };
-    for (int i = b0; i < std::min(i0, b1 + 1); ++i) boundary(i);
+    boundary_run(b0, std::min(i0, b1 + 1));
     for (int i = i0; i <= i1; ++i) draw_detail::over(row + static_cast<std::size_t>(i) * 4, d.color, 1.0f);
-    for (int i = std::max(i0, i1 + 1); i <= b1; ++i) boundary(i);
+    boundary_run(std::max(i0, i1 + 1), b1 + 1);
   }
 }
 

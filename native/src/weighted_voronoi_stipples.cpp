@@ -11,6 +11,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -333,40 +334,64 @@ class CellBuilder {
     polx_.clear();
     poly_.clear();
     auto f = dt_.incident_faces(vertex_of_[static_cast<std::size_t>(s)]), done = f;
-    double ymin = std::numeric_limits<double>::infinity(), ymax = -ymin;
+    std::size_t bottom = 0;
+    double ymax = -std::numeric_limits<double>::infinity();
     do {
       // Guards enclose every stipple, so this cannot happen; a cell left empty is safe.
       if (dt_.is_infinite(f)) return 0.0;
       const std::size_t c = static_cast<std::size_t>(f->info());
+      if (!poly_.empty() && ccy_[c] < poly_[bottom]) bottom = poly_.size();
+      ymax = std::max(ymax, ccy_[c]);
       polx_.push_back(ccx_[c]);
       poly_.push_back(ccy_[c]);
-      ymin = std::min(ymin, ccy_[c]);
-      ymax = std::max(ymax, ccy_[c]);
     } while (++f != done);
+    const double ymin = poly_[bottom];
     if (!std::isfinite(ymin) || !std::isfinite(ymax)) return 0.0;  // overflowed construction: leave empty
 
-    // Rows whose centre line y = j + 0.5 the cell meets, by the half-open rule below.
-    const double lo = std::clamp(std::ceil(ymin - 0.5), 0.0, static_cast<double>(im.height));
-    const double hi = std::clamp(std::ceil(ymax - 0.5), 0.0, static_cast<double>(im.height));
-    const int j0 = static_cast<int>(lo), j1 = static_cast<int>(hi);
+    // Rows whose centre line y = j + 0.5 has ymin <= y < ymax; half-open, so that a row through
+    // a Voronoi vertex is cut once on each side of the cell.
+    const int j0 = ceil_in(ymin - 0.5, im.height), j1 = ceil_in(ymax - 0.5, im.height);
     const std::size_t m = poly_.size();
     const double width = im.width;
+    // Walk up both sides from the bottom vertex: the right side counter-clockwise, the left
+    // side clockwise. Each side's current edge (lower end r or l) satisfies
+    // y(lower) <= y < y(upper); the top vertex (y = ymax > y) stops both walks on their side.
+    // The slope is taken from the lower end to the upper one, so the cell on the other side
+    // of the edge computes the same bits and the two spans meet exactly.
+    std::size_t r = bottom, l = bottom;
+    double slope_r = 0.0, slope_l = 0.0;
+    bool edge_r = false, edge_l = false;
     double mass = 0.0, mx = 0.0, my = 0.0, energy = 0.0;  // moments about the stipple
     for (int j = j0; j < j1; ++j) {
       const double yc = j + 0.5;
-      double xl = std::numeric_limits<double>::infinity(), xr = -xl;
-      for (std::size_t t = 0, prev = m - 1; t < m; prev = t++) {
-        // Half-open in y, so that a row through a Voronoi vertex is cut once per cell side.
-        if ((poly_[prev] <= yc) == (poly_[t] <= yc)) continue;
-        // Lower end first: the same operands, so the same bits, in both cells of the edge.
-        const std::size_t a = poly_[prev] < poly_[t] ? prev : t, b = a == t ? prev : t;
-        const double x = polx_[a] + (yc - poly_[a]) * (polx_[b] - polx_[a]) / (poly_[b] - poly_[a]);
-        xl = std::min(xl, x);
-        xr = std::max(xr, x);
+      for (std::size_t steps = 0; steps < m; ++steps) {
+        const std::size_t next = r + 1 == m ? 0 : r + 1;
+        if (edge_r && poly_[next] > yc) break;
+        if (poly_[next] <= yc) {
+          r = next;
+          edge_r = false;
+          continue;
+        }
+        slope_r = (polx_[next] - polx_[r]) / (poly_[next] - poly_[r]);
+        edge_r = true;
+        break;
       }
+      for (std::size_t steps = 0; steps < m; ++steps) {
+        const std::size_t next = l == 0 ? m - 1 : l - 1;
+        if (edge_l && poly_[next] > yc) break;
+        if (poly_[next] <= yc) {
+          l = next;
+          edge_l = false;
+          continue;
+        }
+        slope_l = (polx_[next] - polx_[l]) / (poly_[next] - poly_[l]);
+        edge_l = true;
+        break;
+      }
+      if (!edge_r || !edge_l) continue;
       // The cell is convex and the rectangle too: clipping the span is clipping the cell.
-      xl = std::max(xl, 0.0);
-      xr = std::min(xr, width);
+      const double xl = std::max(polx_[l] + (yc - poly_[l]) * slope_l, 0.0);
+      const double xr = std::min(polx_[r] + (yc - poly_[r]) * slope_r, width);
       if (!(xl < xr)) continue;
       double m0 = 0.0, m1 = 0.0, m2 = 0.0;
       integrate_span(im.density + static_cast<std::size_t>(j) * im.width, im.width, xl, xr, px, m0, m1, m2);
@@ -384,6 +409,15 @@ class CellBuilder {
     return energy;
   }
 
+  // The least integer >= v, clamped to [0, hi]. Not std::ceil: without SSE4.1 that is a
+  // library call, and this runs per cell and per span.
+  static int ceil_in(double v, int hi) {
+    if (!(v > 0.0)) return 0;
+    if (v >= hi) return hi;
+    const int i = static_cast<int>(v);
+    return i < v ? i + 1 : i;
+  }
+
   // ∫ρ, ∫ρu and ∫ρu² over x in [xl, xr] of one row, u = x − px, exactly for the piecewise
   // constant ρ. Why per pixel and not Secord's prefix sums: the energy is a small difference
   // of large prefix moments (x² ~ 1e6 against cell radii² ~ 10), and the cancellation would
@@ -392,7 +426,7 @@ class CellBuilder {
   static void integrate_span(const float* row, int width, double xl, double xr, double px, double& m0, double& m1,
                              double& m2) {
     const int k0 = std::min(static_cast<int>(xl), width - 1);  // xl >= 0: truncation is floor
-    const int k1 = std::max(std::min(static_cast<int>(std::ceil(xr)) - 1, width - 1), k0);
+    const int k1 = std::max(std::min(ceil_in(xr, width) - 1, width - 1), k0);
     auto piece = [&](double rho, double a, double b) {
       // ∫_a^b u du = (b − a)(a + b)/2 and ∫_a^b u² du = (b − a)(a² + ab + b²)/3, in forms that
       // do not cancel.
@@ -433,39 +467,91 @@ class CellBuilder {
 // Seeds the nudge stream apart from the sampling stream, so that the two never repeat.
 DeterministicRandom nudge_random(std::uint64_t seed) { return DeterministicRandom(seed ^ 0x9e3779b97f4a7c15ULL); }
 
-// Works on the stipples in Hilbert order (see hilbert_order), reported in the caller's order.
+// A relaxation in progress. Works on the stipples in Hilbert order (see hilbert_order) and
+// reports them in the caller's order.
+class Relaxation {
+ public:
+  Relaxation(const Image& im, const StipplePoints& start, std::uint64_t seed)
+      : im_(im), order_(hilbert_order(start)), rng_(nudge_random(seed)) {
+    pts_.resize(start.rows(), 2);
+    for (Eigen::Index i = 0; i < start.rows(); ++i) pts_.row(i) = start.row(order_[static_cast<std::size_t>(i)]);
+  }
+
+  double step() {
+    if (!cells_current_) builder_.build(im_, pts_, rng_, cells_);
+    energy_.push_back(cells_.energy);
+    const double moved2 = (cells_.centroids - pts_).rowwise().squaredNorm().maxCoeff();
+    pts_.swap(cells_.centroids);
+    cells_current_ = false;
+    ++iterations_run_;
+    return std::sqrt(moved2);
+  }
+
+  StippleResult result() {
+    if (!cells_current_) builder_.build(im_, pts_, rng_, cells_);
+    cells_current_ = true;  // the next step starts from these cells
+    StippleResult r;
+    r.energy = energy_;
+    r.energy.push_back(cells_.energy);
+    r.iterations_run = iterations_run_;
+    const Eigen::Index n = pts_.rows();
+    r.points.resize(n, 2);
+    r.mass.resize(n);
+    for (Eigen::Index i = 0; i < n; ++i) {
+      const Eigen::Index k = order_[static_cast<std::size_t>(i)];
+      r.points.row(k) = cells_.points.row(i);
+      r.mass(k) = cells_.mass(i);
+    }
+    return r;
+  }
+
+ private:
+  Image im_;
+  std::vector<int> order_;
+  DeterministicRandom rng_;
+  StipplePoints pts_;
+  CellBuilder builder_;
+  StippleCells cells_;         // of pts_ when cells_current_
+  bool cells_current_ = false;
+  std::vector<double> energy_;
+  int iterations_run_ = 0;
+};
+
 StippleResult relax(const Image& im, const StipplePoints& start, const StippleSettings& s) {
-  const std::vector<int> order = hilbert_order(start);
-  const Eigen::Index n = start.rows();
-  StipplePoints pts(n, 2);
-  for (Eigen::Index i = 0; i < n; ++i) pts.row(i) = start.row(order[static_cast<std::size_t>(i)]);
-  DeterministicRandom rng = nudge_random(s.seed);
-  CellBuilder builder;
-  StippleCells cells;
-  StippleResult r;
-  r.energy.reserve(static_cast<std::size_t>(s.iterations) + 1);
+  Relaxation r(im, start, s.seed);
   for (int it = 0; it < s.iterations; ++it) {
-    builder.build(im, pts, rng, cells);
-    r.energy.push_back(cells.energy);
-    const double moved2 = (cells.centroids - pts).rowwise().squaredNorm().maxCoeff();
-    pts.swap(cells.centroids);
-    ++r.iterations_run;
-    if (s.stop_when_moved_below > 0.0 && std::sqrt(moved2) < s.stop_when_moved_below) break;
+    const double moved = r.step();
+    if (s.stop_when_moved_below > 0.0 && moved < s.stop_when_moved_below) break;
   }
   // One more diagram: the energy after the last move and the mass of the final cells.
-  builder.build(im, pts, rng, cells);
-  r.energy.push_back(cells.energy);
-  r.points.resize(n, 2);
-  r.mass.resize(n);
-  for (Eigen::Index i = 0; i < n; ++i) {
-    const Eigen::Index k = order[static_cast<std::size_t>(i)];
-    r.points.row(k) = cells.points.row(i);
-    r.mass(k) = cells.mass(i);
-  }
-  return r;
+  return r.result();
 }
 
 }  // namespace
+
+struct StippleRelaxation::Impl {
+  Impl(const float* density, int width, int height, const StipplePoints& start, std::uint64_t seed)
+      : owned(density_copy(density, width, height)),
+        relaxation(Image{owned.data(), width, height, checked_image(owned.data(), width, height).total}, start,
+                   seed) {}
+  static std::vector<float> density_copy(const float* density, int width, int height) {
+    checked_image(density, width, height);  // before reading width · height floats
+    return std::vector<float>(density, density + static_cast<std::size_t>(width) * height);
+  }
+  std::vector<float> owned;
+  Relaxation relaxation;
+};
+
+StippleRelaxation::StippleRelaxation(const float* density, int width, int height, const StipplePoints& start,
+                                     std::uint64_t seed) {
+  check_points(start);
+  impl_ = std::make_unique<Impl>(density, width, height, start, seed);
+}
+StippleRelaxation::~StippleRelaxation() = default;
+StippleRelaxation::StippleRelaxation(StippleRelaxation&&) noexcept = default;
+StippleRelaxation& StippleRelaxation::operator=(StippleRelaxation&&) noexcept = default;
+double StippleRelaxation::step() { return impl_->relaxation.step(); }
+StippleResult StippleRelaxation::result() { return impl_->relaxation.result(); }
 
 StippleResult weighted_voronoi_stipples(const float* density, int width, int height, int count,
                                         const StippleSettings& s) {

@@ -16,6 +16,7 @@
 // summation order, DeterministicRandom for every random choice).
 #include <Eigen/Core>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 namespace livecanvas {
@@ -49,9 +50,9 @@ struct StippleResult {
 
 // The weighted Voronoi diagram of given stipples, one Lloyd iteration's worth of work.
 struct StippleCells {
-  // #N by 2 the stipples the cells belong to: the input, except that stipples closer than
-  // 1e-6 px to an earlier one are first nudged apart by about 1e-3 px (this never raises the
-  // energy: the earlier stipple still covers everything the nudged one did).
+  // #N by 2 the stipples the cells belong to: the input, except that of two stipples closer
+  // than 1e-6 px one is first nudged away by about 1e-3 px (for exact duplicates this never
+  // raises the energy: the other still covers everything the nudged one did).
   StipplePoints points;
   // #N by 2 density-weighted centroid of each cell; a cell with zero mass keeps its stipple.
   StipplePoints centroids;
@@ -81,6 +82,30 @@ StippleResult weighted_voronoi_stipples(const float* density, int width, int hei
 //   s        settings (seed drives the separating nudges only)
 StippleResult relax_weighted_voronoi(const float* density, int width, int height, const StipplePoints& start,
                                      const StippleSettings& s = {});
+
+// A relaxation the caller steps, e.g. a few iterations per redraw; relax_weighted_voronoi is
+// this run to the end. It keeps the triangulation between iterations (moving its vertices and
+// flipping edges back to Delaunay), several times cheaper than building each one anew.
+class StippleRelaxation {
+ public:
+  // Copies the density. Inputs as relax_weighted_voronoi; seed drives the separating nudges.
+  StippleRelaxation(const float* density, int width, int height, const StipplePoints& start,
+                    std::uint64_t seed = 1);
+  ~StippleRelaxation();
+  StippleRelaxation(StippleRelaxation&&) noexcept;
+  StippleRelaxation& operator=(StippleRelaxation&&) noexcept;
+
+  // One Lloyd iteration: every stipple to the centroid of its cell. Returns how far the
+  // furthest stipple moved (px).
+  double step();
+  // The stipples now, their cells' masses, and the energy before every step so far followed
+  // by the energy now (one more diagram, reused by the next step).
+  StippleResult result();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
 
 // The cells of the given stipples on the density (inputs as relax_weighted_voronoi).
 // seed drives the separating nudges.
