@@ -274,4 +274,58 @@ def test_stipple_pass_follows_the_reference_darkness():
     assert all(a < b for a, b in zip(counts, counts[1:])), f"stipple density does not rise with darkness: {counts}"
 
 
+def frame_items(obj_name=None):
+    from livecanvas import sync
+    from livecanvas.references import ReferenceProblem
+
+    depsgraph = bpy.context.evaluated_depsgraph_get()
+    camera = bpy.context.scene.camera.evaluated_get(depsgraph)
+    view, projection = sync.camera_matrices(depsgraph, camera, 200, 200)
+    return sync.draw_items(depsgraph, view, projection, 200, 200, ReferenceProblem(False))
+
+
+def test_tone_pass_is_denser_where_the_reference_is_darker():
+    ortho_camera(4.0)
+    obj = dotted_bar(count=6000, distribution="TONE")
+    ref = obj.livecanvas.references[0]
+    ref.kind = "LINEAR"
+    ref.color, ref.color_b = (1, 1, 1, 1), (0, 0, 0, 1)  # white left, black right
+    obj.livecanvas.particle_passes[0].coverage = 0.8
+    (item,) = frame_items()
+    centers = item.dots[0]
+    counts, _ = np.histogram(centers[:, 0], bins=4, range=(50, 150))  # the bar spans x 50..150 px
+    assert all(a < b for a, b in zip(counts, counts[1:])), f"TONE density does not follow darkness: {counts}"
+    assert counts[0] < 0.35 * counts[-1]
+
+
+def test_several_passes_are_all_drawn():
+    ortho_camera(4.0)
+    obj = dotted_bar(count=700, distribution="BLUE_NOISE")
+    assert bpy.ops.livecanvas.particle_pass_add(distribution="BLUE_NOISE", count=300, seed=1) == {"FINISHED"}
+    (item,) = frame_items()
+    assert len(item.dots[1]) == 1000
+    obj.livecanvas.particle_passes[0].enabled = False
+    (item,) = frame_items()
+    assert len(item.dots[1]) == 300
+
+
+def test_project_from_current_pose_places_the_reference_on_the_deformed_mesh():
+    ortho_camera(4.0)
+    obj = dotted_bar(handles=True)
+    right = obj.livecanvas.handles[1].object
+    right.location.y += 0.5
+    bpy.context.view_layer.update()
+    bpy.context.view_layer.update()
+    make_active(obj)
+    assert bpy.ops.livecanvas.reference_project(source="CURRENT") == {"FINISHED"}
+    now = harness.positions(obj)[:, :2]
+    layer = obj.data.uv_layers[obj.livecanvas.references[0].uv_map]
+    uv = np.empty(len(obj.data.loops) * 2, np.float32)
+    layer.data.foreach_get("uv", uv)
+    loops = np.empty(len(obj.data.loops), np.int32)
+    obj.data.loops.foreach_get("vertex_index", loops)
+    expected = (now - now.min(axis=0)) / (now.max(axis=0) - now.min(axis=0))  # STRETCH onto the bounds
+    assert np.allclose(uv.reshape(-1, 2), expected[loops], atol=1e-5)
+
+
 harness.run(globals())

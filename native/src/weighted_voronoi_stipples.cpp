@@ -531,13 +531,10 @@ StippleResult relax(const Image& im, const StipplePoints& start, const StippleSe
 
 struct StippleRelaxation::Impl {
   Impl(const float* density, int width, int height, const StipplePoints& start, std::uint64_t seed)
-      : owned(density_copy(density, width, height)),
-        relaxation(Image{owned.data(), width, height, checked_image(owned.data(), width, height).total}, start,
-                   seed) {}
-  static std::vector<float> density_copy(const float* density, int width, int height) {
-    checked_image(density, width, height);  // before reading width · height floats
-    return std::vector<float>(density, density + static_cast<std::size_t>(width) * height);
-  }
+      : checked(checked_image(density, width, height)),  // before reading width · height floats
+        owned(density, density + static_cast<std::size_t>(width) * height),
+        relaxation(Image{owned.data(), width, height, checked.total}, start, seed) {}
+  Image checked;
   std::vector<float> owned;
   Relaxation relaxation;
 };

@@ -258,6 +258,68 @@ TEST(StippleTest, CoincidentStartPointsAreSeparated) {
   EXPECT_NEAR(c.mass.sum(), total(d), 1e-9 * total(d));
 }
 
+TEST(StippleTest, SteppedRelaxationMatchesRelaxAndOwnsItsDensity) {
+  const int w = 90, h = 70;
+  const StipplePoints start = [&] {
+    const std::vector<float> d = blob_and_gradient(w, h);
+    StippleSettings s;
+    s.iterations = 0;
+    return weighted_voronoi_stipples(d.data(), w, h, 250, s).points;
+  }();
+  std::vector<float> d = blob_and_gradient(w, h);
+  StippleSettings s;
+  s.iterations = 12;
+  const StippleResult whole = relax_weighted_voronoi(d.data(), w, h, start, s);
+  StippleRelaxation stepped(d.data(), w, h, start, s.seed);
+  d.assign(d.size(), 0.0f);  // the relaxation keeps its own copy of the density
+  for (int k = 0; k < 12; ++k) EXPECT_GE(stepped.step(), 0.0);
+  const StippleResult r = stepped.result();
+  EXPECT_TRUE(same_bits(r.points, whole.points));
+  EXPECT_EQ(r.energy, whole.energy);
+  EXPECT_EQ(r.iterations_run, 12);
+}
+
+TEST(StippleTest, KeptTriangulationGivesTheFreshDiagram) {
+  // Late iterations move the kept triangulation's vertices and flip edges; the cells must be
+  // those of a diagram built from scratch.
+  const int w = 200, h = 150;
+  const std::vector<float> d = blob_and_gradient(w, h);
+  StippleSettings s;
+  s.iterations = 25;
+  const StippleResult r = weighted_voronoi_stipples(d.data(), w, h, 1200, s);
+  const StippleCells fresh = weighted_voronoi_cells(d.data(), w, h, r.points);
+  EXPECT_TRUE(same_bits(fresh.points, r.points));
+  EXPECT_NEAR(fresh.energy, r.energy.back(), 1e-12 * fresh.energy);
+  EXPECT_LT((fresh.mass - r.mass).cwiseAbs().maxCoeff(), 1e-9);
+}
+
+TEST(StippleTest, TinyAndCrowdedImages) {
+  const float one = 0.75f;
+  StipplePoints p(1, 2);
+  p << 0.1, 0.9;
+  const StippleResult single = relax_weighted_voronoi(&one, 1, 1, p);
+  EXPECT_NEAR(single.points(0, 0), 0.5, 1e-12);
+  EXPECT_NEAR(single.points(0, 1), 0.5, 1e-12);
+  EXPECT_NEAR(single.mass(0), 0.75, 1e-12);
+
+  // Far more stipples than pixels: many cells miss every row centre line and stay put.
+  const std::vector<float> d = image(4, 4, [](double x, double y) { return x + y; });
+  const StippleResult crowded = weighted_voronoi_stipples(d.data(), 4, 4, 300);
+  EXPECT_TRUE(crowded.points.allFinite());
+  EXPECT_NEAR(crowded.mass.sum(), total(d), 1e-9 * total(d));
+  for (std::size_t k = 1; k < crowded.energy.size(); ++k) {
+    EXPECT_LE(crowded.energy[k], crowded.energy[k - 1] * (1 + 1e-12));
+  }
+
+  // A start point far outside the image: its cell misses the image, so it stays put.
+  StipplePoints far(3, 2);
+  far << 1.0, 1.0, 3.0, 3.0, -5000.0, 2.0;
+  const StippleResult f = relax_weighted_voronoi(d.data(), 4, 4, far);
+  EXPECT_EQ(f.points(2, 0), -5000.0);
+  EXPECT_EQ(f.mass(2), 0.0);
+  EXPECT_NEAR(f.mass(0) + f.mass(1), total(d), 1e-9 * total(d));
+}
+
 TEST(StippleTest, StopsEarlyOnceSettled) {
   const int w = 50, h = 40;
   const std::vector<float> d(static_cast<std::size_t>(w) * h, 1.0f);
