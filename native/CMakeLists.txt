@@ -21,9 +21,20 @@ add_library(livecanvas_core STATIC
   src/weighted_voronoi_stipples.cpp
   src/draw_dots.cpp
   src/draw_lines.cpp
+  src/draw_stamps.cpp
+  src/composite_over.cpp
+  src/load_texture.cpp
+  src/draw_strokes.cpp
+  src/painterly_strokes.cpp
+  src/mosaic_tiles.cpp
 )
 target_include_directories(livecanvas_core PUBLIC include PRIVATE src)
-target_link_libraries(livecanvas_core PUBLIC Eigen3::Eigen PRIVATE CGAL::CGAL)
+# OpenImageIO through pkg-config: Debian's CMake package for it insists on command-line tools
+# (openimageio-tools) that the library does not need.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
+find_package(Threads REQUIRED)
+target_link_libraries(livecanvas_core PUBLIC Eigen3::Eigen Threads::Threads PRIVATE CGAL::CGAL PkgConfig::OIIO)
 target_compile_options(livecanvas_core PRIVATE -Wall -Wextra)
 
 if(LIVECANVAS_BUILD_TESTS)

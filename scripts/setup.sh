@@ -8,7 +8,7 @@ packages=(
   blender python3-numpy python3-pytest
   libcgal-dev libeigen3-dev libgmp-dev libmpfr-dev libboost-dev
   pybind11-dev python3-dev
-  libopenimageio-dev
+  libopenimageio-dev libcairo2-dev
   libgtest-dev libbenchmark-dev
   ffmpeg zip xvfb xauth
 )

@@ -21,8 +21,9 @@ void check_frame(const Frame& frame) {
 int thread_count(const DrawSettings& settings) {
   if (settings.threads < 0)
     throw std::invalid_argument("thread count must be >= 0 (0 = hardware concurrency), got " + std::to_string(settings.threads));
-  if (settings.threads > 0) return settings.threads;
-  return std::max(1u, std::thread::hardware_concurrency());
+  // More threads than this only add start-up cost; the result is the same for any count.
+  if (settings.threads > 0) return std::min(settings.threads, 1024);
+  return static_cast<int>(std::clamp(std::thread::hardware_concurrency(), 1u, 1024u));
 }
 
 void run_tiles(const TileBins& bins, int threads, const std::function<void(int)>& work) {
@@ -107,8 +108,8 @@ Corner corner(double t, double r, double r2) {
 // P(x, y) = signed area of disc ∩ [0, x] × [0, y] (odd in x and in y, by the disc's
 // symmetry), so that area(disc ∩ [x0, x1] × [y0, y1]) = P(x1, y1) − P(x0, y1) − P(x1, y0) +
 // P(x0, y0). For x, y >= 0: when (x, y) is inside the disc the rectangle is too, P = x·y;
-// otherwise the rectangle is cut by the arc and P = Q(x) + Q(y) − π r²/4 (the two strips
-// overlap in the quarter disc).
+// otherwise no point of the disc has X > x and Y > y, so the strips X <= x and Y <= y of the
+// quarter disc together cover it, and their overlap is P = Q(x) + Q(y) − π r²/4.
 inline double corner_area(const Corner& x, const Corner& y, double r2, double quarter) {
   const double a = x.t * x.t + y.t * y.t <= r2 ? x.t * y.t : x.q + y.q - quarter;
   return x.sign * y.sign * a;

@@ -186,32 +186,46 @@ void draw_line_in_tile(const Line& l, int tx0, int tx1, int ty0, int ty1, Frame&
   }
 }
 
-// Liang–Barsky: clips segment p → q to the box; false when nothing is left.
+// Liang–Barsky: clips segment p → q to the box; false when nothing is left. The parameters
+// use half the difference (finite for any finite input). A cut end is then put on the box
+// side that cut it, with the other coordinate from the line's slope and the original end
+// point: exact for axis-aligned lines and otherwise as precise as the input (whose own
+// spacing at 1e20 is 1e4 px), where p + t·(q − p) would collapse a line from −1e300 to
+// +1e300 to a point. Results are clamped into the box and checked finite.
 bool clip_segment(double& px, double& py, double& qx, double& qy, double x0, double y0, double x1, double y1) {
-  double t0 = 0.0, t1 = 1.0;
-  const double dx = qx - px, dy = qy - py;
-  const double p[4] = {-dx, dx, -dy, dy};
-  const double r[4] = {px - x0, x1 - px, py - y0, y1 - py};
+  const auto inside = [&](double x, double y) { return x >= x0 && x <= x1 && y >= y0 && y <= y1; };
+  if (inside(px, py) && inside(qx, qy)) return true;  // untouched: keeps whole-pixel moves exact
+  const double hx = 0.5 * qx - 0.5 * px, hy = 0.5 * qy - 0.5 * py;  // p + t·h, t in [0, 2]
+  double t0 = 0.0, t1 = 2.0;
+  int k0 = -1, k1 = -1;  // the sides that cut each end
+  const double dir[4] = {-hx, hx, -hy, hy};
+  const double room[4] = {px - x0, x1 - px, py - y0, y1 - py};
   for (int k = 0; k < 4; ++k) {
-    if (p[k] == 0.0) {
-      if (r[k] < 0.0) return false;
+    if (dir[k] == 0.0) {
+      if (room[k] < 0.0) return false;
       continue;
     }
-    const double t = r[k] / p[k];
-    if (p[k] < 0.0) t0 = std::max(t0, t);
-    else t1 = std::min(t1, t);
+    const double t = room[k] / dir[k];
+    if (dir[k] < 0.0 && t > t0) t0 = t, k0 = k;
+    if (dir[k] > 0.0 && t < t1) t1 = t, k1 = k;
   }
-  if (t0 > t1) return false;
-  const double sx = px, sy = py;
-  if (t1 < 1.0) {
-    qx = sx + t1 * dx;
-    qy = sy + t1 * dy;
-  }
-  if (t0 > 0.0) {
-    px = sx + t0 * dx;
-    py = sy + t0 * dy;
-  }
-  return true;
+  if (!(t0 <= t1)) return false;
+  const double side[4] = {x0, x1, y0, y1};
+  const auto put_on_side = [&](int k, double bx, double by, double& x, double& y) {
+    if (k < 2) {
+      x = side[k];
+      y = by + (x - bx) * (hy / hx);
+    } else {
+      y = side[k];
+      x = bx + (y - by) * (hx / hy);
+    }
+    x = std::clamp(x, x0, x1);
+    y = std::clamp(y, y0, y1);
+  };
+  const double sx = px, sy = py, ex = qx, ey = qy;
+  if (k0 >= 0) put_on_side(k0, sx, sy, px, py);
+  if (k1 >= 0) put_on_side(k1, ex, ey, qx, qy);
+  return std::isfinite(px) && std::isfinite(py) && std::isfinite(qx) && std::isfinite(qy);
 }
 
 }  // namespace
@@ -326,7 +340,7 @@ void draw_lines(const Points& a, const Points& b, const Eigen::VectorXd& widths,
       // The tile's lines are scattered through the array: ask for later ones early.
       if (k + 4 < end) {
         const char* next = reinterpret_cast<const char*>(&lines[bins.items[k + 4]]);
-        for (std::size_t b = 0; b < sizeof(Line); b += 64) __builtin_prefetch(next + b);
+        for (std::size_t off = 0; off < sizeof(Line); off += 64) __builtin_prefetch(next + off);
       }
 #endif
       draw_line_in_tile(lines[bins.items[k]], tx0, tx1, ty0, ty1, frame);

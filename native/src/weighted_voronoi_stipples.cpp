@@ -336,17 +336,19 @@ class CellBuilder {
     auto f = dt_.incident_faces(vertex_of_[static_cast<std::size_t>(s)]), done = f;
     std::size_t bottom = 0;
     double ymax = -std::numeric_limits<double>::infinity();
+    bool finite = true;
     do {
       // Guards enclose every stipple, so this cannot happen; a cell left empty is safe.
       if (dt_.is_infinite(f)) return 0.0;
       const std::size_t c = static_cast<std::size_t>(f->info());
       if (!poly_.empty() && ccy_[c] < poly_[bottom]) bottom = poly_.size();
       ymax = std::max(ymax, ccy_[c]);
+      finite = finite && std::isfinite(ccx_[c]) && std::isfinite(ccy_[c]);
       polx_.push_back(ccx_[c]);
       poly_.push_back(ccy_[c]);
     } while (++f != done);
+    if (!finite) return 0.0;  // an overflowed construction (never seen): leave the cell empty
     const double ymin = poly_[bottom];
-    if (!std::isfinite(ymin) || !std::isfinite(ymax)) return 0.0;  // overflowed construction: leave empty
 
     // Rows whose centre line y = j + 0.5 has ymin <= y < ymax; half-open, so that a row through
     // a Voronoi vertex is cut once on each side of the cell.

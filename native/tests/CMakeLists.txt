@@ -8,6 +8,10 @@ add_executable(livecanvas_tests
   test_particles.cpp
   test_weighted_voronoi_stipples.cpp
   test_draw_dots_lines.cpp
+  test_draw_stamps.cpp
+  test_draw_strokes.cpp
+  test_painterly_strokes.cpp
+  test_mosaic_tiles.cpp
 )
 target_link_libraries(livecanvas_tests PRIVATE livecanvas_core GTest::gtest_main)
 include(GoogleTest)

@@ -296,12 +296,18 @@ TEST(DrawLines, SlantedLineHasItsAreaAndButtEnds) {
   b << 50.2, 40.7;
   draw_lines(a, b, Eigen::VectorXd::Constant(1, 1.5), one_color(1, 1, 1, 1), DrawSettings{}, f);
   EXPECT_NEAR(img.total_alpha(), 75.0, 75.0 * 1e-4);
-  // Butt caps: nothing beyond the ends (the corners reach 0.6 px past them).
+  // Butt caps: a pixel whose centre lies more than its half-extent along the line (0.7 px)
+  // before the start or past the end is untouched; round caps would reach 0.75 px further.
+  int near_end = 0;
   for (int j = 0; j < img.h; ++j)
     for (int i = 0; i < img.w; ++i) {
-      const double t = ((i + 0.5 - 10.2) * 0.8 + (j + 0.5 - 10.7) * 0.6);  // along, centre
-      if (t < -1.3 || t > 51.3) ASSERT_EQ(img.alpha(i, j), 0.0f) << i << ", " << j;
+      const double t = (i + 0.5 - 10.2) * 0.8 + (j + 0.5 - 10.7) * 0.6;  // along, of the centre
+      if (t < -0.71 || t > 50.71) {
+        ASSERT_EQ(img.alpha(i, j), 0.0f) << i << ", " << j;
+      }
+      near_end += (t < -0.71 && t > -1.5) || (t > 50.71 && t < 51.5);
     }
+  EXPECT_GT(near_end, 2);  // the check above did look at pixels just past the ends
 }
 
 TEST(DrawLines, ThinLineKeepsItsAreaAsItMovesSubPixel) {
@@ -321,6 +327,30 @@ TEST(DrawLines, ThinLineKeepsItsAreaAsItMovesSubPixel) {
     hi = std::max(hi, total);
   }
   EXPECT_LT(hi - lo, 0.005);  // only the 1/256 px snapping of the far end changes the length
+}
+
+TEST(DrawLines, FarAwayEndPointsAreClippedNotLost) {
+  // End points far off screen (a vertex near the camera plane projects anywhere): the part in
+  // the frame is still drawn, and nothing overflows.
+  Image img(40, 20);
+  Frame f = img.frame();
+  Points a(3, 2), b(3, 2);
+  a << -1e300, 10.5, -3e7, -3e7, 1e308, -1e308;
+  b << 1e300, 10.5, 3e7 + 20, 3e7 + 20, -1e308, 1e308;  // horizontal, diagonal, far diagonal
+  C4 col(3, 4);
+  col << 1, 1, 1, 1, 0, 0, 0, 0, 0, 0, 0, 0;
+  draw_lines(a, b, Eigen::VectorXd::Constant(3, 1.0), col, DrawSettings{}, f);
+  for (int i = 0; i < img.w; ++i) {
+    EXPECT_EQ(img.alpha(i, 10), 1.0f) << "column " << i;  // the band [10, 11] is row 10
+    EXPECT_EQ(img.alpha(i, 9), 0.0f);
+    EXPECT_EQ(img.alpha(i, 11), 0.0f);
+  }
+  col.setConstant(1.0f);
+  Image img2(40, 20);
+  Frame f2 = img2.frame();
+  draw_lines(a.bottomRows(2), b.bottomRows(2), Eigen::VectorXd::Constant(2, 1.0), col.bottomRows(2), DrawSettings{}, f2);
+  for (float v : img2.px) ASSERT_TRUE(std::isfinite(v));
+  EXPECT_GT(img2.total_alpha(), 10.0);  // both diagonals cross the frame
 }
 
 TEST(DrawLines, ZeroLengthOrWidthDrawsNothing) {

@@ -24,7 +24,7 @@ namespace livecanvas {
 using Points = Eigen::Matrix<double, Eigen::Dynamic, 2, Eigen::RowMajor>;
 
 struct DrawSettings {
-  int threads = 0;  // worker threads; 0 = std::thread::hardware_concurrency()
+  int threads = 0;  // worker threads (>= 0; at most 1024 are used); 0 = hardware concurrency
 };
 
 // Largest accepted primitive count, radius and line width: beyond them the input is surely a

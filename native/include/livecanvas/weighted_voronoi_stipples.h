@@ -77,15 +77,16 @@ StippleResult weighted_voronoi_stipples(const float* density, int width, int hei
 // Relaxes the given stipples (e.g. a caller's own particles) on the density.
 // Inputs:
 //   density, width, height  as above
-//   start    #N by 2 finite start positions (any; a stipple whose cell misses every dark pixel
-//            stays put), 1 <= #N <= 10'000'000; coincident positions are separated
+//   start    #N by 2 start positions, finite and within ±1e8 px (a stipple whose cell misses
+//            every dark pixel stays put), 1 <= #N <= 10'000'000; coincident ones are separated
 //   s        settings (seed drives the separating nudges only)
 StippleResult relax_weighted_voronoi(const float* density, int width, int height, const StipplePoints& start,
                                      const StippleSettings& s = {});
 
 // A relaxation the caller steps, e.g. a few iterations per redraw; relax_weighted_voronoi is
 // this run to the end. It keeps the triangulation between iterations (moving its vertices and
-// flipping edges back to Delaunay), several times cheaper than building each one anew.
+// flipping edges back to Delaunay): at 1 Mpx and 20k stipples an iteration costs about 2/3 of
+// weighted_voronoi_cells, whose triangulation is built anew.
 class StippleRelaxation {
  public:
   // Copies the density. Inputs as relax_weighted_voronoi; seed drives the separating nudges.
