@@ -292,7 +292,7 @@ def test_tone_pass_is_denser_where_the_reference_is_darker():
     ref.color, ref.color_b = (1, 1, 1, 1), (0, 0, 0, 1)  # white left, black right
     obj.livecanvas.particle_passes[0].coverage = 0.8
     (item,) = frame_items()
-    centers = item.dots[0]
+    centers = np.concatenate([call.centers for call in item.calls])
     counts, _ = np.histogram(centers[:, 0], bins=4, range=(50, 150))  # the bar spans x 50..150 px
     assert all(a < b for a, b in zip(counts, counts[1:])), f"TONE density does not follow darkness: {counts}"
     assert counts[0] < 0.35 * counts[-1]
@@ -303,10 +303,10 @@ def test_several_passes_are_all_drawn():
     obj = dotted_bar(count=700, distribution="BLUE_NOISE")
     assert bpy.ops.livecanvas.particle_pass_add(distribution="BLUE_NOISE", count=300, seed=1) == {"FINISHED"}
     (item,) = frame_items()
-    assert len(item.dots[1]) == 1000
+    assert sum(len(call.radii) for call in item.calls) == 1000
     obj.livecanvas.particle_passes[0].enabled = False
     (item,) = frame_items()
-    assert len(item.dots[1]) == 300
+    assert sum(len(call.radii) for call in item.calls) == 300
 
 
 def test_project_from_current_pose_places_the_reference_on_the_deformed_mesh():

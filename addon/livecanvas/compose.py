@@ -4,8 +4,9 @@ the viewport preview, so that both show the same picture.
 """
 import numpy as np
 
+from . import textures
+from .core.draw_calls import Dots, Faces, Lines, Stamps, Strokes
 from .core.errors import LiveCanvasError
-from .core.render_plan import face_colors
 
 
 class Layers:
@@ -13,28 +14,61 @@ class Layers:
         self.strokes = strokes  # (H, W, 4) float32 premultiplied, transparent where nothing is drawn
         self.index = index      # (H, W) float32 object pass index of the top object, or None
 
-    def combined(self, paper_color, transparent):
-        """The strokes over the paper (or over nothing with a transparent film)."""
+    def combined(self, paper_color, transparent, paper_texture=None):
+        """The strokes over the paper (or over nothing with a transparent film). paper_texture:
+        (H, W) float32 factor multiplied into the paper colour (paper grain), or None."""
         if transparent:
             return self.strokes
         out = np.empty_like(self.strokes)
         keep = 1.0 - self.strokes[:, :, 3:4]
-        out[:, :, :3] = self.strokes[:, :, :3] + np.asarray(paper_color[:3], np.float32) * keep
+        paper = np.asarray(paper_color[:3], np.float32)
+        if paper_texture is not None:
+            out[:, :, :3] = self.strokes[:, :, :3] + paper * paper_texture[:, :, None] * keep
+        else:
+            out[:, :, :3] = self.strokes[:, :, :3] + paper * keep
         out[:, :, 3] = 1.0
         return out
 
 
+def paper_factor(scene_settings, width, height):
+    """(H, W) grain factor of the paper texture, tiled over the frame in screen space, or None."""
+    if scene_settings.paper_texture == "NONE" or scene_settings.paper_strength <= 0.0:
+        return None
+    name = "paper_grain" if scene_settings.paper_texture == "GRAIN" else (
+        "image:" + scene_settings.paper_image.name if scene_settings.paper_image else None)
+    if name is None:
+        raise LiveCanvasError("the paper texture is set to Image but no paper image is chosen")
+    tex = textures.pixels(name)
+    grey = tex[:, :, 0] * 0.2126 + tex[:, :, 1] * 0.7152 + tex[:, :, 2] * 0.0722
+    grey = grey / max(float(grey.mean()), 1e-6)  # around 1, so the paper keeps its colour on average
+    scale = max(scene_settings.paper_scale, 1e-3)
+    ys = (np.floor(np.arange(height) * scale).astype(np.int64)) % grey.shape[0]
+    xs = (np.floor(np.arange(width) * scale).astype(np.int64)) % grey.shape[1]
+    grain = grey[ys][:, xs]
+    strength = float(scene_settings.paper_strength)
+    return np.clip(1.0 - strength + strength * grain, 0.0, 2.0).astype(np.float32)
+
+
 def _draw_item(lc, frame, item, samples, threads):
-    if item.style == "DOTS":
-        centers, radii, colors = item.dots
-        if len(radii):
-            lc.draw_dots(frame, centers, radii, colors, threads=threads)
-    elif item.style == "MESH":
-        a, b, widths, colors = item.lines
-        if len(widths):
-            lc.draw_lines(frame, a, b, widths, colors, threads=threads)
-    else:
-        lc.composite_faces(frame, item.pixels, item.triangles, face_colors(item.color, len(item.triangles)), samples)
+    for call in item.calls:
+        if isinstance(call, Faces):
+            if len(call.triangles):
+                lc.composite_faces(frame, call.pixels, call.triangles, call.colors, samples)
+        elif isinstance(call, Dots):
+            if len(call.radii):
+                lc.draw_dots(frame, call.centers, call.radii, call.colors, threads=threads)
+        elif isinstance(call, Lines):
+            if len(call.widths):
+                lc.draw_lines(frame, call.a, call.b, call.widths, call.colors, threads=threads)
+        elif isinstance(call, Stamps):
+            if len(call.centers):
+                lc.draw_stamps(frame, call.centers, call.axes, call.colors, call.texture_index,
+                               textures.texture_set(call.textures), threads=threads)
+        elif isinstance(call, Strokes):
+            if len(call.first) > 1:
+                lc.draw_strokes(frame, call.points, call.widths, call.first, call.colors, threads=threads)
+        else:
+            raise LiveCanvasError(f"unknown draw call {type(call).__name__}")
 
 
 def draw_layers(lc, items, width, height, samples, threads, want_index=False, should_stop=None, progress=None):

@@ -85,6 +85,82 @@ class LiveCanvasReference(bpy.types.PropertyGroup):
                ("FILL", "Fill", "Bounds cover the image, centred, aspect kept")])
 
 
+_SHIPPED_BRUSHES = [("ROUND", "Round", "A soft round brush"), ("FLAT", "Flat", "A flat bristle brush"),
+                    ("SPLATTER", "Splatter", "A dry, broken brush"), ("IMAGE", "Image", "Any Blender image")]
+
+
+class LiveCanvasStrokeSettings(bpy.types.PropertyGroup):
+    """Parameters of the stroke styles (docs/styles.md). Sizes are in the object's rest units
+    unless they say px, so strokes scale with the drawing; all are animatable except seeds."""
+
+    # Shared.
+    boil: IntProperty(name="Boil", default=0, min=0, soft_max=12, options=set(),
+                      description="Re-seed every N frames for deliberate line boil (0 = never: strokes stay put)")
+    opacity: FloatProperty(name="Opacity", default=1.0, min=0.0, max=1.0, subtype="FACTOR")
+    angle: FloatProperty(name="Angle", default=0.7854, subtype="ANGLE",
+                         description="Stroke direction in rest space (SKETCHY, BRUSH)")
+    follow_reference: BoolProperty(
+        name="Follow Reference", default=False,
+        description="Orient strokes along the reference's edges (across its gradient) instead of the fixed angle")
+    angle_jitter: FloatProperty(name="Angle Jitter", default=0.2618, min=0.0, max=3.1416, subtype="ANGLE",
+                                description="Each stroke's own random turn, up to ± this")
+    use_reference_color: BoolProperty(name="Reference Colour", default=True,
+                                      description="Colour strokes from the references (else the pencil colour)")
+    pencil_color: FloatVectorProperty(name="Pencil", subtype="COLOR", size=4, min=0.0, soft_max=1.0,
+                                      default=(0.12, 0.11, 0.13, 1.0))
+    # SKETCHY.
+    length: FloatProperty(name="Length", default=0.15, min=0.0, soft_max=2.0,
+                          description="SKETCHY: line length (rest units)")
+    width: FloatProperty(name="Width", default=0.012, min=0.0, soft_max=0.2,
+                         description="SKETCHY, CONTOUR: line width (rest units)")
+    taper: FloatProperty(name="Taper", default=0.7, min=0.0, max=1.0, subtype="FACTOR",
+                         description="SKETCHY, CONTOUR: how much thinner line ends are than their middle")
+    # BRUSH, SAND.
+    brush: EnumProperty(name="Brush", default="ROUND", items=_SHIPPED_BRUSHES)
+    brush_image: PointerProperty(name="Brush Image", type=bpy.types.Image,
+                                 description="BRUSH with Image: the texture to stamp (alpha = paint)")
+    size: FloatProperty(name="Size", default=0.08, min=0.0, soft_max=1.0,
+                        description="BRUSH, SAND: stamp size (rest units)")
+    aspect: FloatProperty(name="Aspect", default=2.0, min=0.05, soft_max=8.0,
+                          description="BRUSH: stamp length over width")
+    size_jitter: FloatProperty(name="Size Jitter", default=0.3, min=0.0, max=1.0, subtype="FACTOR")
+    color_jitter: FloatProperty(name="Colour Jitter", default=0.1, min=0.0, max=1.0, subtype="FACTOR")
+    # HALFTONE, SAND, STIPPLE.
+    threshold: FloatProperty(name="Threshold", default=0.1, min=0.0, max=1.0, subtype="FACTOR",
+                             description="HALFTONE: darkness below which no dot; SAND: dark/light sand split")
+    dot_size: FloatProperty(name="Dot Size", default=0.03, min=0.0, soft_max=0.5,
+                            description="HALFTONE, STIPPLE: radius of a full-darkness dot (rest units)")
+    # MOSAIC.
+    tile_size: FloatProperty(name="Tile Size", default=0.12, min=1e-4, soft_max=1.0,
+                             description="MOSAIC: tile side (rest units)")
+    grout: FloatProperty(name="Grout", default=0.15, min=0.0, max=0.9, subtype="FACTOR",
+                         description="MOSAIC: grout width as a fraction of the tile")
+    grout_color: FloatVectorProperty(name="Grout Colour", subtype="COLOR", size=4, min=0.0, soft_max=1.0,
+                                     default=(0.85, 0.84, 0.80, 1.0))
+    mosaic_iterations: IntProperty(name="Iterations", default=20, min=0, max=200, options=set())
+    edge_threshold: FloatProperty(name="Edge Threshold", default=0.1, min=0.0, soft_max=1.0, options=set(),
+                                  description="MOSAIC, FOLLOW: luminance gradient that counts as an edge")
+    # PAINTERLY (Hertzmann 1998).
+    brush_radii: FloatVectorProperty(name="Brush Radii", size=3, default=(0.12, 0.06, 0.03), min=0.0, options=set(),
+                                     description="PAINTERLY: R1 > R2 > R3 in rest units (0 = unused)")
+    error_threshold: FloatProperty(name="Error Threshold", default=0.08, min=0.0, soft_max=1.0, options=set(),
+                                   description="PAINTERLY: mean colour error T that starts a stroke")
+    blur_factor: FloatProperty(name="Blur Factor", default=1.0, min=0.0, soft_max=4.0, options=set())
+    grid_factor: FloatProperty(name="Grid Factor", default=1.0, min=0.1, soft_max=4.0, options=set())
+    min_length: IntProperty(name="Min Length", default=4, min=1, max=64, options=set())
+    max_length: IntProperty(name="Max Length", default=16, min=1, max=256, options=set())
+    curvature_filter: FloatProperty(name="Curvature Filter", default=1.0, min=0.0, max=1.0, options=set())
+    plan_resolution: IntProperty(name="Plan Resolution", default=512, min=32, max=4096, options=set(),
+                                 description="PAINTERLY, MOSAIC: pixels along the longer side of the planning image")
+    stroke_seed: IntProperty(name="Seed", default=0, min=0, options=set(),
+                             description="PAINTERLY, MOSAIC, CONTOUR: random seed of the planned strokes")
+    # CONTOUR.
+    contour_passes: IntProperty(name="Passes", default=2, min=1, max=8,
+                                description="CONTOUR: overlapping sketchy lines per outline")
+    wobble: FloatProperty(name="Wobble", default=0.01, min=0.0, soft_max=0.2,
+                          description="CONTOUR: how far each line strays from the outline (rest units)")
+
+
 class LiveCanvasObjectSettings(bpy.types.PropertyGroup):
     is_region: BoolProperty(
         name="LiveCanvas Region", default=False,
@@ -96,7 +172,15 @@ class LiveCanvasObjectSettings(bpy.types.PropertyGroup):
         name="Style", default="FACES",
         items=[("FACES", "Faces", "Flat-filled triangles"),
                ("DOTS", "Dots", "A dot per particle, sized and coloured by the references"),
-               ("MESH", "Mesh", "The deformed wireframe, for checking")],
+               ("MESH", "Mesh", "The deformed wireframe, for checking"),
+               ("SKETCHY", "Sketchy", "A pencil line at each particle"),
+               ("BRUSH", "Brush", "A textured brush stamp at each particle"),
+               ("MOSAIC", "Mosaic", "Square tiles along the reference's edges (Hausner 2001)"),
+               ("HALFTONE", "Halftone", "Dots sized by tone"),
+               ("SAND", "Sand", "Dark and light sand grains"),
+               ("PAINTERLY", "Painterly", "Curved brush strokes of several sizes (Hertzmann 1998)"),
+               ("STIPPLE", "Stipple", "Weighted Voronoi stipples sized by tone"),
+               ("CONTOUR", "Contour", "Sketchy outlines along the region's boundary")],
         description="How the object is drawn")
     dot_size: FloatProperty(name="Dot Size", default=0.02, min=0.0, soft_max=1.0, unit="LENGTH",
                             description="DOTS: dot radius in the object's rest units (it scales with the mesh)")
@@ -108,6 +192,7 @@ class LiveCanvasObjectSettings(bpy.types.PropertyGroup):
                                 description="Each particle's own random brightness variation")
     line_width: FloatProperty(name="Line Width", default=1.0, min=0.0, soft_max=10.0,
                               description="MESH: wire width in pixels")
+    stroke: PointerProperty(type=LiveCanvasStrokeSettings)
     particle_passes: CollectionProperty(type=LiveCanvasParticlePass)
     active_pass: IntProperty(name="Active Pass", default=0, min=0)
     references: CollectionProperty(type=LiveCanvasReference)
@@ -154,6 +239,15 @@ class LiveCanvasSceneSettings(bpy.types.PropertyGroup):
     paper_color: FloatVectorProperty(
         name="Paper", subtype="COLOR", size=3, min=0.0, soft_max=1.0, default=(0.94, 0.92, 0.87),
         description="Canvas colour behind all strokes (ignored with a transparent film)")
+    paper_texture: EnumProperty(
+        name="Paper Texture", default="NONE",
+        items=[("NONE", "None", "Flat paper"), ("GRAIN", "Grain", "The shipped paper grain"),
+               ("IMAGE", "Image", "Any Blender image, tiled")],
+        description="A texture multiplied into the paper")
+    paper_image: PointerProperty(name="Paper Image", type=bpy.types.Image)
+    paper_strength: FloatProperty(name="Strength", default=0.5, min=0.0, max=1.0, subtype="FACTOR")
+    paper_scale: FloatProperty(name="Scale", default=1.0, min=0.05, soft_max=8.0,
+                               description="Paper texture pixels per render pixel")
     samples: EnumProperty(
         name="Antialiasing", default="4",
         items=[("1", "1 sample", "No antialiasing"), ("2", "4 samples", "2 x 2 per pixel"),
@@ -170,7 +264,7 @@ class LiveCanvasViewLayerSettings(bpy.types.PropertyGroup):
         description="A pass with the strokes' alpha alone, without the paper, for compositing")
 
 
-_classes = (LiveCanvasHandle, LiveCanvasFeatureLine, LiveCanvasParticlePass, LiveCanvasReference,
+_classes = (LiveCanvasHandle, LiveCanvasFeatureLine, LiveCanvasParticlePass, LiveCanvasReference, LiveCanvasStrokeSettings,
             LiveCanvasObjectSettings, LiveCanvasSceneSettings, LiveCanvasViewLayerSettings)
 
 

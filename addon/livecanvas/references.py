@@ -21,6 +21,7 @@ MAX_SAMPLE_SETS = 256
 def clear_caches():
     _image_cache.clear()
     _sample_cache.clear()
+    _angle_cache.clear()
 
 
 @bpy.app.handlers.persistent
@@ -177,3 +178,54 @@ def tone_at(obj, reference_number, mesh, triangle_loops, particles_key, particle
                               f"but the object has {len(references)}")
     colors = reference_samples(obj, references[reference_number], mesh, triangle_loops, particles_key, particles, problems)
     return ref_math.darkness(colors)
+
+
+_angle_cache = {}
+
+
+def edge_angles(obj, rest, particles_key, particles, problems):
+    """(P,) rest-space angles along the edges of the current reference at each particle: across
+    its luminance gradient (strokes follow contours, as painters' do). Where the reference is
+    flat, the style's fixed angle. Cached with the samples."""
+    settings = obj.livecanvas
+    fallback = float(settings.stroke.angle)
+    count = len(particles["triangle"])
+    if len(settings.references) == 0:
+        return np.full(count, fallback)
+    index = int(min(max(round(float(settings.reference_index)), 0), len(settings.references) - 1))
+    reference = settings.references[index]
+    if reference.kind == "COLOR":
+        return np.full(count, fallback)
+    signature = reference_signature(reference, rest.mesh)
+    key = (particles_key, signature, fallback)
+    cached = _angle_cache.get(key)
+    if cached is not None:
+        return cached
+    loop_uv = loop_uvs(rest.mesh, reference.uv_map)
+    uv = ref_math.barycentric_uv(loop_uv, rest.triangle_loops, particles["triangle"], particles["barycentric"])
+    if reference.kind == "IMAGE":
+        pixels, _ = image_pixels(reference.image)
+        if pixels is None:
+            problems.missing(f"object '{obj.name}': its reference has no image to follow; using the fixed angle")
+            return np.full(count, fallback)
+        step = 1.0 / max(pixels.shape[:2])
+        sample = lambda at: ref_math.luminance(ref_math.sample_image_bilinear(pixels, at))  # noqa: E731
+    else:
+        step = 1.0 / 512.0
+        sample = lambda at: ref_math.luminance(ref_math.sample_gradient(  # noqa: E731
+            reference.kind, at, reference.color, reference.color_b, reference.gradient_start, reference.gradient_end))
+    du, dv = np.array([step, 0.0]), np.array([0.0, step])
+    g_uv = np.stack([sample(uv + du) - sample(uv - du), sample(uv + dv) - sample(uv - dv)], axis=1) / (2 * step)
+    # Gradients carry by the transpose of the rest → UV map of each particle's triangle.
+    vertex_uv = np.zeros((len(rest.xy), 2))
+    vertex_uv[rest.triangles.ravel()] = loop_uv[rest.triangle_loops.ravel()]
+    from .engine import native
+
+    a = native().triangle_jacobians(rest.xy, vertex_uv, rest.triangles)[particles["triangle"]]
+    g = np.stack([a[:, 0] * g_uv[:, 0] + a[:, 2] * g_uv[:, 1], a[:, 1] * g_uv[:, 0] + a[:, 3] * g_uv[:, 1]], axis=1)
+    magnitude = np.hypot(g[:, 0], g[:, 1])
+    angles = np.where(magnitude > 1e-6, np.arctan2(g[:, 1], g[:, 0]) + np.pi / 2, fallback)
+    if len(_angle_cache) >= MAX_SAMPLE_SETS:
+        _angle_cache.pop(next(iter(_angle_cache)))
+    _angle_cache[key] = angles
+    return angles

@@ -6,7 +6,7 @@ with status 1 and keeps a blank frame from being saved as if it had succeeded.
 import time
 import traceback
 
-from .compose import draw_layers
+from .compose import draw_layers, paper_factor
 from .core.camera import render_size
 from .core.errors import LiveCanvasError
 from .core.render_plan import check_render_size, draw_order
@@ -42,8 +42,9 @@ def render_frame(engine, depsgraph):
         if layers is None:  # cancelled
             return
         scene = depsgraph.scene
-        pixels = layers.combined(scene.livecanvas.paper_color, scene.render.film_transparent)
-        height, width = pixels.shape[:2]
+        height, width = layers.strokes.shape[:2]
+        pixels = layers.combined(scene.livecanvas.paper_color, scene.render.film_transparent,
+                                 paper_factor(scene.livecanvas, width, height))
         for name, channels, ids, _ in passes:
             engine.add_pass(name, channels, ids, layer=view_layer.name)
         result = engine.begin_result(0, 0, width, height, layer=view_layer.name)

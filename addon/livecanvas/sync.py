@@ -4,14 +4,12 @@ Nothing here writes ID data: this runs during renders.
 """
 import numpy as np
 
-from . import deform, particles, references
-from .core import strokes
+from . import deform, styles
 from .core.camera import project_to_pixels
 from .core.errors import LiveCanvasError
 from .core.planar import matrix_array
-from .core.references import darkness
 from .core.render_plan import DrawItem, visible_triangles
-from .engine import native
+from .styles.context import ObjectFrame
 
 
 def mesh_arrays(mesh):
@@ -36,6 +34,7 @@ def draw_items(depsgraph, view, projection, width, height, problems):
     """A DrawItem for every LiveCanvas region object the depsgraph renders. `problems`
     (references.ReferenceProblem) collects the frame's warnings."""
     items = []
+    frame = depsgraph.scene.frame_current
     for instance in depsgraph.object_instances:
         obj = instance.object
         # The evaluated copy's settings: those carry this frame's animated values.
@@ -48,12 +47,12 @@ def draw_items(depsgraph, view, projection, width, height, problems):
         finally:
             obj.to_mesh_clear()
         original = obj.original
-        needs_rest = deform.has_deformation(original) or settings.style == "DOTS"
-        if needs_rest and len(points) != len(original.data.vertices):
-            raise LiveCanvasError(f"object '{obj.name}': a modifier changes its vertex count; "
-                                  f"LiveCanvas {'deformation' if deform.has_deformation(original) else 'particles'} "
-                                  "need the mesh as it is")
-        if deform.has_deformation(original):
+        deformed = deform.has_deformation(original)
+        if (deformed or settings.style in styles.NEEDS_REST) and len(points) != len(original.data.vertices):
+            raise LiveCanvasError(f"object '{obj.name}': a modifier changes its vertex count; the LiveCanvas "
+                                  f"{'deformation' if deformed else settings.style.title() + ' style'} "
+                                  "needs the mesh as it is")
+        if deformed:
             # The render computes the deformation from its own depsgraph's handle transforms,
             # so a frame never depends on what the live handlers last wrote.
             try:
@@ -68,42 +67,22 @@ def draw_items(depsgraph, view, projection, width, height, problems):
             name=name, order_offset=settings.order_offset, depth=float(origin_depth[0]),
             pixels=pixels, triangles=visible_triangles(triangles, in_front),
             color=tuple(settings.color), style=settings.style, pass_index=obj.pass_index)
-        if settings.style == "DOTS":
-            item.dots = _dots(obj, settings, pixels, in_front, problems)
-        elif settings.style == "MESH":
-            item.lines = _lines(settings, pixels, item.triangles)
+        try:
+            if settings.style in styles.NEEDS_REST:
+                context = ObjectFrame(obj, pixels, in_front, frame, problems)
+            else:
+                context = FlatFrame(obj, pixels, item.triangles)
+            context.visible_triangles = item.triangles
+            item.calls = styles.draw_calls(settings.style, context)
+        except ValueError as error:
+            raise LiveCanvasError(f"object '{obj.name}': {error}") from None
         items.append(item)
     return items
 
 
-def _dots(obj, settings, pixels, in_front, problems):
-    """DOTS of an evaluated object: its particles on the deformed, projected mesh."""
-    original = obj.original
-    rest = particles.RestMesh(original)
-    lc = native()
-    visible = np.all(in_front[rest.triangles], axis=1)
-    scales = strokes.triangle_scales(lc.triangle_jacobians(rest.xy, pixels, rest.triangles))
-    parts = []
-    for key, p in particles.object_particles(original, rest, problems):
-        order = p["draw_order"]
-        keep = order[visible[p["triangle"][order]]]
-        if len(keep) == 0:
-            continue
-        colors = references.particle_colors(original, settings.reference_index, rest.mesh, rest.triangle_loops, key, p,
-                                            problems)
-        subset = {"triangle": p["triangle"][keep], "barycentric": p["barycentric"][keep], "random": p["random"][keep]}
-        positions = lc.map_particles(pixels, rest.triangles, subset)
-        tone = darkness(colors[keep]) if settings.dot_size_by_tone else None
-        parts.append(strokes.dot_primitives(
-            positions, scales[subset["triangle"]], colors[keep], subset["random"], settings.dot_size,
-            settings.dot_size_jitter, settings.dot_size_by_tone, settings.color_jitter, tone))
-    if not parts:
-        return (np.zeros((0, 2)), np.zeros(0), np.zeros((0, 4), np.float32))
-    return tuple(np.concatenate([part[i] for part in parts]) for i in range(3))
+class FlatFrame:
+    """What FACES and MESH need: no particles, any mesh (modifiers allowed)."""
 
-
-def _lines(settings, pixels, visible_tris):
-    edges = strokes.mesh_edges(visible_tris)
-    color = strokes.premultiplied(np.asarray([settings.color], np.float32))
-    return (np.ascontiguousarray(pixels[edges[:, 0]]), np.ascontiguousarray(pixels[edges[:, 1]]),
-            np.full(len(edges), float(settings.line_width)), np.repeat(color, len(edges), axis=0))
+    def __init__(self, obj, pixels, visible_triangles):
+        self.obj, self.settings = obj, obj.livecanvas
+        self.pixels, self.visible_triangles = pixels, visible_triangles

@@ -7,7 +7,7 @@ view_draw touches the gpu module.
 """
 import numpy as np
 
-from .compose import draw_layers
+from .compose import draw_layers, paper_factor
 from .core.errors import LiveCanvasError
 from .core.planar import matrix_array
 from .core.render_plan import draw_order
@@ -26,7 +26,8 @@ def preview_pixels(depsgraph, view, projection, width, height):
     items = draw_order(draw_items(depsgraph, view, projection, width, height, problems))
     samples = min(int(scene.livecanvas.samples), 2)  # interactive: 4 coverage samples at most
     layers = draw_layers(native(), items, width, height, samples, render_threads(scene.render))
-    return layers.combined(scene.livecanvas.paper_color, scene.render.film_transparent)
+    return layers.combined(scene.livecanvas.paper_color, scene.render.film_transparent,
+                           paper_factor(scene.livecanvas, width, height))
 
 
 def view_update(engine, context, depsgraph):

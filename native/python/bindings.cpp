@@ -193,14 +193,18 @@ void bind_particles(py::module_& m) {
         "The particles kept so that dot coverage follows darkness (0..1), overlap accounted for.");
   m.def("locate_particles", [](const Points& layout, const Tris& triangles, const Points& points, std::uint64_t seed) {
           Particles p;
+          Eigen::VectorXi source;
           {
             py::gil_scoped_release release;
-            p = locate_particles(layout, triangles, points, seed);
+            p = locate_particles(layout, triangles, points, seed, &source);
           }
-          return particles_to_dict(std::move(p));
+          py::dict d = particles_to_dict(std::move(p));
+          d["source"] = py::cast(std::move(source));
+          return d;
         },
         py::arg("layout"), py::arg("triangles"), py::arg("points"), py::arg("seed"),
-        "Particles at points of a 2D layout of the mesh (per-vertex UVs, say); points outside are dropped.");
+        "Particles at points of a 2D layout of the mesh (per-vertex UVs, say); points outside are dropped; "
+        "'source' gives the index of the point each particle came from.");
   m.def("map_particles", [](const Points& vertices, const Tris& triangles, const py::dict& particles) {
           const Particles p = particles_from_dict(particles);
           Points out;

@@ -1,1 +1,413 @@
-// (being written)
+#include "livecanvas/draw_strokes.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace livecanvas {
+namespace {
+
+constexpr double kSub = 256.0;  // points are snapped to 1/kSub px
+// Segments are clipped to the frame grown by kGuard on every side before snapping, so that
+// local coordinates stay small enough (< 2^23 px) to be exact with 8 fractional bits. The
+// guard exceeds the largest width, so a cut end (and its cap) never shows in the frame.
+constexpr double kGuard = 2097152.0;  // 2^21 px
+static_assert(kGuard > kMaxStrokeWidth, "the guard band must hide clipped segment ends");
+// Reaches are widened by this much so that rounding never leaves out a pixel with coverage:
+// the extra pixels get coverage exactly 0 (far beyond rounding of ~1e-9 px), so whichever
+// tile or span visits a pixel, it gets the same value.
+constexpr double kMargin = 1e-6;
+constexpr int T = draw_detail::kTile;
+
+// A visible segment in its own pixel frame: local coordinates are relative to pixel (ox, oy)
+// and exact (multiples of 1/kSub), so everything computed from them is the same for the
+// segment moved by whole pixels. A single-point stroke is a segment with a = b.
+struct Segment {
+  std::int64_t ox, oy;
+  double ax, ay, bx, by;  // local end points
+  double wa, wb;          // widths at a and b
+  int x0, x1, y0, y1;     // pixels with coverage lie in here (inclusive, clipped to the frame)
+};
+
+struct Stroke {
+  std::size_t seg_begin, seg_end;  // its visible segments
+  float color[4];
+};
+
+enum ShapeKind { kCone, kDiscA, kDiscB };
+
+// What coverage needs of a segment, derived from it when a tile draws it (cheap next to the
+// pixels, and it keeps the per-segment storage small).
+struct Shape {
+  ShapeKind kind;
+  double ax, ay, bx, by;
+  double ux, uy, inv_len;  // unit direction a → b and 1 / length (cone only)
+  // The upper side of the hull of the two discs touches them where their normal is
+  // (nx, ny) in (along, across) coordinates; side_len is the length of that tangent segment.
+  double nx, ny, side_len;
+  double ra, rb;   // radii, at least 0.5 px (see draw_strokes.h)
+  double wa, dw;   // width at a and its change towards b, for the thin-line fade
+  double reach;    // pixel centres with coverage lie closer than this to the segment
+};
+
+Shape make_shape(const Segment& s) {
+  Shape h{};
+  h.ax = s.ax, h.ay = s.ay, h.bx = s.bx, h.by = s.by;
+  h.ra = std::max(0.5 * s.wa, 0.5);
+  h.rb = std::max(0.5 * s.wb, 0.5);
+  // The hull lies within max(ra, rb) of the segment, and coverage needs d < 0.5.
+  h.reach = std::max(h.ra, h.rb) + 0.5 + kMargin;
+  const double dx = s.bx - s.ax, dy = s.by - s.ay;
+  const double len = std::sqrt(dx * dx + dy * dy);
+  if (len <= std::abs(h.ra - h.rb)) {
+    // One disc holds the other (a single point included): the hull is the larger disc.
+    h.kind = h.ra >= h.rb ? kDiscA : kDiscB;
+    h.wa = h.ra >= h.rb ? s.wa : s.wb;
+    h.dw = 0.0;
+    return h;
+  }
+  h.kind = kCone;
+  h.ux = dx / len;
+  h.uy = dy / len;
+  h.inv_len = 1.0 / len;
+  // The tangent line {q : n·q = ra} touches disc a (centre 0, radius ra) and disc b (centre
+  // (len, 0), radius rb) when n·(len, 0) + rb = ra.
+  h.nx = (h.ra - h.rb) / len;
+  h.ny = std::sqrt(std::max(0.0, 1.0 - h.nx * h.nx));
+  h.side_len = len * h.ny;
+  h.wa = s.wa;
+  h.dw = s.wb - s.wa;
+  return h;
+}
+
+// Coverage of the pixel whose centre is (px, py) (local): clamp(0.5 − d, 0, 1), d the signed
+// distance to the hull of the discs, times the width where it is below 1 px.
+inline double coverage(const Shape& h, double px, double py) {
+  const double qx = px - h.ax, qy = py - h.ay;
+  double d, w;
+  if (h.kind == kCone) {
+    // In (along, across) coordinates, across folded to the upper side by symmetry. The
+    // tangent segment runs along (ny, −nx); sigma is the position along it: before its start
+    // the nearest edge is disc a's arc, past its end disc b's, in between the side itself.
+    const double qu = h.ux * qx + h.uy * qy;
+    const double qv = std::abs(h.ux * qy - h.uy * qx);
+    const double sigma = h.ny * qu - h.nx * qv;
+    if (sigma < 0.0) {
+      d = std::sqrt(qx * qx + qy * qy) - h.ra;
+    } else if (sigma > h.side_len) {
+      const double rx = px - h.bx, ry = py - h.by;
+      d = std::sqrt(rx * rx + ry * ry) - h.rb;
+    } else {
+      d = h.nx * qu + h.ny * qv - h.ra;
+    }
+    const double t = std::clamp(qu * h.inv_len, 0.0, 1.0);
+    w = h.wa + t * h.dw;
+  } else if (h.kind == kDiscA) {
+    d = std::sqrt(qx * qx + qy * qy) - h.ra;
+    w = h.wa;
+  } else {
+    const double rx = px - h.bx, ry = py - h.by;
+    d = std::sqrt(rx * rx + ry * ry) - h.rb;
+    w = h.wa;
+  }
+  double c = 0.5 - d;
+  if (!(c > 0.0)) return 0.0;
+  if (c > 1.0) c = 1.0;
+  if (w < 1.0) c *= std::max(w, 0.0);
+  return c;
+}
+
+// x-interval [lo, hi] (local) holding every pixel centre with coverage whose y lies in
+// [ylo, yhi]: the part of the segment within reach of that band of y, widened by reach.
+// False when there is none.
+bool band_span(const Shape& h, double ylo, double yhi, double& lo, double& hi) {
+  const double b0 = ylo - h.reach, b1 = yhi + h.reach;
+  double xa, xb;
+  if (h.ay == h.by) {
+    if (h.ay < b0 || h.ay > b1) return false;
+    xa = h.ax;
+    xb = h.bx;
+  } else {
+    const double inv = 1.0 / (h.by - h.ay);
+    double t0 = (b0 - h.ay) * inv, t1 = (b1 - h.ay) * inv;
+    if (t0 > t1) std::swap(t0, t1);
+    t0 = std::max(t0, 0.0);
+    t1 = std::min(t1, 1.0);
+    if (t0 > t1) return false;
+    xa = h.ax + t0 * (h.bx - h.ax);
+    xb = h.ax + t1 * (h.bx - h.ax);
+  }
+  lo = std::min(xa, xb) - h.reach;
+  hi = std::max(xa, xb) + h.reach;
+  return true;
+}
+
+// Local pixel indices whose centres (index + 0.5) lie in [lo, hi].
+inline void centre_range(double lo, double hi, std::int64_t& first, std::int64_t& last) {
+  first = static_cast<std::int64_t>(std::ceil(lo - 0.5));
+  last = static_cast<std::int64_t>(std::floor(hi - 0.5));
+}
+
+std::int64_t floor_div(std::int64_t k, std::int64_t d) { return k >= 0 ? k / d : -((-k + d - 1) / d); }
+
+// Liang–Barsky: clips segment p → q (widths wp → wq) to the box; false when nothing is left.
+// The parameters use half the difference (finite for any finite input). A cut end is put on
+// the box side that cut it, its other coordinate from the slope and the original end point:
+// exact for axis-aligned segments, and otherwise as precise as the input allows (where
+// p + s·(q − p) would put the cut end of a segment from −1e300 to +1e300 at 0, inside the
+// frame). Results are clamped into the box and checked finite. Only segments reaching beyond
+// the guard band are cut, and their cut ends lie far outside the frame.
+bool clip_segment(double& px, double& py, double& qx, double& qy, double& wp, double& wq, double x0, double y0,
+                  double x1, double y1) {
+  const auto inside = [&](double x, double y) { return x >= x0 && x <= x1 && y >= y0 && y <= y1; };
+  if (inside(px, py) && inside(qx, qy)) return true;  // untouched: keeps whole-pixel moves exact
+  const double hx = 0.5 * qx - 0.5 * px, hy = 0.5 * qy - 0.5 * py;  // p + s·h, s in [0, 2]
+  double s0 = 0.0, s1 = 2.0;
+  int k0 = -1, k1 = -1;  // the sides that cut each end
+  const double dir[4] = {-hx, hx, -hy, hy};
+  const double room[4] = {px - x0, x1 - px, py - y0, y1 - py};
+  for (int k = 0; k < 4; ++k) {
+    if (dir[k] == 0.0) {
+      if (room[k] < 0.0) return false;
+      continue;
+    }
+    const double s = room[k] / dir[k];
+    if (dir[k] < 0.0 && s > s0) s0 = s, k0 = k;
+    if (dir[k] > 0.0 && s < s1) s1 = s, k1 = k;
+  }
+  if (!(s0 <= s1)) return false;
+  const double side[4] = {x0, x1, y0, y1};
+  const double sx = px, sy = py, ex = qx, ey = qy;
+  const auto put_on_side = [&](int k, double bx, double by, double& x, double& y) {
+    if (k < 2) {
+      x = side[k];
+      y = by + (x - bx) * (hy / hx);
+    } else {
+      y = side[k];
+      x = bx + (y - by) * (hx / hy);
+    }
+    x = std::clamp(x, x0, x1);
+    y = std::clamp(y, y0, y1);
+  };
+  if (k0 >= 0) put_on_side(k0, sx, sy, px, py);
+  if (k1 >= 0) put_on_side(k1, ex, ey, qx, qy);
+  // The width where each end was cut: linear along the segment.
+  const double ow = wp, dw = wq - wp, wlo = std::min(wp, wq), whi = std::max(wp, wq);
+  wp = std::clamp(ow + 0.5 * s0 * dw, wlo, whi);
+  wq = std::clamp(ow + 0.5 * s1 * dw, wlo, whi);
+  return std::isfinite(px) && std::isfinite(py) && std::isfinite(qx) && std::isfinite(qy);
+}
+
+// Splits a coordinate snapped to 1/kSub px into its integer sub-pixel count.
+inline std::int64_t snap(double c) { return static_cast<std::int64_t>(std::nearbyint(c * kSub)); }
+
+// Completes s (its pixel box, from its reach) and keeps it when that box meets the frame.
+void push_segment(Segment s, int w, int h, std::vector<Segment>& out) {
+  const Shape sh = make_shape(s);
+  std::int64_t fx, lx, fy, ly;
+  centre_range(std::min(s.ax, s.bx) - sh.reach, std::max(s.ax, s.bx) + sh.reach, fx, lx);
+  centre_range(std::min(s.ay, s.by) - sh.reach, std::max(s.ay, s.by) + sh.reach, fy, ly);
+  s.x0 = static_cast<int>(std::max<std::int64_t>(0, s.ox + fx));
+  s.x1 = static_cast<int>(std::min<std::int64_t>(w - 1, s.ox + lx));
+  s.y0 = static_cast<int>(std::max<std::int64_t>(0, s.oy + fy));
+  s.y1 = static_cast<int>(std::min<std::int64_t>(h - 1, s.oy + ly));
+  if (s.x0 <= s.x1 && s.y0 <= s.y1) out.push_back(s);
+}
+
+// Appends the visible parts of segment p → q (widths wp, wq) to out.
+void make_segment(double px, double py, double qx, double qy, double wp, double wq, int w, int h,
+                  std::vector<Segment>& out) {
+  if (!(std::max(wp, wq) > 0.0)) return;  // zero width everywhere: the fade leaves nothing
+  // Coverage lies within max(r, 0.5) + 0.5 of the segment: cull on its box grown by that.
+  const double grow = std::max(0.5 * std::max(wp, wq), 0.5) + 1.0;
+  if (std::max(px, qx) + grow <= 0.0 || std::max(py, qy) + grow <= 0.0 || std::min(px, qx) - grow >= w ||
+      std::min(py, qy) - grow >= h)
+    return;
+  if (!clip_segment(px, py, qx, qy, wp, wq, -kGuard, -kGuard, w + kGuard, h + kGuard)) return;
+  const std::int64_t pkx = snap(px), pky = snap(py), qkx = snap(qx), qky = snap(qy);
+  const std::int64_t sub = static_cast<std::int64_t>(kSub);
+  Segment s;
+  s.ox = floor_div(pkx, sub);
+  s.oy = floor_div(pky, sub);
+  s.ax = static_cast<double>(pkx - s.ox * sub) / kSub;
+  s.ay = static_cast<double>(pky - s.oy * sub) / kSub;
+  s.bx = static_cast<double>(qkx - s.ox * sub) / kSub;
+  s.by = static_cast<double>(qky - s.oy * sub) / kSub;
+  s.wa = wp;
+  s.wb = wq;
+  if (std::min(wp, wq) < 1.0 && std::max(wp, wq) > 1.0) {
+    // The width crosses 1 px: the part thinner than that is drawn 1 px wide and faded, the
+    // rest at its true width. Splitting at the crossing keeps the thick part's outline exact
+    // (clamping the thin end's radius instead would widen the whole segment). The split point
+    // is computed from local coordinates alone, so whole-pixel moves stay exact.
+    const double t = (1.0 - wp) / (wq - wp);
+    Segment thin = s, thick = s;
+    thin.bx = thick.ax = s.ax + t * (s.bx - s.ax);
+    thin.by = thick.ay = s.ay + t * (s.by - s.ay);
+    thin.wb = thick.wa = 1.0;
+    push_segment(thin, w, h, out);
+    push_segment(thick, w, h, out);
+    return;
+  }
+  push_segment(s, w, h, out);
+}
+
+// Adds the coverage of segment s within the tile's rows and columns to cov (the tile's
+// coverage buffer, row stride T, origin (tx0, ty0)) by taking the maximum.
+void segment_coverage(const Segment& s, int tx0, int tx1, int ty0, int ty1, float* cov) {
+  const int y0 = std::max(s.y0, ty0), y1 = std::min(s.y1, ty1);
+  const int x0 = std::max(s.x0, tx0), x1 = std::min(s.x1, tx1);
+  if (y0 > y1 || x0 > x1) return;
+  const Shape h = make_shape(s);
+  for (int j = y0; j <= y1; ++j) {
+    const double yc = static_cast<double>(j - s.oy) + 0.5;
+    double lo, hi;
+    if (!band_span(h, yc, yc, lo, hi)) continue;
+    std::int64_t first, last;
+    centre_range(lo, hi, first, last);
+    const int i0 = static_cast<int>(std::max<std::int64_t>(x0, s.ox + first));
+    const int i1 = static_cast<int>(std::min<std::int64_t>(x1, s.ox + last));
+    float* row = cov + static_cast<std::size_t>(j - ty0) * T;
+    for (int i = i0; i <= i1; ++i) {
+      float& dst = row[i - tx0];
+      // Already fully covered by an earlier segment of the stroke (the common case inside a
+      // stroke whose segments are short next to its width): the maximum cannot grow.
+      if (dst >= 1.0f) continue;
+      const float c = static_cast<float>(coverage(h, static_cast<double>(i - s.ox) + 0.5, yc));
+      if (c > dst) dst = c;
+    }
+  }
+}
+
+}  // namespace
+
+void draw_strokes(const Strokes& strokes, const DrawSettings& settings, Frame& frame) {
+  // Everything is checked before the frame is touched.
+  const Points& P = strokes.points;
+  const Eigen::Index np = P.rows(), ns = strokes.colors.rows();
+  if (np > kMaxDrawPrimitives)
+    throw std::invalid_argument("too many stroke points: " + std::to_string(np) + " (at most " +
+                                std::to_string(kMaxDrawPrimitives) + ")");
+  if (ns > kMaxDrawPrimitives)
+    throw std::invalid_argument("too many strokes: " + std::to_string(ns) + " (at most " + std::to_string(kMaxDrawPrimitives) + ")");
+  if (strokes.widths.size() != np)
+    throw std::invalid_argument("need one width per point: " + std::to_string(strokes.widths.size()) + " widths for " +
+                                std::to_string(np) + " points");
+  const std::vector<int>& first = strokes.first;
+  if (first.empty()) {
+    if (np != 0 || ns != 0)
+      throw std::invalid_argument("stroke offsets `first` are missing: need #strokes + 1 = " + std::to_string(ns + 1) +
+                                  " of them");
+  } else {
+    if (static_cast<Eigen::Index>(first.size()) != ns + 1)
+      throw std::invalid_argument("need #strokes + 1 offsets: " + std::to_string(first.size()) + " offsets for " +
+                                  std::to_string(ns) + " stroke colours");
+    if (first.front() != 0) throw std::invalid_argument("stroke offsets must start at 0, got " + std::to_string(first.front()));
+    for (std::size_t k = 0; k + 1 < first.size(); ++k)
+      if (first[k + 1] < first[k])
+        throw std::invalid_argument("stroke offsets must not decrease: first[" + std::to_string(k + 1) + "] = " +
+                                    std::to_string(first[k + 1]) + " < first[" + std::to_string(k) + "] = " + std::to_string(first[k]));
+    if (first.back() != np)
+      throw std::invalid_argument("the last stroke offset must be the point count " + std::to_string(np) + ", got " +
+                                  std::to_string(first.back()));
+  }
+  draw_detail::check_frame(frame);
+  const int threads = draw_detail::thread_count(settings);
+  for (Eigen::Index i = 0; i < np; ++i) {
+    if (!std::isfinite(P(i, 0)) || !std::isfinite(P(i, 1)))
+      throw std::invalid_argument("stroke point " + std::to_string(i) + " is not finite");
+    const double wi = strokes.widths(i);
+    if (!std::isfinite(wi) || wi < 0.0 || wi > kMaxStrokeWidth)
+      throw std::invalid_argument("stroke point " + std::to_string(i) + " has width " + std::to_string(wi) +
+                                  "; widths must be finite and in [0, 1e4] px");
+  }
+  for (Eigen::Index k = 0; k < ns; ++k)
+    for (int c = 0; c < 4; ++c)
+      if (!std::isfinite(strokes.colors(k, c))) throw std::invalid_argument("stroke " + std::to_string(k) + " has a non-finite colour");
+
+  // Visible strokes and their visible segments, in input order.
+  const int w = frame.width, h = frame.height;
+  std::vector<Segment> segments;
+  std::vector<Stroke> visible;
+  for (Eigen::Index k = 0; k < ns; ++k) {
+    const int p0 = first[k], p1 = first[k + 1];
+    if (p0 == p1) continue;
+    const auto col = strokes.colors.row(k);
+    if (col(0) == 0.0f && col(1) == 0.0f && col(2) == 0.0f && col(3) == 0.0f) continue;
+    Stroke s;
+    s.seg_begin = segments.size();
+    if (p1 - p0 == 1) {
+      make_segment(P(p0, 0), P(p0, 1), P(p0, 0), P(p0, 1), strokes.widths(p0), strokes.widths(p0), w, h, segments);
+    } else {
+      for (int i = p0; i + 1 < p1; ++i)
+        make_segment(P(i, 0), P(i, 1), P(i + 1, 0), P(i + 1, 1), strokes.widths(i), strokes.widths(i + 1), w, h, segments);
+    }
+    s.seg_end = segments.size();
+    if (s.seg_begin == s.seg_end) continue;
+    for (int c = 0; c < 4; ++c) s.color[c] = col(c);
+    visible.push_back(s);
+  }
+  if (visible.empty()) return;
+
+  // Bins in stroke order. Per band of tile rows only the tiles under a segment's span there
+  // are listed, so a long diagonal stroke is not given every tile of its bounding box.
+  const int tiles_x = (w + T - 1) / T, tiles_y = (h + T - 1) / T;
+  std::vector<int> touched;
+  const draw_detail::TileBins bins = draw_detail::bin_by_tile(tiles_x * tiles_y, visible.size(), [&](std::size_t k, auto&& add) {
+    touched.clear();
+    for (std::size_t g = visible[k].seg_begin; g < visible[k].seg_end; ++g) {
+      const Segment& s = segments[g];
+      const Shape sh = make_shape(s);
+      for (int ty = s.y0 / T; ty <= s.y1 / T; ++ty) {
+        const int r0 = std::max(s.y0, ty * T), r1 = std::min(s.y1, ty * T + T - 1);
+        double lo, hi;
+        if (!band_span(sh, static_cast<double>(r0 - s.oy) + 0.5, static_cast<double>(r1 - s.oy) + 0.5, lo, hi)) continue;
+        std::int64_t fx, lx;
+        centre_range(lo, hi, fx, lx);
+        const std::int64_t c0 = std::max<std::int64_t>(s.x0, s.ox + fx), c1 = std::min<std::int64_t>(s.x1, s.ox + lx);
+        for (std::int64_t tx = c0 / T; c0 <= c1 && tx <= c1 / T; ++tx) touched.push_back(ty * tiles_x + static_cast<int>(tx));
+      }
+    }
+    // A stroke is composited once per pixel: each tile lists it once.
+    std::sort(touched.begin(), touched.end());
+    touched.erase(std::unique(touched.begin(), touched.end()), touched.end());
+    for (int t : touched) add(t);
+  });
+
+  draw_detail::run_tiles(bins, threads, [&](int t) {
+    const int tx0 = (t % tiles_x) * T, ty0 = (t / tiles_x) * T;
+    const int tx1 = std::min(tx0 + T, w) - 1, ty1 = std::min(ty0 + T, h) - 1;
+    draw_detail::prefetch_tile(frame, tx0, tx1, ty0, ty1);
+    // The stroke's coverage in this tile: the maximum over its segments (the coverage of
+    // their union), gathered before the stroke is composited once.
+    std::array<float, T * T> cov;
+    const std::size_t end = bins.first[t + 1];
+    for (std::size_t k = bins.first[t]; k < end; ++k) {
+      const Stroke& s = visible[bins.items[k]];
+      int rx0 = tx1 + 1, rx1 = tx0 - 1, ry0 = ty1 + 1, ry1 = ty0 - 1;
+      for (std::size_t g = s.seg_begin; g < s.seg_end; ++g) {
+        const Segment& sg = segments[g];
+        const int x0 = std::max(sg.x0, tx0), x1 = std::min(sg.x1, tx1);
+        const int y0 = std::max(sg.y0, ty0), y1 = std::min(sg.y1, ty1);
+        if (x0 > x1 || y0 > y1) continue;
+        rx0 = std::min(rx0, x0), rx1 = std::max(rx1, x1);
+        ry0 = std::min(ry0, y0), ry1 = std::max(ry1, y1);
+      }
+      if (rx0 > rx1) continue;
+      for (int j = ry0; j <= ry1; ++j) std::fill_n(cov.data() + (j - ty0) * T + (rx0 - tx0), rx1 - rx0 + 1, 0.0f);
+      for (std::size_t g = s.seg_begin; g < s.seg_end; ++g) segment_coverage(segments[g], tx0, tx1, ty0, ty1, cov.data());
+      for (int j = ry0; j <= ry1; ++j) {
+        float* row = frame.rgba + (static_cast<std::size_t>(j) * w) * 4;
+        const float* c = cov.data() + (j - ty0) * T;
+        for (int i = rx0; i <= rx1; ++i)
+          if (c[i - tx0] > 0.0f) draw_detail::over(row + static_cast<std::size_t>(i) * 4, s.color, c[i - tx0]);
+      }
+    }
+  });
+}
+
+}  // namespace livecanvas

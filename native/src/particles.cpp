@@ -88,14 +88,20 @@ Grid bin_boxes(const Eigen::Matrix<double, Eigen::Dynamic, 4, Eigen::RowMajor>& 
 
 // Stable counting sort by triangle: mapping then reads the mesh in order instead of jumping
 // about it, which is most of its cost. The order of particles means nothing (styles draw them
-// in the order of their own `order` attribute).
-Particles sorted_by_triangle(const Particles& p, int triangles) {
+// in the order of their own `order` attribute). `moved_from`, if given, receives for each
+// output particle the index it had before.
+Particles sorted_by_triangle(const Particles& p, int triangles, std::vector<Eigen::Index>* moved_from = nullptr) {
   std::vector<Eigen::Index> start(static_cast<std::size_t>(triangles) + 1, 0);
   for (Eigen::Index k = 0; k < p.size(); ++k) ++start[p.triangle(k) + 1];
   for (std::size_t t = 1; t < start.size(); ++t) start[t] += start[t - 1];
   Particles out;
   resize(out, p.size());
-  for (Eigen::Index k = 0; k < p.size(); ++k) copy_particle(p, k, out, start[p.triangle(k)]++);
+  if (moved_from) moved_from->assign(p.size(), 0);
+  for (Eigen::Index k = 0; k < p.size(); ++k) {
+    const Eigen::Index to = start[p.triangle(k)]++;
+    copy_particle(p, k, out, to);
+    if (moved_from) (*moved_from)[to] = k;
+  }
   return out;
 }
 
@@ -208,11 +214,13 @@ Particles select_by_tone(const Particles& particles, const Eigen::VectorXf& dark
   return out;
 }
 
-Particles locate_particles(const Vertices2& layout, const Triangles3& F, const Vertices2& points, std::uint64_t seed) {
+Particles locate_particles(const Vertices2& layout, const Triangles3& F, const Vertices2& points, std::uint64_t seed,
+                           Eigen::VectorXi* source) {
   check_mesh(layout, F, "locate particles");
   if (!points.allFinite()) throw std::invalid_argument("locate particles: a point is not finite");
   if (points.rows() > kMaxParticles) throw std::invalid_argument("locate particles: too many points");
   Particles out;
+  if (source) source->resize(0);
   if (F.rows() == 0 || points.rows() == 0) return out;
   Eigen::Matrix<double, Eigen::Dynamic, 4, Eigen::RowMajor> boxes(F.rows(), 4);
   double mean_side = 0.0;
@@ -226,6 +234,7 @@ Particles locate_particles(const Vertices2& layout, const Triangles3& F, const V
                                   boxes.col(3).maxCoeff());
   const Grid grid = bin_boxes(boxes, std::max(mean_side, 1e-12), bounds);
   resize(out, points.rows());
+  std::vector<int> from(points.rows());
   DeterministicRandom random(seed);
   Eigen::Index k = 0;
   for (Eigen::Index i = 0; i < points.rows(); ++i) {
@@ -244,6 +253,7 @@ Particles locate_particles(const Vertices2& layout, const Triangles3& F, const V
       out.triangle(k) = t;
       out.barycentric.row(k) << 1.0 - u - v, u, v;
       fill_attributes(random, out, k);
+      from[k] = static_cast<int>(i);
       ++k;
       break;
     }
@@ -251,7 +261,13 @@ Particles locate_particles(const Vertices2& layout, const Triangles3& F, const V
   out.triangle.conservativeResize(k);
   out.barycentric.conservativeResize(k, 3);
   out.random.conservativeResize(k, kAttributeCount);
-  return sorted_by_triangle(out, static_cast<int>(F.rows()));
+  std::vector<Eigen::Index> moved_from;
+  Particles sorted = sorted_by_triangle(out, static_cast<int>(F.rows()), &moved_from);
+  if (source) {
+    source->resize(k);
+    for (Eigen::Index j = 0; j < k; ++j) (*source)(j) = from[moved_from[j]];
+  }
+  return sorted;
 }
 
 void map_particles(const Vertices2& V, const Triangles3& F, const Particles& particles, Vertices2& positions) {

@@ -127,8 +127,13 @@ TEST(Particles, LocateFindsTheTriangleAndBarycentricsOfPoints) {
   Vertices2 points = positions(m.vertices, m.triangles, p);
   points.conservativeResize(points.rows() + 1, 2);
   points.row(points.rows() - 1) << 2.0, 2.0;  // outside: dropped
-  const Particles found = locate_particles(m.vertices, m.triangles, points, 1);
+  Eigen::VectorXi source;
+  const Particles found = locate_particles(m.vertices, m.triangles, points, 1, &source);
   ASSERT_EQ(found.size(), 3000);
+  ASSERT_EQ(source.size(), 3000);
+  const Vertices2 back = positions(m.vertices, m.triangles, found);
+  for (Eigen::Index k = 0; k < 3000; ++k)
+    ASSERT_LT((back.row(k) - points.row(source(k))).norm(), 1e-12) << "particle " << k << " is not at its source point";
   // Same points back (the particles come sorted by triangle: compare as sorted sets).
   auto sorted_rows = [](Vertices2 P) {
     std::vector<std::pair<double, double>> rows;

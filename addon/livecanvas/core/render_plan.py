@@ -18,12 +18,9 @@ class DrawItem:
     pixels: np.ndarray    # (V, 2) float64
     triangles: np.ndarray  # (F, 3) int32, only triangles wholly in front of the camera
     color: tuple          # straight (not premultiplied) linear RGBA
-    style: str = "FACES"  # FACES, DOTS or MESH
+    style: str = "FACES"  # see styles.STYLES
     pass_index: int = 0   # Blender's object pass index, for the IndexOB pass
-    # DOTS: centres (N, 2) px, radii (N,) px, premultiplied colours (N, 4), in draw order.
-    dots: tuple = None
-    # MESH: segment ends (E, 2) and (E, 2) px, widths (E,), premultiplied colours (E, 4).
-    lines: tuple = None
+    calls: list = None    # what to draw, in order (core/draw_calls.py)
 
 
 def check_render_size(width, height):

@@ -1,4 +1,5 @@
-"""Per-frame primitives of the DOTS and MESH styles, from particles already mapped to pixels.
+"""Per-frame stroke geometry from particles already mapped to pixels: dots, oriented lines and
+stamps. A stroke's shape is defined in rest space and carried by its triangle's affine map.
 
 Pure numpy. Everything a dot looks like comes from its particle's own random attributes and
 its reference colour, both fixed at birth, and from its triangle's current affine map — so a
@@ -60,3 +61,77 @@ def mesh_edges(triangles):
     edges = np.concatenate([t[:, [0, 1]], t[:, [1, 2]], t[:, [2, 0]]])
     edges.sort(axis=1)
     return np.unique(edges, axis=0)
+
+
+def apply_jacobians(jacobians, vectors):
+    """(N, 2) rest-space vectors carried by (N, 4) linear maps (a00, a01, a10, a11)."""
+    j = np.asarray(jacobians, dtype=np.float64).reshape(-1, 4)
+    v = np.asarray(vectors, dtype=np.float64).reshape(-1, 2)
+    return np.stack([j[:, 0] * v[:, 0] + j[:, 1] * v[:, 1], j[:, 2] * v[:, 0] + j[:, 3] * v[:, 1]], axis=1)
+
+
+def particle_angles(base, random, jitter):
+    """(N,) rest-space stroke angles: base (scalar or (N,)) turned by each particle's own
+    `angle` number, up to ± jitter."""
+    return np.asarray(base, dtype=np.float64) + jitter * (2.0 * np.asarray(random[:, ANGLE], np.float64) - 1.0)
+
+
+def oriented_axes(jacobians, angles, lengths, widths):
+    """(N, 4) stamp axes (u, v) in pixels of rest-space rectangles lengths × widths turned by
+    angles: u along the stroke, v across it, both carried by the triangle's map."""
+    c, s = np.cos(angles), np.sin(angles)
+    u = apply_jacobians(jacobians, np.stack([c * lengths, s * lengths], axis=1))
+    v = apply_jacobians(jacobians, np.stack([-s * widths, c * widths], axis=1))
+    return np.ascontiguousarray(np.concatenate([u, v], axis=1))
+
+
+def line_strokes(centers, jacobians, angles, lengths, widths_px, taper):
+    """Three-point strokes (ends, middle) of straight lines through the centres: (P, 2) points,
+    (P,) widths and (S + 1,) offsets for a Strokes draw call. The ends are `taper` thinner."""
+    n = len(centers)
+    c, s = np.cos(angles), np.sin(angles)
+    half = apply_jacobians(jacobians, np.stack([c * lengths, s * lengths], axis=1)) * 0.5
+    points = np.empty((n, 3, 2))
+    points[:, 0], points[:, 1], points[:, 2] = centers - half, centers, centers + half
+    widths = np.empty((n, 3))
+    widths[:, 1] = widths_px
+    widths[:, 0] = widths[:, 2] = widths_px * (1.0 - taper)
+    return points.reshape(-1, 2), widths.ravel(), np.arange(0, 3 * n + 1, 3, dtype=np.int32)
+
+
+def smooth_strokes(points, widths, first, samples_per_segment):
+    """Catmull–Rom curves through each stroke's control points (ends clamped), k samples per
+    segment, widths interpolated linearly: the control points ride the mesh, the curve between
+    them is drawn afresh each frame from where they are.
+
+    points (P, 2), widths (P,), first (S + 1,) offsets → the same for the sampled curves.
+    """
+    points = np.asarray(points, dtype=np.float64)
+    widths = np.asarray(widths, dtype=np.float64)
+    first = np.asarray(first, dtype=np.int64)
+    k = int(samples_per_segment)
+    n = np.diff(first)
+    out_n = np.where(n > 0, (n - 1) * k + 1, 0)
+    out_first = np.concatenate([[0], np.cumsum(out_n)])
+    out_points = np.empty((out_first[-1], 2))
+    out_widths = np.empty(out_first[-1])
+    # The last control point of every stroke closes its curve.
+    last = first[1:] - 1
+    out_points[out_first[1:] - 1] = points[last]
+    out_widths[out_first[1:] - 1] = widths[last]
+    segments = np.flatnonzero(np.repeat(n > 1, n) & (np.arange(len(points)) != np.repeat(last, n)))
+    if len(segments):
+        stroke = np.repeat(np.arange(len(n)), n)[segments]
+        local = segments - first[stroke]
+        p1 = segments
+        p0 = np.maximum(p1 - 1, first[stroke])
+        p2 = p1 + 1
+        p3 = np.minimum(p1 + 2, last[stroke])
+        t = (np.arange(k) / k)[None, :, None]
+        a, b, c, d = (points[i][:, None, :] for i in (p0, p1, p2, p3))
+        curve = 0.5 * (2 * b + (c - a) * t + (2 * a - 5 * b + 4 * c - d) * t ** 2 + (3 * b - a - 3 * c + d) * t ** 3)
+        w = widths[p1][:, None] * (1 - t[:, :, 0]) + widths[p2][:, None] * t[:, :, 0]
+        where = (out_first[stroke] + local * k)[:, None] + np.arange(k)[None, :]
+        out_points[where.ravel()] = curve.reshape(-1, 2)
+        out_widths[where.ravel()] = w.ravel()
+    return out_points, out_widths, out_first.astype(np.int32)

@@ -1,1 +1,71 @@
-// (being written)
+#pragma once
+// The STAMPS style: one textured, oriented quad per stamp (a brush dab), composited "over" a
+// premultiplied float RGBA frame (the Frame of composite_faces.h: row 0 at the bottom, pixel
+// (i, j) covers [i, i+1] × [j, j+1], x right, y up, coordinates in pixels).
+//
+// Stamp i covers the parallelogram centre + s·u + t·v, s, t in [−½, ½), where (u, v) are its
+// axes: their lengths give its size, their directions its rotation, and any pair with nonzero
+// area is allowed (shear and mirroring included). Texture coordinate (s + ½, t + ½) runs over
+// the texture's [0, 1]²: s along the texture's rows (left to right), t along its columns
+// (bottom to top), so u = (w, 0), v = (0, h) shows the texture upright at w by h pixels.
+//
+// Sampling: every pixel whose centre lies in the parallelogram is drawn with the texture
+// sampled bilinearly at its centre (clamped to the edge texels), trilinearly between the two
+// mip levels around the stamp's texel-to-pixel footprint: level log2(σ), σ the largest
+// singular value of the map from pixels to texels. σ does not change when a stamp rotates,
+// and the blend between levels means a stamp that grows or shrinks over frames never pops;
+// a stamp larger than its texture (σ <= 1) samples level 0 alone.
+//
+// Antialiasing comes from the texture: textures should have a transparent border (the
+// add-on's brushes do), so that bilinear sampling fades to nothing over about one texel (at
+// the mip level used, about one pixel) before the parallelogram's edge. A texture opaque to
+// its edge gives hard, pixel-centre-sampled edges (their area is still right on average).
+//
+// Centres are snapped to 1/256 px and every per-pixel quantity is computed relative to the
+// stamp's own integer pixel, so moving all stamps by whole pixels moves the picture by
+// exactly those pixels, bit for bit. Tiles and threads as in draw_dots.h: stamps are binned
+// by the 64 × 64 tiles their bounding box touches, in input order, each tile is done by one
+// thread, and the result is bit-identical for any thread count.
+#include "livecanvas/composite_faces.h"
+#include "livecanvas/draw_dots.h"
+#include "livecanvas/load_texture.h"
+
+#include <Eigen/Core>
+#include <vector>
+
+namespace livecanvas {
+
+// Largest accepted stamp: its bounding box may be at most this many pixels wide and high.
+constexpr double kMaxStampExtent = 4096.0;
+
+// Stamps whose parallelogram is smaller than this (in px²) are degenerate and draw nothing:
+// they would cover a pixel centre only by accident.
+constexpr double kMinStampArea = 1e-6;
+
+// Inputs:
+//   centers        #N by 2 stamp centres in pixels
+//   axes           #N by 4 (ux, uy, vx, vy) in pixels: stamp i covers centre + s·u + t·v,
+//                  s, t in [−½, ½); finite, with |ux| + |vx| and |uy| + |vy| (the bounding
+//                  box) at most 4096; an area |ux·vy − vx·uy| below 1e-6 draws nothing
+//   colors         #N by 4 premultiplied linear RGBA tint: a pixel gets texel × colour per
+//                  channel; (0, 0, 0, 0) draws nothing
+//   texture_index  #N indices into textures
+//   textures       mipmapped textures (from build_mipmaps): each has at least one level,
+//                  level 0 at most 16384 per side, level k halved from level k−1 as
+//                  build_mipmaps makes it (max(1, ⌊n/2⌋)), each level's rgba the right size.
+//                  Texel values are not re-checked here (load_texture, texture_from_pixels
+//                  and build_mipmaps only make finite ones).
+//   settings       thread count (>= 0)
+// Output:
+//   frame          stamp i is composited over it after stamps 0 … i−1 (index 0 is at the
+//                  bottom): out = src + out·(1 − src.a) per channel, src = texel × colour
+// Throws std::invalid_argument for mismatched sizes, non-finite values, stamps too large,
+//   texture indices out of range, malformed textures, more than 50M stamps, a negative
+//   thread count or a frame without pixels (or larger than 32768 px per side); the frame is
+//   untouched then.
+void draw_stamps(const Points& centers, const Eigen::Matrix<double, Eigen::Dynamic, 4, Eigen::RowMajor>& axes,
+                 const Eigen::Matrix<float, Eigen::Dynamic, 4, Eigen::RowMajor>& colors,
+                 const Eigen::VectorXi& texture_index, const std::vector<MipTexture>& textures,
+                 const DrawSettings& settings, Frame& frame);
+
+}  // namespace livecanvas

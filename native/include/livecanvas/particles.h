@@ -62,9 +62,12 @@ Particles select_by_tone(const Particles& particles, const Eigen::VectorXf& dark
 //   F       #F by 3 triangles
 //   points  #P by 2 points in that layout
 //   seed    for the random attributes of the particles made
+// Output (optional):
+//   source  #P index of the point each particle was made from
 // Returns a particle for every point inside a triangle of the layout (points outside every
 // triangle are dropped), sorted by triangle.
-Particles locate_particles(const Vertices2& layout, const Triangles3& F, const Vertices2& points, std::uint64_t seed);
+Particles locate_particles(const Vertices2& layout, const Triangles3& F, const Vertices2& points, std::uint64_t seed,
+                           Eigen::VectorXi* source = nullptr);
 
 // Inputs:
 //   V          #V by 2 vertex positions of the (deformed) mesh
