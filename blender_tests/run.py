@@ -38,7 +38,8 @@ def main():
                 [blender, "-b", "--factory-startup", "--python-exit-code", "1", "--python", path],
                 env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
             out = proc.stdout
-            lines = [l for l in out.splitlines() if l.startswith(("PASS ", "FAIL ", "  ")) or "Error" in l or "Traceback" in l]
+            lines = [l for l in out.splitlines()
+                     if l.startswith(("PASS ", "FAIL ", "  ", "COHERENCE ")) or "Error" in l or "Traceback" in l]
             print("\n".join(lines))
             summary = re.search(r"^HARNESS (\d+) passed, (\d+) failed$", out, re.M)
             if summary is None or proc.returncode != 0:

@@ -19,6 +19,7 @@ same interpreter, machine state and inputs.
 Run by scripts/run_bench.py:  blender -b --factory-startup --python bench_blender.py -- OUT.json
 """
 import json
+import os
 import statistics
 import sys
 import time
@@ -176,6 +177,156 @@ def deform_benchmarks(lc):
     return results
 
 
+def brush_scene(lc, strokes, width=1920, height=1080):
+    """A 16 x 9 rectangle region filling an orthographic 1080p frame, drawn in BRUSH with a
+    UNIFORM pass of `strokes` particles (stamps 6–30 px across)."""
+    from livecanvas.operators.region_object import build_mesh
+
+    bpy.ops.wm.read_factory_settings(use_empty=True)
+    addon_utils.enable("livecanvas", default_set=True)
+    scene = bpy.context.scene
+    scene.render.resolution_x, scene.render.resolution_y, scene.render.resolution_percentage = width, height, 100
+    scene.view_settings.view_transform = "Standard"
+    cam = bpy.data.objects.new("Camera", bpy.data.cameras.new("Camera"))
+    cam.data.type, cam.data.ortho_scale = "ORTHO", 16.0
+    cam.location = (0.0, 0.0, 10.0)
+    scene.collection.objects.link(cam)
+    scene.camera = cam
+    rect = np.array([[-8.0, -4.5], [8.0, -4.5], [8.0, 4.5], [-8.0, 4.5]])
+    m = lc.mesh_region([rect], vertex_budget=2000, seed=1)
+    obj = bpy.data.objects.new("Canvas", build_mesh("Canvas", m["vertices"], m["triangles"]))
+    scene.collection.objects.link(obj)
+    obj.livecanvas.is_region = True
+    obj.livecanvas.deformer = "NONE"
+    obj.livecanvas.style = "BRUSH"
+    st = obj.livecanvas.stroke
+    st.size, st.aspect, st.size_jitter, st.angle_jitter = 0.11, 2.0, 0.5, 3.1416  # 120 px per unit: ~7-26 px
+    p = obj.livecanvas.particle_passes.add()
+    p.distribution, p.count, p.seed = "UNIFORM", strokes, 1
+    return scene, obj
+
+
+def stamp_instances(lc, obj):
+    """The object's BRUSH stamps as (positions (N, 2), angles (N,), lengths, widths) in object
+    space, computed as the style does (rest space = object space here: no deformation)."""
+    from livecanvas import particles
+    from livecanvas.core import strokes
+    from livecanvas.references import ReferenceProblem
+
+    rest = particles.RestMesh(obj)
+    (key, p), = particles.object_particles(obj, rest, ReferenceProblem(False))
+    order = p["draw_order"]
+    sub = {k: p[k][order] for k in ("triangle", "barycentric", "random")}
+    st = obj.livecanvas.stroke
+    angles = strokes.particle_angles(st.angle, sub["random"], st.angle_jitter)
+    size = strokes.jittered(np.full(len(order), st.size), sub["random"][:, strokes.SIZE], st.size_jitter)
+    return lc.map_particles(rest.xy, rest.triangles, sub), angles, size * st.aspect, size
+
+
+def cycles_peer(scene, positions, angles, lengths, widths, brush_png):
+    """The same stamps as Cycles sees them today: instanced alpha-textured quads (Geometry
+    Nodes Instance on Points), emission through the brush's alpha, 1 sample, CPU."""
+    mesh = bpy.data.meshes.new("Points")
+    mesh.vertices.add(len(positions))
+    co = np.zeros((len(positions), 3), np.float32)
+    co[:, :2] = positions
+    mesh.vertices.foreach_set("co", co.ravel())
+    rot = np.zeros((len(positions), 3), np.float32)
+    rot[:, 2] = angles
+    scale = np.ones((len(positions), 3), np.float32)
+    scale[:, 0], scale[:, 1] = lengths, widths
+    for name, values in (("rot", rot), ("scl", scale)):
+        attribute = mesh.attributes.new(name, "FLOAT_VECTOR", "POINT")
+        attribute.data.foreach_set("vector", values.ravel())
+    points = bpy.data.objects.new("Points", mesh)
+    scene.collection.objects.link(points)
+    bpy.ops.mesh.primitive_plane_add(size=1.0)
+    quad = bpy.context.active_object
+    quad.hide_render = True
+    material = bpy.data.materials.new("Brush")
+    material.use_nodes = True
+    nodes, links = material.node_tree.nodes, material.node_tree.links
+    nodes.clear()
+    image = nodes.new("ShaderNodeTexImage")
+    image.image = bpy.data.images.load(brush_png)
+    emission, transparent = nodes.new("ShaderNodeEmission"), nodes.new("ShaderNodeBsdfTransparent")
+    mix, out = nodes.new("ShaderNodeMixShader"), nodes.new("ShaderNodeOutputMaterial")
+    links.new(image.outputs["Color"], emission.inputs["Color"])
+    links.new(image.outputs["Alpha"], mix.inputs["Fac"])
+    links.new(transparent.outputs[0], mix.inputs[1])
+    links.new(emission.outputs[0], mix.inputs[2])
+    links.new(mix.outputs[0], out.inputs["Surface"])
+    quad.data.materials.append(material)
+    group = bpy.data.node_groups.new("Stamps", "GeometryNodeTree")
+    group.inputs.new("NodeSocketGeometry", "Geometry")
+    group.outputs.new("NodeSocketGeometry", "Geometry")
+    n = group.nodes
+    gin, gout = n.new("NodeGroupInput"), n.new("NodeGroupOutput")
+    info, inst = n.new("GeometryNodeObjectInfo"), n.new("GeometryNodeInstanceOnPoints")
+    info.inputs["Object"].default_value = quad
+    rot_attr, scl_attr = n.new("GeometryNodeInputNamedAttribute"), n.new("GeometryNodeInputNamedAttribute")
+    for node, name in ((rot_attr, "rot"), (scl_attr, "scl")):
+        node.data_type = "FLOAT_VECTOR"
+        node.inputs["Name"].default_value = name
+    group.links.new(gin.outputs["Geometry"], inst.inputs["Points"])
+    group.links.new(info.outputs["Geometry"], inst.inputs["Instance"])
+    group.links.new(rot_attr.outputs["Attribute"], inst.inputs["Rotation"])
+    group.links.new(scl_attr.outputs["Attribute"], inst.inputs["Scale"])
+    group.links.new(inst.outputs["Instances"], gout.inputs["Geometry"])
+    modifier = points.modifiers.new("Stamps", "NODES")
+    modifier.node_group = group
+    scene.render.engine = "CYCLES"
+    scene.cycles.device = "CPU"
+    scene.cycles.samples = 1
+    scene.cycles.use_denoising = False
+    scene.cycles.use_adaptive_sampling = False
+    scene.render.film_transparent = True
+    return points
+
+
+def timed_render():
+    start = time.perf_counter()
+    bpy.ops.render.render()
+    return (time.perf_counter() - start) * 1000.0
+
+
+def render_benchmarks(lc):
+    """render_frame_1080p_100k: our BRUSH frame against Cycles' instanced quads, and the
+    scaling series of our frame at 1x, 4x and 16x strokes."""
+    from livecanvas import textures
+
+    results = {}
+    scene, obj = brush_scene(lc, 100000)
+    scene.render.engine = "LIVECANVAS"
+    timed_render()  # particles and textures made and cached: a frame of an animation
+    ours = statistics.median(timed_render() for _ in range(3))
+    positions, angles, lengths, widths = stamp_instances(lc, obj)
+    obj.hide_render = True
+    cycles_peer(scene, positions, angles, lengths, widths, os.path.join(textures.SHIPPED, "brush_round.png"))
+    peer = statistics.median(timed_render() for _ in range(2))
+    results["render_frame_1080p_100k"] = {
+        "ours_ms": round(ours, 1), "peer_ms": round(peer, 1), "speedup": round(peer / ours, 2),
+        "notes": ("blender -b, bpy.ops.render.render of a 1920x1080 frame with 100k BRUSH stamps (particles cached, "
+                  "as in an animation) against Cycles CPU rendering the same stamps as Geometry-Nodes-instanced "
+                  "alpha-textured quads (emission through the brush alpha), 1 sample, no denoising; target >= 20"),
+    }
+    counts, times = [], []
+    for count in (25000, 100000, 400000):
+        scene, obj = brush_scene(lc, count)
+        scene.render.engine = "LIVECANVAS"
+        timed_render()
+        counts.append(count)
+        times.append(statistics.median(timed_render() for _ in range(3)))
+    exponent = float(np.polyfit(np.log(counts), np.log(times), 1)[0])
+    results["scaling_brush_strokes"] = {
+        "ours_ms": round(times[-1], 1), "peer_ms": None, "speedup": None, "exponent": round(exponent, 3),
+        "series": {str(c): round(t, 1) for c, t in zip(counts, times)},
+        "notes": ("whole 1080p BRUSH frames with 25k, 100k, 400k strokes (1x, 4x, 16x); exponent of the fitted "
+                  "time ~ strokes^k, target <= 1.1 (fixed per-frame costs push it below 1)"),
+    }
+    return results
+
+
 def main(out_path):
     addon_utils.enable("livecanvas", default_set=True)
     from livecanvas.engine import native
@@ -206,6 +357,7 @@ def main(out_path):
         }
     }
     results.update(deform_benchmarks(lc))
+    results.update(render_benchmarks(lc))
     with open(out_path, "w") as f:
         json.dump(results, f, indent=2)
 

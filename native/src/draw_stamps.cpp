@@ -2,9 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <stdexcept>
 #include <string>
+
+#if defined(__SSE2__) || defined(_M_X64)
+#include <emmintrin.h>
+#endif
 
 namespace livecanvas {
 
@@ -12,30 +17,91 @@ namespace {
 
 constexpr double kSub = 256.0;  // centres are snapped to 1/kSub px
 
-// One mip level as a stamp samples it: texel coordinate X = ax·dx + (bx·dy + cx) (and Y
-// likewise) for the pixel centre at offset (dx, dy) from the stamp's centre, in texels from
-// the centre of texel 0.
-struct Level {
-  const float* texels;
-  int w, h;
-  float wmax, hmax;  // w − 1, h − 1: the clamp to the edge texels
-  float ax, bx, cx, ay, by, cy;
+// Four floats, in one SSE register where there is one (every x86-64 CPU), else in an array
+// (other CPUs; the compiler vectorises what it can). Both spell out the same IEEE
+// single-precision operations in the same order.
+#if defined(__SSE2__) || defined(_M_X64)
+#define LIVECANVAS_STAMPS_SSE2 1
+struct V4 {
+  __m128 v;
 };
+inline V4 load(const float* p) { return {_mm_loadu_ps(p)}; }
+inline void store(float* p, V4 a) { _mm_storeu_ps(p, a.v); }
+inline V4 splat(float x) { return {_mm_set1_ps(x)}; }
+inline V4 operator+(V4 a, V4 b) { return {_mm_add_ps(a.v, b.v)}; }
+inline V4 operator-(V4 a, V4 b) { return {_mm_sub_ps(a.v, b.v)}; }
+inline V4 operator*(V4 a, V4 b) { return {_mm_mul_ps(a.v, b.v)}; }
+// max(a, b) and min(a, b) give b when a is NaN (as the SSE instructions do).
+inline V4 vmax(V4 a, V4 b) { return {_mm_max_ps(a.v, b.v)}; }
+inline V4 vmin(V4 a, V4 b) { return {_mm_min_ps(a.v, b.v)}; }
+template <int L>
+inline V4 lane(V4 a) {
+  return {_mm_shuffle_ps(a.v, a.v, _MM_SHUFFLE(L, L, L, L))};
+}
+// a (>= 0) split into its integer parts (truncated) and fractions.
+inline V4 split_floor(V4 a, int whole[4]) {
+  const __m128i i = _mm_cvttps_epi32(a.v);
+  _mm_storeu_si128(reinterpret_cast<__m128i*>(whole), i);
+  return {_mm_sub_ps(a.v, _mm_cvtepi32_ps(i))};
+}
+inline bool all_zero(V4 a) { return _mm_movemask_ps(_mm_cmpneq_ps(a.v, _mm_setzero_ps())) == 0; }
+#else
+struct V4 {
+  float f[4];
+};
+inline V4 load(const float* p) { return {{p[0], p[1], p[2], p[3]}}; }
+inline void store(float* p, V4 a) {
+  for (int c = 0; c < 4; ++c) p[c] = a.f[c];
+}
+inline V4 splat(float x) { return {{x, x, x, x}}; }
+#define LIVECANVAS_STAMPS_OP(op)                              \
+  inline V4 operator op(V4 a, V4 b) {                         \
+    return {{a.f[0] op b.f[0], a.f[1] op b.f[1], a.f[2] op b.f[2], a.f[3] op b.f[3]}}; \
+  }
+LIVECANVAS_STAMPS_OP(+)
+LIVECANVAS_STAMPS_OP(-)
+LIVECANVAS_STAMPS_OP(*)
+#undef LIVECANVAS_STAMPS_OP
+inline V4 vmax(V4 a, V4 b) {
+  for (int c = 0; c < 4; ++c) a.f[c] = a.f[c] > b.f[c] ? a.f[c] : b.f[c];
+  return a;
+}
+inline V4 vmin(V4 a, V4 b) {
+  for (int c = 0; c < 4; ++c) a.f[c] = a.f[c] < b.f[c] ? a.f[c] : b.f[c];
+  return a;
+}
+template <int L>
+inline V4 lane(V4 a) {
+  return splat(a.f[L]);
+}
+inline V4 split_floor(V4 a, int whole[4]) {
+  for (int c = 0; c < 4; ++c) {
+    whole[c] = static_cast<int>(a.f[c]);
+    a.f[c] -= static_cast<float>(whole[c]);
+  }
+  return a;
+}
+inline bool all_zero(V4 a) { return a.f[0] == 0.0f && a.f[1] == 0.0f && a.f[2] == 0.0f && a.f[3] == 0.0f; }
+#endif
 
 // A visible stamp in its own pixel frame: the centre is pixel (ci, cj) plus (fx, fy) in
 // [0, 1)², both exact, so anything computed from (i − ci) and the fraction is the same for
 // the stamp moved by whole pixels.
 struct Stamp {
+  // Texel coordinates of the pixel centre at offset (dx, dy) from the centre, in texels from
+  // the centre of texel 0, for the two mip levels: (X, Y, X', Y') = A·dx + (B·dy + C),
+  // clamped to [0, M] (the edge texels).
+  alignas(16) float A[4], B[4], C[4], M[4];
+  alignas(16) float color[4];
+  const float* texels[2];  // the two levels; the second is sampled only when blend > 0
+  int w[2], h[2];
+  float blend;        // weight of the second level, in [0, 1)
   int ci, cj;
   double offx, offy;  // ½ − fx, ½ − fy: pixel centre i is at dx = (i − ci) + offx
   // Inside test, s·D = as·dx + bs·dy and t·D = at·dx + bt·dy with D = |det(u, v)| > 0,
   // unnormalised so that stamps of round sizes put their edges exactly where they belong.
   double as, bs, at, bt, half_d;  // half_d = D / 2
   int x0, x1, y0, y1;             // pixels its bounding box touches, clipped to the frame
-  Level lo, hi;                   // mip levels; hi is used only when blend > 0
-  float blend;                    // weight of hi in [0, 1)
-  bool two;                       // whether hi is sampled at all
-  float color[4];
 };
 
 // Splits a centre coordinate, snapped to 1/kSub px, into whole pixel and fraction.
@@ -47,8 +113,19 @@ void split(double c, int& whole, double& frac) {
   frac = static_cast<double>(k - w * sub) / kSub;
 }
 
-// The range of offsets k = i − ci of pixel centres dx = k + off with lo_incl <= a·dx + r <
-// hi_excl, intersected with [kmin, kmax] (which it narrows; empty when kmin > kmax after).
+// ⌊x⌋ and ⌈x⌉ for |x| < 2^31, without a library call (x86-64 has no rounding instruction
+// before SSE4.1).
+inline int floor_int(double x) {
+  const int i = static_cast<int>(x);
+  return i - (static_cast<double>(i) > x);
+}
+inline int ceil_int(double x) {
+  const int i = static_cast<int>(x);
+  return i + (static_cast<double>(i) < x);
+}
+
+// Narrows [kmin, kmax] to the offsets k = i − ci of pixel centres dx = k + off with
+// lo_incl <= a·dx + r < hi_excl (empty when kmin > kmax after).
 void clip_span(double a, double r, double lo_incl, double hi_excl, double off, int& kmin, int& kmax) {
   if (a == 0.0) {
     if (!(r >= lo_incl && r < hi_excl)) kmin = kmax + 1;
@@ -64,40 +141,33 @@ void clip_span(double a, double r, double lo_incl, double hi_excl, double off, i
   // Clamped to the box first, so that the conversions to int cannot overflow.
   const double klo = std::clamp(lo - off, static_cast<double>(kmin) - 1.0, static_cast<double>(kmax) + 1.0);
   const double khi = std::clamp(hi - off, static_cast<double>(kmin) - 1.0, static_cast<double>(kmax) + 1.0);
-  const int first = static_cast<int>(lo_open ? std::floor(klo) + 1.0 : std::ceil(klo));
-  const int last = static_cast<int>(hi_open ? std::ceil(khi) - 1.0 : std::floor(khi));
-  kmin = std::max(kmin, first);
-  kmax = std::min(kmax, last);
+  kmin = std::max(kmin, lo_open ? floor_int(klo) + 1 : ceil_int(klo));
+  kmax = std::min(kmax, hi_open ? ceil_int(khi) - 1 : floor_int(khi));
 }
 
-// Bilinear sample of level L at texel coordinates (X, Y), clamped to the edge texels.
-inline void bilinear(const Level& L, float X, float Y, float out[4]) {
-  // Written so that a NaN (which valid input cannot make) would clamp to 0, not index wild.
-  X = X > 0.0f ? (X < L.wmax ? X : L.wmax) : 0.0f;
-  Y = Y > 0.0f ? (Y < L.hmax ? Y : L.hmax) : 0.0f;
-  const int x0 = static_cast<int>(X), y0 = static_cast<int>(Y);  // floor: both are >= 0
-  const float fx = X - static_cast<float>(x0), fy = Y - static_cast<float>(y0);
-  const std::size_t dx = x0 < L.w - 1 ? 4 : 0;
-  const std::size_t dy = y0 < L.h - 1 ? static_cast<std::size_t>(L.w) * 4 : 0;
-  const float* p = L.texels + (static_cast<std::size_t>(y0) * static_cast<std::size_t>(L.w) + static_cast<std::size_t>(x0)) * 4;
-  const float* q = p + dy;
-  float bottom[4], top[4];
-  for (int c = 0; c < 4; ++c) bottom[c] = p[c] + (p[dx + c] - p[c]) * fx;
-  for (int c = 0; c < 4; ++c) top[c] = q[c] + (q[dx + c] - q[c]) * fx;
-  for (int c = 0; c < 4; ++c) out[c] = bottom[c] + (top[c] - bottom[c]) * fy;
+// Bilinear sample at texel (x, y) + (fx, fy) of a w by h level, clamped to the edge texels
+// (x, y are the clamped coordinates' integer parts, so x < w and y < h).
+inline V4 bilinear(const float* texels, int w, int h, int x, int y, V4 fx, V4 fy) {
+  const float* p = texels + (static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x)) * 4;
+  const std::ptrdiff_t sx = x < w - 1 ? 4 : 0, sy = y < h - 1 ? static_cast<std::ptrdiff_t>(w) * 4 : 0;
+  const V4 p00 = load(p), p10 = load(p + sx), p01 = load(p + sy), p11 = load(p + sy + sx);
+  const V4 bottom = p00 + (p10 - p00) * fx, top = p01 + (p11 - p01) * fx;
+  return bottom + (top - bottom) * fy;
 }
 
 // Composites the part of stamp d inside the tile [tx0, tx1] × [ty0, ty1] (pixels,
 // inclusive). Each row's span of inside pixels and each pixel's texel coordinates come from
 // the row's and column's offsets to the stamp's centre alone, so every pixel gets the same
-// value whichever tile it is drawn in and wherever the stamp is.
+// value whichever tile it is drawn in and wherever the stamp is. Two: whether the second mip
+// level is blended in.
+template <bool Two>
 void draw_stamp_in_tile(const Stamp& d, int tx0, int tx1, int ty0, int ty1, Frame& frame) {
   const int x0 = std::max(d.x0, tx0), x1 = std::min(d.x1, tx1);
   const int y0 = std::max(d.y0, ty0), y1 = std::min(d.y1, ty1);
   if (x0 > x1 || y0 > y1) return;
-  const float offx = static_cast<float>(d.offx);  // a multiple of 1/256 in (−½, ½]: exact
-  const Level& lo = d.lo;
-  const Level& hi = d.hi;
+  const V4 A = load(d.A), B = load(d.B), C = load(d.C), M = load(d.M), color = load(d.color);
+  const V4 zero = splat(0.0f), one = splat(1.0f), blend = splat(d.blend);
+  const float offx = static_cast<float>(d.offx), offy = static_cast<float>(d.offy);  // multiples of 1/256: exact
   for (int j = y0; j <= y1; ++j) {
     const int kj = j - d.cj;
     const double dy = static_cast<double>(kj) + d.offy;
@@ -107,25 +177,25 @@ void draw_stamp_in_tile(const Stamp& d, int tx0, int tx1, int ty0, int ty1, Fram
     if (kmin > kmax) continue;
     clip_span(d.at, d.bt * dy, -d.half_d, d.half_d, d.offx, kmin, kmax);
     if (kmin > kmax) continue;
-    const float dyf = static_cast<float>(kj) + static_cast<float>(d.offy);  // exact, like offx
-    const float rlx = lo.bx * dyf + lo.cx, rly = lo.by * dyf + lo.cy;
-    const float rhx = hi.bx * dyf + hi.cx, rhy = hi.by * dyf + hi.cy;
+    const V4 row = B * splat(static_cast<float>(kj) + offy) + C;
+    // dx = k + offx, stepped by 1: exact (a multiple of 1/256 below 2^13), so the same as if
+    // computed afresh for each pixel.
+    V4 dx = splat(static_cast<float>(kmin) + offx);
     float* px = frame.rgba + (static_cast<std::size_t>(j) * static_cast<std::size_t>(frame.width) +
                               static_cast<std::size_t>(d.ci + kmin)) * 4;
-    for (int k = kmin; k <= kmax; ++k, px += 4) {
-      const float dxf = static_cast<float>(k) + offx;
-      float texel[4];
-      bilinear(lo, lo.ax * dxf + rlx, lo.ay * dxf + rly, texel);
-      if (d.two) {
-        float other[4];
-        bilinear(hi, hi.ax * dxf + rhx, hi.ay * dxf + rhy, other);
-        for (int c = 0; c < 4; ++c) texel[c] += (other[c] - texel[c]) * d.blend;
+    for (int k = kmin; k <= kmax; ++k, px += 4, dx = dx + one) {
+      int whole[4];
+      const V4 frac = split_floor(vmin(vmax(A * dx + row, zero), M), whole);  // NaN → 0, never wild
+      V4 texel = bilinear(d.texels[0], d.w[0], d.h[0], whole[0], whole[1], lane<0>(frac), lane<1>(frac));
+      if (Two) {
+        const V4 other = bilinear(d.texels[1], d.w[1], d.h[1], whole[2], whole[3], lane<2>(frac), lane<3>(frac));
+        texel = texel + (other - texel) * blend;
       }
-      float src[4];
-      for (int c = 0; c < 4; ++c) src[c] = texel[c] * d.color[c];
+      const V4 src = texel * color;
       // A transparent texel changes nothing (out·1 + 0); skipping it spares the write.
-      if (src[3] == 0.0f && src[0] == 0.0f && src[1] == 0.0f && src[2] == 0.0f) continue;
-      draw_detail::over(px, src, 1.0f);
+      if (all_zero(src)) continue;
+      // draw_detail::over at coverage 1, four channels at once: out = src + out·(1 − src.a).
+      store(px, src + load(px) * (one - lane<3>(src)));
     }
   }
 }
@@ -152,22 +222,21 @@ void check_texture(const MipTexture& tex, std::size_t t) {
   }
 }
 
-Level make_level(const Texture& t, double sa, double sb, double ta, double tb) {
-  // X = (s + ½)·w − ½ with s = sa·dx + sb·dy (texel centres at integers), Y likewise.
-  Level L;
-  L.texels = t.rgba.data();
-  L.w = t.width;
-  L.h = t.height;
-  L.wmax = static_cast<float>(t.width - 1);
-  L.hmax = static_cast<float>(t.height - 1);
+// Fills lane pair `slot` (0 or 1) of d's texel-coordinate constants for level t:
+// X = (s + ½)·w − ½ with s = sa·dx + sb·dy (texel centres at integers), Y likewise.
+void set_level(Stamp& d, int slot, const Texture& t, double sa, double sb, double ta, double tb) {
   const double w = t.width, h = t.height;
-  L.ax = static_cast<float>(w * sa);
-  L.bx = static_cast<float>(w * sb);
-  L.cx = static_cast<float>(0.5 * w - 0.5);
-  L.ay = static_cast<float>(h * ta);
-  L.by = static_cast<float>(h * tb);
-  L.cy = static_cast<float>(0.5 * h - 0.5);
-  return L;
+  d.texels[slot] = t.rgba.data();
+  d.w[slot] = t.width;
+  d.h[slot] = t.height;
+  d.A[2 * slot] = static_cast<float>(w * sa);
+  d.A[2 * slot + 1] = static_cast<float>(h * ta);
+  d.B[2 * slot] = static_cast<float>(w * sb);
+  d.B[2 * slot + 1] = static_cast<float>(h * tb);
+  d.C[2 * slot] = static_cast<float>(0.5 * w - 0.5);
+  d.C[2 * slot + 1] = static_cast<float>(0.5 * h - 0.5);
+  d.M[2 * slot] = static_cast<float>(t.width - 1);
+  d.M[2 * slot + 1] = static_cast<float>(t.height - 1);
 }
 
 }  // namespace
@@ -250,16 +319,12 @@ void draw_stamps(const Points& centers, const Eigen::Matrix<double, Eigen::Dynam
     const int last = static_cast<int>(tex.levels.size()) - 1;
     int level = 0;
     d.blend = 0.0f;
-    d.two = false;
     if (lod > 0.0) {
       level = static_cast<int>(std::min<double>(last, std::floor(lod)));
-      if (level < last) {
-        d.blend = static_cast<float>(lod - level);
-        d.two = d.blend > 0.0f;
-      }
+      if (level < last) d.blend = static_cast<float>(lod - level);
     }
-    d.lo = make_level(tex.levels[static_cast<std::size_t>(level)], sa, sb, ta, tb);
-    d.hi = make_level(tex.levels[static_cast<std::size_t>(std::min(level + 1, last))], sa, sb, ta, tb);
+    set_level(d, 0, tex.levels[static_cast<std::size_t>(level)], sa, sb, ta, tb);
+    set_level(d, 1, tex.levels[static_cast<std::size_t>(std::min(level + 1, last))], sa, sb, ta, tb);
     for (int k = 0; k < 4; ++k) d.color[k] = colors(i, k);
     stamps.push_back(d);
   }
@@ -284,7 +349,11 @@ void draw_stamps(const Points& centers, const Eigen::Matrix<double, Eigen::Dynam
       // The tile's stamps are scattered through the array: ask for later ones early.
       if (k + 4 < end) __builtin_prefetch(&stamps[bins.items[k + 4]]);
 #endif
-      draw_stamp_in_tile(stamps[bins.items[k]], tx0, tx1, ty0, ty1, frame);
+      const Stamp& d = stamps[bins.items[k]];
+      if (d.blend > 0.0f)
+        draw_stamp_in_tile<true>(d, tx0, tx1, ty0, ty1, frame);
+      else
+        draw_stamp_in_tile<false>(d, tx0, tx1, ty0, ty1, frame);
     }
   });
 }

@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -52,6 +53,10 @@ struct Shape {
   double ra, rb;   // radii, at least 0.5 px (see draw_strokes.h)
   double wa, dw;   // width at a and its change towards b, for the thin-line fade
   double reach;    // pixel centres with coverage lie closer than this to the segment
+  // The rectangle of points within reach of the segment measured across it (no caps), for
+  // row spans; absent when the segment is a point.
+  bool has_slab;
+  double slab[4][2];
 };
 
 Shape make_shape(const Segment& s) {
@@ -63,6 +68,12 @@ Shape make_shape(const Segment& s) {
   h.reach = std::max(h.ra, h.rb) + 0.5 + kMargin;
   const double dx = s.bx - s.ax, dy = s.by - s.ay;
   const double len = std::sqrt(dx * dx + dy * dy);
+  h.has_slab = len > 0.0;
+  if (h.has_slab) {
+    const double nx = -dy / len * h.reach, ny = dx / len * h.reach;
+    const double slab[4][2] = {{s.ax + nx, s.ay + ny}, {s.bx + nx, s.by + ny}, {s.bx - nx, s.by - ny}, {s.ax - nx, s.ay - ny}};
+    std::copy(&slab[0][0], &slab[0][0] + 8, &h.slab[0][0]);
+  }
   if (len <= std::abs(h.ra - h.rb)) {
     // One disc holds the other (a single point included): the hull is the larger disc.
     h.kind = h.ra >= h.rb ? kDiscA : kDiscB;
@@ -144,6 +155,40 @@ bool band_span(const Shape& h, double ylo, double yhi, double& lo, double& hi) {
   lo = std::min(xa, xb) - h.reach;
   hi = std::max(xa, xb) + h.reach;
   return true;
+}
+
+// x-interval [lo, hi] (local) of the points on the line y = yc within reach of the segment:
+// the two end discs and the slab between them. Tighter than band_span (which bounds a whole
+// band of rows), so that a short, wide segment is not evaluated over its bounding box.
+// False when the line misses them.
+bool row_span(const Shape& h, double yc, double& lo, double& hi) {
+  lo = std::numeric_limits<double>::infinity();
+  hi = -lo;
+  const double r2 = h.reach * h.reach;
+  const double ends[2][2] = {{h.ax, h.ay}, {h.bx, h.by}};
+  for (const auto& e : ends) {
+    const double dy = yc - e[1];
+    if (dy * dy > r2) continue;
+    const double half = std::sqrt(r2 - dy * dy);
+    lo = std::min(lo, e[0] - half);
+    hi = std::max(hi, e[0] + half);
+  }
+  if (h.has_slab) {
+    for (int k = 0; k < 4; ++k) {
+      const double* p = h.slab[k];
+      const double* q = h.slab[(k + 1) % 4];
+      if (yc < std::min(p[1], q[1]) || yc > std::max(p[1], q[1])) continue;
+      if (p[1] == q[1]) {  // an edge along the row: both its ends
+        lo = std::min(lo, std::min(p[0], q[0]));
+        hi = std::max(hi, std::max(p[0], q[0]));
+        continue;
+      }
+      const double x = p[0] + (yc - p[1]) * ((q[0] - p[0]) / (q[1] - p[1]));
+      lo = std::min(lo, x);
+      hi = std::max(hi, x);
+    }
+  }
+  return lo <= hi;
 }
 
 // Local pixel indices whose centres (index + 0.5) lie in [lo, hi].
@@ -266,7 +311,7 @@ void segment_coverage(const Segment& s, int tx0, int tx1, int ty0, int ty1, floa
   for (int j = y0; j <= y1; ++j) {
     const double yc = static_cast<double>(j - s.oy) + 0.5;
     double lo, hi;
-    if (!band_span(h, yc, yc, lo, hi)) continue;
+    if (!row_span(h, yc, lo, hi)) continue;
     std::int64_t first, last;
     centre_range(lo, hi, first, last);
     const int i0 = static_cast<int>(std::max<std::int64_t>(x0, s.ox + first));

@@ -348,8 +348,15 @@ bool free_at(const std::vector<std::uint8_t>& state, const Raster& r, double x, 
 }
 
 // The edge pixel centre nearest (x, y) among those closer than `reach`; false if none.
-bool nearest_edge(const std::vector<std::uint8_t>& state, const Raster& r, double x, double y, double reach,
-                  double& ex, double& ey, double& dist) {
+bool nearest_edge(const std::vector<std::uint8_t>& state, const Fields& f, const Raster& r, double x, double y,
+                  double reach, double& ex, double& ey, double& dist) {
+  // Most tiles are far from every edge: d at their pixel's centre, less the at most √½ px
+  // from there to (x, y), already rules out the search (whose box grows as the tile squared).
+  // (Only inside the image: a push may overshoot it, and then the bound does not hold.)
+  if (x >= 0.0 && x < r.w && y >= 0.0 && y < r.h &&
+      f.distance[r.at(static_cast<int>(x), static_cast<int>(y))] - std::sqrt(0.5) >= reach) {
+    return false;
+  }
   const int i0 = std::max(0, static_cast<int>(std::floor(x - reach - 0.5)));
   const int i1 = std::min(r.w - 1, static_cast<int>(std::ceil(x + reach - 0.5)));
   const int j0 = std::max(0, static_cast<int>(std::floor(y - reach - 0.5)));
@@ -373,37 +380,35 @@ bool nearest_edge(const std::vector<std::uint8_t>& state, const Raster& r, doubl
 }
 
 // Moves (x, y) to `clearance` from every edge pixel centre: projected away from the nearest
-// one (that is, along ∇d) until none is closer, keeping the best position seen when a gap
-// narrower than a tile cannot give the full clearance. (x, y) is left alone if the result
-// would not be on an allowed non-edge pixel.
+// one (that is, along ∇d) until none is closer. Only places on allowed non-edge pixels are
+// kept, the clearest one seen, so that in a gap narrower than a tile the tile keeps the best
+// place the gap allows; (x, y) is left alone if no such place came up (the start itself may be
+// on an edge pixel: the centroid of a crescent cell can lie on the edge it wraps).
 void push_off_edges(const std::vector<std::uint8_t>& state, const Fields& f, const Raster& r, double clearance,
                     double& x, double& y) {
   double cx = x, cy = y, best_x = x, best_y = y, best_clear = -1.0;
   for (int step = 0; step <= kPushSteps; ++step) {
     double ex = 0.0, ey = 0.0, dist = 0.0;
-    if (!nearest_edge(state, r, cx, cy, clearance, ex, ey, dist)) {
-      best_x = cx;
-      best_y = cy;
-      break;
-    }
-    if (dist > best_clear) {
-      best_clear = dist;
+    const bool near = nearest_edge(state, f, r, cx, cy, clearance, ex, ey, dist);
+    const double clear = near ? dist : clearance;
+    if (clear > best_clear && free_at(state, r, cx, cy)) {
+      best_clear = clear;
       best_x = cx;
       best_y = cy;
     }
-    if (step == kPushSteps) break;
+    if (!near || step == kPushSteps) break;
     double ux = cx - ex, uy = cy - ey;
     if (dist < 1e-9) {
       // On an edge pixel centre: no offset to follow, so take ∇d of the pixel (or +x).
-      distance_gradient(f.distance, r, clamp_index(static_cast<int>(cx), r.w), clamp_index(static_cast<int>(cy), r.h),
-                        ux, uy);
+      distance_gradient(f.distance, r, clamp_index(static_cast<int>(std::floor(cx)), r.w),
+                        clamp_index(static_cast<int>(std::floor(cy)), r.h), ux, uy);
       if (!(ux * ux + uy * uy > 0.0)) ux = 1.0, uy = 0.0;
     }
     const double len = std::sqrt(ux * ux + uy * uy);
     cx = ex + clearance * ux / len;
     cy = ey + clearance * uy / len;
   }
-  if (free_at(state, r, best_x, best_y)) {
+  if (best_clear >= 0.0) {
     x = best_x;
     y = best_y;
   }
@@ -422,9 +427,9 @@ struct TileSet {
 };
 
 // Pushes tile k (just moved to a candidate place) off the edges, then takes the angle at its
-// final place, so that the angle is the one φ has where the tile is drawn. A candidate that
-// is not on a free pixel even after the push (the centroid of a crescent cell can lie on the
-// edge it wraps) falls back to (fallback_x, fallback_y), a place known to be free.
+// final place, so that the angle is the one φ has where the tile is drawn. A candidate the
+// push could not bring onto a free pixel falls back to (fallback_x, fallback_y), a place known
+// to be free.
 void settle(TileSet& t, std::size_t k, double fallback_x, double fallback_y, const std::vector<std::uint8_t>& state,
             const Fields& f, const Raster& r, double tile) {
   push_off_edges(state, f, r, tile / 2.0, t.x[k], t.y[k]);

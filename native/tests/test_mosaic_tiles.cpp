@@ -162,6 +162,29 @@ TEST(MosaicTiles, CentresAndCellsStayOffTheOutline) {
   }
 }
 
+TEST(MosaicTiles, CellsDoNotReachAcrossAThinLine) {
+  // A dark open line, 6 px wide, thinner than a tile: the background tiles on either side are
+  // nearer its pixels than any tile could be inside it, yet must not take them.
+  const int w = 256, h = 160;
+  const Rgba line = {0.02f, 0.02f, 0.05f, 1.0f}, paper = {0.9f, 0.85f, 0.7f, 1.0f};
+  std::vector<float> img(static_cast<std::size_t>(w) * h * 4);
+  const Eigen::Vector2d a(40.0, 30.0), b(216.0, 120.0);
+  for (int j = 0; j < h; ++j) {
+    for (int i = 0; i < w; ++i) {
+      const Eigen::Vector2d p(i + 0.5, j + 0.5);
+      const double t = std::clamp((p - a).dot(b - a) / (b - a).squaredNorm(), 0.0, 1.0);
+      const Rgba& c = (p - (a + t * (b - a))).norm() < 3.0 ? line : paper;
+      std::copy(c.begin(), c.end(), img.begin() + 4 * (static_cast<std::size_t>(j) * w + i));
+    }
+  }
+  const MosaicTiles t = mosaic_tiles(img.data(), w, h, nullptr, {});
+  ASSERT_GT(t.centers.rows(), 0);
+  for (Eigen::Index k = 0; k < t.centers.rows(); ++k) {
+    EXPECT_LT(std::min(colour_distance(t, k, line), colour_distance(t, k, paper)), 0.05)
+        << "tile " << k << " at " << t.centers.row(k) << " has colour " << t.colors.row(k);
+  }
+}
+
 TEST(MosaicTiles, TilesAreSpacedByTheTileSize) {
   for (double size : {8.0, 12.0}) {
     MosaicSettings s;

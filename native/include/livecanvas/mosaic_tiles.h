@@ -33,8 +33,8 @@
 //     A tile whose cell is empty (its centre's pixel taken by a tile less than a pixel away)
 //     is removed.
 //  5. Colours: the mean reference colour over each final cell.
-// Cost: linear in pixels per iteration (a few raster sweeps; no tile search at all), about
-// 0.1 s per iteration at 1 Mpx.
+// Cost: linear in pixels per iteration (a few raster sweeps, no search among tiles): at 1 Mpx
+// with tile_size 8, about 0.25 s of CPU to set up and 0.04 s per iteration.
 //
 // Coordinates are pixels: x right, y up, pixel (i, j) covers [i, i+1] × [j, j+1], row 0 at
 // the bottom; pixel centres stand for their pixels. Deterministic: the same inputs give the

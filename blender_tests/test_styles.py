@@ -1,0 +1,108 @@
+"""The stroke styles (issue 5): each renders the test character, and each is coherent: the
+change from one frame to the next that the mesh's motion does not explain is far smaller than
+with boil = 1 (re-seeding every frame, the shower-door baseline)."""
+import os
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import bpy  # noqa: E402
+import numpy as np  # noqa: E402
+import character  # noqa: E402
+import harness  # noqa: E402
+from harness import render_exr  # noqa: E402
+
+# What each style needs besides the character's defaults (see docs/styles.md).
+SETUP = {
+    "SKETCHY": dict(length=0.22, width=0.012),
+    "BRUSH": dict(size=0.1, aspect=2.2),
+    "MOSAIC": dict(tile_size=0.1, plan_resolution=256),
+    "HALFTONE": dict(dot_size=0.045, threshold=0.05),
+    "SAND": dict(size=0.09, threshold=0.45),
+    "PAINTERLY": dict(brush_radii=(0.12, 0.06, 0.03), plan_resolution=256),
+    "STIPPLE": dict(dot_size=0.02),
+    "CONTOUR": dict(width=0.02, wobble=0.02, length=0.2),
+}
+DISTRIBUTION = {"STIPPLE": "STIPPLE", "HALFTONE": "BLUE_NOISE"}
+MIN_RATIO = 5.0
+
+
+def styled(style):
+    obj, tail = character.build(style, count=2500 if style != "STIPPLE" else 1200,
+                                distribution=DISTRIBUTION.get(style, "BLUE_NOISE"))
+    for name, value in SETUP.get(style, {}).items():
+        setattr(obj.livecanvas.stroke, name, value)
+    bpy.context.scene.render.film_transparent = True
+    return obj, tail
+
+
+def frame_pixels(obj):
+    """The mesh's vertices in pixels at the current frame, as the render projects them."""
+    from livecanvas import sync
+    from livecanvas.references import ReferenceProblem
+
+    depsgraph = bpy.context.evaluated_depsgraph_get()
+    camera = bpy.context.scene.camera.evaluated_get(depsgraph)
+    w, h = character.SIZE
+    view, projection = sync.camera_matrices(depsgraph, camera, w, h)
+    (item,) = [i for i in sync.draw_items(depsgraph, view, projection, w, h, ReferenceProblem(False))
+               if i.name == obj.name]
+    return item.pixels
+
+
+def render_step(obj, tail, boil, name):
+    """Frames 1 and 2 of a small tail swing, rendered: (frame 1, frame 2, pixels 1, pixels 2)."""
+    obj.livecanvas.stroke.boil = boil
+    shots = []
+    for frame, amount in ((1, 0.10), (2, 0.16)):
+        bpy.context.scene.frame_set(frame)
+        character.bend(tail, amount)
+        bpy.context.view_layer.update()
+        shots.append((render_exr(os.path.join(harness.tmp_dir(), f"{name}_{boil}_{frame}.exr")), frame_pixels(obj)))
+    return shots[0][0], shots[1][0], shots[0][1], shots[1][1]
+
+
+def coherence_ratio(style):
+    from livecanvas import particles
+    from livecanvas.core.coherence import unexplained_change
+    from livecanvas.engine import native
+
+    obj, tail = styled(style)
+    triangles = particles.RestMesh(obj).triangles
+    errors = {}
+    for boil in (0, 1):
+        a, b, pa, pb = render_step(obj, tail, boil, style.lower())
+        assert b[:, :, 3].sum() > 500, f"{style} drew almost nothing"
+        errors[boil] = unexplained_change(native(), a, b, pa, pb, triangles)
+    ratio = errors[1] / max(errors[0], 1e-12)
+    print(f"COHERENCE {style:10} unexplained change {errors[0]:.5f} (boil 0) vs {errors[1]:.5f} (boil 1): "
+          f"ratio {ratio:.1f}")
+    return ratio
+
+
+def make_test(style):
+    def test():
+        ratio = coherence_ratio(style)
+        assert ratio >= MIN_RATIO, f"{style}: boil 1 changes only {ratio:.1f}x more than riding the mesh"
+    test.__name__ = f"test_{style.lower()}_renders_and_rides_the_mesh"
+    return test
+
+
+for _style in ("DOTS", "SKETCHY", "BRUSH", "MOSAIC", "HALFTONE", "SAND", "PAINTERLY", "STIPPLE", "CONTOUR"):
+    globals()[f"test_{_style.lower()}_renders_and_rides_the_mesh"] = make_test(_style)
+
+
+def test_paper_texture_grains_the_paper_only():
+    obj, _ = styled("DOTS")
+    scene = bpy.context.scene
+    scene.render.film_transparent = False
+    flat = render_exr(os.path.join(harness.tmp_dir(), "paper_flat.exr"))
+    scene.livecanvas.paper_texture = "GRAIN"
+    scene.livecanvas.paper_strength = 0.6
+    grained = render_exr(os.path.join(harness.tmp_dir(), "paper_grain.exr"))
+    corner = (slice(0, 20), slice(0, 20))  # paper only, far from the character
+    assert flat[corner][..., 0].std() < 1e-6
+    assert grained[corner][..., 0].std() > 0.005, "the paper texture shows no grain"
+    assert abs(grained[corner][..., 0].mean() - flat[corner][..., 0].mean()) < 0.05, "the grain shifts the paper colour"
+
+
+harness.run(globals())
