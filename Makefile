@@ -58,8 +58,11 @@ bench: build
 
 # The pictures in docs/, rendered by the project itself.
 docs-images: build
+	$(PYTHON) scripts/make_textures.py
 	$(PYTHON) scripts/make_doc_images.py --build $(BUILD) --out docs/images
 	BLENDER=$(BLENDER) bash scripts/make_ui_screenshots.sh $(BUILD) docs/images
+	BLENDER_USER_SCRIPTS=$(abspath $(BUILD))/blender_scripts $(BLENDER) -b --factory-startup --python-exit-code 1 \
+	    --python scripts/make_style_gallery.py -- docs/images docs/styles.md
 
 clean:
 	rm -rf $(BUILD) $(BUILD)-sanitize out

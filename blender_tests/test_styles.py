@@ -61,7 +61,7 @@ def render_step(obj, tail, boil, name):
     return shots[0][0], shots[1][0], shots[0][1], shots[1][1]
 
 
-def coherence_ratio(style):
+def coherence_ratio(style, with_errors=False):
     from livecanvas import particles
     from livecanvas.core.coherence import unexplained_change
     from livecanvas.engine import native
@@ -76,7 +76,7 @@ def coherence_ratio(style):
     ratio = errors[1] / max(errors[0], 1e-12)
     print(f"COHERENCE {style:10} unexplained change {errors[0]:.5f} (boil 0) vs {errors[1]:.5f} (boil 1): "
           f"ratio {ratio:.1f}")
-    return ratio
+    return (ratio, errors) if with_errors else ratio
 
 
 def make_test(style):
@@ -105,4 +105,5 @@ def test_paper_texture_grains_the_paper_only():
     assert abs(grained[corner][..., 0].mean() - flat[corner][..., 0].mean()) < 0.05, "the grain shifts the paper colour"
 
 
-harness.run(globals())
+if __name__ == "__main__":  # also imported by scripts/make_style_gallery.py
+    harness.run(globals())

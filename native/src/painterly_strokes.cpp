@@ -3,6 +3,7 @@
 #include "livecanvas/deterministic_random.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -45,25 +46,30 @@ std::vector<float> gaussian_kernel(double sigma, int cap) {
   return k;
 }
 
-// Separable Gaussian blur of a 4-channel image, edges clamped. Both passes are written as
-// sums of whole shifted rows (out += w_t · row shifted by t), in a fixed order of t, which
-// the compiler vectorises and which gives the same bits every run.
-Image blur(const Image& in, double sigma) {
-  if (!(sigma > 0.05)) return in;  // the kernel would be a single tap of weight ~1
+// Separable Gaussian blur of a 4-channel image into out (tmp: scratch), edges clamped; both
+// the same size as in, reused across layers (fresh pages cost more than the blur). Both
+// passes are written as sums of whole shifted rows (out = Σ w_t · row shifted by t), in a
+// fixed order of t, which the compiler vectorises and which gives the same bits every run.
+void blur(const Image& in, double sigma, Image& tmp, Image& out) {
+  if (!(sigma > 0.05)) {  // the kernel would be a single tap of weight ~1
+    out.v = in.v;
+    return;
+  }
   const int w = in.w, h = in.h;
   const std::vector<float> k = gaussian_kernel(sigma, std::max(w, h));
   const int r = static_cast<int>(k.size() / 2);
-  Image tmp(w, h, 4), out(w, h, 4);
+  const std::size_t n = static_cast<std::size_t>(w) * 4;
   std::vector<float> pad(static_cast<std::size_t>(w + 2 * r) * 4);
   for (int j = 0; j < h; ++j) {
     const float* src = in.at(0, j);
     for (int i = -r; i < w + r; ++i) {
       const float* p = src + static_cast<std::size_t>(std::clamp(i, 0, w - 1)) * 4;
-      std::copy(p, p + 4, &pad[static_cast<std::size_t>(i + r) * 4]);
+      float* q = &pad[static_cast<std::size_t>(i + r) * 4];
+      q[0] = p[0], q[1] = p[1], q[2] = p[2], q[3] = p[3];
     }
     float* dst = tmp.at(0, j);
-    const std::size_t n = static_cast<std::size_t>(w) * 4;
-    for (int t = 0; t <= 2 * r; ++t) {
+    for (std::size_t m = 0; m < n; ++m) dst[m] = k[0] * pad[m];
+    for (int t = 1; t <= 2 * r; ++t) {
       const float wt = k[t];
       const float* s = &pad[static_cast<std::size_t>(t) * 4];
       for (std::size_t m = 0; m < n; ++m) dst[m] += wt * s[m];
@@ -71,14 +77,14 @@ Image blur(const Image& in, double sigma) {
   }
   for (int j = 0; j < h; ++j) {
     float* dst = out.at(0, j);
-    const std::size_t n = static_cast<std::size_t>(w) * 4;
-    for (int t = -r; t <= r; ++t) {
+    const float* s0 = tmp.at(0, std::clamp(j - r, 0, h - 1));
+    for (std::size_t m = 0; m < n; ++m) dst[m] = k[0] * s0[m];
+    for (int t = -r + 1; t <= r; ++t) {
       const float wt = k[t + r];
       const float* s = tmp.at(0, std::clamp(j + t, 0, h - 1));
       for (std::size_t m = 0; m < n; ++m) dst[m] += wt * s[m];
     }
   }
-  return out;
 }
 
 inline double rgb_distance(const float* a, const float* b) {
@@ -86,11 +92,14 @@ inline double rgb_distance(const float* a, const float* b) {
   return std::sqrt(dr * dr + dg * dg + db * db);
 }
 
-// The canvas painted so far: straight RGB and whether a stroke has covered the pixel (an
-// unpainted pixel is "infinitely far" from every colour).
+// The canvas painted so far, as the index of the stroke colour covering each pixel (−1 for an
+// unpainted pixel, "infinitely far" from every colour): a quarter of the memory traffic of
+// RGB floats, and strokes are opaque and flat, so nothing is lost.
 struct Canvas {
-  Image rgb;
-  std::vector<std::uint8_t> painted;
+  int w = 0, h = 0;
+  std::vector<std::int32_t> id;
+  std::vector<std::array<float, 3>> colors;
+  const float* rgb(std::size_t p) const { return colors[static_cast<std::size_t>(id[p])].data(); }
 };
 
 // Pixel range [first, last] whose centres (index + 0.5) lie in [lo, hi], clipped to [0, n).
@@ -100,69 +109,105 @@ inline bool centre_range(double lo, double hi, int n, int& first, int& last) {
   return first <= last;
 }
 
-// Paints the pixels whose centres lie within r of segment a → b (a point when a = b): an
-// opaque, hard-edged capsule, enough to tell the next layer what is already covered.
-void fill_capsule(Canvas& c, double ax, double ay, double bx, double by, double r, const float* color) {
-  const Image& img = c.rgb;
-  int j0, j1;
-  if (!centre_range(std::min(ay, by) - r, std::max(ay, by) + r, img.h, j0, j1)) return;
-  const double dx = bx - ax, dy = by - ay, len = std::sqrt(dx * dx + dy * dy);
-  for (int j = j0; j <= j1; ++j) {
-    const double yc = j + 0.5;
-    // The row's interval: the end discs and, between them, the band of half width r.
-    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-    for (const auto& e : {std::pair<double, double>{ax, ay}, std::pair<double, double>{bx, by}}) {
-      const double ey = yc - e.second;
-      if (ey * ey > r * r) continue;
-      const double half = std::sqrt(r * r - ey * ey);
-      lo = std::min(lo, e.first - half);
-      hi = std::max(hi, e.first + half);
-    }
-    if (len > 0.0) {
-      // Points a + t·(b − a) + s·n with t in [0, 1], |s| <= r, n the unit normal: on this
-      // row, linear constraints on x.
-      const double ux = dx / len, uy = dy / len;
-      double xlo = -std::numeric_limits<double>::infinity(), xhi = -xlo;
-      auto constrain = [&](double coef, double offset, double lo_v, double hi_v) {
-        // lo_v <= coef·x + offset <= hi_v
-        if (coef == 0.0) {
-          if (offset < lo_v || offset > hi_v) xlo = 1.0, xhi = 0.0;
-          return;
-        }
-        double p = (lo_v - offset) / coef, q = (hi_v - offset) / coef;
-        if (p > q) std::swap(p, q);
-        xlo = std::max(xlo, p);
-        xhi = std::min(xhi, q);
-      };
-      // along: ux·(x − ax) + uy·(yc − ay) in [0, len]; across: −uy·(x − ax) + ux·(yc − ay) in [−r, r]
-      constrain(ux, -ux * ax + uy * (yc - ay), 0.0, len);
-      constrain(-uy, uy * ax + ux * (yc - ay), -r, r);
-      if (xlo <= xhi) {
-        lo = std::min(lo, xlo);
-        hi = std::max(hi, xhi);
+// Fills one stroke into the canvas. The capsules of consecutive segments overlap heavily
+// (each step is one radius long, each capsule two radii wide), so their row spans are merged
+// per row before anything is written: a pixel of the stroke is written about once.
+class StrokeFiller {
+ public:
+  explicit StrokeFiller(Canvas& c)
+      : c_(c), lo_(static_cast<std::size_t>(c.h), 1), hi_(static_cast<std::size_t>(c.h), 0), j_min_(c.h) {}
+
+  // Adds the pixels whose centres lie within r of segment a → b (a point when a = b).
+  void add_capsule(double ax, double ay, double bx, double by, double r) {
+    int j0, j1;
+    if (!centre_range(std::min(ay, by) - r, std::max(ay, by) + r, c_.h, j0, j1)) return;
+    const double dx = bx - ax, dy = by - ay, len = std::sqrt(dx * dx + dy * dy);
+    const double ux = len > 0.0 ? dx / len : 0.0, uy = len > 0.0 ? dy / len : 0.0;
+    for (int j = j0; j <= j1; ++j) {
+      const double yc = j + 0.5;
+      // The row's interval: the end discs and, between them, the band of half width r.
+      double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+      for (int e = 0; e < 2; ++e) {
+        const double ex = e ? bx : ax, ey = yc - (e ? by : ay);
+        if (ey * ey > r * r) continue;
+        const double half = std::sqrt(r * r - ey * ey);
+        lo = std::min(lo, ex - half);
+        hi = std::max(hi, ex + half);
       }
-    }
-    int i0, i1;
-    if (!(lo <= hi) || !centre_range(lo, hi, img.w, i0, i1)) continue;
-    for (int i = i0; i <= i1; ++i) {
-      std::copy(color, color + 3, c.rgb.at(i, j));
-      c.painted[static_cast<std::size_t>(j) * img.w + i] = 1;
+      if (len > 0.0 && uy != 0.0 && ux != 0.0) {
+        // Points a + t·(b − a) + s·n, t in [0, 1], |s| <= r: on this row, with X = x − ax and
+        // Y = yc − ay, 0 <= ux·X + uy·Y <= len and −r <= −uy·X + ux·Y <= r.
+        const double Y = yc - ay;
+        double p0 = (0.0 - uy * Y) / ux, p1 = (len - uy * Y) / ux;
+        double q0 = (ux * Y - r) / uy, q1 = (ux * Y + r) / uy;
+        if (p0 > p1) std::swap(p0, p1);
+        if (q0 > q1) std::swap(q0, q1);
+        const double xlo = std::max(p0, q0), xhi = std::min(p1, q1);
+        if (xlo <= xhi) {
+          lo = std::min(lo, ax + xlo);
+          hi = std::max(hi, ax + xhi);
+        }
+      } else if (len > 0.0 && uy == 0.0 && std::abs(yc - ay) <= r) {  // horizontal: the band
+        lo = std::min(lo, std::min(ax, bx));
+        hi = std::max(hi, std::max(ax, bx));
+      }
+      if (len > 0.0 && ux == 0.0 && std::min(ay, by) <= yc && yc <= std::max(ay, by)) {
+        lo = std::min(lo, ax - r);
+        hi = std::max(hi, ax + r);
+      }
+      int i0, i1;
+      if (!(lo <= hi) || !centre_range(lo, hi, c_.w, i0, i1)) continue;
+      add_span(j, i0, i1);
     }
   }
-}
+
+  // Writes the merged spans with colour index k and resets for the next stroke.
+  void flush(std::int32_t k) {
+    for (int j = j_min_; j <= j_max_; ++j) {
+      if (lo_[j] <= hi_[j]) fill(j, lo_[j], hi_[j], k);
+      lo_[j] = 1, hi_[j] = 0;
+    }
+    j_min_ = c_.h, j_max_ = -1;
+    for (const auto& [j, i0, i1] : spilled_) fill(j, i0, i1, k);
+    spilled_.clear();
+  }
+
+ private:
+  void add_span(int j, int i0, int i1) {
+    j_min_ = std::min(j_min_, j), j_max_ = std::max(j_max_, j);
+    int& lo = lo_[j];
+    int& hi = hi_[j];
+    if (lo > hi) {
+      lo = i0, hi = i1;
+    } else if (i0 <= hi + 1 && i1 >= lo - 1) {
+      lo = std::min(lo, i0), hi = std::max(hi, i1);
+    } else {
+      // Disjoint on this row (the stroke curls back): keep the old span to write as is.
+      spilled_.push_back({j, lo, hi});
+      lo = i0, hi = i1;
+    }
+  }
+  void fill(int j, int i0, int i1, std::int32_t k) {
+    std::fill_n(c_.id.data() + static_cast<std::size_t>(j) * c_.w + i0, i1 - i0 + 1, k);
+  }
+
+  Canvas& c_;
+  std::vector<int> lo_, hi_;
+  int j_min_ = 0, j_max_ = -1;
+  std::vector<std::array<int, 3>> spilled_;
+};
 
 struct PlannedStroke {
   std::vector<double> xy;  // control points, x y x y …
   float color[4];
 };
 
-void paint_stroke(Canvas& c, const PlannedStroke& s, double r) {
+void paint_stroke(Canvas& c, StrokeFiller& filler, const PlannedStroke& s, double r) {
   const std::size_t n = s.xy.size() / 2;
-  if (n == 1) {
-    fill_capsule(c, s.xy[0], s.xy[1], s.xy[0], s.xy[1], r, s.color);
-    return;
-  }
-  for (std::size_t k = 0; k + 1 < n; ++k) fill_capsule(c, s.xy[2 * k], s.xy[2 * k + 1], s.xy[2 * k + 2], s.xy[2 * k + 3], r, s.color);
+  if (n == 1) filler.add_capsule(s.xy[0], s.xy[1], s.xy[0], s.xy[1], r);
+  for (std::size_t k = 0; k + 1 < n; ++k) filler.add_capsule(s.xy[2 * k], s.xy[2 * k + 1], s.xy[2 * k + 2], s.xy[2 * k + 3], r);
+  c.colors.push_back({s.color[0], s.color[1], s.color[2]});
+  filler.flush(static_cast<std::int32_t>(c.colors.size() - 1));
 }
 
 void check_settings(const PainterlySettings& s) {
@@ -216,7 +261,7 @@ void sobel(const Layer& L, int i, int j, double& gx, double& gy) {
 PlannedStroke make_stroke(const Layer& L, int i0, int j0) {
   const int w = L.ref.w, h = L.ref.h;
   PlannedStroke k;
-  std::copy(L.ref.at(i0, j0), L.ref.at(i0, j0) + 4, k.color);
+  for (int c = 0; c < 4; ++c) k.color[c] = L.ref.at(i0, j0)[c];
   double x = i0 + 0.5, y = j0 + 0.5, last_x = 0.0, last_y = 0.0;
   k.xy = {x, y};
   const double fc = L.s.curvature_filter;
@@ -226,7 +271,7 @@ PlannedStroke make_stroke(const Layer& L, int i0, int j0) {
     const std::size_t p = static_cast<std::size_t>(j) * w + i;
     const float* want = L.ref.at(i, j);
     // Stop once the canvas there is already closer to the reference than this stroke's colour.
-    if (n > L.s.min_length && L.canvas.painted[p] && rgb_distance(want, L.canvas.rgb.at(i, j)) < rgb_distance(want, k.color))
+    if (n > L.s.min_length && L.canvas.id[p] >= 0 && rgb_distance(want, L.canvas.rgb(p)) < rgb_distance(want, k.color))
       break;
     double gx, gy;
     sobel(L, i, j, gx, gy);
@@ -283,7 +328,10 @@ PainterlyStrokes painterly_strokes(const float* reference_rgba, int width, int h
     dst[0] = src[0] * src[3], dst[1] = src[1] * src[3], dst[2] = src[2] * src[3], dst[3] = src[3];
   }
 
-  Canvas canvas{Image(w, h, 3), std::vector<std::uint8_t>(N, 0)};
+  Canvas canvas;
+  canvas.w = w, canvas.h = h;
+  canvas.id.assign(N, -1);
+  StrokeFiller filler(canvas);
   DeterministicRandom rng(s.seed);
   PainterlyStrokes out;
   std::vector<double> xy;
@@ -291,10 +339,11 @@ PainterlyStrokes painterly_strokes(const float* reference_rgba, int width, int h
   std::vector<double> radius;
   out.first.push_back(0);
   std::vector<float> lum(N), error(N);
+  Image scratch(w, h, 4), ref(w, h, 4);
 
   for (std::size_t layer = 0; layer < s.brush_radii.size(); ++layer) {
     const double r = s.brush_radii[layer];
-    Image ref = blur(premult, s.blur_factor * r);
+    blur(premult, s.blur_factor * r, scratch, ref);
     for (std::size_t p = 0; p < N; ++p) {
       float* c = &ref.v[4 * p];
       const float a = c[3];
@@ -304,7 +353,7 @@ PainterlyStrokes painterly_strokes(const float* reference_rgba, int width, int h
         c[0] = c[1] = c[2] = 0.0f;
       }
       lum[p] = 0.2126f * c[0] + 0.7152f * c[1] + 0.0722f * c[2];
-      error[p] = canvas.painted[p] ? static_cast<float>(rgb_distance(c, &canvas.rgb.v[3 * p])) : kFar;
+      error[p] = canvas.id[p] >= 0 ? static_cast<float>(rgb_distance(c, canvas.rgb(p))) : kFar;
     }
     const Layer L{ref, lum, canvas, allowed, r, s};
 
@@ -342,7 +391,7 @@ PainterlyStrokes painterly_strokes(const float* reference_rgba, int width, int h
       std::swap(planned[i - 1], planned[std::min(k, i - 1)]);
     }
     for (const PlannedStroke& k : planned) {
-      paint_stroke(canvas, k, r);
+      paint_stroke(canvas, filler, k, r);
       xy.insert(xy.end(), k.xy.begin(), k.xy.end());
       colors.insert(colors.end(), k.color, k.color + 4);
       radius.push_back(r);
