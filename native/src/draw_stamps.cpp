@@ -89,6 +89,38 @@ inline V4 split_floor(V4 a, int whole[4]) {
 inline bool all_zero(V4 a) { return a.f[0] == 0.0f && a.f[1] == 0.0f && a.f[2] == 0.0f && a.f[3] == 0.0f; }
 #endif
 
+// One of the inside test's two conditions, lo <= a·dx + b·dy < hi, solved for the offsets
+// k = i − ci of a row's pixel centres (dx = k + offx): k0_lo + q·dy <= k < k0_hi + q·dy for
+// a > 0, k0_lo + q·dy < k <= k0_hi + q·dy for a < 0 (dividing by a flips the sides).
+struct SpanEdge {
+  double k0_lo, k0_hi, q;
+  bool negative;
+};
+
+// The condition's edge for a != 0 (a == 0 is a condition on rows, see row_range).
+SpanEdge span_edge(double a, double b, double lo, double hi, double offx) {
+  SpanEdge e;
+  e.negative = a < 0.0;
+  // With a, lo, hi the unnormalised s·D, ±D/2 (see draw_stamps), a stamp of round size
+  // gets exact bounds here: a 40 px square's edges are at exactly ±20.
+  e.k0_lo = (e.negative ? hi : lo) / a - offx;
+  e.k0_hi = (e.negative ? lo : hi) / a - offx;
+  e.q = -b / a;
+  return e;
+}
+
+// A condition met by every pixel (its rows are limited by row_range instead).
+SpanEdge always() { return SpanEdge{-1e300, 1e300, 0.0, false}; }
+
+// Narrows rows [y0, y1] (offsets kj = j − cj, dy = kj + offy) to those with lo <= b·dy < hi.
+void row_range(double b, double lo, double hi, double offy, int& y0, int& y1) {
+  // b != 0 here (the stamp's area is not 0); clamped so that the conversions cannot overflow.
+  const double a = std::clamp((b > 0.0 ? lo : hi) / b - offy, y0 - 1.0, y1 + 1.0);
+  const double z = std::clamp((b > 0.0 ? hi : lo) / b - offy, y0 - 1.0, y1 + 1.0);
+  y0 = std::max(y0, b > 0.0 ? static_cast<int>(std::ceil(a)) : static_cast<int>(std::floor(a)) + 1);
+  y1 = std::min(y1, b > 0.0 ? static_cast<int>(std::ceil(z)) - 1 : static_cast<int>(std::floor(z)));
+}
+
 // A visible stamp in its own pixel frame: the centre is pixel (ci, cj) plus (fx, fy) in
 // [0, 1)², both exact, so anything computed from (i − ci) and the fraction is the same for
 // the stamp moved by whole pixels.
@@ -103,11 +135,12 @@ struct Stamp {
   float blend;        // weight of the second level, in [0, 1)
   int ci, cj;
   double offx, offy;  // ½ − fx, ½ − fy: pixel centre i is at dx = (i − ci) + offx
-  // Inside test, s·D = as·dx + bs·dy and t·D = at·dx + bt·dy with D = |det(u, v)| > 0,
-  // unnormalised so that stamps of round sizes put their edges exactly where they belong.
-  double as, bs, at, bt, half_d;  // half_d = D / 2
-  int x0, x1, y0, y1;             // pixels its bounding box touches, clipped to the frame
+  SpanEdge s, t;      // the inside test, −½ <= s < ½ and −½ <= t < ½
+  int x0, x1, y0, y1; // pixels its bounding box touches, clipped to the frame
 };
+// Read in tiles in no particular order: prefetched whole (see draw_stamps).
+constexpr std::size_t kStampLines = (sizeof(Stamp) + 63) / 64;
+constexpr std::size_t kAhead = 4;
 
 // Splits a centre coordinate, snapped to 1/kSub px, into whole pixel and fraction.
 void split(double c, int& whole, double& frac) {
@@ -129,25 +162,15 @@ inline int ceil_int(double x) {
   return i + (static_cast<double>(i) < x);
 }
 
-// Narrows [kmin, kmax] to the offsets k = i − ci of pixel centres dx = k + off with
-// lo_incl <= a·dx + r < hi_excl (empty when kmin > kmax after).
-void clip_span(double a, double r, double lo_incl, double hi_excl, double off, int& kmin, int& kmax) {
-  if (a == 0.0) {
-    if (!(r >= lo_incl && r < hi_excl)) kmin = kmax + 1;
-    return;
-  }
-  double lo, hi;
-  bool lo_open, hi_open;
-  if (a > 0.0) {
-    lo = (lo_incl - r) / a, hi = (hi_excl - r) / a, lo_open = false, hi_open = true;
-  } else {
-    lo = (hi_excl - r) / a, hi = (lo_incl - r) / a, lo_open = true, hi_open = false;
-  }
+// Narrows [kmin, kmax] to the pixel centres of the row at dy that meet condition e (empty
+// when kmin > kmax after). A function of dy and the stamp alone, like everything per pixel.
+inline void clip_span(const SpanEdge& e, double dy, int& kmin, int& kmax) {
   // Clamped to the box first, so that the conversions to int cannot overflow.
-  const double klo = std::clamp(lo - off, static_cast<double>(kmin) - 1.0, static_cast<double>(kmax) + 1.0);
-  const double khi = std::clamp(hi - off, static_cast<double>(kmin) - 1.0, static_cast<double>(kmax) + 1.0);
-  kmin = std::max(kmin, lo_open ? floor_int(klo) + 1 : ceil_int(klo));
-  kmax = std::min(kmax, hi_open ? ceil_int(khi) - 1 : floor_int(khi));
+  const double lo_box = static_cast<double>(kmin) - 1.0, hi_box = static_cast<double>(kmax) + 1.0;
+  const double klo = std::clamp(e.k0_lo + e.q * dy, lo_box, hi_box);
+  const double khi = std::clamp(e.k0_hi + e.q * dy, lo_box, hi_box);
+  kmin = std::max(kmin, e.negative ? floor_int(klo) + 1 : ceil_int(klo));
+  kmax = std::min(kmax, e.negative ? floor_int(khi) : ceil_int(khi) - 1);
 }
 
 // Bilinear sample at texel (x, y) + (fx, fy) of a w by h level, clamped to the edge texels
@@ -284,9 +307,8 @@ void draw_stamp_in_tile(const Stamp& d, int tx0, int tx1, int ty0, int ty1, Fram
     const double dy = static_cast<double>(kj) + d.offy;
     // Pixels of this row whose centre is inside: −D/2 <= s·D < D/2 and the same for t.
     int kmin = x0 - d.ci, kmax = x1 - d.ci;
-    clip_span(d.as, d.bs * dy, -d.half_d, d.half_d, d.offx, kmin, kmax);
-    if (kmin > kmax) continue;
-    clip_span(d.at, d.bt * dy, -d.half_d, d.half_d, d.offx, kmin, kmax);
+    clip_span(d.s, dy, kmin, kmax);
+    clip_span(d.t, dy, kmin, kmax);
     if (kmin > kmax) continue;
     float* px = frame.rgba + (static_cast<std::size_t>(j) * static_cast<std::size_t>(frame.width) +
                               static_cast<std::size_t>(d.ci + kmin)) * 4;
@@ -372,19 +394,28 @@ void draw_stamps(const Points& centers, const Eigen::Matrix<double, Eigen::Dynam
                                   std::to_string(textures.size()) + " textures");
   }
 
-  // Visible stamps, in input order.
+  // Visible stamps, in input order. A cheap cull on the unsnapped box (generous by a pixel)
+  // sizes the array; the exact one below drops the rest. The far-off centres it drops could
+  // not even be split into int pixels.
   const int w = frame.width, h = frame.height;
-  std::vector<Stamp> stamps;
-  for (Eigen::Index i = 0; i < n; ++i) {
-    if (colors(i, 0) == 0.0f && colors(i, 1) == 0.0f && colors(i, 2) == 0.0f && colors(i, 3) == 0.0f) continue;
+  auto maybe_visible = [&](Eigen::Index i) {
+    if (colors(i, 0) == 0.0f && colors(i, 1) == 0.0f && colors(i, 2) == 0.0f && colors(i, 3) == 0.0f) return false;
     const double ux = axes(i, 0), uy = axes(i, 1), vx = axes(i, 2), vy = axes(i, 3);
-    const double det = ux * vy - vx * uy;
-    if (!(std::abs(det) >= kMinStampArea)) continue;
+    if (!(std::abs(ux * vy - vx * uy) >= kMinStampArea)) return false;
     const double x = centers(i, 0), y = centers(i, 1);
     const double hw = 0.5 * (std::abs(ux) + std::abs(vx)), hh = 0.5 * (std::abs(uy) + std::abs(vy));
-    // Cheap cull on the unsnapped box (generous by a pixel) before the exact one below: the
-    // far-off centres it drops could not even be split into int pixels.
-    if (x + hw < -1.0 || y + hh < -1.0 || x - hw > w + 1.0 || y - hh > h + 1.0) continue;
+    return !(x + hw < -1.0 || y + hh < -1.0 || x - hw > w + 1.0 || y - hh > h + 1.0);
+  };
+  std::size_t count = 0;
+  for (Eigen::Index i = 0; i < n; ++i) count += maybe_visible(i);
+  std::vector<Stamp> stamps;
+  stamps.reserve(count);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    if (!maybe_visible(i)) continue;
+    const double ux = axes(i, 0), uy = axes(i, 1), vx = axes(i, 2), vy = axes(i, 3);
+    const double det = ux * vy - vx * uy;
+    const double x = centers(i, 0), y = centers(i, 1);
+    const double hw = 0.5 * (std::abs(ux) + std::abs(vx)), hh = 0.5 * (std::abs(uy) + std::abs(vy));
     Stamp d;
     double fx, fy;
     split(x, d.ci, fx);
@@ -397,10 +428,18 @@ void draw_stamps(const Points& centers, const Eigen::Matrix<double, Eigen::Dynam
     d.y0 = std::max(0, d.cj + static_cast<int>(std::ceil(-hh - d.offy)));
     d.y1 = std::min(h - 1, d.cj + static_cast<int>(std::floor(hh - d.offy)));
     if (d.x0 > d.x1 || d.y0 > d.y1) continue;
-    // s = (vy·dx − vx·dy) / det, t = (−uy·dx + ux·dy) / det, with det's sign folded in.
+    // s = (vy·dx − vx·dy) / det, t = (−uy·dx + ux·dy) / det. The inside test is done on
+    // s·D and t·D (det's sign folded in, D = |det|), unnormalised, so that stamps of round
+    // sizes put their edges exactly where they belong.
     const double sign = det > 0.0 ? 1.0 : -1.0, D = std::abs(det);
-    d.as = sign * vy, d.bs = -sign * vx, d.at = -sign * uy, d.bt = sign * ux, d.half_d = 0.5 * D;
-    const double sa = d.as / D, sb = d.bs / D, ta = d.at / D, tb = d.bt / D;
+    const double as = sign * vy, bs = -sign * vx, at = -sign * uy, bt = sign * ux;
+    d.s = always(), d.t = always();
+    int ry0 = d.y0 - d.cj, ry1 = d.y1 - d.cj;
+    if (as != 0.0) d.s = span_edge(as, bs, -0.5 * D, 0.5 * D, d.offx); else row_range(bs, -0.5 * D, 0.5 * D, d.offy, ry0, ry1);
+    if (at != 0.0) d.t = span_edge(at, bt, -0.5 * D, 0.5 * D, d.offx); else row_range(bt, -0.5 * D, 0.5 * D, d.offy, ry0, ry1);
+    d.y0 = d.cj + ry0, d.y1 = d.cj + ry1;
+    if (d.y0 > d.y1) continue;
+    const double sa = as / D, sb = bs / D, ta = at / D, tb = bt / D;
 
     // Level of detail: log2 of the largest singular value of the pixel → level-0 texel map
     // J = [[W·sa, W·sb], [H·ta, H·tb]], from σ² = (E + √(E² − 4·det(J)²)) / 2.
@@ -440,8 +479,11 @@ void draw_stamps(const Points& centers, const Eigen::Matrix<double, Eigen::Dynam
     const std::size_t end = bins.first[t + 1];
     for (std::size_t k = bins.first[t]; k < end; ++k) {
 #if defined(__GNUC__)
-      // The tile's stamps are scattered through the array: ask for later ones early.
-      if (k + 4 < end) __builtin_prefetch(&stamps[bins.items[k + 4]]);
+      // The tile's stamps are scattered through the array: ask for later ones early, all of
+      // each (a stamp spans several cache lines, and a miss costs more than a small stamp).
+      if (k + kAhead < end)
+        for (std::size_t line = 0; line < kStampLines; ++line)
+          __builtin_prefetch(reinterpret_cast<const char*>(&stamps[bins.items[k + kAhead]]) + 64 * line);
 #endif
       const Stamp& d = stamps[bins.items[k]];
       if (d.blend > 0.0f)

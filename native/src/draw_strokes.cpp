@@ -53,10 +53,12 @@ struct Shape {
   double ra, rb;   // radii, at least 0.5 px (see draw_strokes.h)
   double wa, dw;   // width at a and its change towards b, for the thin-line fade
   double reach;    // pixel centres with coverage lie closer than this to the segment
-  // The rectangle of points within reach of the segment measured across it (no caps), for
-  // row spans; absent when the segment is a point.
-  bool has_slab;
-  double slab[4][2];
+  // For row spans: the unit direction and length of the segment (0 for a point), and the
+  // radius within which every pixel centre is surely covered fully (the smaller radius less
+  // the ramp and the margin; negative when there is no such interior, or the fade applies).
+  double dux, duy, len;
+  double inv_dux, inv_duy;  // their reciprocals (0 where a component is 0)
+  double inner;
 };
 
 Shape make_shape(const Segment& s) {
@@ -68,12 +70,14 @@ Shape make_shape(const Segment& s) {
   h.reach = std::max(h.ra, h.rb) + 0.5 + kMargin;
   const double dx = s.bx - s.ax, dy = s.by - s.ay;
   const double len = std::sqrt(dx * dx + dy * dy);
-  h.has_slab = len > 0.0;
-  if (h.has_slab) {
-    const double nx = -dy / len * h.reach, ny = dx / len * h.reach;
-    const double slab[4][2] = {{s.ax + nx, s.ay + ny}, {s.bx + nx, s.by + ny}, {s.bx - nx, s.by - ny}, {s.ax - nx, s.ay - ny}};
-    std::copy(&slab[0][0], &slab[0][0] + 8, &h.slab[0][0]);
-  }
+  h.len = len;
+  h.dux = len > 0.0 ? dx / len : 0.0;
+  h.duy = len > 0.0 ? dy / len : 0.0;
+  h.inv_dux = h.dux != 0.0 ? 1.0 / h.dux : 0.0;
+  h.inv_duy = h.duy != 0.0 ? 1.0 / h.duy : 0.0;
+  // The hull holds the capsule of the smaller radius; a centre within that radius − 0.5 has
+  // d <= −0.5, so coverage exactly 1 (as coverage() would compute it, margin included).
+  h.inner = std::min(s.wa, s.wb) >= 1.0 ? std::min(h.ra, h.rb) - 0.5 - kMargin : -1.0;
   if (len <= std::abs(h.ra - h.rb)) {
     // One disc holds the other (a single point included): the hull is the larger disc.
     h.kind = h.ra >= h.rb ? kDiscA : kDiscB;
@@ -157,14 +161,14 @@ bool band_span(const Shape& h, double ylo, double yhi, double& lo, double& hi) {
   return true;
 }
 
-// x-interval [lo, hi] (local) of the points on the line y = yc within reach of the segment:
-// the two end discs and the slab between them. Tighter than band_span (which bounds a whole
-// band of rows), so that a short, wide segment is not evaluated over its bounding box.
-// False when the line misses them.
-bool row_span(const Shape& h, double yc, double& lo, double& hi) {
+// x-interval [lo, hi] (local) of the points on the line y = yc within distance rad of the
+// segment: the two end discs and the band between them. Tighter than band_span (which bounds
+// a whole band of rows), so that a short, wide segment is not evaluated over its bounding
+// box. Rounding (~1e-12 px) stays far below kMargin. False when the line misses them.
+bool capsule_row(const Shape& h, double rad, double yc, double& lo, double& hi) {
   lo = std::numeric_limits<double>::infinity();
   hi = -lo;
-  const double r2 = h.reach * h.reach;
+  const double r2 = rad * rad;
   const double ends[2][2] = {{h.ax, h.ay}, {h.bx, h.by}};
   for (const auto& e : ends) {
     const double dy = yc - e[1];
@@ -173,19 +177,28 @@ bool row_span(const Shape& h, double yc, double& lo, double& hi) {
     lo = std::min(lo, e[0] - half);
     hi = std::max(hi, e[0] + half);
   }
-  if (h.has_slab) {
-    for (int k = 0; k < 4; ++k) {
-      const double* p = h.slab[k];
-      const double* q = h.slab[(k + 1) % 4];
-      if (yc < std::min(p[1], q[1]) || yc > std::max(p[1], q[1])) continue;
-      if (p[1] == q[1]) {  // an edge along the row: both its ends
-        lo = std::min(lo, std::min(p[0], q[0]));
-        hi = std::max(hi, std::max(p[0], q[0]));
-        continue;
+  if (h.len > 0.0) {
+    const double Y = yc - h.ay;
+    if (h.dux != 0.0 && h.duy != 0.0) {
+      // Points a + (X, Y) with 0 <= along = dux·X + duy·Y <= len and |across| =
+      // |−duy·X + dux·Y| <= rad: two intervals of X.
+      double p0 = -h.duy * Y * h.inv_dux, p1 = (h.len - h.duy * Y) * h.inv_dux;
+      double q0 = (h.dux * Y - rad) * h.inv_duy, q1 = (h.dux * Y + rad) * h.inv_duy;
+      if (p0 > p1) std::swap(p0, p1);
+      if (q0 > q1) std::swap(q0, q1);
+      const double x0 = std::max(p0, q0), x1 = std::min(p1, q1);
+      if (x0 <= x1) {
+        lo = std::min(lo, h.ax + x0);
+        hi = std::max(hi, h.ax + x1);
       }
-      const double x = p[0] + (yc - p[1]) * ((q[0] - p[0]) / (q[1] - p[1]));
-      lo = std::min(lo, x);
-      hi = std::max(hi, x);
+    } else if (h.duy == 0.0) {  // horizontal
+      if (std::abs(Y) <= rad) {
+        lo = std::min(lo, std::min(h.ax, h.bx));
+        hi = std::max(hi, std::max(h.ax, h.bx));
+      }
+    } else if (yc >= std::min(h.ay, h.by) && yc <= std::max(h.ay, h.by)) {  // vertical
+      lo = std::min(lo, h.ax - rad);
+      hi = std::max(hi, h.ax + rad);
     }
   }
   return lo <= hi;
@@ -311,20 +324,34 @@ void segment_coverage(const Segment& s, int tx0, int tx1, int ty0, int ty1, floa
   for (int j = y0; j <= y1; ++j) {
     const double yc = static_cast<double>(j - s.oy) + 0.5;
     double lo, hi;
-    if (!row_span(h, yc, lo, hi)) continue;
+    if (!capsule_row(h, h.reach, yc, lo, hi)) continue;
     std::int64_t first, last;
     centre_range(lo, hi, first, last);
     const int i0 = static_cast<int>(std::max<std::int64_t>(x0, s.ox + first));
     const int i1 = static_cast<int>(std::min<std::int64_t>(x1, s.ox + last));
-    float* row = cov + static_cast<std::size_t>(j - ty0) * T;
-    for (int i = i0; i <= i1; ++i) {
-      float& dst = row[i - tx0];
-      // Already fully covered by an earlier segment of the stroke (the common case inside a
-      // stroke whose segments are short next to its width): the maximum cannot grow.
-      if (dst >= 1.0f) continue;
-      const float c = static_cast<float>(coverage(h, static_cast<double>(i - s.ox) + 0.5, yc));
-      if (c > dst) dst = c;
+    if (i0 > i1) continue;
+    // The surely covered middle of the row is set without evaluating it (same value).
+    int k0 = i1 + 1, k1 = i1;
+    if (h.inner > 0.0 && capsule_row(h, h.inner, yc, lo, hi)) {
+      centre_range(lo, hi, first, last);
+      k0 = static_cast<int>(std::max<std::int64_t>(i0, s.ox + first));
+      k1 = static_cast<int>(std::min<std::int64_t>(i1, s.ox + last));
+      if (k0 > k1) k0 = i1 + 1, k1 = i1;
     }
+    float* row = cov + static_cast<std::size_t>(j - ty0) * T;
+    const auto evaluate = [&](int from, int to) {
+      for (int i = from; i < to; ++i) {
+        float& dst = row[i - tx0];
+        // Already fully covered by an earlier segment of the stroke (common inside a stroke
+        // whose segments are short next to its width): the maximum cannot grow.
+        if (dst >= 1.0f) continue;
+        const float c = static_cast<float>(coverage(h, static_cast<double>(i - s.ox) + 0.5, yc));
+        if (c > dst) dst = c;
+      }
+    };
+    evaluate(i0, std::min(k0, i1 + 1));
+    for (int i = k0; i <= k1; ++i) row[i - tx0] = 1.0f;
+    evaluate(std::max(k0, k1 + 1), i1 + 1);
   }
 }
 

@@ -46,43 +46,57 @@ std::vector<float> gaussian_kernel(double sigma, int cap) {
   return k;
 }
 
-// Separable Gaussian blur of a 4-channel image into out (tmp: scratch), edges clamped; both
-// the same size as in, reused across layers (fresh pages cost more than the blur). Both
-// passes are written as sums of whole shifted rows (out = Σ w_t · row shifted by t), in a
-// fixed order of t, which the compiler vectorises and which gives the same bits every run.
-void blur(const Image& in, double sigma, Image& tmp, Image& out) {
-  if (!(sigma > 0.05)) {  // the kernel would be a single tap of weight ~1
-    out.v = in.v;
-    return;
-  }
-  const int w = in.w, h = in.h;
-  const std::vector<float> k = gaussian_kernel(sigma, std::max(w, h));
+// The reference blurred by a Gaussian of the given σ, with alpha weighting (premultiplied,
+// blurred, divided back), so that transparent pixels, whatever their colour, neither darken
+// nor tint their neighbours: straight RGBA into ref, and its luminance into lum. Separable,
+// edges clamped. Both passes are sums of whole shifted rows (out = Σ w_t · row shifted by t)
+// in a fixed order of t, which the compiler vectorises and which gives the same bits every
+// run. The vertical pass reads the horizontal one from a ring of 2r + 1 rows, so no
+// full-size temporary is needed (fresh pages cost more than the blur itself).
+void blur_reference(const float* src, double sigma, Image& ref, std::vector<float>& lum) {
+  const int w = ref.w, h = ref.h;
+  const std::vector<float> k = sigma > 0.05 ? gaussian_kernel(sigma, std::max(w, h)) : std::vector<float>{1.0f};
   const int r = static_cast<int>(k.size() / 2);
   const std::size_t n = static_cast<std::size_t>(w) * 4;
-  std::vector<float> pad(static_cast<std::size_t>(w + 2 * r) * 4);
-  for (int j = 0; j < h; ++j) {
-    const float* src = in.at(0, j);
+  const int ring_rows = std::min(2 * r + 1, h);  // the rows one output row reads are distinct mod this
+  std::vector<float> ring(static_cast<std::size_t>(ring_rows) * n), pad(static_cast<std::size_t>(w + 2 * r) * 4);
+  const auto horizontal = [&](int y) {
+    const float* row = src + static_cast<std::size_t>(y) * n;
     for (int i = -r; i < w + r; ++i) {
-      const float* p = src + static_cast<std::size_t>(std::clamp(i, 0, w - 1)) * 4;
+      const float* p = row + static_cast<std::size_t>(std::clamp(i, 0, w - 1)) * 4;
       float* q = &pad[static_cast<std::size_t>(i + r) * 4];
-      q[0] = p[0], q[1] = p[1], q[2] = p[2], q[3] = p[3];
+      q[0] = p[0] * p[3], q[1] = p[1] * p[3], q[2] = p[2] * p[3], q[3] = p[3];
     }
-    float* dst = tmp.at(0, j);
+    float* dst = &ring[static_cast<std::size_t>(y % ring_rows) * n];
     for (std::size_t m = 0; m < n; ++m) dst[m] = k[0] * pad[m];
     for (int t = 1; t <= 2 * r; ++t) {
       const float wt = k[t];
       const float* s = &pad[static_cast<std::size_t>(t) * 4];
       for (std::size_t m = 0; m < n; ++m) dst[m] += wt * s[m];
     }
-  }
+  };
+  int next = 0;  // the next row of the horizontal pass
   for (int j = 0; j < h; ++j) {
-    float* dst = out.at(0, j);
-    const float* s0 = tmp.at(0, std::clamp(j - r, 0, h - 1));
+    for (; next <= std::min(h - 1, j + r); ++next) horizontal(next);
+    float* dst = ref.at(0, j);
+    const auto ring_row = [&](int y) { return &ring[static_cast<std::size_t>(std::clamp(y, 0, h - 1) % ring_rows) * n]; };
+    const float* s0 = ring_row(j - r);
     for (std::size_t m = 0; m < n; ++m) dst[m] = k[0] * s0[m];
     for (int t = -r + 1; t <= r; ++t) {
       const float wt = k[t + r];
-      const float* s = tmp.at(0, std::clamp(j + t, 0, h - 1));
+      const float* s = ring_row(j + t);
       for (std::size_t m = 0; m < n; ++m) dst[m] += wt * s[m];
+    }
+    float* l = &lum[static_cast<std::size_t>(j) * w];
+    for (int i = 0; i < w; ++i) {
+      float* c = dst + static_cast<std::size_t>(i) * 4;
+      const float a = c[3];
+      if (a > 0.0f) {
+        c[0] /= a, c[1] /= a, c[2] /= a;
+      } else {
+        c[0] = c[1] = c[2] = 0.0f;
+      }
+      l[i] = 0.2126f * c[0] + 0.7152f * c[1] + 0.0722f * c[2];
     }
   }
 }
@@ -319,15 +333,6 @@ PainterlyStrokes painterly_strokes(const float* reference_rgba, int width, int h
     }
   }
 
-  // Blurred with alpha weighting (premultiplied, then divided back), so that transparent
-  // pixels, whatever their colour, neither darken nor tint their neighbours.
-  Image premult(w, h, 4);
-  for (std::size_t p = 0; p < N; ++p) {
-    const float* src = reference_rgba + 4 * p;
-    float* dst = &premult.v[4 * p];
-    dst[0] = src[0] * src[3], dst[1] = src[1] * src[3], dst[2] = src[2] * src[3], dst[3] = src[3];
-  }
-
   Canvas canvas;
   canvas.w = w, canvas.h = h;
   canvas.id.assign(N, -1);
@@ -338,23 +343,12 @@ PainterlyStrokes painterly_strokes(const float* reference_rgba, int width, int h
   std::vector<float> colors;
   std::vector<double> radius;
   out.first.push_back(0);
-  std::vector<float> lum(N), error(N);
-  Image scratch(w, h, 4), ref(w, h, 4);
+  std::vector<float> lum(N);
+  Image ref(w, h, 4);
 
   for (std::size_t layer = 0; layer < s.brush_radii.size(); ++layer) {
     const double r = s.brush_radii[layer];
-    blur(premult, s.blur_factor * r, scratch, ref);
-    for (std::size_t p = 0; p < N; ++p) {
-      float* c = &ref.v[4 * p];
-      const float a = c[3];
-      if (a != 0.0f) {
-        c[0] /= a, c[1] /= a, c[2] /= a;
-      } else {
-        c[0] = c[1] = c[2] = 0.0f;
-      }
-      lum[p] = 0.2126f * c[0] + 0.7152f * c[1] + 0.0722f * c[2];
-      error[p] = canvas.id[p] >= 0 ? static_cast<float>(rgb_distance(c, canvas.rgb(p))) : kFar;
-    }
+    blur_reference(reference_rgba, s.blur_factor * r, ref, lum);
     const Layer L{ref, lum, canvas, allowed, r, s};
 
     // The grid: cells of g by g pixels (the last row and column may be narrower).
@@ -375,7 +369,7 @@ PainterlyStrokes painterly_strokes(const float* reference_rgba, int width, int h
           for (int i = i0; i < i1; ++i) {
             const std::size_t p = static_cast<std::size_t>(j) * w + i;
             if (!allowed[p]) continue;
-            const double e = error[p];
+            const double e = canvas.id[p] >= 0 ? rgb_distance(ref.at(i, j), canvas.rgb(p)) : kFar;
             sum += e;
             ++count;
             const double d2 = (i + 0.5 - cx) * (i + 0.5 - cx) + (j + 0.5 - cy) * (j + 0.5 - cy);
@@ -391,6 +385,10 @@ PainterlyStrokes painterly_strokes(const float* reference_rgba, int width, int h
       std::swap(planned[i - 1], planned[std::min(k, i - 1)]);
     }
     for (const PlannedStroke& k : planned) {
+      // Offsets are ints, and draw_strokes takes at most kMaxDrawPrimitives points.
+      if (xy.size() / 2 + k.xy.size() / 2 > static_cast<std::size_t>(kMaxDrawPrimitives))
+        throw std::invalid_argument("painterly_strokes: the plan would exceed " + std::to_string(kMaxDrawPrimitives) +
+                                    " control points; use larger brushes or a coarser grid");
       paint_stroke(canvas, filler, k, r);
       xy.insert(xy.end(), k.xy.begin(), k.xy.end());
       colors.insert(colors.end(), k.color, k.color + 4);

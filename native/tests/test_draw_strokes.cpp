@@ -118,7 +118,9 @@ TEST(StrokeCoverage, HorizontalStrokeCoversItsWidthPerColumnAndIsOpaqueInside) {
           ASSERT_EQ(img.at(i, j)[0], 0.2f);
           ASSERT_EQ(img.at(i, j)[2], 0.6f);
         }
-        if (d >= 2.5) ASSERT_EQ(img.alpha(i, j), 0.0f) << i << ", " << j;  // wholly outside
+        if (d >= 2.5) {  // wholly outside
+          ASSERT_EQ(img.alpha(i, j), 0.0f) << i << ", " << j;
+        }
       }
     }
   }
@@ -198,14 +200,14 @@ TEST(StrokeTaper, ZeroWidthEndsAreThinnerAndWidthFollowsTheTaper) {
   for (int i = 10; i < 50; ++i) {
     const double sum = img.column_alpha(i);
     const double expected = 6.0 * (i + 0.5 - 10.0) / 40.0;  // the width at the column centre
-    EXPECT_NEAR(sum, expected, 0.05 * 6.0) << "column " << i;
+    EXPECT_NEAR(sum, expected, 0.05) << "column " << i;  // within 1% of the widest
     EXPECT_GT(sum, previous) << "column " << i;  // widens towards the middle
     previous = sum;
     EXPECT_NEAR(img.column_alpha(99 - i), sum, 1e-5) << "column " << i;  // symmetric
   }
   EXPECT_LT(img.column_alpha(11), 0.3);
   EXPECT_EQ(img.column_alpha(9), 0.0);  // nothing before a zero-width tip
-  EXPECT_NEAR(img.column_alpha(49), 6.0, 0.05 * 6.0);
+  EXPECT_NEAR(img.column_alpha(49), 6.0, 0.1);
 }
 
 TEST(StrokeOrder, LaterStrokesAreOnTop) {
@@ -277,7 +279,9 @@ TEST(StrokeCulling, OffFrameAndFarAwayStrokesAreSafe) {
   c.add({30.5, -1e300, 30.5, 1e300}, {2.0, 2.0}, 1, 1, 1, 1);
   draw_strokes(c.build(), DrawSettings{}, g);
   for (int i = 0; i < 64; ++i)
-    if (i < 28 || i > 32) EXPECT_NEAR(line.column_alpha(i), 4.0, 1e-5) << i;
+    if (i < 28 || i > 32) {
+      EXPECT_NEAR(line.column_alpha(i), 4.0, 1e-5) << i;
+    }
   EXPECT_EQ(line.alpha(30, 0), 1.0f);
   EXPECT_EQ(line.alpha(30, 47), 1.0f);
 

@@ -195,7 +195,9 @@ TEST(PainterlyBounds, StrokesStayInsideTheImageAndTheMaskWithTheirLength) {
     EXPECT_LE(len, s.max_length);
     longest = std::max(longest, len);
     EXPECT_EQ(p.radius(k), s.brush_radii[p.layer[k]]);
-    if (k > 0) EXPECT_GE(p.layer[k], p.layer[k - 1]);  // coarse to fine
+    if (k > 0) {
+      EXPECT_GE(p.layer[k], p.layer[k - 1]);  // coarse to fine
+    }
     // Starts on a pixel centre.
     EXPECT_EQ(p.points(p.first[k], 0) - std::floor(p.points(p.first[k], 0)), 0.5);
     EXPECT_EQ(p.points(p.first[k], 1) - std::floor(p.points(p.first[k], 1)), 0.5);
@@ -203,7 +205,9 @@ TEST(PainterlyBounds, StrokesStayInsideTheImageAndTheMaskWithTheirLength) {
       const double x = p.points(i, 0), y = p.points(i, 1);
       ASSERT_TRUE(x >= 0.0 && x < w && y >= 0.0 && y < h) << x << ", " << y;
       EXPECT_GE(mask[static_cast<std::size_t>(y) * w + static_cast<std::size_t>(x)], 0.5f) << x << ", " << y;
-      if (i > p.first[k]) EXPECT_NEAR(std::hypot(x - p.points(i - 1, 0), y - p.points(i - 1, 1)), p.radius(k), 1e-9);
+      if (i > p.first[k]) {
+        EXPECT_NEAR(std::hypot(x - p.points(i - 1, 0), y - p.points(i - 1, 1)), p.radius(k), 1e-9);
+      }
     }
   }
   EXPECT_EQ(longest, s.max_length);

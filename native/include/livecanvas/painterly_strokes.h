@@ -75,7 +75,7 @@ struct PainterlyStrokes {
 //   all inside [0, #W) × [0, #H) and on pixels with mask >= 0.5; the first is a pixel centre.
 // Throws std::invalid_argument for a null reference, sizes out of range, non-finite pixels or
 //   mask values, or settings out of range (an empty or not strictly decreasing brush list
-//   included).
+//   included), and when the plan would exceed 50M control points.
 PainterlyStrokes painterly_strokes(const float* reference_rgba, int width, int height, const float* mask,
                                    const PainterlySettings& s);
 
