@@ -99,10 +99,12 @@ def test_paper_texture_grains_the_paper_only():
     scene.livecanvas.paper_texture = "GRAIN"
     scene.livecanvas.paper_strength = 0.6
     grained = render_exr(os.path.join(harness.tmp_dir(), "paper_grain.exr"))
-    corner = (slice(0, 20), slice(0, 20))  # paper only, far from the character
-    assert flat[corner][..., 0].std() < 1e-6
-    assert grained[corner][..., 0].std() > 0.005, "the paper texture shows no grain"
-    assert abs(grained[corner][..., 0].mean() - flat[corner][..., 0].mean()) < 0.05, "the grain shifts the paper colour"
+    paper = np.all(np.abs(flat[:, :, :3] - flat[0, 0, :3]) < 1e-7, axis=2)  # pixels with paper only
+    assert paper.sum() > 0.3 * paper.size
+    assert grained[paper][:, 0].std() > 0.005, "the paper texture shows no grain"
+    assert abs(grained[paper][:, 0].mean() - flat[0, 0, 0]) < 0.03, "the grain shifts the paper colour"
+    strokes = ~paper & (np.abs(flat[:, :, 0] - flat[0, 0, 0]) > 0.2)  # strokes in solid colours
+    assert np.abs(grained[strokes] - flat[strokes]).max() < 0.2, "the grain shows through opaque strokes"
 
 
 if __name__ == "__main__":  # also imported by scripts/make_style_gallery.py

@@ -10,6 +10,7 @@
 #include <cairo.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -193,18 +194,26 @@ struct FramePair {
 // Bytes counted: ours reads src and dst and writes dst, 3 frames per call; memcpy reads one
 // frame and writes one, 2 frames. bytes_per_second is therefore the traffic each really moves,
 // and the target is ours ≥ 0.8 × memcpy's bytes_per_second (not its time: ours moves 1.5×).
+// It is over wall-clock time (measured here: the library's own rate counters divide by the
+// main thread's CPU time, which flatters a multi-threaded call).
+void report_bandwidth(benchmark::State& state, std::chrono::steady_clock::duration wall, std::size_t bytes_per_call) {
+  const double seconds = std::chrono::duration<double>(wall).count();
+  state.counters["bytes_per_second"] =
+      seconds > 0.0 ? static_cast<double>(state.iterations()) * static_cast<double>(bytes_per_call) / seconds : 0.0;
+}
 void composite_ours(benchmark::State& state, int threads) {
   FramePair f;
   Frame dst{kW4, kH4, f.dst.data()};
   const Frame src{kW4, kH4, f.src.data()};
+  const auto start = std::chrono::steady_clock::now();
   for (auto _ : state) {
     // dst converges towards a fixed point and stays normal: the work is the same each time.
     composite_over(dst, src, threads);
     benchmark::DoNotOptimize(f.dst.data());
     benchmark::ClobberMemory();
   }
+  report_bandwidth(state, std::chrono::steady_clock::now() - start, 3 * kFrameBytes);
   state.counters["threads"] = threads > 0 ? threads : static_cast<double>(std::max(1u, std::thread::hardware_concurrency()));
-  state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations()) * static_cast<std::int64_t>(3 * kFrameBytes));
 }
 
 }  // namespace
@@ -215,13 +224,14 @@ static void BM_composite_4k_ours_1thread(benchmark::State& state) { composite_ou
 // One thread, as memcpy is.
 static void BM_composite_4k_memcpy(benchmark::State& state) {
   FramePair f;
+  const auto start = std::chrono::steady_clock::now();
   for (auto _ : state) {
     std::memcpy(f.dst.data(), f.src.data(), kFrameBytes);
     benchmark::DoNotOptimize(f.dst.data());
     benchmark::ClobberMemory();
   }
+  report_bandwidth(state, std::chrono::steady_clock::now() - start, 2 * kFrameBytes);
   state.counters["threads"] = 1;
-  state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations()) * static_cast<std::int64_t>(2 * kFrameBytes));
 }
 
 BENCHMARK(BM_stamps_1080p_100k_ours)->Unit(benchmark::kMillisecond);

@@ -9,6 +9,12 @@
 #include "livecanvas/deformer.h"
 #include "livecanvas/draw_dots.h"
 #include "livecanvas/draw_lines.h"
+#include "livecanvas/draw_stamps.h"
+#include "livecanvas/draw_strokes.h"
+#include "livecanvas/composite_over.h"
+#include "livecanvas/load_texture.h"
+#include "livecanvas/mosaic_tiles.h"
+#include "livecanvas/painterly_strokes.h"
 #include "livecanvas/mesh_region.h"
 #include "livecanvas/oriented_region.h"
 #include "livecanvas/particles.h"
@@ -285,12 +291,167 @@ void bind_styles(py::module_& m) {
         "{'points': (N, 2) px, 'mass': (N,), 'energy': [per iteration], 'iterations_run'}.");
 }
 
+
+// A (H, W, 4) float32 image as a C-contiguous array (a copy only when it is not one already).
+using Image = py::array_t<float, py::array::c_style | py::array::forcecast>;
+
+void check_image(const Image& image, const char* what) {
+  if (image.ndim() != 3 || image.shape(2) != 4) throw std::invalid_argument(std::string(what) + " must be an array (H, W, 4)");
+}
+
+const float* optional_mask(const py::object& mask, const Image& image, Image& keep) {
+  if (mask.is_none()) return nullptr;
+  keep = Image::ensure(mask);
+  if (!keep || keep.ndim() != 2 || keep.shape(0) != image.shape(0) || keep.shape(1) != image.shape(1))
+    throw std::invalid_argument("mask must be an array (H, W) the size of the image");
+  return keep.data();
+}
+
+py::array_t<float> texture_array(const Texture& t) {
+  py::array_t<float> out({t.height, t.width, 4});
+  std::copy(t.rgba.begin(), t.rgba.end(), out.mutable_data());
+  return out;
+}
+
+struct TextureSet {
+  std::vector<MipTexture> textures;
+};
+
+void bind_strokes(py::module_& m) {
+  m.def("load_texture", [](const std::string& path) {
+          Texture t;
+          {
+            py::gil_scoped_release release;
+            t = load_texture(path);
+          }
+          return texture_array(t);
+        },
+        py::arg("path"), "A texture file read with OpenImageIO: (H, W, 4) float32 premultiplied linear RGBA, row 0 "
+                         "at the bottom (8- and 16-bit files are decoded from sRGB).");
+  py::class_<TextureSet, std::shared_ptr<TextureSet>>(m, "TextureSet", "Textures with their mipmaps, for draw_stamps.")
+      .def(py::init([](const std::vector<Image>& images) {
+             auto set = std::make_shared<TextureSet>();
+             for (const Image& image : images) {
+               check_image(image, "a texture");
+               set->textures.push_back(build_mipmaps(texture_from_pixels(
+                   image.data(), static_cast<int>(image.shape(1)), static_cast<int>(image.shape(0)), true)));
+             }
+             return set;
+           }),
+           py::arg("images"), "From (H, W, 4) float32 premultiplied linear RGBA images, row 0 at the bottom.")
+      .def("__len__", [](const TextureSet& s) { return s.textures.size(); });
+  m.def("draw_stamps",
+        [](py::array_t<float, py::array::c_style> frame, const Points& centers,
+           const Eigen::Matrix<double, Eigen::Dynamic, 4, Eigen::RowMajor>& axes, const Colors& colors,
+           const Eigen::VectorXi& texture_index, const TextureSet& textures, int threads) {
+          Frame f = frame_of(frame);
+          DrawSettings s;
+          s.threads = threads;
+          py::gil_scoped_release release;
+          draw_stamps(centers, axes, colors, texture_index, textures.textures, s, f);
+        },
+        py::arg("frame"), py::arg("centers"), py::arg("axes"), py::arg("colors"), py::arg("texture_index"),
+        py::arg("textures"), py::arg("threads") = 0,
+        "BRUSH-type stamps: stamp i covers centers[i] + s·u + t·v (axes[i] = ux, uy, vx, vy; s, t in [-1/2, 1/2]), "
+        "textured (bilinear, mipmapped) and tinted by colors[i], composited in order.");
+  m.def("composite_over",
+        [](py::array_t<float, py::array::c_style> dst, py::array_t<float, py::array::c_style> src, int threads) {
+          Frame d = frame_of(dst), s = frame_of(src);
+          py::gil_scoped_release release;
+          composite_over(d, s, threads);
+        },
+        py::arg("dst"), py::arg("src"), py::arg("threads") = 0, "dst = src over dst, premultiplied RGBA frames.");
+  m.def("draw_strokes",
+        [](py::array_t<float, py::array::c_style> frame, const Points& points, const Eigen::VectorXd& widths,
+           const std::vector<int>& first, const Colors& colors, int threads) {
+          Frame f = frame_of(frame);
+          Strokes strokes;
+          strokes.points = points;
+          strokes.widths = widths;
+          strokes.first = first;
+          strokes.colors = colors;
+          DrawSettings s;
+          s.threads = threads;
+          py::gil_scoped_release release;
+          draw_strokes(strokes, s, f);
+        },
+        py::arg("frame"), py::arg("points"), py::arg("widths"), py::arg("first"), py::arg("colors"),
+        py::arg("threads") = 0,
+        "Polyline strokes (stroke k = points[first[k]:first[k+1]], width per point), each the union of its "
+        "round-capped segments, composited in order.");
+  m.def("painterly_strokes",
+        [](const Image& reference, const py::object& mask, const std::vector<double>& brush_radii, double threshold,
+           double blur_factor, double grid_factor, int min_length, int max_length, double curvature_filter,
+           std::uint64_t seed) {
+          check_image(reference, "the reference");
+          Image mask_array;
+          const float* m = optional_mask(mask, reference, mask_array);
+          PainterlySettings s;
+          s.brush_radii = brush_radii;
+          s.threshold = threshold;
+          s.blur_factor = blur_factor;
+          s.grid_factor = grid_factor;
+          s.min_length = min_length;
+          s.max_length = max_length;
+          s.curvature_filter = curvature_filter;
+          s.seed = seed;
+          PainterlyStrokes r;
+          {
+            py::gil_scoped_release release;
+            r = painterly_strokes(reference.data(), static_cast<int>(reference.shape(1)),
+                                  static_cast<int>(reference.shape(0)), m, s);
+          }
+          py::dict d;
+          d["points"] = py::cast(std::move(r.points));
+          d["first"] = py::cast(r.first);
+          d["radius"] = py::cast(std::move(r.radius));
+          d["colors"] = py::cast(std::move(r.colors));
+          d["layer"] = py::cast(r.layer);
+          return d;
+        },
+        py::arg("reference"), py::arg("mask") = py::none(), py::arg("brush_radii") = std::vector<double>{8, 4, 2},
+        py::arg("threshold") = 0.1, py::arg("blur_factor") = 1.0, py::arg("grid_factor") = 1.0,
+        py::arg("min_length") = 4, py::arg("max_length") = 16, py::arg("curvature_filter") = 1.0, py::arg("seed") = 1,
+        "Hertzmann 1998 curved-stroke planning on a reference (H, W, 4) (straight linear RGBA, row 0 at the bottom): "
+        "{'points', 'first', 'radius', 'colors', 'layer'}, px.");
+  m.def("smooth_stroke", [](const Points& controls, int samples) { return smooth_stroke(controls, samples); },
+        py::arg("controls"), py::arg("samples_per_segment"), "Catmull–Rom resampling through a stroke's control points.");
+  m.def("mosaic_tiles",
+        [](const Image& reference, const py::object& mask, double tile_size, int iterations, double edge_threshold,
+           std::uint64_t seed) {
+          check_image(reference, "the reference");
+          Image mask_array;
+          const float* m = optional_mask(mask, reference, mask_array);
+          MosaicSettings s;
+          s.tile_size = tile_size;
+          s.iterations = iterations;
+          s.edge_threshold = edge_threshold;
+          s.seed = seed;
+          MosaicTiles r;
+          {
+            py::gil_scoped_release release;
+            r = mosaic_tiles(reference.data(), static_cast<int>(reference.shape(1)), static_cast<int>(reference.shape(0)),
+                             m, s);
+          }
+          py::dict d;
+          d["centers"] = py::cast(std::move(r.centers));
+          d["angles"] = py::cast(std::move(r.angles));
+          d["colors"] = py::cast(std::move(r.colors));
+          d["energy"] = py::cast(r.energy);
+          return d;
+        },
+        py::arg("reference"), py::arg("mask") = py::none(), py::arg("tile_size") = 8.0, py::arg("iterations") = 20,
+        py::arg("edge_threshold") = 0.1, py::arg("seed") = 1,
+        "Hausner 2001 mosaic tiles on a reference (H, W, 4): {'centers' (N, 2) px, 'angles' (N,), 'colors', 'energy'}.");
+}
+
 }  // namespace
 
 PYBIND11_MODULE(livecanvas_native, m) {
   bind_deformer(m);
   bind_particles(m);
   bind_styles(m);
+  bind_strokes(m);
   m.doc() = "LiveCanvas native library: region meshing, region booleans, tracing, rendering";
   m.attr("__version__") = "0.1.0";
 

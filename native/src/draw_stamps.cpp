@@ -140,7 +140,7 @@ struct Stamp {
 };
 // Read in tiles in no particular order: prefetched whole (see draw_stamps).
 constexpr std::size_t kStampLines = (sizeof(Stamp) + 63) / 64;
-constexpr std::size_t kAhead = 4;
+constexpr std::size_t kAhead = 4;  // stamps
 
 // Splits a centre coordinate, snapped to 1/kSub px, into whole pixel and fraction.
 void split(double c, int& whole, double& frac) {
@@ -183,40 +183,72 @@ inline V4 bilinear(const float* texels, int w, int h, int x, int y, V4 fx, V4 fy
   return bottom + (top - bottom) * fy;
 }
 
-// Composites pixels k = 0 … count−1 of a row span of stamp d, pixel k at px + 4k and at
-// dx = dx0 + k from the centre, dyf the row's dy. Two: whether the second mip level is
-// blended in. Every pixel's value depends on (dx, dy) and the stamp alone.
+// The stamp's constants for span_pixel, loaded once per stamp and tile.
+struct Consts {
+  V4 A, B, C, M, color, blend, zero, one;
+  explicit Consts(const Stamp& d)
+      : A(load(d.A)), B(load(d.B)), C(load(d.C)), M(load(d.M)), color(load(d.color)), blend(splat(d.blend)),
+        zero(splat(0.0f)), one(splat(1.0f)) {}
+};
+
+// Composites the pixel at px, at offset dx (all four lanes) from stamp d's centre in a row
+// whose B·dy + C is `row`. Two: whether the second mip level is blended in. The value
+// depends on (dx, dy) and the stamp alone.
 template <bool Two>
-void span_portable(const Stamp& d, float* px, int count, float dx0, float dyf) {
-  const V4 A = load(d.A), M = load(d.M), color = load(d.color);
-  const V4 zero = splat(0.0f), one = splat(1.0f), blend = splat(d.blend);
-  const V4 row = load(d.B) * splat(dyf) + load(d.C);
-  // dx stepped by 1 is exact (a multiple of 1/256 below 2^13): the same as computed afresh.
-  V4 dx = splat(dx0);
-  for (int k = 0; k < count; ++k, px += 4, dx = dx + one) {
-    int whole[4];
-    const V4 frac = split_floor(vmin(vmax(A * dx + row, zero), M), whole);  // NaN → 0, never wild
-    V4 texel = bilinear(d.texels[0], d.w[0], d.h[0], whole[0], whole[1], lane<0>(frac), lane<1>(frac));
-    if (Two) {
-      const V4 other = bilinear(d.texels[1], d.w[1], d.h[1], whole[2], whole[3], lane<2>(frac), lane<3>(frac));
-      texel = texel + (other - texel) * blend;
-    }
-    const V4 src = texel * color;
-    // A transparent texel changes nothing (out·1 + 0); skipping it spares the write.
-    if (all_zero(src)) continue;
-    // draw_detail::over at coverage 1, four channels at once: out = src + out·(1 − src.a).
-    store(px, src + load(px) * (one - lane<3>(src)));
+inline void span_pixel(const Stamp& d, const Consts& c, V4 dx, V4 row, float* px) {
+  int whole[4];
+  const V4 frac = split_floor(vmin(vmax(c.A * dx + row, c.zero), c.M), whole);  // NaN → 0, never wild
+  V4 texel = bilinear(d.texels[0], d.w[0], d.h[0], whole[0], whole[1], lane<0>(frac), lane<1>(frac));
+  if (Two) {
+    const V4 other = bilinear(d.texels[1], d.w[1], d.h[1], whole[2], whole[3], lane<2>(frac), lane<3>(frac));
+    texel = texel + (other - texel) * c.blend;
+  }
+  const V4 src = texel * c.color;
+  // A transparent texel changes nothing (out·1 + 0); skipping it spares the write.
+  if (all_zero(src)) return;
+  // draw_detail::over at coverage 1, four channels at once: out = src + out·(1 − src.a).
+  store(px, src + load(px) * (c.one - lane<3>(src)));
+}
+
+// Row j's pixels inside stamp d, limited to columns [x0, x1], as offsets k = i − ci in
+// [kmin, kmax]; false if none. A function of j − cj and the stamp alone (beside the limits).
+inline bool row_span(const Stamp& d, int j, int x0, int x1, int& kmin, int& kmax) {
+  const double dy = static_cast<double>(j - d.cj) + d.offy;
+  kmin = x0 - d.ci, kmax = x1 - d.ci;
+  clip_span(d.s, dy, kmin, kmax);
+  clip_span(d.t, dy, kmin, kmax);
+  return kmin <= kmax;
+}
+
+inline float* pixel_at(const Frame& frame, int i, int j) {
+  return frame.rgba + (static_cast<std::size_t>(j) * static_cast<std::size_t>(frame.width) + static_cast<std::size_t>(i)) * 4;
+}
+
+// Composites stamp d's pixels in [x0, x1] × [y0, y1] (within its box and one tile), one
+// pixel at a time. dx = k + offx and dy are exact in float (multiples of 1/256 below 2^13),
+// so stepping dx by 1 gives the same values as computing each afresh.
+template <bool Two>
+void stamp_portable(const Stamp& d, int x0, int x1, int y0, int y1, const Frame& frame) {
+  const Consts c(d);
+  const float offx = static_cast<float>(d.offx), offy = static_cast<float>(d.offy);
+  for (int j = y0; j <= y1; ++j) {
+    int kmin, kmax;
+    if (!row_span(d, j, x0, x1, kmin, kmax)) continue;
+    const V4 row = c.B * splat(static_cast<float>(j - d.cj) + offy) + c.C;
+    float* px = pixel_at(frame, d.ci + kmin, j);
+    V4 dx = splat(static_cast<float>(kmin) + offx);
+    for (int k = kmin; k <= kmax; ++k, px += 4, dx = dx + c.one) span_pixel<Two>(d, c, dx, row, px);
   }
 }
 
 #if defined(LIVECANVAS_STAMPS_AVX2)
-// span_portable two pixels at a time in 256-bit registers (pixel k in the low half, k+1 in
+// stamp_portable two pixels at a time in 256-bit registers (pixel k in the low half, k+1 in
 // the high half), for CPUs with AVX2 (chosen at run time). The same IEEE operations in the
-// same order (no FMA), so every pixel gets exactly the bits span_portable would give it, and
-// the result does not depend on which path ran or on how a span pairs its pixels.
+// same order (no FMA), so every pixel gets exactly the bits stamp_portable would give it,
+// and the result depends neither on which path ran nor on how a row pairs its pixels.
 #define LIVECANVAS_AVX2_INLINE __attribute__((target("avx2"), always_inline)) inline
 
-// Texels at t + a (low half) and t + b (high half).
+// Texels at a (low half) and b (high half).
 LIVECANVAS_AVX2_INLINE __m256 load_pair(const float* a, const float* b) {
   return _mm256_insertf128_ps(_mm256_castps128_ps256(_mm_loadu_ps(a)), _mm_loadu_ps(b), 1);
 }
@@ -233,52 +265,63 @@ LIVECANVAS_AVX2_INLINE __m256 bilinear2(const float* t, int a, int b, int ax, in
 }
 
 template <bool Two>
-__attribute__((target("avx2"))) void span_avx2(const Stamp& d, float* px, int count, float dx0, float dyf) {
+__attribute__((target("avx2"))) void stamp_avx2(const Stamp& d, int x0, int x1, int y0, int y1, const Frame& frame) {
+  const Consts c(d);
   const __m256 A = _mm256_broadcast_ps(reinterpret_cast<const __m128*>(d.A));
   const __m256 M = _mm256_broadcast_ps(reinterpret_cast<const __m128*>(d.M));
+  const __m256 B = _mm256_broadcast_ps(reinterpret_cast<const __m128*>(d.B));
+  const __m256 C = _mm256_broadcast_ps(reinterpret_cast<const __m128*>(d.C));
   const __m256 color = _mm256_broadcast_ps(reinterpret_cast<const __m128*>(d.color));
-  const __m256 row = _mm256_add_ps(_mm256_mul_ps(_mm256_broadcast_ps(reinterpret_cast<const __m128*>(d.B)), _mm256_set1_ps(dyf)),
-                                   _mm256_broadcast_ps(reinterpret_cast<const __m128*>(d.C)));
   const __m256 zero = _mm256_setzero_ps(), one = _mm256_set1_ps(1.0f), two = _mm256_set1_ps(2.0f);
   const __m256 blend = _mm256_set1_ps(d.blend);
-  // Per half: (x, y, x', y') integer parts of the two levels' coordinates.
+  // Per half, like (x, y, x', y') of the two levels: the last column and row, the row stride
+  // and the steps (in floats) to the next texel right and up.
   const __m256i last = _mm256_setr_epi32(d.w[0] - 1, d.h[0] - 1, d.w[1] - 1, d.h[1] - 1, d.w[0] - 1, d.h[0] - 1, d.w[1] - 1, d.h[1] - 1);
   const __m256i stride = _mm256_setr_epi32(1, d.w[0], 1, d.w[1], 1, d.w[0], 1, d.w[1]);
   const __m256i step = _mm256_setr_epi32(4, 4 * d.w[0], 4, 4 * d.w[1], 4, 4 * d.w[0], 4, 4 * d.w[1]);
+  const __m256 keep_lo = _mm256_castsi256_ps(_mm256_setr_epi32(-1, -1, -1, -1, 0, 0, 0, 0));
+  const __m256 keep_hi = _mm256_castsi256_ps(_mm256_setr_epi32(0, 0, 0, 0, -1, -1, -1, -1));
   const float* t0 = d.texels[0];
   const float* t1 = d.texels[1];
-  __m256 dx = _mm256_setr_ps(dx0, dx0, dx0, dx0, dx0 + 1.0f, dx0 + 1.0f, dx0 + 1.0f, dx0 + 1.0f);
-  int k = 0;
-  for (; k + 1 < count; k += 2, px += 8, dx = _mm256_add_ps(dx, two)) {
-    const __m256 xy = _mm256_min_ps(_mm256_max_ps(_mm256_add_ps(_mm256_mul_ps(A, dx), row), zero), M);
-    const __m256i whole = _mm256_cvttps_epi32(xy);
-    const __m256 frac = _mm256_sub_ps(xy, _mm256_cvtepi32_ps(whole));
-    // Offsets in floats: (x + y·w)·4 per level, and the steps to the next texel right and
-    // up (0 at the last column or row: clamp to the edge).
-    const __m256i at = _mm256_slli_epi32(_mm256_hadd_epi32(_mm256_mullo_epi32(whole, stride), _mm256_setzero_si256()), 2);
-    const __m256i next = _mm256_and_si256(_mm256_cmpgt_epi32(last, whole), step);
-    alignas(32) int o[8], s[8];
-    _mm256_store_si256(reinterpret_cast<__m256i*>(o), at);
-    _mm256_store_si256(reinterpret_cast<__m256i*>(s), next);
-    // o = (level 0, level 1, 0, 0) for pixel k, then for k + 1; s = (sx, sy, sx', sy') each.
-    __m256 texel = bilinear2(t0, o[0], o[4], s[0], s[1], s[4], s[5], _mm256_permute_ps(frac, 0x00), _mm256_permute_ps(frac, 0x55));
-    if (Two) {
-      const __m256 other =
-          bilinear2(t1, o[1], o[5], s[2], s[3], s[6], s[7], _mm256_permute_ps(frac, 0xAA), _mm256_permute_ps(frac, 0xFF));
-      texel = _mm256_add_ps(texel, _mm256_mul_ps(_mm256_sub_ps(other, texel), blend));
+  const float offx = static_cast<float>(d.offx), offy = static_cast<float>(d.offy);
+  for (int j = y0; j <= y1; ++j) {
+    int kmin, kmax;
+    if (!row_span(d, j, x0, x1, kmin, kmax)) continue;
+    const float dyf = static_cast<float>(j - d.cj) + offy;
+    const __m256 row = _mm256_add_ps(_mm256_mul_ps(B, _mm256_set1_ps(dyf)), C);
+    float* px = pixel_at(frame, d.ci + kmin, j);
+    const float dx0 = static_cast<float>(kmin) + offx;
+    __m256 dx = _mm256_setr_ps(dx0, dx0, dx0, dx0, dx0 + 1.0f, dx0 + 1.0f, dx0 + 1.0f, dx0 + 1.0f);
+    int k = kmin;
+    for (; k < kmax; k += 2, px += 8, dx = _mm256_add_ps(dx, two)) {
+      const __m256 xy = _mm256_min_ps(_mm256_max_ps(_mm256_add_ps(_mm256_mul_ps(A, dx), row), zero), M);
+      const __m256i whole = _mm256_cvttps_epi32(xy);
+      const __m256 frac = _mm256_sub_ps(xy, _mm256_cvtepi32_ps(whole));
+      // Offsets (x + y·w)·4 in floats per level, and the steps right and up (0 at the last
+      // column or row: clamp to the edge).
+      const __m256i at = _mm256_slli_epi32(_mm256_hadd_epi32(_mm256_mullo_epi32(whole, stride), _mm256_setzero_si256()), 2);
+      const __m256i next = _mm256_and_si256(_mm256_cmpgt_epi32(last, whole), step);
+      alignas(32) int o[8], s[8];
+      _mm256_store_si256(reinterpret_cast<__m256i*>(o), at);
+      _mm256_store_si256(reinterpret_cast<__m256i*>(s), next);
+      // o = (level 0, level 1, 0, 0) for pixel k, then for k + 1; s = (sx, sy, sx', sy') each.
+      __m256 texel = bilinear2(t0, o[0], o[4], s[0], s[1], s[4], s[5], _mm256_permute_ps(frac, 0x00), _mm256_permute_ps(frac, 0x55));
+      if (Two) {
+        const __m256 other =
+            bilinear2(t1, o[1], o[5], s[2], s[3], s[6], s[7], _mm256_permute_ps(frac, 0xAA), _mm256_permute_ps(frac, 0xFF));
+        texel = _mm256_add_ps(texel, _mm256_mul_ps(_mm256_sub_ps(other, texel), blend));
+      }
+      const __m256 src = _mm256_mul_ps(texel, color);
+      const int bits = _mm256_movemask_ps(_mm256_cmp_ps(src, zero, _CMP_NEQ_UQ));
+      if (bits == 0) continue;
+      const __m256 dst = _mm256_loadu_ps(px);
+      const __m256 out = _mm256_add_ps(src, _mm256_mul_ps(dst, _mm256_sub_ps(one, _mm256_permute_ps(src, 0xFF))));
+      // A pixel whose src is all zero keeps its bits, as stamp_portable leaves it.
+      const __m256 write = _mm256_or_ps((bits & 0x0F) ? keep_lo : zero, (bits & 0xF0) ? keep_hi : zero);
+      _mm256_storeu_ps(px, _mm256_blendv_ps(dst, out, write));
     }
-    const __m256 src = _mm256_mul_ps(texel, color);
-    const __m256 nonzero = _mm256_cmp_ps(src, zero, _CMP_NEQ_UQ);
-    const int bits = _mm256_movemask_ps(nonzero);
-    if (bits == 0) continue;
-    const __m256 dst = _mm256_loadu_ps(px);
-    const __m256 out = _mm256_add_ps(src, _mm256_mul_ps(dst, _mm256_sub_ps(one, _mm256_permute_ps(src, 0xFF))));
-    // A pixel whose src is all zero keeps its bits, as span_portable leaves it.
-    const __m256 keep_lo = (bits & 0x0F) ? _mm256_castsi256_ps(_mm256_setr_epi32(-1, -1, -1, -1, 0, 0, 0, 0)) : zero;
-    const __m256 keep_hi = (bits & 0xF0) ? _mm256_castsi256_ps(_mm256_setr_epi32(0, 0, 0, 0, -1, -1, -1, -1)) : zero;
-    _mm256_storeu_ps(px, _mm256_blendv_ps(dst, out, _mm256_or_ps(keep_lo, keep_hi)));
+    if (k == kmax) span_pixel<Two>(d, c, splat(static_cast<float>(k) + offx), c.B * splat(dyf) + c.C, px);
   }
-  if (k < count) span_portable<Two>(d, px, 1, dx0 + static_cast<float>(k), dyf);
 }
 
 bool have_avx2() {
@@ -291,29 +334,15 @@ bool have_avx2() {
 // inclusive). Each row's span of inside pixels and each pixel's texel coordinates come from
 // the row's and column's offsets to the stamp's centre alone, so every pixel gets the same
 // value whichever tile it is drawn in and wherever the stamp is.
-template <bool Two>
-void draw_stamp_in_tile(const Stamp& d, int tx0, int tx1, int ty0, int ty1, Frame& frame) {
+void draw_stamp_in_tile(const Stamp& d, int tx0, int tx1, int ty0, int ty1, const Frame& frame) {
   const int x0 = std::max(d.x0, tx0), x1 = std::min(d.x1, tx1);
   const int y0 = std::max(d.y0, ty0), y1 = std::min(d.y1, ty1);
   if (x0 > x1 || y0 > y1) return;
-  const float offx = static_cast<float>(d.offx), offy = static_cast<float>(d.offy);  // multiples of 1/256: exact
+  const bool two = d.blend > 0.0f;
 #if defined(LIVECANVAS_STAMPS_AVX2)
-  const auto span = have_avx2() ? span_avx2<Two> : span_portable<Two>;
-#else
-  const auto span = span_portable<Two>;
+  if (have_avx2()) return two ? stamp_avx2<true>(d, x0, x1, y0, y1, frame) : stamp_avx2<false>(d, x0, x1, y0, y1, frame);
 #endif
-  for (int j = y0; j <= y1; ++j) {
-    const int kj = j - d.cj;
-    const double dy = static_cast<double>(kj) + d.offy;
-    // Pixels of this row whose centre is inside: −D/2 <= s·D < D/2 and the same for t.
-    int kmin = x0 - d.ci, kmax = x1 - d.ci;
-    clip_span(d.s, dy, kmin, kmax);
-    clip_span(d.t, dy, kmin, kmax);
-    if (kmin > kmax) continue;
-    float* px = frame.rgba + (static_cast<std::size_t>(j) * static_cast<std::size_t>(frame.width) +
-                              static_cast<std::size_t>(d.ci + kmin)) * 4;
-    span(d, px, kmax - kmin + 1, static_cast<float>(kmin) + offx, static_cast<float>(kj) + offy);
-  }
+  two ? stamp_portable<true>(d, x0, x1, y0, y1, frame) : stamp_portable<false>(d, x0, x1, y0, y1, frame);
 }
 
 // Throws unless textures[t] is shaped as build_mipmaps makes it (so that sampling cannot
@@ -485,11 +514,7 @@ void draw_stamps(const Points& centers, const Eigen::Matrix<double, Eigen::Dynam
         for (std::size_t line = 0; line < kStampLines; ++line)
           __builtin_prefetch(reinterpret_cast<const char*>(&stamps[bins.items[k + kAhead]]) + 64 * line);
 #endif
-      const Stamp& d = stamps[bins.items[k]];
-      if (d.blend > 0.0f)
-        draw_stamp_in_tile<true>(d, tx0, tx1, ty0, ty1, frame);
-      else
-        draw_stamp_in_tile<false>(d, tx0, tx1, ty0, ty1, frame);
+      draw_stamp_in_tile(stamps[bins.items[k]], tx0, tx1, ty0, ty1, frame);
     }
   });
 }

@@ -46,18 +46,18 @@ enum ShapeKind { kCone, kDiscA, kDiscB };
 struct Shape {
   ShapeKind kind;
   double ax, ay, bx, by;
-  double ux, uy, inv_len;  // unit direction a → b and 1 / length (cone only)
+  double inv_len;  // 1 / length (cone only)
   // The upper side of the hull of the two discs touches them where their normal is
   // (nx, ny) in (along, across) coordinates; side_len is the length of that tangent segment.
   double nx, ny, side_len;
   double ra, rb;   // radii, at least 0.5 px (see draw_strokes.h)
   double wa, dw;   // width at a and its change towards b, for the thin-line fade
   double reach;    // pixel centres with coverage lie closer than this to the segment
-  // For row spans: the unit direction and length of the segment (0 for a point), and the
-  // radius within which every pixel centre is surely covered fully (the smaller radius less
-  // the ramp and the margin; negative when there is no such interior, or the fade applies).
-  double dux, duy, len;
-  double inv_dux, inv_duy;  // their reciprocals (0 where a component is 0)
+  double dux, duy, len;      // unit direction a → b and length (0 for a point)
+  double inv_dux, inv_duy;  // their reciprocals (0 where a component is 0), for row spans
+  // Pixel centres closer than this to the segment are surely covered fully (the smaller
+  // radius less the ramp and the margin); negative when there is no such interior, or the
+  // thin-line fade applies.
   double inner;
 };
 
@@ -86,8 +86,6 @@ Shape make_shape(const Segment& s) {
     return h;
   }
   h.kind = kCone;
-  h.ux = dx / len;
-  h.uy = dy / len;
   h.inv_len = 1.0 / len;
   // The tangent line {q : n·q = ra} touches disc a (centre 0, radius ra) and disc b (centre
   // (len, 0), radius rb) when n·(len, 0) + rb = ra.
@@ -108,8 +106,8 @@ inline double coverage(const Shape& h, double px, double py) {
     // In (along, across) coordinates, across folded to the upper side by symmetry. The
     // tangent segment runs along (ny, −nx); sigma is the position along it: before its start
     // the nearest edge is disc a's arc, past its end disc b's, in between the side itself.
-    const double qu = h.ux * qx + h.uy * qy;
-    const double qv = std::abs(h.ux * qy - h.uy * qx);
+    const double qu = h.dux * qx + h.duy * qy;
+    const double qv = std::abs(h.dux * qy - h.duy * qx);
     const double sigma = h.ny * qu - h.nx * qv;
     if (sigma < 0.0) {
       d = std::sqrt(qx * qx + qy * qy) - h.ra;
