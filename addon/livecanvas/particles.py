@@ -65,7 +65,7 @@ def _remember(key, particles):
 
 def _stipple_particles(obj, rest, p, seed, problems):
     """Weighted Voronoi stipples of the tone reference's darkness, placed on its picture over
-    the UV layout and located on the mesh."""
+    the rest pose and located on the mesh."""
     plan = planning.PlanImage(obj, rest, p.tone_reference, p.stipple_resolution, problems, "a STIPPLE pass")
     density = np.ascontiguousarray(ref_math.darkness(plan.rgba) * plan.mask, dtype=np.float32)
     if not np.any(density > 0):

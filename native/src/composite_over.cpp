@@ -3,9 +3,9 @@
 #include "livecanvas/draw_dots.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cstddef>
 #include <cstdint>
-#include <functional>
 #include <stdexcept>
 #include <string>
 #include <system_error>
@@ -48,29 +48,32 @@ void composite_over(Frame& dst, const Frame& src, int threads) {
   const std::uintptr_t bytes = pixels * 4 * sizeof(float);
   if (d0 < s0 + bytes && s0 < d0 + bytes) throw std::invalid_argument("composite_over: src and dst share pixels");
 
-  // Bands of whole rows, at least 64 rows each (smaller bands cost more to start than they
-  // save). Which thread does a band has no effect on its pixels.
+  // Bands of whole rows, handed out one at a time, so that a thread that is slowed down (or
+  // never starts) leaves its share to the others. 32 rows of 4K are 2 MB: far more work than
+  // handing one out costs. Which thread does a band has no effect on its pixels.
+  constexpr int kBandRows = 32;
   const int rows = dst.height;
-  const int bands = std::max(1, std::min(workers, rows / 64));
-  auto band = [&](int b) {
-    const int j0 = static_cast<int>(static_cast<long long>(rows) * b / bands);
-    const int j1 = static_cast<int>(static_cast<long long>(rows) * (b + 1) / bands);
-    const std::size_t first = static_cast<std::size_t>(j0) * dst.width;
-    over_span(dst.rgba + 4 * first, src.rgba + 4 * first, static_cast<std::size_t>(j1 - j0) * dst.width);
+  const int bands = (rows + kBandRows - 1) / kBandRows;
+  std::atomic<int> next{0};
+  auto worker = [&]() {
+    for (int b; (b = next.fetch_add(1, std::memory_order_relaxed)) < bands;) {
+      const int j0 = b * kBandRows, j1 = std::min(rows, j0 + kBandRows);
+      const std::size_t first = static_cast<std::size_t>(j0) * static_cast<std::size_t>(dst.width);
+      over_span(dst.rgba + 4 * first, src.rgba + 4 * first, static_cast<std::size_t>(j1 - j0) * static_cast<std::size_t>(dst.width));
+    }
   };
+  const int helpers = std::min(workers, bands) - 1;
   std::vector<std::thread> pool;
-  pool.reserve(static_cast<std::size_t>(bands - 1));
-  int started = 1;  // band 0 is this thread's
-  for (; started < bands; ++started) {
+  pool.reserve(static_cast<std::size_t>(std::max(helpers, 0)));
+  for (int t = 0; t < helpers; ++t) {
     // Running out of threads is no error: this thread does the bands left over.
     try {
-      pool.emplace_back(band, started);
+      pool.emplace_back(worker);
     } catch (const std::system_error&) {
       break;
     }
   }
-  band(0);
-  for (int b = started; b < bands; ++b) band(b);
+  worker();
   for (std::thread& t : pool) t.join();
 }
 

@@ -22,11 +22,11 @@ namespace {
 
 constexpr double kSub = 256.0;  // centres are snapped to 1/kSub px
 
-// Four floats, in one SSE register where there is one (every x86-64 CPU), else in an array
-// (other CPUs; the compiler vectorises what it can). Both spell out the same IEEE
-// single-precision operations in the same order.
+// Four floats (a pixel's RGBA, or a texel coordinate pair for two mip levels), in one SSE
+// register where there is one (every x86-64 CPU), else in an array (other CPUs; the
+// compiler vectorises what it can). Both spell out the same IEEE single-precision
+// operations in the same order, and so give the same bits.
 #if defined(__SSE2__) || defined(_M_X64)
-#define LIVECANVAS_STAMPS_SSE2 1
 struct V4 {
   __m128 v;
 };
@@ -59,10 +59,8 @@ inline void store(float* p, V4 a) {
   for (int c = 0; c < 4; ++c) p[c] = a.f[c];
 }
 inline V4 splat(float x) { return {{x, x, x, x}}; }
-#define LIVECANVAS_STAMPS_OP(op)                              \
-  inline V4 operator op(V4 a, V4 b) {                         \
-    return {{a.f[0] op b.f[0], a.f[1] op b.f[1], a.f[2] op b.f[2], a.f[3] op b.f[3]}}; \
-  }
+#define LIVECANVAS_STAMPS_OP(op) \
+  inline V4 operator op(V4 a, V4 b) { return {{a.f[0] op b.f[0], a.f[1] op b.f[1], a.f[2] op b.f[2], a.f[3] op b.f[3]}}; }
 LIVECANVAS_STAMPS_OP(+)
 LIVECANVAS_STAMPS_OP(-)
 LIVECANVAS_STAMPS_OP(*)

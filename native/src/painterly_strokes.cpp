@@ -18,6 +18,7 @@ namespace {
 constexpr double kMaxBrushRadius = 1e4;  // px; beyond this the input is surely a mistake
 constexpr int kMaxSide = 32768;
 constexpr int kMaxStrokeLength = 100000;
+constexpr float kMaxValue = 1e6f;  // largest reference channel value accepted
 // A luminance gradient (per px, after Sobel's normalisation) below this counts as vanished:
 // flat regions of the blurred reference are exactly flat (the blur of a constant is the same
 // constant everywhere), so this only has to sit above float noise.
@@ -322,9 +323,11 @@ PainterlyStrokes painterly_strokes(const float* reference_rgba, int width, int h
   check_settings(s);
   const int w = width, h = height;
   const std::size_t N = static_cast<std::size_t>(w) * h;
+  // Bounded so that the alpha-weighted blur cannot overflow floats (HDR stays far below).
   for (std::size_t p = 0; p < 4 * N; ++p)
-    if (!std::isfinite(reference_rgba[p]))
-      throw std::invalid_argument("painterly_strokes: reference pixel " + std::to_string(p / 4) + " is not finite");
+    if (!(std::abs(reference_rgba[p]) <= kMaxValue))
+      throw std::invalid_argument("painterly_strokes: reference pixel " + std::to_string(p / 4) + " has value " +
+                                  std::to_string(reference_rgba[p]) + "; values must be finite and within ±1e6");
   std::vector<std::uint8_t> allowed(N, 1);
   if (mask) {
     for (std::size_t p = 0; p < N; ++p) {

@@ -21,10 +21,11 @@ def _plan(f):
     cached = _plans.get(key)
     if cached is not None:
         return key, cached
-    tiles = f.lc.mosaic_tiles(plan.rgba, plan.mask, tile_size=max(s.tile_size * plan.px_per_rest, 1.0),
+    tile_px = min(max(s.tile_size * plan.px_per_rest, 1.0), float(min(plan.width, plan.height)))
+    tiles = f.lc.mosaic_tiles(plan.rgba, plan.mask, tile_size=tile_px,
                               iterations=s.mosaic_iterations, edge_threshold=s.edge_threshold, seed=seed)
     located = plan.locate(f.rest, tiles["centers"], seed)
-    located["rest_angle"] = plan.rest_angles(located["triangle"], tiles["angles"][located["source"]])
+    located["rest_angle"] = np.asarray(tiles["angles"])[located["source"]]  # the plan is in rest space
     located["draw_order"] = np.arange(len(located["triangle"]))  # tiles do not overlap: any order
     if len(_plans) >= 16:
         _plans.pop(next(iter(_plans)))

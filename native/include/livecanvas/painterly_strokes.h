@@ -62,8 +62,9 @@ struct PainterlyStrokes {
 
 // Inputs:
 //   reference_rgba  #H by #W row-major straight linear RGBA floats (4 per pixel), row 0 at the
-//                   bottom; pixel (i, j) covers [i, i+1] × [j, j+1]. All finite. Colours are
-//                   blurred with alpha weighting, so transparent pixels do not bleed black.
+//                   bottom; pixel (i, j) covers [i, i+1] × [j, j+1]. All finite and within
+//                   ±1e6. Colours are blurred with alpha weighting, so transparent pixels do
+//                   not bleed black.
 //   width, height   #W, #H in [1, 32768]
 //   mask            optional (may be null): #H by #W finite values, where painting is allowed
 //                   (the mesh's coverage): cells whose centre has mask < 0.5 get no strokes,
