@@ -1,7 +1,8 @@
 """Builds the demo scene inside Blender and renders it: a ball region that bounces across the
 frame over a few key frames and squashes on each landing (two ARAP handles), drawn by the
-LIVECANVAS engine: the ball in the DOTS style, each dot coloured from a beach-ball image
-reference and carried by the mesh, the floor in the FACES style.
+LIVECANVAS engine: the ball in the BRUSH style — brush stamps born once on its mesh, coloured
+from a beach-ball image reference and carried by the mesh as it squashes — its shadow in
+HALFTONE dots, the floor in SKETCHY pencil lines over FACES, on a paper grain.
 
 Run by scripts/render_demo.py:  blender -b --factory-startup --python demo_scene.py -- OUT_DIR
 """
@@ -108,13 +109,13 @@ def main(out_dir):
         "top": (add_handle(ball, lambda x, y: y > 0.85), (0.0, -0.25)),
     }
     squash_on_landings(squash, (9, 25, 41))
-    # Dots born once on the ball's rest mesh, coloured by the image where they were born.
-    ball.livecanvas.style = "DOTS"
-    ball.livecanvas.dot_size = 0.075
-    ball.livecanvas.dot_size_jitter = 0.35
-    ball.livecanvas.color_jitter = 0.15
+    # Brush stamps born once on the ball's rest mesh, coloured by the image where they were born.
+    ball.livecanvas.style = "BRUSH"
+    stroke = ball.livecanvas.stroke
+    stroke.brush, stroke.size, stroke.aspect = "ROUND", 0.16, 1.8
+    stroke.follow_reference, stroke.angle_jitter, stroke.size_jitter, stroke.color_jitter = True, 0.3, 0.3, 0.12
     bpy.context.view_layer.objects.active = ball
-    assert bpy.ops.livecanvas.particle_pass_add(distribution="BLUE_NOISE", count=1400, seed=2) == {"FINISHED"}
+    assert bpy.ops.livecanvas.particle_pass_add(distribution="BLUE_NOISE", count=1600, seed=2) == {"FINISHED"}
     assert bpy.ops.livecanvas.reference_add(kind="IMAGE", image=beach_ball_image().name, alignment="FIT") == {"FINISHED"}
 
     bpy.ops.mesh.primitive_plane_add(size=1.0)
@@ -124,6 +125,45 @@ def main(out_dir):
     floor_src.location = (0.0, -4.25, -1.0)
     floor = region_from_curve(floor_src, (0.25, 0.35, 0.30, 1.0), density=4)
     floor.name = "Floor"
+    floor.livecanvas.order_offset = -1
+
+    # The floor's grass: pencil lines over the flat green.
+    bpy.ops.mesh.primitive_plane_add(size=1.0)
+    grass_src = bpy.context.active_object
+    grass_src.scale = (16.0, 2.5, 1.0)
+    bpy.ops.object.transform_apply(scale=True)
+    grass_src.location = (0.0, -4.25, -0.9)
+    grass = region_from_curve(grass_src, (0.1, 0.2, 0.12, 1.0), density=4)
+    grass.name = "Grass"
+    grass.livecanvas.style = "SKETCHY"
+    grass.livecanvas.stroke.use_reference_color = False
+    grass.livecanvas.stroke.pencil_color = (0.08, 0.16, 0.10, 0.8)
+    grass.livecanvas.stroke.angle, grass.livecanvas.stroke.length, grass.livecanvas.stroke.width = 1.45, 0.35, 0.03
+    bpy.context.view_layer.objects.active = grass
+    assert bpy.ops.livecanvas.particle_pass_add(distribution="BLUE_NOISE", count=1800, seed=3) == {"FINISHED"}
+
+    # The ball's shadow on the floor: halftone dots, following the ball along x.
+    bpy.ops.curve.primitive_bezier_circle_add(radius=1.0)
+    shadow_src = bpy.context.active_object
+    shadow_src.scale = (1.1, 0.25, 1.0)
+    bpy.ops.object.transform_apply(scale=True)
+    shadow = region_from_curve(shadow_src, (0.05, 0.06, 0.05, 1.0), density=60, seed=4)
+    shadow.name = "Shadow"
+    shadow.livecanvas.style = "HALFTONE"
+    shadow.livecanvas.stroke.use_reference_color = False
+    shadow.livecanvas.stroke.pencil_color = (0.05, 0.07, 0.05, 0.9)
+    shadow.livecanvas.stroke.dot_size, shadow.livecanvas.stroke.threshold = 0.06, 0.0
+    bpy.context.view_layer.objects.active = shadow
+    assert bpy.ops.livecanvas.particle_pass_add(distribution="BLUE_NOISE", count=220, seed=5) == {"FINISHED"}
+    assert bpy.ops.livecanvas.reference_add(kind="RADIAL") == {"FINISHED"}
+    gradient = shadow.livecanvas.references[0]
+    gradient.color, gradient.color_b = (0.0, 0.0, 0.0, 1.0), (1.0, 1.0, 1.0, 1.0)
+    gradient.gradient_start, gradient.gradient_end = (0.5, 0.5), (0.5, 1.0)
+    for frame, (x, _) in keys:
+        shadow.location = (x, -3.05, -0.5)
+        shadow.keyframe_insert("location", frame=frame)
+    scene.livecanvas.paper_texture = "GRAIN"
+    scene.livecanvas.paper_strength = 0.25
 
     os.makedirs(out_dir, exist_ok=True)
     scene.render.image_settings.file_format = "PNG"

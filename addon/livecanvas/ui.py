@@ -21,6 +21,12 @@ class LIVECANVAS_PT_render(bpy.types.Panel):
         layout.prop(settings, "samples")
         layout.prop(context.scene.render, "film_transparent")
         layout.prop(settings, "strict_references")
+        layout.prop(settings, "paper_texture")
+        if settings.paper_texture == "IMAGE":
+            layout.template_ID(settings, "paper_image", open="image.open")
+        if settings.paper_texture != "NONE":
+            layout.prop(settings, "paper_strength")
+            layout.prop(settings, "paper_scale")
 
 
 class LIVECANVAS_PT_passes(bpy.types.Panel):
@@ -69,6 +75,49 @@ class LIVECANVAS_PT_object(bpy.types.Panel):
         elif settings.style == "MESH":
             layout.prop(settings, "line_width")
         layout.prop(settings, "order_offset")
+
+
+# Which stroke settings each style uses (the panel shows only those).
+_STYLE_SETTINGS = {
+    "SKETCHY": ("length", "width", "taper", "angle", "follow_reference", "angle_jitter", "size_jitter"),
+    "BRUSH": ("brush", "brush_image", "size", "aspect", "angle", "follow_reference", "angle_jitter", "size_jitter"),
+    "MOSAIC": ("tile_size", "grout", "grout_color", "mosaic_iterations", "edge_threshold", "plan_resolution",
+               "stroke_seed"),
+    "HALFTONE": ("dot_size", "threshold"),
+    "SAND": ("size", "threshold", "size_jitter"),
+    "PAINTERLY": ("brush_radii", "error_threshold", "blur_factor", "grid_factor", "min_length", "max_length",
+                  "curvature_filter", "plan_resolution", "stroke_seed"),
+    "STIPPLE": ("dot_size",),
+    "CONTOUR": ("width", "taper", "contour_passes", "wobble", "length", "stroke_seed"),
+}
+_SHARED = ("use_reference_color", "pencil_color", "color_jitter", "opacity", "boil")
+
+
+class LIVECANVAS_PT_strokes(bpy.types.Panel):
+    bl_label = "Strokes"
+    bl_space_type = "PROPERTIES"
+    bl_region_type = "WINDOW"
+    bl_context = "object"
+    bl_parent_id = "LIVECANVAS_PT_object"
+
+    @classmethod
+    def poll(cls, context):
+        return context.object is not None and context.object.livecanvas.style in _STYLE_SETTINGS
+
+    def draw(self, context):
+        settings = context.object.livecanvas
+        stroke = settings.stroke
+        layout = self.layout
+        layout.use_property_split = True
+        for name in _STYLE_SETTINGS[settings.style]:
+            if name == "brush_image" and stroke.brush != "IMAGE":
+                continue
+            layout.prop(stroke, name)
+        layout.separator()
+        for name in _SHARED:
+            if name == "pencil_color" and stroke.use_reference_color and settings.style != "CONTOUR":
+                continue
+            layout.prop(stroke, name)
 
 
 class LIVECANVAS_UL_passes(bpy.types.UIList):
@@ -220,7 +269,7 @@ class LIVECANVAS_PT_tools(bpy.types.Panel):
 
 
 _classes = (LIVECANVAS_PT_render, LIVECANVAS_PT_passes, LIVECANVAS_PT_object, LIVECANVAS_UL_handles, LIVECANVAS_PT_deform,
-            LIVECANVAS_UL_passes, LIVECANVAS_PT_particles, LIVECANVAS_UL_references, LIVECANVAS_PT_references,
+            LIVECANVAS_PT_strokes, LIVECANVAS_UL_passes, LIVECANVAS_PT_particles, LIVECANVAS_UL_references, LIVECANVAS_PT_references,
             LIVECANVAS_PT_tools)
 
 register, unregister = bpy.utils.register_classes_factory(_classes)

@@ -290,6 +290,8 @@ TEST(PainterlyValidation, BadInputThrows) {
   EXPECT_THROW(painterly_strokes(img.data(), w, h, nullptr, good), std::invalid_argument);
   img[4 * 33 + 1] = std::numeric_limits<float>::infinity();
   EXPECT_THROW(painterly_strokes(img.data(), w, h, nullptr, good), std::invalid_argument);
+  img[4 * 33 + 1] = 1e7f;  // out of range: the alpha-weighted blur could overflow
+  EXPECT_THROW(painterly_strokes(img.data(), w, h, nullptr, good), std::invalid_argument);
 }
 
 TEST(PainterlySmooth, SmoothStrokePassesThroughItsControlPoints) {
