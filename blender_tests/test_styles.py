@@ -91,6 +91,27 @@ for _style in ("DOTS", "SKETCHY", "BRUSH", "MOSAIC", "HALFTONE", "SAND", "PAINTE
     globals()[f"test_{_style.lower()}_renders_and_rides_the_mesh"] = make_test(_style)
 
 
+def test_brush_can_stamp_any_blender_image_and_says_when_none_is_chosen():
+    obj, _ = styled("BRUSH")
+    stroke = obj.livecanvas.stroke
+    stroke.brush = "IMAGE"
+    message = harness.expect_error("no brush image is chosen", render_exr,
+                                   os.path.join(harness.tmp_dir(), "nobrush.exr"))
+    assert "LiveCanvas" in message
+    square = bpy.data.images.new("SquareBrush", 16, 16, alpha=True, float_buffer=True)
+    px = np.zeros((16, 16, 4), np.float32)
+    px[4:12, 4:12] = 1.0
+    square.pixels.foreach_set(px.ravel())
+    stroke.brush_image = square
+    stroke.use_reference_color = False
+    stroke.pencil_color = (0.0, 1.0, 0.0, 1.0)
+    stroke.color_jitter = 0.0
+    img = render_exr(os.path.join(harness.tmp_dir(), "squarebrush.exr"))
+    covered = img[:, :, 3] > 0.05
+    assert covered.sum() > 500
+    assert np.allclose(img[covered][:, [0, 2]], 0.0, atol=1e-6), "the image brush is not tinted by the pencil colour"
+
+
 def test_paper_texture_grains_the_paper_only():
     obj, _ = styled("DOTS")
     scene = bpy.context.scene

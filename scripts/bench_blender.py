@@ -310,6 +310,32 @@ def render_benchmarks(lc):
                   "as in an animation) against Cycles CPU rendering the same stamps as Geometry-Nodes-instanced "
                   "alpha-textured quads (emission through the brush alpha), 1 sample, no denoising; target >= 20"),
     }
+    # PAINTERLY at 1080p, three brushes, on a painted picture: the first frame plans the
+    # strokes (once per shot), later frames only carry and draw them.
+    scene, obj = brush_scene(lc, 1)
+    obj.livecanvas.style = "PAINTERLY"
+    obj.livecanvas.particle_passes.clear()
+    size = 512
+    y, x = (np.mgrid[0:size, 0:size] + 0.5) / size
+    rgb = np.stack([0.5 + 0.4 * np.sin(9 * x + 3 * y), 0.5 + 0.4 * np.sin(5 * y - 4 * x * x), 0.45 + 0.3 * x], axis=2)
+    picture = bpy.data.images.new("Picture", size, size, float_buffer=True)
+    picture.pixels.foreach_set(np.concatenate([rgb, np.ones((size, size, 1))], axis=2).astype(np.float32).ravel())
+    bpy.context.view_layer.objects.active = obj
+    with bpy.context.temp_override(object=obj, active_object=obj):
+        bpy.ops.livecanvas.reference_add(kind="IMAGE", image=picture.name, alignment="STRETCH")
+    st = obj.livecanvas.stroke
+    st.brush_radii, st.plan_resolution = (0.25, 0.12, 0.06), 960
+    scene.render.engine = "LIVECANVAS"
+    first = timed_render()
+    later = statistics.median(timed_render() for _ in range(3))
+    from livecanvas.styles import painterly
+
+    strokes = sum(len(plan["first"]) - 1 for plan in painterly._plans.values())
+    results["painterly_1080p"] = {
+        "ours_ms": round(later, 1), "peer_ms": None, "speedup": None, "first_frame_ms": round(first, 1),
+        "notes": (f"a 1920x1080 PAINTERLY frame, three brushes (30, 14, 7 px), {strokes} strokes planned on a "
+                  "960-px picture: first_frame_ms includes planning (once per shot), ours_ms is a later frame"),
+    }
     counts, times = [], []
     for count in (25000, 100000, 400000):
         scene, obj = brush_scene(lc, count)

@@ -21,7 +21,28 @@ def native_results(build, out):
     ms = lambda name: runs[name]["real_time"]  # units are milliseconds (set in the bench)
     ours, peer = runs["BM_lloyd_ours_10k"], runs["BM_lloyd_cgal_10k"]
     stipple_ms = ms("BM_stipple_lloyd_1mpx_20k")
+    stamps = runs["BM_stamps_1080p_100k_ours"]
+    composite_gbs = runs["BM_composite_4k_ours"]["bytes_per_second"] / 1e9
+    memcpy_gbs = runs["BM_composite_4k_memcpy"]["bytes_per_second"] / 1e9
     return {
+        "stamps_1080p_100k": {
+            "ours_ms": round(ms("BM_stamps_1080p_100k_ours"), 3),
+            "peer_ms": round(ms("BM_stamps_1080p_100k_cairo"), 3),
+            "speedup": round(ms("BM_stamps_1080p_100k_cairo") / ms("BM_stamps_1080p_100k_ours"), 3),
+            "ours_1thread_ms": round(ms("BM_stamps_1080p_100k_ours_1thread"), 3),
+            "speedup_1thread": round(ms("BM_stamps_1080p_100k_cairo") / ms("BM_stamps_1080p_100k_ours_1thread"), 3),
+            "notes": (f"100k oriented, bilinear-textured (mipmapped) stamps 6-30 px into a 1920x1080 float frame on "
+                      f"{int(stamps.get('threads', 0))} threads, against Cairo (ARGB32, bilinear, one thread) drawing "
+                      "the same stamps with the brush as a mask; target >= 5"),
+        },
+        "composite_4k": {
+            "ours_ms": round(ms("BM_composite_4k_ours"), 3),
+            "peer_ms": round(ms("BM_composite_4k_memcpy"), 3),
+            "speedup": round(composite_gbs / memcpy_gbs, 3),
+            "notes": (f"premultiplied 'over' of two 3840x2160 float RGBA frames: {composite_gbs:.1f} GB/s of frame "
+                      f"bytes against memcpy of one frame {memcpy_gbs:.1f} GB/s (speedup = bandwidth ratio; target "
+                      ">= 0.8)"),
+        },
         "particle_map_1m": {
             "ours_ms": round(ms("BM_particle_map_1m"), 3),
             "peer_ms": round(ms("BM_particle_map_1m_memcpy"), 3),
