@@ -11,6 +11,12 @@ same interpreter, machine state and inputs.
   triangles, factorisations, first solve, write, evaluation) against Laplacian Deform's bind
   (the bind operator plus the evaluation that performs it).
 
+  render_frame_1080p_100k: bpy.ops.render.render of a 1920x1080 BRUSH frame with 100k stamps
+  (particles cached, as in an animation) against Cycles CPU rendering the same stamps as
+  Geometry-Nodes-instanced alpha-textured quads at 1 sample. painterly_1080p: a PAINTERLY frame
+  with three brushes (first frame with planning, and a later one). scaling_brush_strokes: our
+  frame at 25k, 100k, 400k stamps and the fitted exponent.
+
   mesh_generation_10k: livecanvas_native.mesh_region producing a 10k-vertex mesh of a disc,
   Lloyd relaxation included (default 30 iterations), against
   mathutils.geometry.delaunay_2d_cdt triangulating 10k points (the same count) with the
