@@ -11,6 +11,15 @@ from .core.errors import LiveCanvasError
 from .engine import native
 
 
+def reference_key(obj, rest, reference_number, what):
+    """What a plan on reference `reference_number` depends on (cheap: no picture is drawn)."""
+    settings = obj.livecanvas
+    if reference_number >= len(settings.references):
+        raise LiveCanvasError(f"object '{obj.name}': {what} takes its picture from reference {reference_number}, "
+                              f"but the object has {len(settings.references)}")
+    return references.reference_signature(settings.references[reference_number], rest.mesh)
+
+
 class PlanImage:
     """The reference as it lies on the rest mesh, drawn into an image over the rest pose's
     bounding box: pixel (i, j) centre ↔ rest point lo + (i + ½, j + ½)·step. Planning in rest

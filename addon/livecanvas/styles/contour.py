@@ -92,7 +92,7 @@ def draw(f):
     visible = np.logical_and.reduceat(f.visible[tri], first[:-1])
     if not visible.any():
         return []
-    keep = np.concatenate([np.arange(first[k], first[k + 1]) for k in np.flatnonzero(visible)])
+    keep = np.flatnonzero(np.repeat(visible, lengths))
     sub_first = np.concatenate([[0], np.cumsum(lengths[visible])]).astype(np.int32)
     rgba = np.asarray(s.pencil_color, np.float32).copy()
     rgba[3] *= s.opacity

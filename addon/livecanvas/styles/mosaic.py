@@ -14,13 +14,14 @@ _plans = {}  # plan key → (particles with 'rest_angle', key for colours)
 def _plan(f):
     s, original = f.stroke, f.original
     reference = int(min(max(round(float(f.settings.reference_index)), 0), max(len(f.settings.references) - 1, 0)))
-    plan = planning.PlanImage(original, f.rest, reference, s.plan_resolution, f.problems, "MOSAIC")
+    signature = planning.reference_key(original, f.rest, reference, "MOSAIC")
     seed = s.stroke_seed + f.seed_offset()
-    key = ("MOSAIC", f.rest.digest, plan.signature, s.tile_size, s.mosaic_iterations, round(s.edge_threshold, 6),
+    key = ("MOSAIC", f.rest.digest, signature, s.tile_size, s.mosaic_iterations, round(s.edge_threshold, 6),
            s.plan_resolution, seed)
     cached = _plans.get(key)
     if cached is not None:
         return key, cached
+    plan = planning.PlanImage(original, f.rest, reference, s.plan_resolution, f.problems, "MOSAIC")
     tile_px = min(max(s.tile_size * plan.px_per_rest, 1.0), float(min(plan.width, plan.height)))
     tiles = f.lc.mosaic_tiles(plan.rgba, plan.mask, tile_size=tile_px,
                               iterations=s.mosaic_iterations, edge_threshold=s.edge_threshold, seed=seed)

@@ -14,15 +14,16 @@ _plans = {}
 def _plan(f):
     s, original = f.stroke, f.original
     reference = int(min(max(round(float(f.settings.reference_index)), 0), max(len(f.settings.references) - 1, 0)))
-    plan = planning.PlanImage(original, f.rest, reference, s.plan_resolution, f.problems, "PAINTERLY")
+    signature = planning.reference_key(original, f.rest, reference, "PAINTERLY")
     seed = s.stroke_seed + f.seed_offset()
     radii = [r for r in s.brush_radii if r > 0]
-    key = ("PAINTERLY", f.rest.digest, plan.signature, tuple(radii), round(s.error_threshold, 6),
+    key = ("PAINTERLY", f.rest.digest, signature, tuple(radii), round(s.error_threshold, 6),
            round(s.blur_factor, 6), round(s.grid_factor, 6), s.min_length, s.max_length,
            round(s.curvature_filter, 6), s.plan_resolution, seed)
     cached = _plans.get(key)
     if cached is not None:
         return key, cached
+    plan = planning.PlanImage(original, f.rest, reference, s.plan_resolution, f.problems, "PAINTERLY")
     planned = f.lc.painterly_strokes(
         plan.rgba, plan.mask, brush_radii=[r * plan.px_per_rest for r in sorted(radii, reverse=True)],
         threshold=s.error_threshold, blur_factor=s.blur_factor, grid_factor=s.grid_factor,
@@ -30,14 +31,17 @@ def _plan(f):
     located = plan.locate(f.rest, planned["points"], seed)
     # Keep whole strokes only: a stroke whose control point fell off the mesh is dropped.
     first = np.asarray(planned["first"], np.int64)
+    lengths = np.diff(first)
     point_particle = np.full(len(planned["points"]), -1, np.int64)
     point_particle[located["source"]] = np.arange(len(located["source"]))
-    complete = np.array([np.all(point_particle[first[k]:first[k + 1]] >= 0) for k in range(len(first) - 1)], bool)
-    index = [point_particle[first[k]:first[k + 1]] for k in range(len(first) - 1) if complete[k]]
+    if len(lengths):
+        complete = np.logical_and.reduceat(point_particle >= 0, first[:-1]) & (lengths > 0)
+    else:
+        complete = np.zeros(0, bool)
     result = {
         "particles": located,
-        "point_index": np.concatenate(index) if index else np.zeros(0, np.int64),
-        "first": np.concatenate([[0], np.cumsum([len(i) for i in index])]).astype(np.int64),
+        "point_index": point_particle[np.repeat(complete, lengths)],
+        "first": np.concatenate([[0], np.cumsum(lengths[complete])]).astype(np.int64),
         "radius": np.asarray(planned["radius"])[complete] / plan.px_per_rest,  # rest units
     }
     if len(_plans) >= 16:
@@ -60,11 +64,11 @@ def draw(f):
     if len(chosen) == 0:
         return []
     positions = f.positions(p, np.arange(len(p["triangle"])))
-    sel = np.concatenate([idx[first[k]:first[k + 1]] for k in chosen])
+    sel = idx[np.repeat(stroke_visible, np.diff(first))]
     lengths = np.diff(first)[chosen]
     sub_first = np.concatenate([[0], np.cumsum(lengths)]).astype(np.int32)
     points = positions[sel]
     widths = 2.0 * np.repeat(plan["radius"][chosen], lengths) * f.scales[p["triangle"][sel]]
-    points, widths, sub_first = strokes.smooth_strokes(points, widths, sub_first, 4)
+    points, widths, sub_first = strokes.smooth_strokes(points, widths, sub_first, 2)
     colors = f.stroke_colors(key, p, starts[chosen])  # each stroke the colour under its start
     return [Strokes(points, widths, sub_first, strokes.premultiplied(colors))]
