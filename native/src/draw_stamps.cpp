@@ -326,6 +326,93 @@ bool have_avx2() {
   static const bool yes = __builtin_cpu_supports("avx2");
   return yes;
 }
+
+// stamp_avx2 four pixels at a time in 512-bit registers (pixel k + q in 128-bit lane q), for
+// CPUs with AVX-512F. Again the same operations in the same order: the same bits.
+#define LIVECANVAS_AVX512_INLINE __attribute__((target("avx512f"), always_inline)) inline
+
+LIVECANVAS_AVX512_INLINE __m512 load_four(const float* a, const float* b, const float* c, const float* e) {
+  __m512 v = _mm512_castps128_ps512(_mm_loadu_ps(a));
+  v = _mm512_insertf32x4(v, _mm_loadu_ps(b), 1);
+  v = _mm512_insertf32x4(v, _mm_loadu_ps(c), 2);
+  return _mm512_insertf32x4(v, _mm_loadu_ps(e), 3);
+}
+
+// bilinear for four pixels of one level: o[4q] is pixel q's texel offset, s[4q], s[4q + 1]
+// its steps right and up.
+LIVECANVAS_AVX512_INLINE __m512 bilinear4(const float* t, const int* o, const int* s, __m512 fx, __m512 fy) {
+  const float* p0 = t + o[0];
+  const float* p1 = t + o[4];
+  const float* p2 = t + o[8];
+  const float* p3 = t + o[12];
+  const __m512 p00 = load_four(p0, p1, p2, p3);
+  const __m512 p10 = load_four(p0 + s[0], p1 + s[4], p2 + s[8], p3 + s[12]);
+  const __m512 p01 = load_four(p0 + s[1], p1 + s[5], p2 + s[9], p3 + s[13]);
+  const __m512 p11 = load_four(p0 + s[1] + s[0], p1 + s[5] + s[4], p2 + s[9] + s[8], p3 + s[13] + s[12]);
+  const __m512 bottom = _mm512_add_ps(p00, _mm512_mul_ps(_mm512_sub_ps(p10, p00), fx));
+  const __m512 top = _mm512_add_ps(p01, _mm512_mul_ps(_mm512_sub_ps(p11, p01), fx));
+  return _mm512_add_ps(bottom, _mm512_mul_ps(_mm512_sub_ps(top, bottom), fy));
+}
+
+template <bool Two>
+__attribute__((target("avx512f"))) void stamp_avx512(const Stamp& d, int x0, int x1, int y0, int y1, const Frame& frame) {
+  const Consts c(d);
+  const __m512 A = _mm512_broadcast_f32x4(_mm_load_ps(d.A));
+  const __m512 M = _mm512_broadcast_f32x4(_mm_load_ps(d.M));
+  const __m512 B = _mm512_broadcast_f32x4(_mm_load_ps(d.B));
+  const __m512 C = _mm512_broadcast_f32x4(_mm_load_ps(d.C));
+  const __m512 color = _mm512_broadcast_f32x4(_mm_load_ps(d.color));
+  const __m512 zero = _mm512_setzero_ps(), one = _mm512_set1_ps(1.0f), four = _mm512_set1_ps(4.0f);
+  const __m512 blend = _mm512_set1_ps(d.blend);
+  const __m512 lanes = _mm512_setr_ps(0, 0, 0, 0, 1, 1, 1, 1, 2, 2, 2, 2, 3, 3, 3, 3);
+  // Per lane, like (x, y, x', y'): as in stamp_avx2.
+  const __m512i last = _mm512_broadcast_i32x4(_mm_setr_epi32(d.w[0] - 1, d.h[0] - 1, d.w[1] - 1, d.h[1] - 1));
+  const __m512i stride = _mm512_broadcast_i32x4(_mm_setr_epi32(1, d.w[0], 1, d.w[1]));
+  const __m512i step = _mm512_broadcast_i32x4(_mm_setr_epi32(4, 4 * d.w[0], 4, 4 * d.w[1]));
+  const float* t0 = d.texels[0];
+  const float* t1 = d.texels[1];
+  const float offx = static_cast<float>(d.offx), offy = static_cast<float>(d.offy);
+  for (int j = y0; j <= y1; ++j) {
+    int kmin, kmax;
+    if (!row_span(d, j, x0, x1, kmin, kmax)) continue;
+    const float dyf = static_cast<float>(j - d.cj) + offy;
+    const __m512 row = _mm512_add_ps(_mm512_mul_ps(B, _mm512_set1_ps(dyf)), C);
+    float* px = pixel_at(frame, d.ci + kmin, j);
+    __m512 dx = _mm512_add_ps(_mm512_set1_ps(static_cast<float>(kmin) + offx), lanes);  // exact
+    int k = kmin;
+    for (; k + 3 <= kmax; k += 4, px += 16, dx = _mm512_add_ps(dx, four)) {
+      const __m512 xy = _mm512_min_ps(_mm512_max_ps(_mm512_add_ps(_mm512_mul_ps(A, dx), row), zero), M);
+      const __m512i whole = _mm512_cvttps_epi32(xy);
+      const __m512 frac = _mm512_sub_ps(xy, _mm512_cvtepi32_ps(whole));
+      // Per pixel: offsets (o, o, o', o') in floats, steps (sx, sy, sx', sy').
+      const __m512i prod = _mm512_mullo_epi32(whole, stride);
+      const __m512i at = _mm512_slli_epi32(_mm512_add_epi32(prod, _mm512_shuffle_epi32(prod, static_cast<_MM_PERM_ENUM>(0xB1))), 2);
+      const __m512i next = _mm512_maskz_mov_epi32(_mm512_cmpgt_epi32_mask(last, whole), step);
+      alignas(64) int o[16], s[16];
+      _mm512_store_si512(o, at);
+      _mm512_store_si512(s, next);
+      __m512 texel = bilinear4(t0, o, s, _mm512_permute_ps(frac, 0x00), _mm512_permute_ps(frac, 0x55));
+      if (Two) {
+        const __m512 other = bilinear4(t1, o + 2, s + 2, _mm512_permute_ps(frac, 0xAA), _mm512_permute_ps(frac, 0xFF));
+        texel = _mm512_add_ps(texel, _mm512_mul_ps(_mm512_sub_ps(other, texel), blend));
+      }
+      const __m512 src = _mm512_mul_ps(texel, color);
+      // Write only the pixels whose src is not all zero (the others keep their bits).
+      unsigned m = _mm512_cmp_ps_mask(src, zero, _CMP_NEQ_UQ);
+      m = (m | (m >> 1) | (m >> 2) | (m >> 3)) & 0x1111u;
+      if (m == 0) continue;
+      const __m512 dst = _mm512_loadu_ps(px);
+      const __m512 out = _mm512_add_ps(src, _mm512_mul_ps(dst, _mm512_sub_ps(one, _mm512_permute_ps(src, 0xFF))));
+      _mm512_mask_storeu_ps(px, static_cast<__mmask16>(m * 0xFu), out);
+    }
+    for (; k <= kmax; ++k, px += 4) span_pixel<Two>(d, c, splat(static_cast<float>(k) + offx), c.B * splat(dyf) + c.C, px);
+  }
+}
+
+bool have_avx512() {
+  static const bool yes = __builtin_cpu_supports("avx512f");
+  return yes;
+}
 #endif
 
 // Composites the part of stamp d inside the tile [tx0, tx1] × [ty0, ty1] (pixels,
@@ -338,6 +425,7 @@ void draw_stamp_in_tile(const Stamp& d, int tx0, int tx1, int ty0, int ty1, cons
   if (x0 > x1 || y0 > y1) return;
   const bool two = d.blend > 0.0f;
 #if defined(LIVECANVAS_STAMPS_AVX2)
+  if (have_avx512()) return two ? stamp_avx512<true>(d, x0, x1, y0, y1, frame) : stamp_avx512<false>(d, x0, x1, y0, y1, frame);
   if (have_avx2()) return two ? stamp_avx2<true>(d, x0, x1, y0, y1, frame) : stamp_avx2<false>(d, x0, x1, y0, y1, frame);
 #endif
   two ? stamp_portable<true>(d, x0, x1, y0, y1, frame) : stamp_portable<false>(d, x0, x1, y0, y1, frame);
