@@ -1,11 +1,16 @@
 #include "livecanvas/draw_stamps.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <stdexcept>
 #include <string>
+#include <system_error>
+#include <thread>
+#include <vector>
 
 #if defined(__SSE2__) || defined(_M_X64)
 #include <emmintrin.h>
@@ -14,6 +19,14 @@
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
 #define LIVECANVAS_STAMPS_AVX2 1
 #include <immintrin.h>
+#endif
+
+// Every path below must give the same bits: no fused multiply-adds (which round once where
+// the others round twice), even where the target has them (AVX-512, -march=native builds).
+#if defined(__clang__)
+#pragma clang fp contract(off)
+#elif defined(__GNUC__)
+#pragma GCC optimize("fp-contract=off")
 #endif
 
 namespace livecanvas {
@@ -327,12 +340,20 @@ bool have_avx2() {
   return yes;
 }
 
+// GCC 12's AVX-512 intrinsics fill "don't care" operands with a self-initialised value,
+// which its -Wmaybe-uninitialized mistakes for a bug once they are inlined here.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wuninitialized"
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
+
 // stamp_avx2 four pixels at a time in 512-bit registers (pixel k + q in 128-bit lane q), for
 // CPUs with AVX-512F. Again the same operations in the same order: the same bits.
 #define LIVECANVAS_AVX512_INLINE __attribute__((target("avx512f"), always_inline)) inline
 
 LIVECANVAS_AVX512_INLINE __m512 load_four(const float* a, const float* b, const float* c, const float* e) {
-  __m512 v = _mm512_castps128_ps512(_mm_loadu_ps(a));
+  __m512 v = _mm512_broadcast_f32x4(_mm_loadu_ps(a));
   v = _mm512_insertf32x4(v, _mm_loadu_ps(b), 1);
   v = _mm512_insertf32x4(v, _mm_loadu_ps(c), 2);
   return _mm512_insertf32x4(v, _mm_loadu_ps(e), 3);
@@ -409,6 +430,10 @@ __attribute__((target("avx512f"))) void stamp_avx512(const Stamp& d, int x0, int
   }
 }
 
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
+
 bool have_avx512() {
   static const bool yes = __builtin_cpu_supports("avx512f");
   return yes;
@@ -470,6 +495,83 @@ void set_level(Stamp& d, int slot, const Texture& t, double sa, double sb, doubl
   d.M[2 * slot + 1] = static_cast<float>(t.height - 1);
 }
 
+// Runs work(c) for c = 0 … chunks−1 on up to `threads` threads (this one included; fewer
+// if threads cannot be started). work must not throw.
+template <class Work>
+void parallel_chunks(int chunks, int threads, const Work& work) {
+  std::atomic<int> next{0};
+  auto worker = [&]() {
+    for (int c; (c = next.fetch_add(1, std::memory_order_relaxed)) < chunks;) work(c);
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < std::min(threads, chunks); ++t) {
+    try {
+      pool.emplace_back(worker);
+    } catch (const std::system_error&) {
+      break;
+    }
+  }
+  worker();
+  for (std::thread& t : pool) t.join();
+}
+
+// Prepares a stamp (inputs checked already, and passed the cheap cull) for a w by h frame:
+// false if no pixel centre of the frame is in its box.
+template <class Row2, class Row4, class RowC>
+bool make_stamp(const Row2& center, const Row4& axes, const RowC& color, const MipTexture& tex, int w, int h, Stamp& d) {
+  const double ux = axes(0), uy = axes(1), vx = axes(2), vy = axes(3);
+  const double det = ux * vy - vx * uy;
+  const double hw = 0.5 * (std::abs(ux) + std::abs(vx)), hh = 0.5 * (std::abs(uy) + std::abs(vy));
+  double fx, fy;
+  split(center(0), d.ci, fx);
+  split(center(1), d.cj, fy);
+  d.offx = 0.5 - fx;
+  d.offy = 0.5 - fy;
+  // Box of pixel centres within the half-extents, in the stamp's own frame, then placed.
+  d.x0 = std::max(0, d.ci + static_cast<int>(std::ceil(-hw - d.offx)));
+  d.x1 = std::min(w - 1, d.ci + static_cast<int>(std::floor(hw - d.offx)));
+  d.y0 = std::max(0, d.cj + static_cast<int>(std::ceil(-hh - d.offy)));
+  d.y1 = std::min(h - 1, d.cj + static_cast<int>(std::floor(hh - d.offy)));
+  if (d.x0 > d.x1 || d.y0 > d.y1) return false;
+  // s = (vy·dx − vx·dy) / det, t = (−uy·dx + ux·dy) / det. The inside test is done on
+  // s·D and t·D (det's sign folded in, D = |det|), unnormalised, so that stamps of round
+  // sizes put their edges exactly where they belong.
+  const double sign = det > 0.0 ? 1.0 : -1.0, D = std::abs(det);
+  const double as = sign * vy, bs = -sign * vx, at = -sign * uy, bt = sign * ux;
+  d.s = always(), d.t = always();
+  int ry0 = d.y0 - d.cj, ry1 = d.y1 - d.cj;
+  if (as != 0.0)
+    d.s = span_edge(as, bs, -0.5 * D, 0.5 * D, d.offx);
+  else
+    row_range(bs, -0.5 * D, 0.5 * D, d.offy, ry0, ry1);
+  if (at != 0.0)
+    d.t = span_edge(at, bt, -0.5 * D, 0.5 * D, d.offx);
+  else
+    row_range(bt, -0.5 * D, 0.5 * D, d.offy, ry0, ry1);
+  d.y0 = d.cj + ry0, d.y1 = d.cj + ry1;
+  if (d.y0 > d.y1) return false;
+  const double sa = as / D, sb = bs / D, ta = at / D, tb = bt / D;
+
+  // Level of detail: log2 of the largest singular value of the pixel → level-0 texel map
+  // J = [[W·sa, W·sb], [H·ta, H·tb]], from σ² = (E + √(E² − 4·det(J)²)) / 2.
+  const Texture& base = tex.levels[0];
+  const double p = base.width * sa, q = base.width * sb, r = base.height * ta, s = base.height * tb;
+  const double E = p * p + q * q + r * r + s * s, dj = p * s - q * r;
+  const double sigma2 = 0.5 * (E + std::sqrt(std::max(0.0, E * E - 4.0 * dj * dj)));
+  const double lod = 0.5 * std::log2(std::max(sigma2, 1e-300));
+  const int last = static_cast<int>(tex.levels.size()) - 1;
+  int level = 0;
+  d.blend = 0.0f;
+  if (lod > 0.0) {
+    level = static_cast<int>(std::min<double>(last, std::floor(lod)));
+    if (level < last) d.blend = static_cast<float>(lod - level);
+  }
+  set_level(d, 0, tex.levels[static_cast<std::size_t>(level)], sa, sb, ta, tb);
+  set_level(d, 1, tex.levels[static_cast<std::size_t>(std::min(level + 1, last))], sa, sb, ta, tb);
+  for (int k = 0; k < 4; ++k) d.color[k] = color(k);
+  return true;
+}
+
 }  // namespace
 
 void draw_stamps(const Points& centers, const Eigen::Matrix<double, Eigen::Dynamic, 4, Eigen::RowMajor>& axes,
@@ -509,9 +611,9 @@ void draw_stamps(const Points& centers, const Eigen::Matrix<double, Eigen::Dynam
                                   std::to_string(textures.size()) + " textures");
   }
 
-  // Visible stamps, in input order. A cheap cull on the unsnapped box (generous by a pixel)
-  // sizes the array; the exact one below drops the rest. The far-off centres it drops could
-  // not even be split into int pixels.
+  // Visible stamps, in input order, made in parallel chunks. A cheap cull on the unsnapped
+  // box (generous by a pixel) places them in the array; make_stamp's exact one marks the rest
+  // empty. The far-off centres the cheap one drops could not even be split into int pixels.
   const int w = frame.width, h = frame.height;
   auto maybe_visible = [&](Eigen::Index i) {
     if (colors(i, 0) == 0.0f && colors(i, 1) == 0.0f && colors(i, 2) == 0.0f && colors(i, 3) == 0.0f) return false;
@@ -521,68 +623,37 @@ void draw_stamps(const Points& centers, const Eigen::Matrix<double, Eigen::Dynam
     const double hw = 0.5 * (std::abs(ux) + std::abs(vx)), hh = 0.5 * (std::abs(uy) + std::abs(vy));
     return !(x + hw < -1.0 || y + hh < -1.0 || x - hw > w + 1.0 || y - hh > h + 1.0);
   };
-  std::size_t count = 0;
-  for (Eigen::Index i = 0; i < n; ++i) count += maybe_visible(i);
-  std::vector<Stamp> stamps;
-  stamps.reserve(count);
-  for (Eigen::Index i = 0; i < n; ++i) {
-    if (!maybe_visible(i)) continue;
-    const double ux = axes(i, 0), uy = axes(i, 1), vx = axes(i, 2), vy = axes(i, 3);
-    const double det = ux * vy - vx * uy;
-    const double x = centers(i, 0), y = centers(i, 1);
-    const double hw = 0.5 * (std::abs(ux) + std::abs(vx)), hh = 0.5 * (std::abs(uy) + std::abs(vy));
-    Stamp d;
-    double fx, fy;
-    split(x, d.ci, fx);
-    split(y, d.cj, fy);
-    d.offx = 0.5 - fx;
-    d.offy = 0.5 - fy;
-    // Box of pixel centres within the half-extents, in the stamp's own frame, then placed.
-    d.x0 = std::max(0, d.ci + static_cast<int>(std::ceil(-hw - d.offx)));
-    d.x1 = std::min(w - 1, d.ci + static_cast<int>(std::floor(hw - d.offx)));
-    d.y0 = std::max(0, d.cj + static_cast<int>(std::ceil(-hh - d.offy)));
-    d.y1 = std::min(h - 1, d.cj + static_cast<int>(std::floor(hh - d.offy)));
-    if (d.x0 > d.x1 || d.y0 > d.y1) continue;
-    // s = (vy·dx − vx·dy) / det, t = (−uy·dx + ux·dy) / det. The inside test is done on
-    // s·D and t·D (det's sign folded in, D = |det|), unnormalised, so that stamps of round
-    // sizes put their edges exactly where they belong.
-    const double sign = det > 0.0 ? 1.0 : -1.0, D = std::abs(det);
-    const double as = sign * vy, bs = -sign * vx, at = -sign * uy, bt = sign * ux;
-    d.s = always(), d.t = always();
-    int ry0 = d.y0 - d.cj, ry1 = d.y1 - d.cj;
-    if (as != 0.0) d.s = span_edge(as, bs, -0.5 * D, 0.5 * D, d.offx); else row_range(bs, -0.5 * D, 0.5 * D, d.offy, ry0, ry1);
-    if (at != 0.0) d.t = span_edge(at, bt, -0.5 * D, 0.5 * D, d.offx); else row_range(bt, -0.5 * D, 0.5 * D, d.offy, ry0, ry1);
-    d.y0 = d.cj + ry0, d.y1 = d.cj + ry1;
-    if (d.y0 > d.y1) continue;
-    const double sa = as / D, sb = bs / D, ta = at / D, tb = bt / D;
-
-    // Level of detail: log2 of the largest singular value of the pixel → level-0 texel map
-    // J = [[W·sa, W·sb], [H·ta, H·tb]], from σ² = (E + √(E² − 4·det(J)²)) / 2.
-    const MipTexture& tex = textures[static_cast<std::size_t>(texture_index(i))];
-    const Texture& base = tex.levels[0];
-    const double p = base.width * sa, q = base.width * sb, r = base.height * ta, s = base.height * tb;
-    const double E = p * p + q * q + r * r + s * s, dj = p * s - q * r;
-    const double sigma2 = 0.5 * (E + std::sqrt(std::max(0.0, E * E - 4.0 * dj * dj)));
-    const double lod = 0.5 * std::log2(std::max(sigma2, 1e-300));
-    const int last = static_cast<int>(tex.levels.size()) - 1;
-    int level = 0;
-    d.blend = 0.0f;
-    if (lod > 0.0) {
-      level = static_cast<int>(std::min<double>(last, std::floor(lod)));
-      if (level < last) d.blend = static_cast<float>(lod - level);
-    }
-    set_level(d, 0, tex.levels[static_cast<std::size_t>(level)], sa, sb, ta, tb);
-    set_level(d, 1, tex.levels[static_cast<std::size_t>(std::min(level + 1, last))], sa, sb, ta, tb);
-    for (int k = 0; k < 4; ++k) d.color[k] = colors(i, k);
-    stamps.push_back(d);
-  }
-  if (stamps.empty()) return;
+  constexpr Eigen::Index kChunk = 8192;
+  const int chunks = static_cast<int>((n + kChunk - 1) / kChunk);
+  std::vector<std::size_t> offset(static_cast<std::size_t>(chunks) + 1, 0);
+  parallel_chunks(chunks, threads, [&](int c) {
+    std::size_t count = 0;
+    for (Eigen::Index i = c * kChunk, e = std::min(n, i + kChunk); i < e; ++i) count += maybe_visible(i);
+    offset[static_cast<std::size_t>(c) + 1] = count;
+  });
+  for (int c = 0; c < chunks; ++c) offset[c + 1] += offset[c];
+  const std::size_t count = offset.back();
+  if (count == 0) return;
+  // Not value-initialised: every entry is written below (by the thread of its chunk, which
+  // also takes the page faults of first touching it).
+  const std::unique_ptr<Stamp[]> stamps(new Stamp[count]);
+  parallel_chunks(chunks, threads, [&](int c) {
+    std::size_t k = offset[static_cast<std::size_t>(c)];
+    for (Eigen::Index i = c * kChunk, e = std::min(n, i + kChunk); i < e; ++i)
+      if (maybe_visible(i)) {
+        const int t = texture_index(i);
+        if (!make_stamp(centers.row(i), axes.row(i), colors.row(i), textures[static_cast<std::size_t>(t)], w, h, stamps[k]))
+          stamps[k].x0 = 1, stamps[k].x1 = 0;  // empty: in no tile
+        ++k;
+      }
+  });
 
   // Bins in stamp order: each tile composites its stamps bottom to top.
   constexpr int T = draw_detail::kTile;
   const int tiles_x = (w + T - 1) / T, tiles_y = (h + T - 1) / T;
-  const draw_detail::TileBins bins = draw_detail::bin_by_tile(tiles_x * tiles_y, stamps.size(), [&](std::size_t k, auto&& add) {
+  const draw_detail::TileBins bins = draw_detail::bin_by_tile(tiles_x * tiles_y, count, [&](std::size_t k, auto&& add) {
     const Stamp& d = stamps[k];
+    if (d.x0 > d.x1) return;
     for (int ty = d.y0 / T; ty <= d.y1 / T; ++ty)
       for (int tx = d.x0 / T; tx <= d.x1 / T; ++tx) add(ty * tiles_x + tx);
   });
