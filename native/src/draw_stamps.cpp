@@ -15,7 +15,8 @@
 #if defined(__SSE2__) || defined(_M_X64)
 #include <emmintrin.h>
 #endif
-// An AVX2 path chosen at run time where the compiler can build one (GCC, Clang on x86-64).
+// AVX2 and AVX-512 paths, chosen at run time, where the compiler can build them (GCC, Clang
+// on x86-64).
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
 #define LIVECANVAS_STAMPS_AVX2 1
 #include <immintrin.h>
