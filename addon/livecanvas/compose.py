@@ -7,6 +7,7 @@ import numpy as np
 from . import textures
 from .core.draw_calls import Dots, Faces, Lines, Stamps, Strokes
 from .core.errors import LiveCanvasError
+from .engine import native
 
 
 class Layers:
@@ -14,19 +15,19 @@ class Layers:
         self.strokes = strokes  # (H, W, 4) float32 premultiplied, transparent where nothing is drawn
         self.index = index      # (H, W) float32 object pass index of the top object, or None
 
-    def combined(self, paper_color, transparent, paper_texture=None):
+    def combined(self, paper_color, transparent, paper_texture=None, threads=0):
         """The strokes over the paper (or over nothing with a transparent film). paper_texture:
         (H, W) float32 factor multiplied into the paper colour (paper grain), or None."""
         if transparent:
             return self.strokes
         out = np.empty_like(self.strokes)
-        keep = 1.0 - self.strokes[:, :, 3:4]
         paper = np.asarray(paper_color[:3], np.float32)
         if paper_texture is not None:
-            out[:, :, :3] = self.strokes[:, :, :3] + paper * paper_texture[:, :, None] * keep
+            np.multiply(paper_texture[:, :, None], paper, out=out[:, :, :3])
         else:
-            out[:, :, :3] = self.strokes[:, :, :3] + paper * keep
+            out[:, :, :3] = paper
         out[:, :, 3] = 1.0
+        native().composite_over(out, self.strokes, threads)  # the strokes over the paper
         return out
 
 

@@ -44,7 +44,7 @@ def render_frame(engine, depsgraph):
         scene = depsgraph.scene
         height, width = layers.strokes.shape[:2]
         pixels = layers.combined(scene.livecanvas.paper_color, scene.render.film_transparent,
-                                 paper_factor(scene.livecanvas, width, height))
+                                 paper_factor(scene.livecanvas, width, height), render_threads(scene.render))
         for name, channels, ids, _ in passes:
             engine.add_pass(name, channels, ids, layer=view_layer.name)
         result = engine.begin_result(0, 0, width, height, layer=view_layer.name)

@@ -27,7 +27,7 @@ def preview_pixels(depsgraph, view, projection, width, height):
     samples = min(int(scene.livecanvas.samples), 2)  # interactive: 4 coverage samples at most
     layers = draw_layers(native(), items, width, height, samples, render_threads(scene.render))
     return layers.combined(scene.livecanvas.paper_color, scene.render.film_transparent,
-                           paper_factor(scene.livecanvas, width, height))
+                           paper_factor(scene.livecanvas, width, height), render_threads(scene.render))
 
 
 def view_update(engine, context, depsgraph):
