@@ -232,17 +232,12 @@ void draw_dots(const Points& centers, const Eigen::VectorXd& radii,
   if (dots.empty()) return;
 
   // Bins in dot order: each tile composites its dots bottom to top.
-  constexpr int T = draw_detail::kTile;
-  const int tiles_x = (w + T - 1) / T, tiles_y = (h + T - 1) / T;
-  const draw_detail::TileBins bins = draw_detail::bin_by_tile(tiles_x * tiles_y, dots.size(), [&](std::size_t k, auto&& add) {
-    const Dot& d = dots[k];
-    for (int ty = d.y0 / T; ty <= d.y1 / T; ++ty)
-      for (int tx = d.x0 / T; tx <= d.x1 / T; ++tx) add(ty * tiles_x + tx);
-  });
+  const draw_detail::TileGrid grid(w, h);
+  const draw_detail::TileBins bins = draw_detail::bin_by_box(grid, dots.data(), dots.size());
 
   draw_detail::run_tiles(bins, threads, [&](int t) {
-    const int tx0 = (t % tiles_x) * T, ty0 = (t / tiles_x) * T;
-    const int tx1 = std::min(tx0 + T, w) - 1, ty1 = std::min(ty0 + T, h) - 1;
+    int tx0, tx1, ty0, ty1;
+    grid.bounds(t, tx0, tx1, ty0, ty1);
     draw_detail::prefetch_tile(frame, tx0, tx1, ty0, ty1);
     const std::size_t end = bins.first[t + 1];
     for (std::size_t k = bins.first[t]; k < end; ++k) {

@@ -16,6 +16,7 @@
 #include "livecanvas/composite_faces.h"
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <functional>
 #include <vector>
 
@@ -78,6 +79,32 @@ TileBins bin_by_tile(int tiles, std::size_t count, const Visit& visit) {
   std::vector<std::size_t> fill(bins.first.begin(), bins.first.end() - 1);
   for (std::size_t k = 0; k < count; ++k) visit(k, [&](int t) { bins.items[fill[t]++] = static_cast<int>(k); });
   return bins;
+}
+
+// The kTile × kTile tiles of a width × height frame.
+struct TileGrid {
+  int width, height, tiles_x, tiles_y;
+  TileGrid(int w, int h) : width(w), height(h), tiles_x((w + kTile - 1) / kTile), tiles_y((h + kTile - 1) / kTile) {}
+  int count() const { return tiles_x * tiles_y; }
+  // Inclusive pixel bounds of tile t.
+  void bounds(int t, int& x0, int& x1, int& y0, int& y1) const {
+    x0 = (t % tiles_x) * kTile;
+    y0 = (t / tiles_x) * kTile;
+    x1 = std::min(x0 + kTile, width) - 1;
+    y1 = std::min(y0 + kTile, height) - 1;
+  }
+};
+
+// Bins primitives by the tiles their pixel box touches: each has int members x0, x1, y0, y1
+// (inclusive, clipped to the frame); one with x0 > x1 is empty and in no tile.
+template <class Primitive>
+TileBins bin_by_box(const TileGrid& grid, const Primitive* primitives, std::size_t count) {
+  return bin_by_tile(grid.count(), count, [&](std::size_t k, auto&& add) {
+    const Primitive& p = primitives[k];
+    if (p.x0 > p.x1) return;
+    for (int ty = p.y0 / kTile; ty <= p.y1 / kTile; ++ty)
+      for (int tx = p.x0 / kTile; tx <= p.x1 / kTile; ++tx) add(ty * grid.tiles_x + tx);
+  });
 }
 
 // Runs work(t) once for every tile t whose bin is not empty, on up to `threads` threads
