@@ -10,6 +10,7 @@ import numpy as np
 
 from .core import references as ref_math
 from .core.errors import LiveCanvasError
+from .engine import native
 
 _image_cache = {}    # image pointer → (signature, (H, W, 4) float32 linear straight RGBA, content key)
 _sample_cache = {}   # (particles key, reference signature, uv digest) → (P, 4) float32
@@ -219,8 +220,6 @@ def edge_angles(obj, rest, particles_key, particles, problems):
     # Gradients carry by the transpose of the rest → UV map of each particle's triangle.
     vertex_uv = np.zeros((len(rest.xy), 2))
     vertex_uv[rest.triangles.ravel()] = loop_uv[rest.triangle_loops.ravel()]
-    from .engine import native
-
     a = native().triangle_jacobians(rest.xy, vertex_uv, rest.triangles)[particles["triangle"]]
     g = np.stack([a[:, 0] * g_uv[:, 0] + a[:, 2] * g_uv[:, 1], a[:, 1] * g_uv[:, 0] + a[:, 3] * g_uv[:, 1]], axis=1)
     magnitude = np.hypot(g[:, 0], g[:, 1])

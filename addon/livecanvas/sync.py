@@ -66,7 +66,7 @@ def draw_items(depsgraph, view, projection, width, height, problems):
         item = DrawItem(
             name=name, order_offset=settings.order_offset, depth=float(origin_depth[0]),
             pixels=pixels, triangles=visible_triangles(triangles, in_front),
-            color=tuple(settings.color), style=settings.style, pass_index=obj.pass_index)
+            style=settings.style, pass_index=obj.pass_index)
         try:
             if settings.style in styles.NEEDS_REST:
                 context = ObjectFrame(obj, pixels, in_front, frame, problems)

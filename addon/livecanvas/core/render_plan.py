@@ -17,7 +17,6 @@ class DrawItem:
     depth: float          # distance of the object's origin in front of the camera
     pixels: np.ndarray    # (V, 2) float64
     triangles: np.ndarray  # (F, 3) int32, only triangles wholly in front of the camera
-    color: tuple          # straight (not premultiplied) linear RGBA
     style: str = "FACES"  # see styles.STYLES
     pass_index: int = 0   # Blender's object pass index, for the IndexOB pass
     calls: list = None    # what to draw, in order (core/draw_calls.py)

@@ -68,7 +68,7 @@ def test_render_size_and_limits():
 
 
 def test_draw_order_is_back_to_front_and_deterministic():
-    mk = lambda name, off, depth: DrawItem(name, off, depth, np.zeros((0, 2)), np.zeros((0, 3), np.int32), (1, 1, 1, 1))
+    mk = lambda name, off, depth: DrawItem(name, off, depth, np.zeros((0, 2)), np.zeros((0, 3), np.int32))
     items = [mk("near", 0, 1.0), mk("far", 0, 9.0), mk("top", 1, 50.0), mk("b", 0, 5.0), mk("a", 0, 5.0)]
     assert [i.name for i in draw_order(items)] == ["far", "a", "b", "near", "top"]
 
