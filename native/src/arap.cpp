@@ -168,6 +168,9 @@ namespace {
 // Per-thread scratch for the per-frame solve. Blender allocates with jemalloc, which hands
 // large blocks back to the OS quickly: fresh 100-KB temporaries every frame cost page faults
 // that doubled the solve time inside Blender. Buffers here only ever grow.
+// More groups than this always read less through the factor.
+constexpr int kMaxResponseGroups = 64;
+
 struct SolveScratch {
   Eigen::VectorXcd cz, b1, f1, b2, f2;
 };
@@ -213,32 +216,58 @@ void check_targets(const ArapData& data, const Vertices2& targets) {
   if (!targets.allFinite()) throw std::invalid_argument("ARAP: a target is not finite");
 }
 
-// Step 1 into U (#V by 2): the free vertices from G' f = −B c, the constrained ones copied.
-void step1(const ArapData& data, const Vertices2& targets, SolveScratch& s, Vertices2& U) {
+void pack_targets(const Vertices2& targets, SolveScratch& s) {
   s.cz.resize(targets.rows());
   for (Eigen::Index k = 0; k < targets.rows(); ++k) s.cz(k) = Complex(targets(k, 0), targets(k, 1));
-  s.b1.noalias() = data.step1_b * s.cz;
-  s.b1 = -s.b1;
-  ldlt_solve_in_place(*data.step1, s.b1, s.f1);
+}
+
+// The free rows of U from step 1's packed result f (x + iy per free vertex), the constrained
+// rows from the targets.
+void unpack(const ArapData& data, const Eigen::VectorXcd& f, const Vertices2& targets, Vertices2& U) {
   U.resize(data.vertex_count, 2);
   for (int i = 0; i < data.vertex_count; ++i) {
     const int k = data.free_of[i];
-    if (k >= 0) U.row(i) << s.b1(k).real(), s.b1(k).imag();
+    if (k >= 0) U.row(i) << f(k).real(), f(k).imag();
   }
   for (std::size_t k = 0; k < data.constrained.size(); ++k) U.row(data.constrained[k]) = targets.row(k);
 }
 
-}  // namespace
-
-void arap_solve_scale_free(const ArapData& data, const Vertices2& targets, Vertices2& U) {
-  check_targets(data, targets);
-  step1(data, targets, scratch(), U);
+// Step 1 into U (#V by 2): the free vertices from G' f = −B c, the constrained ones copied.
+// Needs s.cz packed from targets.
+void step1(const ArapData& data, const Vertices2& targets, SolveScratch& s, Vertices2& U) {
+  s.b1.noalias() = data.step1_b * s.cz;
+  s.b1 = -s.b1;
+  ldlt_solve_in_place(*data.step1, s.b1, s.f1);
+  unpack(data, s.b1, targets, U);
 }
 
-void arap_solve(const ArapData& data, const Vertices2& targets, Vertices2& U) {
-  check_targets(data, targets);
-  SolveScratch& s = scratch();
-  step1(data, targets, s, U);  // U holds the step-1 result until the free rows are overwritten
+// Step 1 from the precomputed responses to the groups' maps (arap_precompute_affine_response).
+void step1_affine(const ArapData& data, const HandleTransforms& T, const Vertices2& targets, Vertices2& U) {
+  const Eigen::Index n = data.step1_response.cols();
+  double c[3 * kMaxResponseGroups][2];  // the coefficients as (re, im)
+  for (Eigen::Index g = 0; g < n / 3; ++g)
+    for (int b = 0; b < 3; ++b) c[3 * g + b][0] = T(2 * g, b), c[3 * g + b][1] = T(2 * g + 1, b);
+  U.resize(data.vertex_count, 2);
+  for (int i = 0; i < data.vertex_count; ++i) {
+    const int k = data.free_of[i];
+    if (k < 0) continue;
+    // Complex products written out: std::complex's operator* guards against NaN and blocks
+    // vectorisation.
+    const double* r = reinterpret_cast<const double*>(data.step1_response.row(k).data());
+    double re = 0.0, im = 0.0;
+    for (Eigen::Index j = 0; j < n; ++j) {
+      re += r[2 * j] * c[j][0] - r[2 * j + 1] * c[j][1];
+      im += r[2 * j] * c[j][1] + r[2 * j + 1] * c[j][0];
+    }
+    U(i, 0) = re;
+    U(i, 1) = im;
+  }
+  for (std::size_t k = 0; k < data.constrained.size(); ++k) U.row(data.constrained[k]) = targets.row(k);
+}
+
+// Step 2 (scale adjustment) from the step-1 result in U; the free rows of U are overwritten.
+// Needs s.cz packed from the targets.
+void scale_adjust(const ArapData& data, SolveScratch& s, Vertices2& U) {
   const Vertices2& mid = U;
   const Triangles3& T = data.triangles;
   // Right-hand side L_fᵀ e − D c, accumulated edge by edge from the fitted, rescaled triangles.
@@ -271,6 +300,66 @@ void arap_solve(const ArapData& data, const Vertices2& targets, Vertices2& U) {
     const int k = data.free_of[i];
     if (k >= 0) U.row(i) << s.b2(k).real(), s.b2(k).imag();
   }
+}
+
+}  // namespace
+
+void arap_solve_scale_free(const ArapData& data, const Vertices2& targets, Vertices2& U) {
+  check_targets(data, targets);
+  SolveScratch& s = scratch();
+  pack_targets(targets, s);
+  step1(data, targets, s, U);
+}
+
+void arap_solve(const ArapData& data, const Vertices2& targets, Vertices2& U) {
+  check_targets(data, targets);
+  SolveScratch& s = scratch();
+  pack_targets(targets, s);
+  step1(data, targets, s, U);  // U holds the step-1 result until the free rows are overwritten
+  scale_adjust(data, s, U);
+}
+
+void arap_precompute_affine_response(const Vertices2& V, const std::vector<int>& first, ArapData& data) {
+  if (first.size() < 2 || first.front() != 0 || first.back() != static_cast<int>(data.constrained.size()) ||
+      !std::is_sorted(first.begin(), first.end()))
+    throw std::invalid_argument("ARAP: group offsets must run from 0 to the constrained count, non-decreasing");
+  if (V.rows() != data.vertex_count) throw std::invalid_argument("ARAP: rest vertices do not match the precompute");
+  data.group_first.clear();
+  data.step1_response.resize(0, 0);
+  const int groups = static_cast<int>(first.size()) - 1;
+  const Eigen::Index free_count = data.step1->rows();
+  // Bytes step 1 reads per frame either way: the response rows, or L twice (value + row index).
+  const double response_bytes = 3.0 * groups * free_count * sizeof(Complex);
+  const double factor_bytes = 2.0 * data.step1->matrixL().nestedExpression().nonZeros() * (sizeof(Complex) + sizeof(int));
+  if (groups > kMaxResponseGroups || response_bytes > 0.5 * factor_bytes) return;
+  data.step1_response.resize(free_count, 3 * groups);
+  SolveScratch s;
+  for (int g = 0; g < groups; ++g)
+    for (int b = 0; b < 3; ++b) {
+      s.cz.setZero(static_cast<Eigen::Index>(data.constrained.size()));
+      for (int k = first[g]; k < first[g + 1]; ++k) s.cz(k) = b == 2 ? 1.0 : V(data.constrained[k], b);
+      s.b1.noalias() = data.step1_b * s.cz;
+      s.b1 = -s.b1;
+      ldlt_solve_in_place(*data.step1, s.b1, s.f1);
+      data.step1_response.col(3 * g + b) = s.b1;
+    }
+  data.group_first = first;
+}
+
+void arap_solve_affine(const ArapData& data, const HandleTransforms& transforms, const Vertices2& targets, Vertices2& U) {
+  check_targets(data, targets);
+  if (data.group_first.empty()) {
+    arap_solve(data, targets, U);
+    return;
+  }
+  if (transforms.rows() != 2 * static_cast<Eigen::Index>(data.group_first.size() - 1))
+    throw std::invalid_argument("ARAP: need " + std::to_string(data.group_first.size() - 1) + " group maps, got " +
+                                std::to_string(transforms.rows() / 2));
+  if (!transforms.allFinite()) throw std::invalid_argument("ARAP: a group map is not finite");
+  SolveScratch& s = scratch();
+  pack_targets(targets, s);
+  step1_affine(data, transforms, targets, U);
+  scale_adjust(data, s, U);
 }
 
 }  // namespace livecanvas

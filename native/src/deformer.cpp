@@ -43,6 +43,8 @@ void deformer_precompute(DeformerKind kind, const Vertices2& V, const Triangles3
   switch (kind) {
     case DeformerKind::Arap:
       arap_precompute(V, F, data.layout.constrained, data.arap);
+      // Handles move their vertices by affine maps: step 1 from its response to the maps.
+      arap_precompute_affine_response(V, data.layout.first, data.arap);
       break;
     case DeformerKind::Tps:
       tps_precompute(V, controls, settings.tps_regularization, data.tps);
@@ -83,6 +85,10 @@ void deformer_solve_transforms(const DeformerData& data, const HandleTransforms&
   const Vertices2 targets = handle_targets(data.rest, data.layout, transforms);
   if (data.single_handle) {
     apply(transforms.topRows<2>(), data.rest, U);
+    return;
+  }
+  if (data.kind == DeformerKind::Arap) {
+    arap_solve_affine(data.arap, transforms, targets, U);
     return;
   }
   deformer_solve(data, targets, U);

@@ -348,3 +348,49 @@ TEST(Deformers, ArapClosedFormFitMatchesTheNormalEquations) {
     EXPECT_LT((closed - direct).norm(), 1e-12 * (1.0 + direct.norm())) << "x=" << x << " y=" << y;
   }
 }
+
+TEST(Deformers, ArapFromHandleMapsMatchesTheFactorSolve) {
+  // Step 1 from precomputed responses to the handles' maps (what the add-on runs each frame)
+  // must agree with solving step 1 through G' for the same targets, for maps that are not
+  // rigid, nor the same for every handle.
+  const Bar b = bar();
+  DeformerData d;
+  deformer_precompute(DeformerKind::Arap, b.V, b.F, b.handles, {}, d);
+  ASSERT_FALSE(d.arap.group_first.empty()) << "three handles on 600 vertices should use the responses";
+  ASSERT_EQ(d.arap.step1_response.cols(), 9);
+  std::mt19937 random(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int trial = 0; trial < 5; ++trial) {
+    HandleTransforms T(6, 3);
+    for (int h = 0; h < 3; ++h) {
+      T.middleRows<2>(2 * h) = rigid(u(random), 5 * u(random), 5 * u(random), 1.0 + 0.5 * u(random));
+      T(2 * h, 1) += 0.3 * u(random);  // a shear
+    }
+    const Vertices2 targets = handle_targets(b.V, d.layout, T);
+    Vertices2 via_maps, via_factor, mid_factor;
+    deformer_solve_transforms(d, T, via_maps);
+    arap_solve(d.arap, targets, via_factor);
+    EXPECT_LT((via_maps - via_factor).cwiseAbs().maxCoeff(), 1e-10) << "trial " << trial;
+  }
+  // Wrong number of maps: a clear error.
+  Vertices2 U;
+  HandleTransforms two(4, 3);
+  two << 1, 0, 0, 0, 1, 0, 1, 0, 0, 0, 1, 0;
+  EXPECT_THROW(arap_solve_affine(d.arap, two, handle_targets(b.V, d.layout, same_for_all(rigid(0, 0, 0), 3)), U),
+               std::invalid_argument);
+}
+
+TEST(Deformers, ArapKeepsTheFactorSolveWhenResponsesWouldReadMore) {
+  // One handle per vertex group of a few vertices, many groups: the responses would be larger
+  // than the factor, so step 1 stays with the factor, and the solve is the same.
+  const Bar b = bar(10.0, 300);
+  HandleSets many;
+  for (int i = 0; i < 60; ++i) many.push_back({i});
+  DeformerData d;
+  deformer_precompute(DeformerKind::Arap, b.V, b.F, many, {}, d);
+  EXPECT_TRUE(d.arap.group_first.empty());
+  HandleTransforms T = same_for_all(rigid(0.3, 1.0, -2.0), 60);
+  Vertices2 U;
+  deformer_solve_transforms(d, T, U);
+  EXPECT_LT((U - apply(rigid(0.3, 1.0, -2.0), b.V)).cwiseAbs().maxCoeff(), 1e-9);
+}

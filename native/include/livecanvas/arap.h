@@ -40,6 +40,10 @@ struct ArapData {
   // Step 2b (eq. 3.26): H' f = L_fᵀ e − D c, real, x and y as two right-hand sides.
   std::shared_ptr<Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>> step2;
   Eigen::SparseMatrix<double> step2_d;  // D: #free by #C
+  // Optional (arap_precompute_affine_response): step 1's result as a linear function of the
+  // constrained groups' affine maps. Empty when not precomputed.
+  std::vector<int> group_first;  // #G+1 offsets into constrained
+  Eigen::Matrix<Complex, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> step1_response;  // #free by 3#G
 };
 
 // The fit of eq. 3.21: the v0, v1 (4 values) whose triangle, completed by the rest relative
@@ -67,6 +71,28 @@ void arap_precompute(const Vertices2& V, const Triangles3& F, const std::vector<
 // Output:
 //   U        #V by 2
 void arap_solve(const ArapData& data, const Vertices2& targets, Vertices2& U);
+
+// Optional, for constrained vertices that move in groups (handles), each group by an affine map
+// of its rest positions: step 1 is then linear in the maps. With a target written as a complex
+// number, a group's map sends rest (x, y) to (a11 + i·a21)·x + (a12 + i·a22)·y + (tx + i·ty),
+// and step 1 is complex-linear, so its result is Σ over groups of three complex coefficients
+// times three precomputed responses. Per frame that is a #free by 3#G product instead of two
+// passes over G′'s factor: step 1 reads 48·#G bytes per vertex rather than ~40 bytes per
+// factor entry (tens per vertex), and the solve is bound by memory. Precomputed only when it
+// reads less than the factor would (few groups); otherwise data is left as it was and
+// arap_solve_affine solves step 1 with the factor. The results agree to rounding.
+// Inputs:
+//   V      #V by 2 rest positions, as given to arap_precompute
+//   first  #G+1 offsets: group g is data.constrained[first[g] .. first[g+1])
+void arap_precompute_affine_response(const Vertices2& V, const std::vector<int>& first, ArapData& data);
+
+// arap_solve for targets that are the groups' affine maps applied to their rest vertices.
+// Inputs:
+//   transforms  #G*2 by 3 stacked [A | t], the groups of arap_precompute_affine_response
+//   targets     #C by 2, the same maps applied to the constrained vertices
+// Output:
+//   U           #V by 2
+void arap_solve_affine(const ArapData& data, const HandleTransforms& transforms, const Vertices2& targets, Vertices2& U);
 
 // The step-1 (rotation + uniform scale only) result, for tests and pictures.
 void arap_solve_scale_free(const ArapData& data, const Vertices2& targets, Vertices2& U);
