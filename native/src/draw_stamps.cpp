@@ -36,6 +36,9 @@ namespace {
 
 constexpr double kSub = 256.0;  // centres are snapped to 1/kSub px
 
+// The part of each mip octave (in log2 σ) over which two levels are blended (see make_stamp).
+constexpr double kBlendBand = 0.125;
+
 // Four floats (a pixel's RGBA, or a texel coordinate pair for two mip levels), in one SSE
 // register where there is one (every x86-64 CPU), else in an array (other CPUs; the
 // compiler vectorises what it can). Both spell out the same IEEE single-precision
@@ -142,8 +145,8 @@ struct Stamp {
   // clamped to [0, M] (the edge texels).
   alignas(16) float A[4], B[4], C[4], M[4];
   alignas(16) float color[4];
-  const float* texels[2];  // the two levels; the second is sampled only when blend > 0
-  int w[2], h[2];
+  const float* texels[2];  // the two levels, padded; the second is sampled only when blend > 0
+  int w[2];
   float blend;        // weight of the second level, in [0, 1)
   int ci, cj;
   double offx, offy;  // ½ − fx, ½ − fy: pixel centre i is at dx = (i − ci) + offx
@@ -185,12 +188,14 @@ inline void clip_span(const SpanEdge& e, double dy, int& kmin, int& kmax) {
   kmax = std::min(kmax, e.negative ? floor_int(khi) : ceil_int(khi) - 1);
 }
 
-// Bilinear sample at texel (x, y) + (fx, fy) of a w by h level, clamped to the edge texels
-// (x, y are the clamped coordinates' integer parts, so x < w and y < h).
-inline V4 bilinear(const float* texels, int w, int h, int x, int y, V4 fx, V4 fy) {
-  const float* p = texels + (static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x)) * 4;
-  const std::ptrdiff_t sx = x < w - 1 ? 4 : 0, sy = y < h - 1 ? static_cast<std::ptrdiff_t>(w) * 4 : 0;
-  const V4 p00 = load(p), p10 = load(p + sx), p01 = load(p + sy), p11 = load(p + sy + sx);
+// Bilinear sample at texel (x, y) + (fx, fy) of a w by h level, padded (MipTexture::padded:
+// the edge texels repeated, so that reading x + 1 and y + 1 clamps to the edge); x, y are the
+// clamped coordinates' integer parts, so x < w and y < h.
+inline V4 bilinear(const float* padded, int w, int x, int y, V4 fx, V4 fy) {
+  const std::size_t row = static_cast<std::size_t>(w) + 1;
+  const float* p = padded + (static_cast<std::size_t>(y) * row + static_cast<std::size_t>(x)) * 4;
+  const std::ptrdiff_t up = static_cast<std::ptrdiff_t>(row) * 4;
+  const V4 p00 = load(p), p10 = load(p + 4), p01 = load(p + up), p11 = load(p + up + 4);
   const V4 bottom = p00 + (p10 - p00) * fx, top = p01 + (p11 - p01) * fx;
   return bottom + (top - bottom) * fy;
 }
@@ -210,9 +215,9 @@ template <bool Two>
 inline void span_pixel(const Stamp& d, const Consts& c, V4 dx, V4 row, float* px) {
   int whole[4];
   const V4 frac = split_floor(vmin(vmax(c.A * dx + row, c.zero), c.M), whole);  // NaN → 0, never wild
-  V4 texel = bilinear(d.texels[0], d.w[0], d.h[0], whole[0], whole[1], lane<0>(frac), lane<1>(frac));
+  V4 texel = bilinear(d.texels[0], d.w[0], whole[0], whole[1], lane<0>(frac), lane<1>(frac));
   if (Two) {
-    const V4 other = bilinear(d.texels[1], d.w[1], d.h[1], whole[2], whole[3], lane<2>(frac), lane<3>(frac));
+    const V4 other = bilinear(d.texels[1], d.w[1], whole[2], whole[3], lane<2>(frac), lane<3>(frac));
     texel = texel + (other - texel) * c.blend;
   }
   const V4 src = texel * c.color;
@@ -260,17 +265,13 @@ void stamp_portable(const Stamp& d, int x0, int x1, int y0, int y1, const Frame&
 // and the result depends neither on which path ran nor on how a row pairs its pixels.
 #define LIVECANVAS_AVX2_INLINE __attribute__((target("avx2"), always_inline)) inline
 
-// Texels at a (low half) and b (high half).
-LIVECANVAS_AVX2_INLINE __m256 load_pair(const float* a, const float* b) {
-  return _mm256_insertf128_ps(_mm256_castps128_ps256(_mm_loadu_ps(a)), _mm_loadu_ps(b), 1);
-}
-
-// bilinear for two pixels: texel offsets a, b, steps right (ax, bx) and up (ay, by).
-LIVECANVAS_AVX2_INLINE __m256 bilinear2(const float* t, int a, int b, int ax, int ay, int bx, int by, __m256 fx, __m256 fy) {
-  const float* p = t + a;
-  const float* q = t + b;
-  const __m256 p00 = load_pair(p, q), p10 = load_pair(p + ax, q + bx);
-  const __m256 p01 = load_pair(p + ay, q + by), p11 = load_pair(p + ay + ax, q + by + bx);
+// bilinear for two pixels of a padded level: texel offsets a, b (in floats), `up` floats to
+// the next row. Texels x and x + 1 are adjacent: each row's pair is one load.
+LIVECANVAS_AVX2_INLINE __m256 bilinear2(const float* t, int a, int b, int up, __m256 fx, __m256 fy) {
+  const __m256 lo_a = _mm256_loadu_ps(t + a), lo_b = _mm256_loadu_ps(t + b);
+  const __m256 hi_a = _mm256_loadu_ps(t + a + up), hi_b = _mm256_loadu_ps(t + b + up);
+  const __m256 p00 = _mm256_permute2f128_ps(lo_a, lo_b, 0x20), p10 = _mm256_permute2f128_ps(lo_a, lo_b, 0x31);
+  const __m256 p01 = _mm256_permute2f128_ps(hi_a, hi_b, 0x20), p11 = _mm256_permute2f128_ps(hi_a, hi_b, 0x31);
   const __m256 bottom = _mm256_add_ps(p00, _mm256_mul_ps(_mm256_sub_ps(p10, p00), fx));
   const __m256 top = _mm256_add_ps(p01, _mm256_mul_ps(_mm256_sub_ps(p11, p01), fx));
   return _mm256_add_ps(bottom, _mm256_mul_ps(_mm256_sub_ps(top, bottom), fy));
@@ -286,11 +287,9 @@ __attribute__((target("avx2"))) void stamp_avx2(const Stamp& d, int x0, int x1, 
   const __m256 color = _mm256_broadcast_ps(reinterpret_cast<const __m128*>(d.color));
   const __m256 zero = _mm256_setzero_ps(), one = _mm256_set1_ps(1.0f), two = _mm256_set1_ps(2.0f);
   const __m256 blend = _mm256_set1_ps(d.blend);
-  // Per half, like (x, y, x', y') of the two levels: the last column and row, the row stride
-  // and the steps (in floats) to the next texel right and up.
-  const __m256i last = _mm256_setr_epi32(d.w[0] - 1, d.h[0] - 1, d.w[1] - 1, d.h[1] - 1, d.w[0] - 1, d.h[0] - 1, d.w[1] - 1, d.h[1] - 1);
-  const __m256i stride = _mm256_setr_epi32(1, d.w[0], 1, d.w[1], 1, d.w[0], 1, d.w[1]);
-  const __m256i step = _mm256_setr_epi32(4, 4 * d.w[0], 4, 4 * d.w[1], 4, 4 * d.w[0], 4, 4 * d.w[1]);
+  // Per half, like (x, y, x', y') of the two levels: the padded levels' row strides.
+  const __m256i stride = _mm256_setr_epi32(1, d.w[0] + 1, 1, d.w[1] + 1, 1, d.w[0] + 1, 1, d.w[1] + 1);
+  const int up0 = 4 * (d.w[0] + 1), up1 = 4 * (d.w[1] + 1);
   const __m256 keep_lo = _mm256_castsi256_ps(_mm256_setr_epi32(-1, -1, -1, -1, 0, 0, 0, 0));
   const __m256 keep_hi = _mm256_castsi256_ps(_mm256_setr_epi32(0, 0, 0, 0, -1, -1, -1, -1));
   const float* t0 = d.texels[0];
@@ -309,18 +308,14 @@ __attribute__((target("avx2"))) void stamp_avx2(const Stamp& d, int x0, int x1, 
       const __m256 xy = _mm256_min_ps(_mm256_max_ps(_mm256_add_ps(_mm256_mul_ps(A, dx), row), zero), M);
       const __m256i whole = _mm256_cvttps_epi32(xy);
       const __m256 frac = _mm256_sub_ps(xy, _mm256_cvtepi32_ps(whole));
-      // Offsets (x + y·w)·4 in floats per level, and the steps right and up (0 at the last
-      // column or row: clamp to the edge).
+      // Offsets (x + y·(w + 1))·4 in floats per level.
       const __m256i at = _mm256_slli_epi32(_mm256_hadd_epi32(_mm256_mullo_epi32(whole, stride), _mm256_setzero_si256()), 2);
-      const __m256i next = _mm256_and_si256(_mm256_cmpgt_epi32(last, whole), step);
-      alignas(32) int o[8], s[8];
+      alignas(32) int o[8];
       _mm256_store_si256(reinterpret_cast<__m256i*>(o), at);
-      _mm256_store_si256(reinterpret_cast<__m256i*>(s), next);
-      // o = (level 0, level 1, 0, 0) for pixel k, then for k + 1; s = (sx, sy, sx', sy') each.
-      __m256 texel = bilinear2(t0, o[0], o[4], s[0], s[1], s[4], s[5], _mm256_permute_ps(frac, 0x00), _mm256_permute_ps(frac, 0x55));
+      // o = (level 0, level 1, 0, 0) for pixel k, then for k + 1.
+      __m256 texel = bilinear2(t0, o[0], o[4], up0, _mm256_permute_ps(frac, 0x00), _mm256_permute_ps(frac, 0x55));
       if (Two) {
-        const __m256 other =
-            bilinear2(t1, o[1], o[5], s[2], s[3], s[6], s[7], _mm256_permute_ps(frac, 0xAA), _mm256_permute_ps(frac, 0xFF));
+        const __m256 other = bilinear2(t1, o[1], o[5], up1, _mm256_permute_ps(frac, 0xAA), _mm256_permute_ps(frac, 0xFF));
         texel = _mm256_add_ps(texel, _mm256_mul_ps(_mm256_sub_ps(other, texel), blend));
       }
       const __m256 src = _mm256_mul_ps(texel, color);
@@ -360,17 +355,25 @@ LIVECANVAS_AVX512_INLINE __m512 load_four(const float* a, const float* b, const 
   return _mm512_insertf32x4(v, _mm_loadu_ps(e), 3);
 }
 
-// bilinear for four pixels of one level: o[4q] is pixel q's texel offset, s[4q], s[4q + 1]
-// its steps right and up.
-LIVECANVAS_AVX512_INLINE __m512 bilinear4(const float* t, const int* o, const int* s, __m512 fx, __m512 fy) {
-  const float* p0 = t + o[0];
-  const float* p1 = t + o[4];
-  const float* p2 = t + o[8];
-  const float* p3 = t + o[12];
-  const __m512 p00 = load_four(p0, p1, p2, p3);
-  const __m512 p10 = load_four(p0 + s[0], p1 + s[4], p2 + s[8], p3 + s[12]);
-  const __m512 p01 = load_four(p0 + s[1], p1 + s[5], p2 + s[9], p3 + s[13]);
-  const __m512 p11 = load_four(p0 + s[1] + s[0], p1 + s[5] + s[4], p2 + s[9] + s[8], p3 + s[13] + s[12]);
+// bilinear for four pixels of one padded level (see PaddedLevel): o[q] is pixel q's texel
+// offset in floats, up the step to the next row. Texel x and x + 1 of a row are adjacent, so
+// each row's pair is one 256-bit load; the edge copies make clamping unnecessary.
+LIVECANVAS_AVX512_INLINE __m512 bilinear4(const float* t, int o0, int o1, int o2, int o3, int up, __m512 fx, __m512 fy) {
+  const float* p0 = t + o0;
+  const float* p1 = t + o1;
+  const float* p2 = t + o2;
+  const float* p3 = t + o3;
+  // (p00, p10) of pixels 0 and 1, and of 2 and 3, for the row and the one above.
+  const auto pairs = [](const float* a, const float* b) {
+    return _mm512_castpd_ps(_mm512_insertf64x4(_mm512_castps_pd(_mm512_castps256_ps512(_mm256_loadu_ps(a))),
+                                               _mm256_castps_pd(_mm256_loadu_ps(b)), 1));
+  };
+  const __m512 lo01 = pairs(p0, p1), lo23 = pairs(p2, p3);
+  const __m512 hi01 = pairs(p0 + up, p1 + up), hi23 = pairs(p2 + up, p3 + up);
+  const __m512 p00 = _mm512_shuffle_f32x4(lo01, lo23, _MM_SHUFFLE(2, 0, 2, 0));
+  const __m512 p10 = _mm512_shuffle_f32x4(lo01, lo23, _MM_SHUFFLE(3, 1, 3, 1));
+  const __m512 p01 = _mm512_shuffle_f32x4(hi01, hi23, _MM_SHUFFLE(2, 0, 2, 0));
+  const __m512 p11 = _mm512_shuffle_f32x4(hi01, hi23, _MM_SHUFFLE(3, 1, 3, 1));
   const __m512 bottom = _mm512_add_ps(p00, _mm512_mul_ps(_mm512_sub_ps(p10, p00), fx));
   const __m512 top = _mm512_add_ps(p01, _mm512_mul_ps(_mm512_sub_ps(p11, p01), fx));
   return _mm512_add_ps(bottom, _mm512_mul_ps(_mm512_sub_ps(top, bottom), fy));
@@ -387,10 +390,9 @@ __attribute__((target("avx512f"))) void stamp_avx512(const Stamp& d, int x0, int
   const __m512 zero = _mm512_setzero_ps(), one = _mm512_set1_ps(1.0f), four = _mm512_set1_ps(4.0f);
   const __m512 blend = _mm512_set1_ps(d.blend);
   const __m512 lanes = _mm512_setr_ps(0, 0, 0, 0, 1, 1, 1, 1, 2, 2, 2, 2, 3, 3, 3, 3);
-  // Per lane, like (x, y, x', y'): as in stamp_avx2.
-  const __m512i last = _mm512_broadcast_i32x4(_mm_setr_epi32(d.w[0] - 1, d.h[0] - 1, d.w[1] - 1, d.h[1] - 1));
-  const __m512i stride = _mm512_broadcast_i32x4(_mm_setr_epi32(1, d.w[0], 1, d.w[1]));
-  const __m512i step = _mm512_broadcast_i32x4(_mm_setr_epi32(4, 4 * d.w[0], 4, 4 * d.w[1]));
+  // Per lane, like (x, y, x', y'): the padded levels' row strides.
+  const __m512i stride = _mm512_broadcast_i32x4(_mm_setr_epi32(1, d.w[0] + 1, 1, d.w[1] + 1));
+  const int up0 = 4 * (d.w[0] + 1), up1 = 4 * (d.w[1] + 1);
   const float* t0 = d.texels[0];
   const float* t1 = d.texels[1];
   const float offx = static_cast<float>(d.offx), offy = static_cast<float>(d.offy);
@@ -401,33 +403,35 @@ __attribute__((target("avx512f"))) void stamp_avx512(const Stamp& d, int x0, int
     const __m512 row = _mm512_add_ps(_mm512_mul_ps(B, _mm512_set1_ps(dyf)), C);
     float* px = pixel_at(frame, d.ci + kmin, j);
     __m512 dx = _mm512_add_ps(_mm512_set1_ps(static_cast<float>(kmin) + offx), lanes);  // exact
-    int k = kmin;
-    for (; k + 3 <= kmax; k += 4, px += 16, dx = _mm512_add_ps(dx, four)) {
+    // The row's last one to three pixels ride in a partial group, masked, rather than one
+    // by one: rows are short (a 20 px stamp's are), and the lanes beyond the span read
+    // clamped texels and touch no pixel.
+    for (int k = kmin; k <= kmax; k += 4, px += 16, dx = _mm512_add_ps(dx, four)) {
+      const unsigned in_span = kmax - k >= 3 ? 0x1111u : (0x1111u >> (4 * (3 - (kmax - k)))) & 0x1111u;
       const __m512 xy = _mm512_min_ps(_mm512_max_ps(_mm512_add_ps(_mm512_mul_ps(A, dx), row), zero), M);
       const __m512i whole = _mm512_cvttps_epi32(xy);
       const __m512 frac = _mm512_sub_ps(xy, _mm512_cvtepi32_ps(whole));
       // Per pixel: offsets (o, o, o', o') in floats, steps (sx, sy, sx', sy').
       const __m512i prod = _mm512_mullo_epi32(whole, stride);
       const __m512i at = _mm512_slli_epi32(_mm512_add_epi32(prod, _mm512_shuffle_epi32(prod, static_cast<_MM_PERM_ENUM>(0xB1))), 2);
-      const __m512i next = _mm512_maskz_mov_epi32(_mm512_cmpgt_epi32_mask(last, whole), step);
-      alignas(64) int o[16], s[16];
+      alignas(64) int o[16];
       _mm512_store_si512(o, at);
-      _mm512_store_si512(s, next);
-      __m512 texel = bilinear4(t0, o, s, _mm512_permute_ps(frac, 0x00), _mm512_permute_ps(frac, 0x55));
+      __m512 texel = bilinear4(t0, o[0], o[4], o[8], o[12], up0, _mm512_permute_ps(frac, 0x00), _mm512_permute_ps(frac, 0x55));
       if (Two) {
-        const __m512 other = bilinear4(t1, o + 2, s + 2, _mm512_permute_ps(frac, 0xAA), _mm512_permute_ps(frac, 0xFF));
+        const __m512 other =
+            bilinear4(t1, o[2], o[6], o[10], o[14], up1, _mm512_permute_ps(frac, 0xAA), _mm512_permute_ps(frac, 0xFF));
         texel = _mm512_add_ps(texel, _mm512_mul_ps(_mm512_sub_ps(other, texel), blend));
       }
       const __m512 src = _mm512_mul_ps(texel, color);
       // Write only the pixels whose src is not all zero (the others keep their bits).
       unsigned m = _mm512_cmp_ps_mask(src, zero, _CMP_NEQ_UQ);
-      m = (m | (m >> 1) | (m >> 2) | (m >> 3)) & 0x1111u;
+      m = (m | (m >> 1) | (m >> 2) | (m >> 3)) & in_span;
       if (m == 0) continue;
-      const __m512 dst = _mm512_loadu_ps(px);
+      const __mmask16 write = static_cast<__mmask16>(m * 0xFu);
+      const __m512 dst = _mm512_maskz_loadu_ps(write, px);
       const __m512 out = _mm512_add_ps(src, _mm512_mul_ps(dst, _mm512_sub_ps(one, _mm512_permute_ps(src, 0xFF))));
-      _mm512_mask_storeu_ps(px, static_cast<__mmask16>(m * 0xFu), out);
+      _mm512_mask_storeu_ps(px, write, out);
     }
-    for (; k <= kmax; ++k, px += 4) span_pixel<Two>(d, c, splat(static_cast<float>(k) + offx), c.B * splat(dyf) + c.C, px);
   }
 }
 
@@ -445,15 +449,19 @@ bool have_avx512() {
 // inclusive). Each row's span of inside pixels and each pixel's texel coordinates come from
 // the row's and column's offsets to the stamp's centre alone, so every pixel gets the same
 // value whichever tile it is drawn in and wherever the stamp is.
-void draw_stamp_in_tile(const Stamp& d, int tx0, int tx1, int ty0, int ty1, const Frame& frame) {
+std::atomic<int> loop_limit{static_cast<int>(draw_detail::StampLoop::Best)};
+
+void draw_stamp_in_tile(const Stamp& d, int tx0, int tx1, int ty0, int ty1, const Frame& frame, draw_detail::StampLoop limit) {
   const int x0 = std::max(d.x0, tx0), x1 = std::min(d.x1, tx1);
   const int y0 = std::max(d.y0, ty0), y1 = std::min(d.y1, ty1);
   if (x0 > x1 || y0 > y1) return;
   const bool two = d.blend > 0.0f;
 #if defined(LIVECANVAS_STAMPS_AVX2)
-  if (have_avx512()) return two ? stamp_avx512<true>(d, x0, x1, y0, y1, frame) : stamp_avx512<false>(d, x0, x1, y0, y1, frame);
-  if (have_avx2()) return two ? stamp_avx2<true>(d, x0, x1, y0, y1, frame) : stamp_avx2<false>(d, x0, x1, y0, y1, frame);
+  using draw_detail::StampLoop;
+  if (limit == StampLoop::Best && have_avx512()) return two ? stamp_avx512<true>(d, x0, x1, y0, y1, frame) : stamp_avx512<false>(d, x0, x1, y0, y1, frame);
+  if (limit != StampLoop::Portable && have_avx2()) return two ? stamp_avx2<true>(d, x0, x1, y0, y1, frame) : stamp_avx2<false>(d, x0, x1, y0, y1, frame);
 #endif
+  (void)limit;
   two ? stamp_portable<true>(d, x0, x1, y0, y1, frame) : stamp_portable<false>(d, x0, x1, y0, y1, frame);
 }
 
@@ -479,13 +487,16 @@ void check_texture(const MipTexture& tex, std::size_t t) {
   }
 }
 
+// Each level of a texture, padded (MipTexture::padded): the texture's own, or made here for
+// a MipTexture that lacks them.
+using PaddedLevels = std::vector<const float*>;
+
 // Fills lane pair `slot` (0 or 1) of d's texel-coordinate constants for level t:
 // X = (s + ½)·w − ½ with s = sa·dx + sb·dy (texel centres at integers), Y likewise.
-void set_level(Stamp& d, int slot, const Texture& t, double sa, double sb, double ta, double tb) {
+void set_level(Stamp& d, int slot, const Texture& t, const float* padded, double sa, double sb, double ta, double tb) {
   const double w = t.width, h = t.height;
-  d.texels[slot] = t.rgba.data();
+  d.texels[slot] = padded;
   d.w[slot] = t.width;
-  d.h[slot] = t.height;
   d.A[2 * slot] = static_cast<float>(w * sa);
   d.A[2 * slot + 1] = static_cast<float>(h * ta);
   d.B[2 * slot] = static_cast<float>(w * sb);
@@ -516,10 +527,37 @@ void parallel_chunks(int chunks, int threads, const Work& work) {
   for (std::thread& t : pool) t.join();
 }
 
+// Room for a call's prepared stamps. Not value-initialised: every entry is written before
+// it is read. A frame's worth (tens of MB at 100k stamps) is kept by the calling thread for
+// its next call, only ever growing, up to kKeptStampBytes: fresh pages every frame cost a
+// page fault per 4 KB, about a tenth of a frame's time.
+constexpr std::size_t kKeptStampBytes = std::size_t{256} << 20;
+
+struct StampBuffer {
+  Stamp* stamps;
+  std::unique_ptr<Stamp[]> once;  // a call too large to keep
+  explicit StampBuffer(std::size_t count) {
+    thread_local std::unique_ptr<Stamp[]> kept;
+    thread_local std::size_t kept_count = 0;
+    if (count * sizeof(Stamp) > kKeptStampBytes) {
+      once.reset(new Stamp[count]);
+      stamps = once.get();
+      return;
+    }
+    if (count > kept_count) {
+      kept.reset();  // the old block goes back before the new one is taken
+      kept.reset(new Stamp[count]);
+      kept_count = count;
+    }
+    stamps = kept.get();
+  }
+};
+
 // Prepares a stamp (inputs checked already, and passed the cheap cull) for a w by h frame:
 // false if no pixel centre of the frame is in its box.
 template <class Row2, class Row4, class RowC>
-bool make_stamp(const Row2& center, const Row4& axes, const RowC& color, const MipTexture& tex, int w, int h, Stamp& d) {
+bool make_stamp(const Row2& center, const Row4& axes, const RowC& color, const MipTexture& tex, const PaddedLevels& padded,
+                int w, int h, Stamp& d) {
   const double ux = axes(0), uy = axes(1), vx = axes(2), vy = axes(3);
   const double det = ux * vy - vx * uy;
   const double hw = 0.5 * (std::abs(ux) + std::abs(vx)), hh = 0.5 * (std::abs(uy) + std::abs(vy));
@@ -565,10 +603,20 @@ bool make_stamp(const Row2& center, const Row4& axes, const RowC& color, const M
   d.blend = 0.0f;
   if (lod > 0.0) {
     level = static_cast<int>(std::min<double>(last, std::floor(lod)));
-    if (level < last) d.blend = static_cast<float>(lod - level);
+    if (level < last) {
+      // Blend only across the middle kBlendBand of each octave, one level alone elsewhere
+      // (GPUs' "brilinear" filtering): still continuous in σ, at half the lookups for most
+      // stamps.
+      const double blend = std::clamp((lod - level - 0.5) / kBlendBand + 0.5, 0.0, 1.0);
+      if (blend >= 1.0)
+        ++level;
+      else
+        d.blend = static_cast<float>(blend);
+    }
   }
-  set_level(d, 0, tex.levels[static_cast<std::size_t>(level)], sa, sb, ta, tb);
-  set_level(d, 1, tex.levels[static_cast<std::size_t>(std::min(level + 1, last))], sa, sb, ta, tb);
+  const auto second = static_cast<std::size_t>(std::min(level + 1, last));
+  set_level(d, 0, tex.levels[static_cast<std::size_t>(level)], padded[static_cast<std::size_t>(level)], sa, sb, ta, tb);
+  set_level(d, 1, tex.levels[second], padded[second], sa, sb, ta, tb);
   for (int k = 0; k < 4; ++k) d.color[k] = color(k);
   return true;
 }
@@ -595,20 +643,36 @@ void draw_stamps(const Points& centers, const Eigen::Matrix<double, Eigen::Dynam
   draw_detail::check_frame(frame);
   const int threads = draw_detail::thread_count(settings);
   for (std::size_t t = 0; t < textures.size(); ++t) check_texture(textures[t], t);
+  std::vector<PaddedLevels> padded(textures.size());
+  std::vector<std::vector<float>> padded_here;  // for textures without their own
+  for (std::size_t t = 0; t < textures.size(); ++t) {
+    const MipTexture& tex = textures[t];
+    for (std::size_t k = 0; k < tex.levels.size(); ++k) {
+      const Texture& level = tex.levels[k];
+      const std::size_t want = 4 * (static_cast<std::size_t>(level.width) + 1) * (static_cast<std::size_t>(level.height) + 1);
+      if (tex.padded.size() == tex.levels.size() && tex.padded[k].size() == want) {
+        padded[t].push_back(tex.padded[k].data());
+      } else {
+        padded_here.push_back(pad_texture(level));
+        padded[t].push_back(padded_here.back().data());  // the vector's buffer stays put when it moves
+      }
+    }
+  }
   for (Eigen::Index i = 0; i < n; ++i) {
-    const std::string name = "stamp " + std::to_string(i);
-    if (!std::isfinite(centers(i, 0)) || !std::isfinite(centers(i, 1))) throw std::invalid_argument(name + " has a non-finite centre");
+    // The name only when it is needed: this loop is serial, and 100k strings cost ~2 ms.
+    const auto name = [i] { return "stamp " + std::to_string(i); };
+    if (!std::isfinite(centers(i, 0)) || !std::isfinite(centers(i, 1))) throw std::invalid_argument(name() + " has a non-finite centre");
     for (int k = 0; k < 4; ++k)
-      if (!std::isfinite(axes(i, k))) throw std::invalid_argument(name + " has non-finite axes");
+      if (!std::isfinite(axes(i, k))) throw std::invalid_argument(name() + " has non-finite axes");
     for (int k = 0; k < 4; ++k)
-      if (!std::isfinite(colors(i, k))) throw std::invalid_argument(name + " has a non-finite colour");
+      if (!std::isfinite(colors(i, k))) throw std::invalid_argument(name() + " has a non-finite colour");
     const double ex = std::abs(axes(i, 0)) + std::abs(axes(i, 2)), ey = std::abs(axes(i, 1)) + std::abs(axes(i, 3));
     if (ex > kMaxStampExtent || ey > kMaxStampExtent)
-      throw std::invalid_argument(name + " is " + std::to_string(ex) + " by " + std::to_string(ey) +
+      throw std::invalid_argument(name() + " is " + std::to_string(ex) + " by " + std::to_string(ey) +
                                   " px across; at most 4096 px per side are supported");
     const int t = texture_index(i);
     if (t < 0 || static_cast<std::size_t>(t) >= textures.size())
-      throw std::invalid_argument(name + " has texture index " + std::to_string(t) + " but there are " +
+      throw std::invalid_argument(name() + " has texture index " + std::to_string(t) + " but there are " +
                                   std::to_string(textures.size()) + " textures");
   }
 
@@ -635,15 +699,15 @@ void draw_stamps(const Points& centers, const Eigen::Matrix<double, Eigen::Dynam
   for (int c = 0; c < chunks; ++c) offset[c + 1] += offset[c];
   const std::size_t count = offset.back();
   if (count == 0) return;
-  // Not value-initialised: every entry is written below (by the thread of its chunk, which
-  // also takes the page faults of first touching it).
-  const std::unique_ptr<Stamp[]> stamps(new Stamp[count]);
+  StampBuffer buffer(count);
+  Stamp* const stamps = buffer.stamps;
   parallel_chunks(chunks, threads, [&](int c) {
     std::size_t k = offset[static_cast<std::size_t>(c)];
     for (Eigen::Index i = c * kChunk, e = std::min(n, i + kChunk); i < e; ++i)
       if (maybe_visible(i)) {
         const int t = texture_index(i);
-        if (!make_stamp(centers.row(i), axes.row(i), colors.row(i), textures[static_cast<std::size_t>(t)], w, h, stamps[k]))
+        if (!make_stamp(centers.row(i), axes.row(i), colors.row(i), textures[static_cast<std::size_t>(t)],
+                        padded[static_cast<std::size_t>(t)], w, h, stamps[k]))
           stamps[k].x0 = 1, stamps[k].x1 = 0;  // empty: in no tile
         ++k;
       }
@@ -651,8 +715,9 @@ void draw_stamps(const Points& centers, const Eigen::Matrix<double, Eigen::Dynam
 
   // Bins in stamp order: each tile composites its stamps bottom to top.
   const draw_detail::TileGrid grid(w, h);
-  const draw_detail::TileBins bins = draw_detail::bin_by_box(grid, stamps.get(), count);
+  const draw_detail::TileBins bins = draw_detail::bin_by_box(grid, stamps, count);
 
+  const auto limit = static_cast<draw_detail::StampLoop>(loop_limit.load(std::memory_order_relaxed));
   draw_detail::run_tiles(bins, threads, [&](int t) {
     int tx0, tx1, ty0, ty1;
     grid.bounds(t, tx0, tx1, ty0, ty1);
@@ -666,9 +731,13 @@ void draw_stamps(const Points& centers, const Eigen::Matrix<double, Eigen::Dynam
         for (std::size_t line = 0; line < kStampLines; ++line)
           __builtin_prefetch(reinterpret_cast<const char*>(&stamps[bins.items[k + kAhead]]) + 64 * line);
 #endif
-      draw_stamp_in_tile(stamps[bins.items[k]], tx0, tx1, ty0, ty1, frame);
+      draw_stamp_in_tile(stamps[bins.items[k]], tx0, tx1, ty0, ty1, frame, limit);
     }
   });
+}
+
+draw_detail::StampLoop draw_detail::limit_stamp_loop(StampLoop loop) {
+  return static_cast<StampLoop>(loop_limit.exchange(static_cast<int>(loop), std::memory_order_relaxed));
 }
 
 }  // namespace livecanvas

@@ -164,7 +164,21 @@ MipTexture build_mipmaps(const Texture& texture) {
     halve_lines(wide.data(), b.rgba.data(), a.height, w, 1, static_cast<std::size_t>(w));
     mip.levels.push_back(std::move(b));  // `a` is not used after this (it may move)
   }
+  for (const Texture& level : mip.levels) mip.padded.push_back(pad_texture(level));
   return mip;
+}
+
+std::vector<float> pad_texture(const Texture& t) {
+  const std::size_t w = static_cast<std::size_t>(t.width), h = static_cast<std::size_t>(t.height);
+  if (w == 0 || h == 0 || t.rgba.size() != 4 * w * h) throw std::invalid_argument("pad_texture: the texture is empty or misshapen");
+  std::vector<float> out(4 * (w + 1) * (h + 1));
+  for (std::size_t y = 0; y <= h; ++y) {
+    const float* src = t.rgba.data() + 4 * w * std::min(y, h - 1);
+    float* dst = out.data() + 4 * (w + 1) * y;
+    std::copy(src, src + 4 * w, dst);
+    std::copy(src + 4 * (w - 1), src + 4 * w, dst + 4 * w);
+  }
+  return out;
 }
 
 }  // namespace livecanvas

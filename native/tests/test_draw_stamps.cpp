@@ -290,6 +290,23 @@ TEST(StampThreads, BitIdenticalForAnyThreadCount) {
   EXPECT_EQ(std::memcmp(one.px.data(), seven.px.data(), one.px.size() * sizeof(float)), 0);
 }
 
+TEST(StampLoops, EveryInnerLoopGivesTheSameBits) {
+  // The portable, AVX2 and AVX-512 loops (the widest ones only where this CPU has them) on
+  // stamps of every size, shape and mip level, rows of every length, frame edges included.
+  const std::vector<MipTexture> tex = scene_textures();
+  const Scene s = random_scene(20000, 517, 389, 3, 13);
+  Image best(517, 389), avx2(517, 389), portable(517, 389);
+  draw(s, tex, best, 2);
+  const auto before = draw_detail::limit_stamp_loop(draw_detail::StampLoop::Avx2);
+  draw(s, tex, avx2, 2);
+  draw_detail::limit_stamp_loop(draw_detail::StampLoop::Portable);
+  draw(s, tex, portable, 2);
+  draw_detail::limit_stamp_loop(before);
+  EXPECT_GT(best.total(3), 1000.0);
+  EXPECT_EQ(std::memcmp(best.px.data(), portable.px.data(), best.px.size() * sizeof(float)), 0);
+  EXPECT_EQ(std::memcmp(avx2.px.data(), portable.px.data(), avx2.px.size() * sizeof(float)), 0);
+}
+
 TEST(StampTranslation, WholePixelShiftIsBitExact) {
   const std::vector<MipTexture> tex = scene_textures();
   Scene s = random_scene(5000, 300, 200, 3, 11);
@@ -543,6 +560,21 @@ TEST(TextureFromPixels, PremultipliesAndValidates) {
   bad[3] = 1.0f;
   bad[1] = std::numeric_limits<float>::quiet_NaN();
   EXPECT_THROW(texture_from_pixels(bad, 1, 1, true), std::invalid_argument);
+}
+
+TEST(TextureMipmaps, PaddedLevelsRepeatTheLastColumnAndRow) {
+  const Texture t = make_texture(3, 2, [](int x, int y, float* p) {
+    for (int c = 0; c < 4; ++c) p[c] = static_cast<float>(10 * y + x + c) / 100.0f;
+  });
+  const MipTexture m = build_mipmaps(t);
+  ASSERT_EQ(m.padded.size(), m.levels.size());
+  const std::vector<float>& p = m.padded[0];
+  ASSERT_EQ(p.size(), 4u * 4 * 3);
+  auto texel = [&](const std::vector<float>& v, int row, int x, int y) { return v[(y * row + x) * 4]; };
+  for (int y = 0; y < 3; ++y)
+    for (int x = 0; x < 4; ++x)
+      EXPECT_EQ(texel(p, 4, x, y), texel(t.rgba, 3, std::min(x, 2), std::min(y, 1))) << x << ", " << y;
+  EXPECT_EQ(m.padded.back().size(), 4u * 2 * 2);  // the 1 by 1 level, padded to 2 by 2
 }
 
 TEST(TextureMipmaps, HalveToOneTexelKeepingTheMean) {

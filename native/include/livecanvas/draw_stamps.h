@@ -10,11 +10,13 @@
 // (bottom to top), so u = (w, 0), v = (0, h) shows the texture upright at w by h pixels.
 //
 // Sampling: every pixel whose centre lies in the parallelogram is drawn with the texture
-// sampled bilinearly at its centre (clamped to the edge texels), trilinearly between the two
-// mip levels around the stamp's texel-to-pixel footprint: level log2(σ), σ the largest
-// singular value of the map from pixels to texels. σ does not change when a stamp rotates,
-// and the blend between levels means a stamp that grows or shrinks over frames never pops;
-// a stamp larger than its texture (σ <= 1) samples level 0 alone.
+// sampled bilinearly at its centre (clamped to the edge texels) from the mip level of the
+// stamp's texel-to-pixel footprint: level log2(σ), σ the largest singular value of the map
+// from pixels to texels, which does not change when a stamp rotates. Between levels k and
+// k + 1 the two are blended across the middle eighth of the octave (log2 σ within k + ½ ± 1/16)
+// and one level is sampled alone elsewhere ("brilinear", as GPUs do): a stamp that grows or
+// shrinks over frames changes continuously, never pops, at half the lookups of trilinear for
+// most stamps. A stamp larger than its texture (σ <= 1) samples level 0 alone.
 //
 // Antialiasing comes from the texture: textures should have a transparent border (the
 // add-on's brushes do), so that bilinear sampling fades to nothing over about one texel (at
@@ -70,5 +72,17 @@ void draw_stamps(const Points& centers, const Eigen::Matrix<double, Eigen::Dynam
                  const Eigen::Matrix<float, Eigen::Dynamic, 4, Eigen::RowMajor>& colors,
                  const Eigen::VectorXi& texture_index, const std::vector<MipTexture>& textures,
                  const DrawSettings& settings, Frame& frame);
+
+namespace draw_detail {
+
+// The inner loops draw_stamps chooses from (see the top of this header).
+enum class StampLoop { Best, Avx2, Portable };
+
+// Limits draw_stamps to at most this loop, for the whole process, so that tests can check
+// that every loop gives the same bits; Best (the default) takes the widest the CPU has.
+// Returns the previous limit.
+StampLoop limit_stamp_loop(StampLoop loop);
+
+}  // namespace draw_detail
 
 }  // namespace livecanvas

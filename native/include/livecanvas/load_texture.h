@@ -43,11 +43,20 @@ Texture texture_from_pixels(const float* rgba, int width, int height, bool premu
 // max(1, ⌊w/2^k⌋) by max(1, ⌊h/2^k⌋), the last one 1 by 1.
 struct MipTexture {
   std::vector<Texture> levels;
+  // levels[k] again with its last column and last row repeated: (w + 1) by (h + 1) texels,
+  // RGBA (see pad_texture). draw_stamps samples these; made by build_mipmaps (draw_stamps
+  // pads a level itself where they are missing).
+  std::vector<std::vector<float>> padded;
 };
+
+// A texture's texels with a copy of its last column on the right and of its last row on top,
+// (w + 1) by (h + 1) RGBA: bilinear reads of texel x + 1 and row y + 1 then need no clamping
+// (the copies are what clamping would read) and a row's two texels are adjacent.
+std::vector<float> pad_texture(const Texture& texture);
 
 // Inputs:
 //   texture  a texture with pixels (sizes as in texture_from_pixels)
-// Returns its mipmaps. Each level is the box-filtered previous one: an even side is averaged
+// Returns its mipmaps, padded too (MipTexture::padded). Each level is the box-filtered previous one: an even side is averaged
 //   in pairs; an odd side n becomes ⌊n/2⌋ texels that each average an exact n/⌊n/2⌋-texel
 //   stretch (a texel shared by two outputs is split between them by its overlap), so every
 //   level covers the same picture, none is shifted, and the mean colour is kept.
