@@ -51,6 +51,14 @@ def test_paper_colour_and_resolution_percentage():
     assert px.shape == (100, 100, 4)
     assert np.allclose(px[0, 0], [0.9, 0.1, 0.3, 1.0], atol=1e-6)
     assert np.allclose(px[50, 50], [0.2, 0.5, 0.8, 1.0], atol=1e-6)
+    # The paper and the frame buffers are kept between renders: a new colour must still show,
+    # and a new size must not reuse the old frame.
+    scene.livecanvas.paper_color = (0.1, 0.7, 0.2)
+    scene.render.resolution_percentage = 40
+    px = render_exr(os.path.join(harness.tmp_dir(), "paper2.exr"))
+    assert px.shape == (80, 80, 4)
+    assert np.allclose(px[0, 0], [0.1, 0.7, 0.2, 1.0], atol=1e-6)
+    assert np.allclose(px[40, 40], [0.2, 0.5, 0.8, 1.0], atol=1e-6)
 
 
 def test_draw_order_depth_and_order_offset():

@@ -2,6 +2,8 @@
 index where objects cover a pixel, and the strokes over the paper. Shared by F12 renders and
 the viewport preview, so that both show the same picture.
 """
+import mmap
+
 import numpy as np
 
 from . import textures
@@ -10,36 +12,89 @@ from .core.errors import LiveCanvasError
 from .engine import native
 
 
+def mapped_array(shape):
+    """A float32 array of its own anonymous memory map (zero-filled), for frame-sized arrays
+    kept between frames. Kept where numpy would put it, in one of Blender's jemalloc blocks of
+    8 MB or more, it slows Blender's own big blocks for as long as it is held: measured on
+    the development VM, the render result's copies each frame went from ~9 and ~14 ms to ~90
+    and ~93 ms. A map of its own leaves them alone."""
+    count = int(np.prod(shape))
+    return np.frombuffer(mmap.mmap(-1, max(4, 4 * count)), np.float32, count).reshape(shape)
+
+
+class FrameBuffers:
+    """Frame-sized float32 arrays kept from one frame to the next of a render. A fresh 1080p
+    RGBA frame (33 MB) costs ~13 ms or more of page faults where it is first written (Blender's
+    jemalloc hands blocks this large back to the OS when they are freed); refilling a kept one
+    costs ~2 ms. A buffer handed out is overwritten by the next frame, so whoever holds these
+    owns the frames' lifetime (render_frame, one frame at a time)."""
+
+    def __init__(self):
+        self._arrays = {}
+
+    def get(self, slot, shape, zero=False):
+        array = self._arrays.get(slot)
+        if array is None or array.shape != shape:
+            self._arrays.pop(slot, None)  # the old one goes back before the new one is taken
+            array = self._arrays[slot] = mapped_array(shape)
+        if zero:
+            array.fill(0.0)
+        return array
+
+
+def _fresh(slot, shape):
+    return np.zeros(shape, np.float32)
+
+
 class Layers:
     def __init__(self, strokes, index):
         self.strokes = strokes  # (H, W, 4) float32 premultiplied, transparent where nothing is drawn
         self.index = index      # (H, W) float32 object pass index of the top object, or None
 
-    def combined(self, paper_color, transparent, paper_texture=None, threads=0):
-        """The strokes over the paper (or over nothing with a transparent film). paper_texture:
-        (H, W) float32 factor multiplied into the paper colour (paper grain), or None."""
-        if transparent:
+    def combined(self, paper, threads=0, out=None):
+        """The strokes over paper ((H, W, 4) float32 opaque, from paper_image), or the strokes
+        alone where paper is None (a transparent film). out: an (H, W, 4) float32 array to
+        write into (its contents are replaced), or None for a new one."""
+        if paper is None:
             return self.strokes
-        out = np.empty_like(self.strokes)
-        paper = np.asarray(paper_color[:3], np.float32)
-        if paper_texture is not None:
-            np.multiply(paper_texture[:, :, None], paper, out=out[:, :, :3])
-        else:
-            out[:, :, :3] = paper
-        out[:, :, 3] = 1.0
+        out = np.empty_like(self.strokes) if out is None else out
+        np.copyto(out, paper)
         native().composite_over(out, self.strokes, threads)  # the strokes over the paper
         return out
 
 
-def paper_factor(scene_settings, width, height):
-    """(H, W) grain factor of the paper texture, tiled over the frame in screen space, or None."""
-    if scene_settings.paper_texture == "NONE" or scene_settings.paper_strength <= 0.0:
-        return None
-    name = "paper_grain" if scene_settings.paper_texture == "GRAIN" else (
-        "image:" + scene_settings.paper_image.name if scene_settings.paper_image else None)
-    if name is None:
-        raise LiveCanvasError("the paper texture is set to Image but no paper image is chosen")
-    tex = textures.pixels(name)
+_papers = {}  # key → (H, W, 4) float32, the last two made (a render's and the viewport's)
+
+
+def paper_image(scene_settings, width, height):
+    """(H, W, 4) float32 opaque paper: the paper colour, times the paper texture's grain tiled
+    over the frame in screen space. Made once for a given look and size and kept (a render's
+    frames all share it): do not write into it."""
+    texture = None
+    if scene_settings.paper_texture != "NONE" and scene_settings.paper_strength > 0.0:
+        texture = "paper_grain" if scene_settings.paper_texture == "GRAIN" else (
+            "image:" + scene_settings.paper_image.name if scene_settings.paper_image else None)
+        if texture is None:
+            raise LiveCanvasError("the paper texture is set to Image but no paper image is chosen")
+    color = tuple(float(c) for c in scene_settings.paper_color[:3])
+    key = (color, width, height, texture, textures.content_key(texture) if texture else None,
+           float(scene_settings.paper_scale), float(scene_settings.paper_strength))
+    if key in _papers:
+        return _papers[key]
+    while len(_papers) >= 2:
+        _papers.pop(next(iter(_papers)))
+    image = mapped_array((height, width, 4))  # kept: see mapped_array
+    image[:, :, :3] = np.asarray(color, np.float32)
+    image[:, :, 3] = 1.0
+    if texture is not None:
+        image[:, :, :3] *= _grain(texture, scene_settings, width, height)[:, :, None]
+    _papers[key] = image
+    return image
+
+
+def _grain(texture, scene_settings, width, height):
+    """(H, W) grain factor of a paper texture around 1, tiled over the frame in screen space."""
+    tex = textures.pixels(texture)
     grey = tex[:, :, 0] * 0.2126 + tex[:, :, 1] * 0.7152 + tex[:, :, 2] * 0.0722
     grey = grey / max(float(grey.mean()), 1e-6)  # around 1, so the paper keeps its colour on average
     scale = max(scene_settings.paper_scale, 1e-3)
@@ -72,10 +127,14 @@ def _draw_item(lc, frame, item, samples, threads):
             raise LiveCanvasError(f"unknown draw call {type(call).__name__}")
 
 
-def draw_layers(lc, items, width, height, samples, threads, want_index=False, should_stop=None, progress=None):
-    """Layers of one frame from draw items in draw order; None when should_stop() says so."""
-    strokes = np.zeros((height, width, 4), dtype=np.float32)
-    index = np.zeros((height, width), dtype=np.float32) if want_index else None
+def draw_layers(lc, items, width, height, samples, threads, want_index=False, should_stop=None, progress=None,
+                buffers=None):
+    """Layers of one frame from draw items in draw order; None when should_stop() says so.
+    buffers: a FrameBuffers to draw into (its earlier frames are overwritten), or None for
+    new arrays."""
+    frame = (lambda slot, shape: buffers.get(slot, shape, zero=True)) if buffers is not None else _fresh
+    strokes = frame("strokes", (height, width, 4))
+    index = frame("index", (height, width)) if want_index else None
     for number, item in enumerate(items):
         if should_stop is not None and should_stop():
             return None
@@ -87,7 +146,7 @@ def draw_layers(lc, items, width, height, samples, threads, want_index=False, sh
             else:
                 # The object alone, then over the rest: where it covers at least half a pixel,
                 # the pixel is its.
-                layer = np.zeros_like(strokes)
+                layer = frame("object", strokes.shape)
                 _draw_item(lc, layer, item, samples, threads)
                 strokes *= 1.0 - layer[:, :, 3:4]
                 strokes += layer

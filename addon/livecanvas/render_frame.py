@@ -6,7 +6,9 @@ with status 1 and keeps a blank frame from being saved as if it had succeeded.
 import time
 import traceback
 
-from .compose import draw_layers, paper_factor
+import numpy as np
+
+from .compose import FrameBuffers, draw_layers, paper_image
 from .core.camera import render_size
 from .core.errors import LiveCanvasError
 from .core.render_plan import check_render_size, draw_order
@@ -34,6 +36,11 @@ def render_threads(render):
     return max(1, int(render.threads))
 
 
+# The frames of a render, kept for the next frame (see FrameBuffers): one render at a time
+# draws here, and each frame is in the render result before the next one starts.
+_buffers = FrameBuffers()
+
+
 def render_frame(engine, depsgraph):
     try:
         view_layer = depsgraph.view_layer
@@ -43,23 +50,33 @@ def render_frame(engine, depsgraph):
             return
         scene = depsgraph.scene
         height, width = layers.strokes.shape[:2]
-        pixels = layers.combined(scene.livecanvas.paper_color, scene.render.film_transparent,
-                                 paper_factor(scene.livecanvas, width, height), render_threads(scene.render))
+        paper = None if scene.render.film_transparent else paper_image(scene.livecanvas, width, height)
+        pixels = layers.combined(paper, render_threads(scene.render), out=_buffers.get("combined", (height, width, 4)))
         for name, channels, ids, _ in passes:
             engine.add_pass(name, channels, ids, layer=view_layer.name)
-        result = engine.begin_result(0, 0, width, height, layer=view_layer.name)
-        layer = result.layers[0]
-        # One bulk copy each; the render result wants (w*h, channels) rows, bottom row first.
-        layer.passes["Combined"].rect.foreach_set(pixels.reshape(-1, 4))
+        planes = [("Combined", pixels)]
         for name, _, _, _ in passes:
             data = layers.strokes[:, :, 3] if name == COVERAGE_PASS else layers.index
-            layer.passes[name].rect.foreach_set(data.reshape(-1, 1))
-        engine.end_result(result)
+            planes.append((name, data[:, :, None]))
+        write_result(engine, view_layer.name, planes)
     except LiveCanvasError as error:
         engine.report({"ERROR"}, f"LiveCanvas: {error}")
     except Exception as error:  # a bug: still fail the render loudly rather than save a blank frame
         traceback.print_exc()
         engine.report({"ERROR"}, f"LiveCanvas: internal error: {type(error).__name__}: {error}")
+
+
+def write_result(engine, layer_name, planes):
+    """Hands the frame to Blender: planes is [(pass name, (H, W, channels) float32)], row 0 at
+    the bottom, one bulk copy per pass into one whole-frame result. (Bands of rows were tried:
+    more calls, and no fewer page faults in Blender's result memory.)"""
+    height, width = planes[0][1].shape[:2]
+    result = engine.begin_result(0, 0, width, height, layer=layer_name)
+    layer = result.layers[0]
+    for name, data in planes:
+        # The render result wants (w*h, channels) rows, bottom row first.
+        layer.passes[name].rect.foreach_set(np.ascontiguousarray(data).reshape(-1, data.shape[2]))
+    engine.end_result(result)
 
 
 def _draw(engine, depsgraph, want_index):
@@ -85,7 +102,7 @@ def _draw(engine, depsgraph, want_index):
         engine.update_progress(number / max(1, total))
 
     layers = draw_layers(lc, items, width, height, int(scene.livecanvas.samples), render_threads(scene.render),
-                         want_index=want_index, should_stop=engine.test_break, progress=progress)
+                         want_index=want_index, should_stop=engine.test_break, progress=progress, buffers=_buffers)
     if layers is None:
         return None
     engine.update_progress(1.0)

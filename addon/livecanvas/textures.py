@@ -51,6 +51,11 @@ def _load(name):
     return cached
 
 
+def content_key(name):
+    """What a texture's pixels are made from (changes when an image's pixels do)."""
+    return _load(name)[0]
+
+
 def pixels(name):
     """(H, W, 4) float32 premultiplied linear pixels of a texture."""
     return _load(name)[1]

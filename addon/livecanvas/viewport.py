@@ -7,7 +7,7 @@ view_draw touches the gpu module.
 """
 import numpy as np
 
-from .compose import draw_layers, paper_factor
+from .compose import draw_layers, paper_image
 from .core.errors import LiveCanvasError
 from .core.planar import matrix_array
 from .core.render_plan import draw_order
@@ -26,8 +26,8 @@ def preview_pixels(depsgraph, view, projection, width, height):
     items = draw_order(draw_items(depsgraph, view, projection, width, height, problems))
     samples = min(int(scene.livecanvas.samples), 2)  # interactive: 4 coverage samples at most
     layers = draw_layers(native(), items, width, height, samples, render_threads(scene.render))
-    return layers.combined(scene.livecanvas.paper_color, scene.render.film_transparent,
-                           paper_factor(scene.livecanvas, width, height), render_threads(scene.render))
+    paper = None if scene.render.film_transparent else paper_image(scene.livecanvas, width, height)
+    return layers.combined(paper, render_threads(scene.render))
 
 
 def view_update(engine, context, depsgraph):
