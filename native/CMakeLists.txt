@@ -4,6 +4,7 @@ add_library(livecanvas_core STATIC
   src/validate_region.cpp
   src/oriented_region.cpp
   src/resample_loop.cpp
+  src/clip_segment.cpp
   src/constrained_triangles_inside.cpp
   src/random_points_in_region.cpp
   src/lloyd_relax_in_region.cpp

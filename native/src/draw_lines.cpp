@@ -1,5 +1,7 @@
 #include "livecanvas/draw_lines.h"
 
+#include "clip_segment.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -38,7 +40,6 @@ struct Line {
   float color[4];
 };
 
-std::int64_t floor_div(std::int64_t k, std::int64_t d) { return k >= 0 ? k / d : -((-k + d - 1) / d); }
 
 // The quad's non-horizontal edges, for spans: a horizontal edge's ends belong to its
 // neighbours, which are not horizontal.
@@ -186,48 +187,6 @@ void draw_line_in_tile(const Line& l, int tx0, int tx1, int ty0, int ty1, Frame&
   }
 }
 
-// Liang–Barsky: clips segment p → q to the box; false when nothing is left. The parameters
-// use half the difference (finite for any finite input). A cut end is then put on the box
-// side that cut it, with the other coordinate from the line's slope and the original end
-// point: exact for axis-aligned lines and otherwise as precise as the input (whose own
-// spacing at 1e20 is 1e4 px), where p + t·(q − p) would collapse a line from −1e300 to
-// +1e300 to a point. Results are clamped into the box and checked finite.
-bool clip_segment(double& px, double& py, double& qx, double& qy, double x0, double y0, double x1, double y1) {
-  const auto inside = [&](double x, double y) { return x >= x0 && x <= x1 && y >= y0 && y <= y1; };
-  if (inside(px, py) && inside(qx, qy)) return true;  // untouched: keeps whole-pixel moves exact
-  const double hx = 0.5 * qx - 0.5 * px, hy = 0.5 * qy - 0.5 * py;  // p + t·h, t in [0, 2]
-  double t0 = 0.0, t1 = 2.0;
-  int k0 = -1, k1 = -1;  // the sides that cut each end
-  const double dir[4] = {-hx, hx, -hy, hy};
-  const double room[4] = {px - x0, x1 - px, py - y0, y1 - py};
-  for (int k = 0; k < 4; ++k) {
-    if (dir[k] == 0.0) {
-      if (room[k] < 0.0) return false;
-      continue;
-    }
-    const double t = room[k] / dir[k];
-    if (dir[k] < 0.0 && t > t0) t0 = t, k0 = k;
-    if (dir[k] > 0.0 && t < t1) t1 = t, k1 = k;
-  }
-  if (!(t0 <= t1)) return false;
-  const double side[4] = {x0, x1, y0, y1};
-  const auto put_on_side = [&](int k, double bx, double by, double& x, double& y) {
-    if (k < 2) {
-      x = side[k];
-      y = by + (x - bx) * (hy / hx);
-    } else {
-      y = side[k];
-      x = bx + (y - by) * (hx / hy);
-    }
-    x = std::clamp(x, x0, x1);
-    y = std::clamp(y, y0, y1);
-  };
-  const double sx = px, sy = py, ex = qx, ey = qy;
-  if (k0 >= 0) put_on_side(k0, sx, sy, px, py);
-  if (k1 >= 0) put_on_side(k1, ex, ey, qx, qy);
-  return std::isfinite(px) && std::isfinite(py) && std::isfinite(qx) && std::isfinite(qy);
-}
-
 }  // namespace
 
 void draw_lines(const Points& a, const Points& b, const Eigen::VectorXd& widths,
@@ -267,14 +226,15 @@ void draw_lines(const Points& a, const Points& b, const Eigen::VectorXd& widths,
     if (std::max(px, qx) + hw <= 0.0 || std::max(py, qy) + hw <= 0.0 || std::min(px, qx) - hw >= w ||
         std::min(py, qy) - hw >= h)
       continue;
-    if (!clip_segment(px, py, qx, qy, -kGuard, -kGuard, w + kGuard, h + kGuard)) continue;
+    double s0, s1;
+    if (!draw_detail::clip_segment(px, py, qx, qy, -kGuard, -kGuard, w + kGuard, h + kGuard, s0, s1)) continue;
     const auto pkx = static_cast<std::int64_t>(std::nearbyint(px * kSub)), pky = static_cast<std::int64_t>(std::nearbyint(py * kSub));
     const auto qkx = static_cast<std::int64_t>(std::nearbyint(qx * kSub)), qky = static_cast<std::int64_t>(std::nearbyint(qy * kSub));
     if (pkx == qkx && pky == qky) continue;  // zero length: butt caps cover nothing
     const std::int64_t sub = static_cast<std::int64_t>(kSub);
     Line l;
-    l.ox = floor_div(pkx, sub);
-    l.oy = floor_div(pky, sub);
+    l.ox = draw_detail::floor_div(pkx, sub);
+    l.oy = draw_detail::floor_div(pky, sub);
     l.ax = static_cast<double>(pkx - l.ox * sub) / kSub;
     l.ay = static_cast<double>(pky - l.oy * sub) / kSub;
     const double bx = static_cast<double>(qkx - l.ox * sub) / kSub, by = static_cast<double>(qky - l.oy * sub) / kSub;

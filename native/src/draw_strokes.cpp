@@ -1,5 +1,7 @@
 #include "livecanvas/draw_strokes.h"
 
+#include "clip_segment.h"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -208,54 +210,17 @@ inline void centre_range(double lo, double hi, std::int64_t& first, std::int64_t
   last = static_cast<std::int64_t>(std::floor(hi - 0.5));
 }
 
-std::int64_t floor_div(std::int64_t k, std::int64_t d) { return k >= 0 ? k / d : -((-k + d - 1) / d); }
-
-// Liang–Barsky: clips segment p → q (widths wp → wq) to the box; false when nothing is left.
-// The parameters use half the difference (finite for any finite input). A cut end is put on
-// the box side that cut it, its other coordinate from the slope and the original end point:
-// exact for axis-aligned segments, and otherwise as precise as the input allows (where
-// p + s·(q − p) would put the cut end of a segment from −1e300 to +1e300 at 0, inside the
-// frame). Results are clamped into the box and checked finite. Only segments reaching beyond
-// the guard band are cut, and their cut ends lie far outside the frame.
-bool clip_segment(double& px, double& py, double& qx, double& qy, double& wp, double& wq, double x0, double y0,
-                  double x1, double y1) {
-  const auto inside = [&](double x, double y) { return x >= x0 && x <= x1 && y >= y0 && y <= y1; };
-  if (inside(px, py) && inside(qx, qy)) return true;  // untouched: keeps whole-pixel moves exact
-  const double hx = 0.5 * qx - 0.5 * px, hy = 0.5 * qy - 0.5 * py;  // p + s·h, s in [0, 2]
-  double s0 = 0.0, s1 = 2.0;
-  int k0 = -1, k1 = -1;  // the sides that cut each end
-  const double dir[4] = {-hx, hx, -hy, hy};
-  const double room[4] = {px - x0, x1 - px, py - y0, y1 - py};
-  for (int k = 0; k < 4; ++k) {
-    if (dir[k] == 0.0) {
-      if (room[k] < 0.0) return false;
-      continue;
-    }
-    const double s = room[k] / dir[k];
-    if (dir[k] < 0.0 && s > s0) s0 = s, k0 = k;
-    if (dir[k] > 0.0 && s < s1) s1 = s, k1 = k;
-  }
-  if (!(s0 <= s1)) return false;
-  const double side[4] = {x0, x1, y0, y1};
-  const double sx = px, sy = py, ex = qx, ey = qy;
-  const auto put_on_side = [&](int k, double bx, double by, double& x, double& y) {
-    if (k < 2) {
-      x = side[k];
-      y = by + (x - bx) * (hy / hx);
-    } else {
-      y = side[k];
-      x = bx + (y - by) * (hx / hy);
-    }
-    x = std::clamp(x, x0, x1);
-    y = std::clamp(y, y0, y1);
-  };
-  if (k0 >= 0) put_on_side(k0, sx, sy, px, py);
-  if (k1 >= 0) put_on_side(k1, ex, ey, qx, qy);
-  // The width where each end was cut: linear along the segment.
+// Clips segment p → q (widths wp → wq) to the box, the widths of cut ends taken linearly
+// along the segment; false when nothing is left (see draw_detail::clip_segment).
+bool clip_with_widths(double& px, double& py, double& qx, double& qy, double& wp, double& wq, double x0, double y0,
+                      double x1, double y1) {
+  double s0, s1;
+  if (!draw_detail::clip_segment(px, py, qx, qy, x0, y0, x1, y1, s0, s1)) return false;
+  if (s0 == 0.0 && s1 == 2.0) return true;  // not cut: the widths stay exactly as given
   const double ow = wp, dw = wq - wp, wlo = std::min(wp, wq), whi = std::max(wp, wq);
   wp = std::clamp(ow + 0.5 * s0 * dw, wlo, whi);
   wq = std::clamp(ow + 0.5 * s1 * dw, wlo, whi);
-  return std::isfinite(px) && std::isfinite(py) && std::isfinite(qx) && std::isfinite(qy);
+  return true;
 }
 
 // Splits a coordinate snapped to 1/kSub px into its integer sub-pixel count.
@@ -283,12 +248,12 @@ void make_segment(double px, double py, double qx, double qy, double wp, double 
   if (std::max(px, qx) + grow <= 0.0 || std::max(py, qy) + grow <= 0.0 || std::min(px, qx) - grow >= w ||
       std::min(py, qy) - grow >= h)
     return;
-  if (!clip_segment(px, py, qx, qy, wp, wq, -kGuard, -kGuard, w + kGuard, h + kGuard)) return;
+  if (!clip_with_widths(px, py, qx, qy, wp, wq, -kGuard, -kGuard, w + kGuard, h + kGuard)) return;
   const std::int64_t pkx = snap(px), pky = snap(py), qkx = snap(qx), qky = snap(qy);
   const std::int64_t sub = static_cast<std::int64_t>(kSub);
   Segment s;
-  s.ox = floor_div(pkx, sub);
-  s.oy = floor_div(pky, sub);
+  s.ox = draw_detail::floor_div(pkx, sub);
+  s.oy = draw_detail::floor_div(pky, sub);
   s.ax = static_cast<double>(pkx - s.ox * sub) / kSub;
   s.ay = static_cast<double>(pky - s.oy * sub) / kSub;
   s.bx = static_cast<double>(qkx - s.ox * sub) / kSub;
