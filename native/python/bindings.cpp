@@ -211,17 +211,36 @@ void bind_particles(py::module_& m) {
         py::arg("layout"), py::arg("triangles"), py::arg("points"), py::arg("seed"),
         "Particles at points of a 2D layout of the mesh (per-vertex UVs, say); points outside are dropped; "
         "'source' gives the index of the point each particle came from.");
-  m.def("map_particles", [](const Points& vertices, const Tris& triangles, const py::dict& particles) {
-          const Particles p = particles_from_dict(particles);
+  m.def("map_particles", [](const Points& vertices, const Tris& triangles, const py::dict& particles, py::object indices) {
           Points out;
-          {
+          if (indices.is_none()) {
+            const Particles p = particles_from_dict(particles);
             py::gil_scoped_release release;
             map_particles(vertices, triangles, p, out);
+            return out;
           }
+          // Some particles, in the order given: read from the dict's arrays in place (a frame
+          // maps its visible particles in draw order without gathering them first).
+          for (const char* key : {"triangle", "barycentric"})
+            if (!particles.contains(key)) throw std::invalid_argument(std::string("particles need a '") + key + "' array");
+          using Bary = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
+          const auto tri = py::array_t<int, py::array::c_style | py::array::forcecast>::ensure(particles["triangle"]);
+          const auto bary = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(particles["barycentric"]);
+          const auto idx = py::array_t<int, py::array::c_style | py::array::forcecast>::ensure(indices);
+          if (!tri || tri.ndim() != 1) throw std::invalid_argument("particles' 'triangle' must be a 1-D integer array");
+          if (!bary || bary.ndim() != 2 || bary.shape(1) != 3)
+            throw std::invalid_argument("particles' 'barycentric' must have shape (P, 3)");
+          if (!idx || idx.ndim() != 1) throw std::invalid_argument("indices must be a 1-D integer array");
+          const Eigen::Map<const Eigen::VectorXi> t(tri.data(), tri.shape(0));
+          const Eigen::Map<const Bary> b(bary.data(), bary.shape(0), 3);
+          const Eigen::Map<const Eigen::VectorXi> k(idx.data(), idx.shape(0));
+          py::gil_scoped_release release;
+          map_particle_subset(vertices, triangles, t, b, k, out);
           return out;
         },
-        py::arg("vertices"), py::arg("triangles"), py::arg("particles"),
-        "(P, 2) positions of the particles on the mesh with these vertex positions.");
+        py::arg("vertices"), py::arg("triangles"), py::arg("particles"), py::arg("indices") = py::none(),
+        "(P, 2) positions of the particles on the mesh with these vertex positions; with indices, (K, 2) of "
+        "the particles at those indices, in that order.");
   m.def("triangle_jacobians", [](const Points& rest, const Points& deformed, const Tris& triangles) {
           py::gil_scoped_release release;
           return triangle_jacobians(rest, deformed, triangles);

@@ -270,29 +270,57 @@ Particles locate_particles(const Vertices2& layout, const Triangles3& F, const V
   return sorted;
 }
 
-void map_particles(const Vertices2& V, const Triangles3& F, const Particles& particles, Vertices2& positions) {
-  const Eigen::Index n = particles.size();
-  if (particles.barycentric.rows() != n) throw std::invalid_argument("map particles: barycentric rows do not match");
-  for (Eigen::Index k = 0; k < n; ++k)
-    if (particles.triangle(k) < 0 || particles.triangle(k) >= F.rows())
-      throw std::invalid_argument("map particles: particle " + std::to_string(k) + " names triangle " +
-                                  std::to_string(particles.triangle(k)) + " of a mesh with " + std::to_string(F.rows()));
+namespace {
+
+// positions[k] = the barycentric image of particle at(k), for k < count; inputs checked.
+template <class At>
+void map_checked(const Vertices2& V, const Triangles3& F, const int* tri, const double* bary, Eigen::Index count, At at,
+                 Vertices2& positions) {
   for (Eigen::Index i = 0; i < F.size(); ++i)
     if (F.data()[i] < 0 || F.data()[i] >= V.rows()) throw std::invalid_argument("map particles: a triangle names a vertex out of range");
-  positions.resize(n, 2);
-  const int* tri = particles.triangle.data();
-  const double* bary = particles.barycentric.data();
+  for (Eigen::Index k = 0; k < count; ++k) {
+    const Eigen::Index j = at(k);
+    if (tri[j] < 0 || tri[j] >= F.rows())
+      throw std::invalid_argument("map particles: particle " + std::to_string(j) + " names triangle " + std::to_string(tri[j]) +
+                                  " of a mesh with " + std::to_string(F.rows()));
+  }
+  positions.resize(count, 2);
   const int* f = F.data();
   const double* v = V.data();
   double* out = positions.data();
   // One pass, three gathers per particle: the cost of reading the particles.
-  for (Eigen::Index k = 0; k < n; ++k) {
-    const int* c = f + 3 * tri[k];
-    const double* w = bary + 3 * k;
+  for (Eigen::Index k = 0; k < count; ++k) {
+    const Eigen::Index j = at(k);
+    const int* c = f + 3 * tri[j];
+    const double* w = bary + 3 * j;
     const double *a = v + 2 * c[0], *b = v + 2 * c[1], *d = v + 2 * c[2];
     out[2 * k] = w[0] * a[0] + w[1] * b[0] + w[2] * d[0];
     out[2 * k + 1] = w[0] * a[1] + w[1] * b[1] + w[2] * d[1];
   }
+}
+
+}  // namespace
+
+void map_particles(const Vertices2& V, const Triangles3& F, const Particles& particles, Vertices2& positions) {
+  const Eigen::Index n = particles.size();
+  if (particles.barycentric.rows() != n) throw std::invalid_argument("map particles: barycentric rows do not match");
+  map_checked(V, F, particles.triangle.data(), particles.barycentric.data(), n, [](Eigen::Index k) { return k; }, positions);
+}
+
+void map_particle_subset(const Vertices2& V, const Triangles3& F, const Eigen::Ref<const Eigen::VectorXi>& triangle,
+                         const Eigen::Ref<const Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>>& barycentric,
+                         const Eigen::Ref<const Eigen::VectorXi>& indices, Vertices2& positions) {
+  const Eigen::Index n = triangle.size();
+  if (barycentric.rows() != n) throw std::invalid_argument("map particles: barycentric rows do not match");
+  // Ref<const VectorXi> may have an inner stride; the loop below reads contiguous arrays.
+  if (triangle.innerStride() != 1 || indices.innerStride() != 1)
+    throw std::invalid_argument("map particles: triangle and index arrays must be contiguous");
+  const int* idx = indices.data();
+  for (Eigen::Index k = 0; k < indices.size(); ++k)
+    if (idx[k] < 0 || idx[k] >= n)
+      throw std::invalid_argument("map particles: index " + std::to_string(idx[k]) + " is out of range for " +
+                                  std::to_string(n) + " particles");
+  map_checked(V, F, triangle.data(), barycentric.data(), indices.size(), [idx](Eigen::Index k) { return idx[k]; }, positions);
 }
 
 Eigen::Matrix<double, Eigen::Dynamic, 4, Eigen::RowMajor> triangle_jacobians(const Vertices2& rest, const Vertices2& deformed,

@@ -121,6 +121,21 @@ TEST(Particles, MappingFollowsTheDeformedTriangles) {
   EXPECT_THROW(map_particles(m.vertices, m.triangles, broken, out), std::invalid_argument);
 }
 
+TEST(Particles, SubsetMappingEqualsMappingAllThenPicking) {
+  const RegionMesh m = square_mesh(300);
+  const Particles p = uniform_particles(m.vertices, m.triangles, 3000, 6);
+  const Vertices2 all = positions(m.vertices, m.triangles, p);
+  Eigen::VectorXi pick(5);
+  pick << 2999, 0, 17, 17, 1500;  // any order, repeats allowed
+  Vertices2 some;
+  map_particle_subset(m.vertices, m.triangles, p.triangle, p.barycentric, pick, some);
+  ASSERT_EQ(some.rows(), 5);
+  for (int k = 0; k < 5; ++k) EXPECT_EQ(some.row(k), all.row(pick(k))) << k;
+  Eigen::VectorXi bad(1);
+  bad << 3000;
+  EXPECT_THROW(map_particle_subset(m.vertices, m.triangles, p.triangle, p.barycentric, bad, some), std::invalid_argument);
+}
+
 TEST(Particles, LocateFindsTheTriangleAndBarycentricsOfPoints) {
   const RegionMesh m = square_mesh(300);
   const Particles p = uniform_particles(m.vertices, m.triangles, 3000, 8);

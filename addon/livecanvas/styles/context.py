@@ -43,8 +43,8 @@ class ObjectFrame:
         return order[self.visible[p["triangle"][order]]]
 
     def positions(self, p, keep):
-        subset = {"triangle": p["triangle"][keep], "barycentric": p["barycentric"][keep], "random": p["random"][keep]}
-        return self.lc.map_particles(self.pixels, self.rest.triangles, subset)
+        """(K, 2) pixel positions of the pass's particles at indices keep, in that order."""
+        return self.lc.map_particles(self.pixels, self.rest.triangles, p, indices=keep)
 
     def colors(self, key, p):
         """(P, 4) straight linear RGBA of all the pass's particles from the references."""

@@ -78,6 +78,17 @@ Particles locate_particles(const Vertices2& layout, const Triangles3& F, const V
 // Throws std::invalid_argument when a particle names a triangle that F does not have.
 void map_particles(const Vertices2& V, const Triangles3& F, const Particles& particles, Vertices2& positions);
 
+// map_particles for some of the particles, read where they lie (a caller's arrays, no copy):
+//   triangle     #P triangle of each particle
+//   barycentric  #P by 3 barycentric coordinates
+//   indices      #K indices into the particles, in the order wanted (a draw order, say)
+// Output:
+//   positions    #K by 2
+// Throws std::invalid_argument for an index or a triangle out of range.
+void map_particle_subset(const Vertices2& V, const Triangles3& F, const Eigen::Ref<const Eigen::VectorXi>& triangle,
+                         const Eigen::Ref<const Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>>& barycentric,
+                         const Eigen::Ref<const Eigen::VectorXi>& indices, Vertices2& positions);
+
 // The linear part of each triangle's affine map rest → deformed, as #F by 4 rows
 // (a00, a01, a10, a11): a particle's stroke turns and scales with it. Zero-area rest
 // triangles get the identity.
