@@ -31,6 +31,9 @@ def native_results(build, out):
             "speedup": round(ms("BM_stamps_1080p_100k_cairo") / ms("BM_stamps_1080p_100k_ours"), 3),
             "ours_1thread_ms": round(ms("BM_stamps_1080p_100k_ours_1thread"), 3),
             "speedup_1thread": round(ms("BM_stamps_1080p_100k_cairo") / ms("BM_stamps_1080p_100k_ours_1thread"), 3),
+            # The AVX2 loop, which CPUs without AVX-512 run (the same bits).
+            "ours_avx2_ms": round(ms("BM_stamps_1080p_100k_ours_avx2"), 3),
+            "speedup_avx2": round(ms("BM_stamps_1080p_100k_cairo") / ms("BM_stamps_1080p_100k_ours_avx2"), 3),
             "notes": (f"100k oriented, bilinear-textured (mipmapped) stamps 6-30 px into a 1920x1080 float frame on "
                       f"{int(stamps.get('threads', 0))} threads, against Cairo (ARGB32, bilinear, one thread) drawing "
                       "the same stamps with the brush as a mask; target >= 5"),

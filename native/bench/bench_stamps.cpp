@@ -99,6 +99,12 @@ void stamps_ours(benchmark::State& state, int threads) {
 
 static void BM_stamps_1080p_100k_ours(benchmark::State& state) { stamps_ours(state, 0); }
 static void BM_stamps_1080p_100k_ours_1thread(benchmark::State& state) { stamps_ours(state, 1); }
+// The loop a CPU without AVX-512 runs (most desktop CPUs): the same picture, for the record.
+static void BM_stamps_1080p_100k_ours_avx2(benchmark::State& state) {
+  const auto before = draw_detail::limit_stamp_loop(draw_detail::StampLoop::Avx2);
+  stamps_ours(state, 0);
+  draw_detail::limit_stamp_loop(before);
+}
 
 // The same stamps with Cairo (single-threaded, as Cairo is). Its target is ARGB32:
 // premultiplied 8 bits per channel, so it moves a quarter of our bytes per pixel and rounds
@@ -236,6 +242,7 @@ static void BM_composite_4k_memcpy(benchmark::State& state) {
 
 BENCHMARK(BM_stamps_1080p_100k_ours)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_stamps_1080p_100k_ours_1thread)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_stamps_1080p_100k_ours_avx2)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_stamps_1080p_100k_cairo)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_composite_4k_ours)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_composite_4k_ours_1thread)->Unit(benchmark::kMillisecond);
