@@ -529,9 +529,10 @@ void parallel_chunks(int chunks, int threads, const Work& work) {
 
 // Room for a call's prepared stamps. Not value-initialised: every entry is written before
 // it is read. A frame's worth (tens of MB at 100k stamps) is kept by the calling thread for
-// its next call, only ever growing, up to kKeptStampBytes: fresh pages every frame cost a
-// page fault per 4 KB, about a tenth of a frame's time.
-constexpr std::size_t kKeptStampBytes = std::size_t{256} << 20;
+// its next call, only ever growing, up to kKeptStampBytes (~550k stamps): fresh pages every
+// frame cost a page fault per 4 KB, which inside Blender made 100k stamps take 180 ms instead
+// of 130.
+constexpr std::size_t kKeptStampBytes = std::size_t{128} << 20;
 
 struct StampBuffer {
   Stamp* stamps;
