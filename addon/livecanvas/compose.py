@@ -69,7 +69,7 @@ _papers = {}  # key → (H, W, 4) float32, the last two made (a render's and the
 def paper_image(scene_settings, width, height):
     """(H, W, 4) float32 opaque paper: the paper colour, times the paper texture's grain tiled
     over the frame in screen space. Made once for a given look and size and kept (a render's
-    frames all share it): do not write into it."""
+    frames all share it), so it is read-only."""
     texture = None
     if scene_settings.paper_texture != "NONE" and scene_settings.paper_strength > 0.0:
         texture = "paper_grain" if scene_settings.paper_texture == "GRAIN" else (
@@ -88,6 +88,7 @@ def paper_image(scene_settings, width, height):
     image[:, :, 3] = 1.0
     if texture is not None:
         image[:, :, :3] *= _grain(texture, scene_settings, width, height)[:, :, None]
+    image.flags.writeable = False  # shared by every frame made with this look
     _papers[key] = image
     return image
 
