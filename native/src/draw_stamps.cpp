@@ -279,7 +279,6 @@ LIVECANVAS_AVX2_INLINE __m256 bilinear2(const float* t, int a, int b, int up, __
 
 template <bool Two>
 __attribute__((target("avx2"))) void stamp_avx2(const Stamp& d, int x0, int x1, int y0, int y1, const Frame& frame) {
-  const Consts c(d);
   const __m256 A = _mm256_broadcast_ps(reinterpret_cast<const __m128*>(d.A));
   const __m256 M = _mm256_broadcast_ps(reinterpret_cast<const __m128*>(d.M));
   const __m256 B = _mm256_broadcast_ps(reinterpret_cast<const __m128*>(d.B));
@@ -292,6 +291,7 @@ __attribute__((target("avx2"))) void stamp_avx2(const Stamp& d, int x0, int x1, 
   const int up0 = 4 * (d.w[0] + 1), up1 = 4 * (d.w[1] + 1);
   const __m256 keep_lo = _mm256_castsi256_ps(_mm256_setr_epi32(-1, -1, -1, -1, 0, 0, 0, 0));
   const __m256 keep_hi = _mm256_castsi256_ps(_mm256_setr_epi32(0, 0, 0, 0, -1, -1, -1, -1));
+  const __m256 keep_all = _mm256_or_ps(keep_lo, keep_hi);
   const float* t0 = d.texels[0];
   const float* t1 = d.texels[1];
   const float offx = static_cast<float>(d.offx), offy = static_cast<float>(d.offy);
@@ -303,8 +303,10 @@ __attribute__((target("avx2"))) void stamp_avx2(const Stamp& d, int x0, int x1, 
     float* px = pixel_at(frame, d.ci + kmin, j);
     const float dx0 = static_cast<float>(kmin) + offx;
     __m256 dx = _mm256_setr_ps(dx0, dx0, dx0, dx0, dx0 + 1.0f, dx0 + 1.0f, dx0 + 1.0f, dx0 + 1.0f);
-    int k = kmin;
-    for (; k < kmax; k += 2, px += 8, dx = _mm256_add_ps(dx, two)) {
+    // An odd row's last pixel rides in a half-masked pair rather than alone: the high half
+    // reads clamped texels and touches no pixel.
+    for (int k = kmin; k <= kmax; k += 2, px += 8, dx = _mm256_add_ps(dx, two)) {
+      const __m256 in_span = k < kmax ? keep_all : keep_lo;
       const __m256 xy = _mm256_min_ps(_mm256_max_ps(_mm256_add_ps(_mm256_mul_ps(A, dx), row), zero), M);
       const __m256i whole = _mm256_cvttps_epi32(xy);
       const __m256 frac = _mm256_sub_ps(xy, _mm256_cvtepi32_ps(whole));
@@ -319,15 +321,15 @@ __attribute__((target("avx2"))) void stamp_avx2(const Stamp& d, int x0, int x1, 
         texel = _mm256_add_ps(texel, _mm256_mul_ps(_mm256_sub_ps(other, texel), blend));
       }
       const __m256 src = _mm256_mul_ps(texel, color);
-      const int bits = _mm256_movemask_ps(_mm256_cmp_ps(src, zero, _CMP_NEQ_UQ));
+      const int bits = _mm256_movemask_ps(_mm256_and_ps(_mm256_cmp_ps(src, zero, _CMP_NEQ_UQ), in_span));
       if (bits == 0) continue;
-      const __m256 dst = _mm256_loadu_ps(px);
-      const __m256 out = _mm256_add_ps(src, _mm256_mul_ps(dst, _mm256_sub_ps(one, _mm256_permute_ps(src, 0xFF))));
       // A pixel whose src is all zero keeps its bits, as stamp_portable leaves it.
-      const __m256 write = _mm256_or_ps((bits & 0x0F) ? keep_lo : zero, (bits & 0xF0) ? keep_hi : zero);
-      _mm256_storeu_ps(px, _mm256_blendv_ps(dst, out, write));
+      const __m256i write =
+          _mm256_castps_si256(_mm256_or_ps((bits & 0x0F) ? keep_lo : zero, (bits & 0xF0) ? keep_hi : zero));
+      const __m256 dst = _mm256_maskload_ps(px, write);
+      const __m256 out = _mm256_add_ps(src, _mm256_mul_ps(dst, _mm256_sub_ps(one, _mm256_permute_ps(src, 0xFF))));
+      _mm256_maskstore_ps(px, write, out);
     }
-    if (k == kmax) span_pixel<Two>(d, c, splat(static_cast<float>(k) + offx), c.B * splat(dyf) + c.C, px);
   }
 }
 
@@ -355,6 +357,12 @@ LIVECANVAS_AVX512_INLINE __m512 load_four(const float* a, const float* b, const 
   return _mm512_insertf32x4(v, _mm_loadu_ps(e), 3);
 }
 
+// Two texels at a and two at b (each pair adjacent in a row), as the low and high halves.
+LIVECANVAS_AVX512_INLINE __m512 texel_pairs(const float* a, const float* b) {
+  return _mm512_castpd_ps(_mm512_insertf64x4(_mm512_castps_pd(_mm512_castps256_ps512(_mm256_loadu_ps(a))),
+                                             _mm256_castps_pd(_mm256_loadu_ps(b)), 1));
+}
+
 // bilinear for four pixels of one padded level (see PaddedLevel): o[q] is pixel q's texel
 // offset in floats, up the step to the next row. Texel x and x + 1 of a row are adjacent, so
 // each row's pair is one 256-bit load; the edge copies make clamping unnecessary.
@@ -364,12 +372,8 @@ LIVECANVAS_AVX512_INLINE __m512 bilinear4(const float* t, int o0, int o1, int o2
   const float* p2 = t + o2;
   const float* p3 = t + o3;
   // (p00, p10) of pixels 0 and 1, and of 2 and 3, for the row and the one above.
-  const auto pairs = [](const float* a, const float* b) {
-    return _mm512_castpd_ps(_mm512_insertf64x4(_mm512_castps_pd(_mm512_castps256_ps512(_mm256_loadu_ps(a))),
-                                               _mm256_castps_pd(_mm256_loadu_ps(b)), 1));
-  };
-  const __m512 lo01 = pairs(p0, p1), lo23 = pairs(p2, p3);
-  const __m512 hi01 = pairs(p0 + up, p1 + up), hi23 = pairs(p2 + up, p3 + up);
+  const __m512 lo01 = texel_pairs(p0, p1), lo23 = texel_pairs(p2, p3);
+  const __m512 hi01 = texel_pairs(p0 + up, p1 + up), hi23 = texel_pairs(p2 + up, p3 + up);
   const __m512 p00 = _mm512_shuffle_f32x4(lo01, lo23, _MM_SHUFFLE(2, 0, 2, 0));
   const __m512 p10 = _mm512_shuffle_f32x4(lo01, lo23, _MM_SHUFFLE(3, 1, 3, 1));
   const __m512 p01 = _mm512_shuffle_f32x4(hi01, hi23, _MM_SHUFFLE(2, 0, 2, 0));
@@ -381,7 +385,6 @@ LIVECANVAS_AVX512_INLINE __m512 bilinear4(const float* t, int o0, int o1, int o2
 
 template <bool Two>
 __attribute__((target("avx512f"))) void stamp_avx512(const Stamp& d, int x0, int x1, int y0, int y1, const Frame& frame) {
-  const Consts c(d);
   const __m512 A = _mm512_broadcast_f32x4(_mm_load_ps(d.A));
   const __m512 M = _mm512_broadcast_f32x4(_mm_load_ps(d.M));
   const __m512 B = _mm512_broadcast_f32x4(_mm_load_ps(d.B));
