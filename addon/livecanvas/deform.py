@@ -180,12 +180,13 @@ def _deformed_f32(obj, depsgraph, triangles=None, trust_cached_rest=False):
     return _prepare(obj, rest, triangles).solve(affines)
 
 
-def deformed_positions(obj, depsgraph, triangles=None):
+def deformed_positions(obj, depsgraph, triangles=None, rest=None):
     """(V, 3) float64 deformed positions of an original object's mesh at the depsgraph's frame.
     Solved in double precision, unlike the float32 shape key: a render maps particles and
     strokes from these, and float32 rounding would make a whole-pixel move of every handle
-    shift the picture by not quite whole pixels."""
-    rest = rest_positions_f32(obj.data)
+    shift the picture by not quite whole pixels. rest: the mesh's rest_positions_f32, when the
+    caller has read them already (a shape key is read point by point: ~0.8 ms at 10k)."""
+    rest = rest_positions_f32(obj.data) if rest is None else rest
     affines = handle_affines(obj, depsgraph)
     prepared = _prepare(obj, rest, triangles)
     out = rest.astype(np.float64)

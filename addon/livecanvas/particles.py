@@ -24,10 +24,12 @@ def clear_cache():
 class RestMesh:
     """What particles are born on: the original mesh's rest pose and its triangles."""
 
-    def __init__(self, obj):
+    def __init__(self, obj, rest=None):
+        """rest: the mesh's deform.rest_positions_f32, when the caller has read them already."""
         mesh = obj.data
         self.mesh = mesh
-        self.xy = np.ascontiguousarray(deform.rest_positions(mesh)[:, :2])
+        rest = deform.rest_positions_f32(mesh) if rest is None else rest
+        self.xy = np.ascontiguousarray(rest[:, :2], dtype=np.float64)
         mesh.calc_loop_triangles()
         count = len(mesh.loop_triangles)
         tri = np.empty(count * 3, dtype=np.int32)

@@ -52,11 +52,13 @@ def draw_items(depsgraph, view, projection, width, height, problems):
             raise LiveCanvasError(f"object '{obj.name}': a modifier changes its vertex count; the LiveCanvas "
                                   f"{'deformation' if deformed else settings.style.title() + ' style'} "
                                   "needs the mesh as it is")
+        # The rest pose, read once for the deformation and the particles.
+        rest = deform.rest_positions_f32(original.data) if deformed or settings.style in styles.NEEDS_REST else None
         if deformed:
             # The render computes the deformation from its own depsgraph's handle transforms,
             # so a frame never depends on what the live handlers last wrote.
             try:
-                points = deform.deformed_positions(original, depsgraph, triangles)
+                points = deform.deformed_positions(original, depsgraph, triangles, rest=rest)
             except (LiveCanvasError, ValueError) as error:
                 raise LiveCanvasError(f"object '{obj.name}': {error}") from None
         model = matrix_array(instance.matrix_world)
@@ -69,7 +71,7 @@ def draw_items(depsgraph, view, projection, width, height, problems):
             style=settings.style, pass_index=obj.pass_index)
         try:
             if settings.style in styles.NEEDS_REST:
-                context = ObjectFrame(obj, pixels, in_front, frame, problems)
+                context = ObjectFrame(obj, pixels, in_front, frame, problems, rest)
             else:
                 context = FlatFrame(obj, pixels, item.triangles)
             context.visible_triangles = item.triangles

@@ -14,14 +14,14 @@ BOIL_SEED_STEP = 7919  # a prime: successive boil epochs get unrelated seeds
 
 
 class ObjectFrame:
-    def __init__(self, obj, pixels, in_front, frame, problems):
+    def __init__(self, obj, pixels, in_front, frame, problems, rest=None):
         self.obj, self.original = obj, obj.original
         self.settings = obj.livecanvas      # evaluated: this frame's animated values
         self.stroke = self.settings.stroke
         self.frame, self.problems = frame, problems
         self.pixels, self.in_front = pixels, in_front
         self.lc = native()
-        self.rest = particles.RestMesh(self.original)
+        self.rest = particles.RestMesh(self.original, rest)
         self.visible = np.all(in_front[self.rest.triangles], axis=1)
         self.jacobians = self.lc.triangle_jacobians(self.rest.xy, pixels, self.rest.triangles)
         self.scales = strokes.triangle_scales(self.jacobians)
