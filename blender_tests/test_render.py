@@ -61,6 +61,25 @@ def test_paper_colour_and_resolution_percentage():
     assert np.allclose(px[40, 40], [0.2, 0.5, 0.8, 1.0], atol=1e-6)
 
 
+def test_kept_frames_are_given_back_after_a_render_and_rebuilt_on_the_next():
+    from livecanvas import compose, render_frame
+
+    ortho_camera(4.0)
+    region("Disc")
+    first = render_exr(os.path.join(harness.tmp_dir(), "kept1.exr"))
+    assert render_frame._buffers._arrays, "a render keeps its frame buffers for the next frame"
+    # The main thread's timer (it runs in an interactive session only) gives them back once
+    # the last render ended RELEASE_AFTER_S ago, not sooner.
+    assert bpy.app.timers.is_registered(compose._release_when_idle)
+    compose._release_when_idle()
+    assert render_frame._buffers._arrays, "released right after the render"
+    compose._state["ended"] -= compose.RELEASE_AFTER_S
+    compose._release_when_idle()
+    assert not render_frame._buffers._arrays and not compose._papers
+    again = render_exr(os.path.join(harness.tmp_dir(), "kept2.exr"))
+    assert np.array_equal(first, again)
+
+
 def test_draw_order_depth_and_order_offset():
     ortho_camera(4.0)
     region("Far", location=(-0.3, 0, -1), color=(1, 0, 0, 1))

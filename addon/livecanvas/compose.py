@@ -3,7 +3,9 @@ index where objects cover a pixel, and the strokes over the paper. Shared by F12
 the viewport preview, so that both show the same picture.
 """
 import mmap
+import time
 
+import bpy
 import numpy as np
 
 from . import textures
@@ -27,10 +29,15 @@ class FrameBuffers:
     RGBA frame (33 MB) costs ~13 ms or more of page faults where it is first written (Blender's
     jemalloc hands blocks this large back to the OS when they are freed); refilling a kept one
     costs ~2 ms. A buffer handed out is overwritten by the next frame, so whoever holds these
-    owns the frames' lifetime (render_frame, one frame at a time)."""
+    owns the frames' lifetime (render_frame, one frame at a time). In an interactive session
+    they are given back RELEASE_AFTER_S after a render ends (see release_kept_frames)."""
 
     def __init__(self):
         self._arrays = {}
+        _all_buffers.append(self)
+
+    def clear(self):
+        self._arrays.clear()
 
     def get(self, slot, shape, zero=False):
         array = self._arrays.get(slot)
@@ -40,6 +47,66 @@ class FrameBuffers:
         if zero:
             array.fill(0.0)
         return array
+
+
+# --- memory kept between frames ------------------------------------------------------------
+# Kept frames are worth it while frames follow one another; an interactive session that
+# rendered one 4K frame should not hold half a gigabyte for the rest of the day.
+RELEASE_AFTER_S = 10.0
+_all_buffers = []
+_state = {"rendering": False, "ended": 0.0}
+
+
+def release_kept_frames():
+    """Gives back every kept frame buffer and paper (memory maps: the OS gets them at once)."""
+    for buffers in _all_buffers:
+        buffers.clear()
+    _papers.clear()
+
+
+def _release_when_idle():
+    """A timer (every few seconds, where Blender runs its event loop: `blender -b` keeps the
+    frames, rendering one after another until it exits)."""
+    if not _state["rendering"] and _state["ended"] and time.monotonic() - _state["ended"] >= RELEASE_AFTER_S:
+        release_kept_frames()
+        _state["ended"] = 0.0
+    return RELEASE_AFTER_S / 4
+
+
+# The render handlers may run on the render job's thread: they only note the time; the
+# release happens on the main thread's timer.
+@bpy.app.handlers.persistent
+def _on_render_init(*_args):
+    _state["rendering"] = True
+
+
+@bpy.app.handlers.persistent
+def _on_render_end(*_args):
+    _state["rendering"], _state["ended"] = False, time.monotonic()
+
+
+_HANDLERS = (
+    (bpy.app.handlers.render_init, _on_render_init),
+    (bpy.app.handlers.render_complete, _on_render_end),
+    (bpy.app.handlers.render_cancel, _on_render_end),
+)
+
+
+def register():
+    for handlers, fn in _HANDLERS:
+        if fn not in handlers:
+            handlers.append(fn)
+    if not bpy.app.timers.is_registered(_release_when_idle):
+        bpy.app.timers.register(_release_when_idle, first_interval=RELEASE_AFTER_S / 4, persistent=True)
+
+
+def unregister():
+    for handlers, fn in _HANDLERS:
+        if fn in handlers:
+            handlers.remove(fn)
+    if bpy.app.timers.is_registered(_release_when_idle):
+        bpy.app.timers.unregister(_release_when_idle)
+    release_kept_frames()
 
 
 def _fresh(slot, shape):
