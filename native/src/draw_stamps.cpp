@@ -350,20 +350,13 @@ bool have_avx2() {
 // CPUs with AVX-512F. Again the same operations in the same order: the same bits.
 #define LIVECANVAS_AVX512_INLINE __attribute__((target("avx512f"), always_inline)) inline
 
-LIVECANVAS_AVX512_INLINE __m512 load_four(const float* a, const float* b, const float* c, const float* e) {
-  __m512 v = _mm512_broadcast_f32x4(_mm_loadu_ps(a));
-  v = _mm512_insertf32x4(v, _mm_loadu_ps(b), 1);
-  v = _mm512_insertf32x4(v, _mm_loadu_ps(c), 2);
-  return _mm512_insertf32x4(v, _mm_loadu_ps(e), 3);
-}
-
 // Two texels at a and two at b (each pair adjacent in a row), as the low and high halves.
 LIVECANVAS_AVX512_INLINE __m512 texel_pairs(const float* a, const float* b) {
   return _mm512_castpd_ps(_mm512_insertf64x4(_mm512_castps_pd(_mm512_castps256_ps512(_mm256_loadu_ps(a))),
                                              _mm256_castps_pd(_mm256_loadu_ps(b)), 1));
 }
 
-// bilinear for four pixels of one padded level (see PaddedLevel): o[q] is pixel q's texel
+// bilinear for four pixels of one padded level (MipTexture::padded): o[q] is pixel q's texel
 // offset in floats, up the step to the next row. Texel x and x + 1 of a row are adjacent, so
 // each row's pair is one 256-bit load; the edge copies make clamping unnecessary.
 LIVECANVAS_AVX512_INLINE __m512 bilinear4(const float* t, int o0, int o1, int o2, int o3, int up, __m512 fx, __m512 fy) {
