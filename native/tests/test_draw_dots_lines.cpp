@@ -1,6 +1,8 @@
 #include "livecanvas/draw_dots.h"
 #include "livecanvas/draw_lines.h"
 
+#include "draw_test_support.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -12,41 +14,12 @@
 #include <vector>
 
 using namespace livecanvas;
+using namespace livecanvas::test;
 using C4 = Eigen::Matrix<float, Eigen::Dynamic, 4, Eigen::RowMajor>;
 
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-
-// A frame with its own pixels.
-struct Image {
-  int w, h;
-  std::vector<float> px;
-  Image(int w_, int h_, float fill = 0.0f) : w(w_), h(h_), px(static_cast<std::size_t>(w_) * h_ * 4, fill) {}
-  Frame frame() { return Frame{w, h, px.data()}; }
-  const float* at(int i, int j) const { return &px[(static_cast<std::size_t>(j) * w + i) * 4]; }
-  float alpha(int i, int j) const { return at(i, j)[3]; }
-  double total_alpha() const {
-    double s = 0.0;
-    for (std::size_t k = 3; k < px.size(); k += 4) s += px[k];
-    return s;
-  }
-};
-
-DrawSettings threads(int n) {
-  DrawSettings s;
-  s.threads = n;
-  return s;
-}
-
-// Uniform doubles in [0, 1) from the raw bits: std distributions differ between standard
-// libraries, the generator's output does not.
-struct Rng {
-  std::mt19937_64 gen;
-  explicit Rng(std::uint64_t seed) : gen(seed) {}
-  double uniform() { return static_cast<double>(gen() >> 11) * 0x1.0p-53; }
-  double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
-};
 
 struct Scene {
   Points centers;

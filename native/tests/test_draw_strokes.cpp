@@ -1,6 +1,6 @@
 #include "livecanvas/draw_strokes.h"
 
-#include "livecanvas/deterministic_random.h"
+#include "draw_test_support.h"
 
 #include <gtest/gtest.h>
 
@@ -12,36 +12,11 @@
 #include <vector>
 
 using namespace livecanvas;
+using namespace livecanvas::test;
 
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-
-// A frame with its own pixels.
-struct Image {
-  int w, h;
-  std::vector<float> px;
-  Image(int w_, int h_, float fill = 0.0f) : w(w_), h(h_), px(static_cast<std::size_t>(w_) * h_ * 4, fill) {}
-  Frame frame() { return Frame{w, h, px.data()}; }
-  const float* at(int i, int j) const { return &px[(static_cast<std::size_t>(j) * w + i) * 4]; }
-  float alpha(int i, int j) const { return at(i, j)[3]; }
-  double column_alpha(int i) const {
-    double s = 0.0;
-    for (int j = 0; j < h; ++j) s += alpha(i, j);
-    return s;
-  }
-  double total_alpha() const {
-    double s = 0.0;
-    for (std::size_t k = 3; k < px.size(); k += 4) s += px[k];
-    return s;
-  }
-};
-
-DrawSettings threads(int n) {
-  DrawSettings s;
-  s.threads = n;
-  return s;
-}
 
 // Builds Strokes from per-stroke point lists, widths and colours.
 struct StrokeBuilder {
