@@ -160,9 +160,13 @@ py::dict particles_to_dict(Particles p) {
   return d;
 }
 
-Particles particles_from_dict(const py::dict& d) {
-  for (const char* key : {"triangle", "barycentric", "random"})
+void require_particle_arrays(const py::dict& d, std::initializer_list<const char*> keys) {
+  for (const char* key : keys)
     if (!d.contains(key)) throw std::invalid_argument(std::string("particles need a '") + key + "' array");
+}
+
+Particles particles_from_dict(const py::dict& d) {
+  require_particle_arrays(d, {"triangle", "barycentric", "random"});
   Particles p;
   p.triangle = d["triangle"].cast<Eigen::VectorXi>();
   p.barycentric = d["barycentric"].cast<Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>>();
@@ -221,8 +225,7 @@ void bind_particles(py::module_& m) {
           }
           // Some particles, in the order given: read from the dict's arrays in place (a frame
           // maps its visible particles in draw order without gathering them first).
-          for (const char* key : {"triangle", "barycentric"})
-            if (!particles.contains(key)) throw std::invalid_argument(std::string("particles need a '") + key + "' array");
+          require_particle_arrays(particles, {"triangle", "barycentric"});
           using Bary = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
           const auto tri = py::array_t<int, py::array::c_style | py::array::forcecast>::ensure(particles["triangle"]);
           const auto bary = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(particles["barycentric"]);
