@@ -10,6 +10,7 @@ packages=(
   pybind11-dev python3-dev
   libopenimageio-dev libcairo2-dev
   libgtest-dev libbenchmark-dev
+  libjemalloc2  # Blender's allocator (a dependency of blender anyway), preloaded by a native test
   ffmpeg zip xvfb xauth
 )
 

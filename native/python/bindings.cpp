@@ -19,6 +19,7 @@
 #include "livecanvas/oriented_region.h"
 #include "livecanvas/particles.h"
 #include "livecanvas/region_boolean.h"
+#include "livecanvas/reuse_large_blocks.h"
 #include "livecanvas/trace_alpha_contours.h"
 #include "livecanvas/validate_region.h"
 #include "livecanvas/weighted_voronoi_stipples.h"
@@ -467,10 +468,33 @@ void bind_strokes(py::module_& m) {
         "Hausner 2001 mosaic tiles on a reference (H, W, 4): {'centers' (N, 2) px, 'angles' (N,), 'colors', 'energy'}.");
 }
 
+// The host allocator's state as the add-on shows it (reuse_large_blocks.h).
+py::dict large_block_dict(const LargeBlockReuse& r) {
+  py::dict d;
+  d["active"] = r.active;
+  d["allocator"] = r.allocator;
+  d["detail"] = r.detail;
+  d["arena"] = r.arena;
+  d["threshold"] = r.threshold;
+  return d;
+}
+
+void bind_host_memory(py::module_& m) {
+  m.def("keep_large_blocks", [] { return large_block_dict(keep_large_blocks()); },
+        "Keep the process's freed blocks of 8 MB or more (jemalloc's oversize arena) for reuse, so that frame-sized "
+        "buffers come back without page faults. Returns {active, allocator, detail, arena, threshold}; changes "
+        "nothing (active False, detail says why) where the allocator is not jemalloc 5.");
+  m.def("release_large_blocks", [] { return large_block_dict(release_large_blocks()); },
+        "Undo keep_large_blocks and hand the kept pages back to the OS now.");
+  m.def("large_block_reuse", [] { return large_block_dict(large_block_reuse()); },
+        "The state keep_large_blocks / release_large_blocks left, changing nothing.");
+}
+
 }  // namespace
 
 PYBIND11_MODULE(livecanvas_native, m) {
   bind_deformer(m);
+  bind_host_memory(m);
   bind_particles(m);
   bind_styles(m);
   bind_strokes(m);
