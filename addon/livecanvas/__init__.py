@@ -20,12 +20,12 @@ if "bpy" in locals():  # "Reload Scripts": pick up edited modules
 
 import bpy  # noqa: E402
 
-from . import compose, deform, properties, references, render_engine, ui  # noqa: E402
+from . import compose, deform, preferences, properties, references, render_engine, ui  # noqa: E402
 from .operators import (bake, feature_lines, handles, mesh_from_image, mesh_from_region,  # noqa: E402
                         region_boolean, timing)
 from .operators import references as reference_operators  # noqa: E402
 
-_modules = (properties, mesh_from_region, mesh_from_image, region_boolean, handles, feature_lines, timing, bake,
+_modules = (preferences, properties, mesh_from_region, mesh_from_image, region_boolean, handles, feature_lines, timing, bake,
             reference_operators, deform, references, compose, render_engine, ui)
 
 
