@@ -63,11 +63,21 @@ def mesh_edges(triangles):
     return np.unique(edges, axis=0)
 
 
+def columns(*values):
+    """(N, K) float64 array whose columns are the K given (N,) arrays. Not np.stack(axis=1):
+    numpy 1.24 (Debian 12's) copies such a stack row by row, ~11 ms for two columns of 100k,
+    where filling the columns of an empty array takes ~0.2 ms."""
+    out = np.empty((len(values[0]), len(values)))
+    for k, value in enumerate(values):
+        out[:, k] = value
+    return out
+
+
 def apply_jacobians(jacobians, vectors):
     """(N, 2) rest-space vectors carried by (N, 4) linear maps (a00, a01, a10, a11)."""
     j = np.asarray(jacobians, dtype=np.float64).reshape(-1, 4)
     v = np.asarray(vectors, dtype=np.float64).reshape(-1, 2)
-    return np.stack([j[:, 0] * v[:, 0] + j[:, 1] * v[:, 1], j[:, 2] * v[:, 0] + j[:, 3] * v[:, 1]], axis=1)
+    return columns(j[:, 0] * v[:, 0] + j[:, 1] * v[:, 1], j[:, 2] * v[:, 0] + j[:, 3] * v[:, 1])
 
 
 def particle_angles(base, random, jitter):
@@ -79,10 +89,12 @@ def particle_angles(base, random, jitter):
 def oriented_axes(jacobians, angles, lengths, widths):
     """(N, 4) stamp axes (u, v) in pixels of rest-space rectangles lengths × widths turned by
     angles: u along the stroke, v across it, both carried by the triangle's map."""
+    j = np.asarray(jacobians, dtype=np.float64).reshape(-1, 4)
     c, s = np.cos(angles), np.sin(angles)
-    u = apply_jacobians(jacobians, np.stack([c * lengths, s * lengths], axis=1))
-    v = apply_jacobians(jacobians, np.stack([-s * widths, c * widths], axis=1))
-    return np.ascontiguousarray(np.concatenate([u, v], axis=1))
+    cl, sl, cw, sw = c * lengths, s * lengths, c * widths, s * widths
+    # u = J·(c, s)·length, v = J·(−s, c)·width
+    return columns(j[:, 0] * cl + j[:, 1] * sl, j[:, 2] * cl + j[:, 3] * sl,
+                   j[:, 1] * cw - j[:, 0] * sw, j[:, 3] * cw - j[:, 2] * sw)
 
 
 def line_strokes(centers, jacobians, angles, lengths, widths_px, taper):
@@ -90,7 +102,7 @@ def line_strokes(centers, jacobians, angles, lengths, widths_px, taper):
     (P,) widths and (S + 1,) offsets for a Strokes draw call. The ends are `taper` thinner."""
     n = len(centers)
     c, s = np.cos(angles), np.sin(angles)
-    half = apply_jacobians(jacobians, np.stack([c * lengths, s * lengths], axis=1)) * 0.5
+    half = apply_jacobians(jacobians, columns(c * lengths, s * lengths)) * 0.5
     points = np.empty((n, 3, 2))
     points[:, 0], points[:, 1], points[:, 2] = centers - half, centers, centers + half
     widths = np.empty((n, 3))
