@@ -80,9 +80,10 @@ def test_kept_frames_are_given_back_after_a_render_and_rebuilt_on_the_next():
     assert np.array_equal(first, again)
 
 
-def _faults_of_a_zeroed_frame(pages=12288):
-    """Page faults taken by a 48 MB np.zeros block (Blender's calloc) being checked and filled:
-    what a render result pass goes through each frame."""
+def _faults_of_a_zeroed_frame(pages):
+    """Page faults taken by a np.zeros block (Blender's calloc) of `pages` 4 KB pages being
+    checked and filled: what a render result pass (or a numpy temporary) goes through each
+    frame."""
     import resource
 
     before = resource.getrusage(resource.RUSAGE_SELF).ru_minflt
@@ -94,38 +95,40 @@ def _faults_of_a_zeroed_frame(pages=12288):
     return faults
 
 
-def test_a_render_keeps_large_freed_blocks_warm_until_the_kept_frames_go_back():
+def test_a_render_keeps_freed_memory_warm_until_the_kept_frames_go_back():
     import ctypes
 
     from livecanvas import compose
     from livecanvas.engine import native
 
-    pages = 12288
     has_jemalloc = hasattr(ctypes.CDLL(None), "mallctl")  # Debian's Blender links jemalloc
     ortho_camera(4.0)
     region("Disc")
     render_exr(os.path.join(harness.tmp_dir(), "blocks.exr"))
-    state = native().large_block_reuse()
+    state = native().freed_memory_state()
     if not has_jemalloc:
         assert not state["active"] and "does not allocate with jemalloc" in state["detail"], state
         return
     assert state["active"], state
-    _faults_of_a_zeroed_frame(pages)
-    warm = [_faults_of_a_zeroed_frame(pages) for _ in range(3)]
-    assert max(warm) < pages / 20, f"kept blocks should come back without page faults: {warm}"
+    sizes = (12288, 256)  # a 48 MB render result pass, a 1 MB numpy temporary
+    for pages in sizes:
+        _faults_of_a_zeroed_frame(pages)
+        warm = [_faults_of_a_zeroed_frame(pages) for _ in range(3)]
+        assert max(warm) < pages / 20, f"kept blocks of {pages} pages should come back without page faults: {warm}"
     # Given back with the kept frames, by the main thread's timer.
     compose._state["ended"] -= compose.RELEASE_AFTER_S
     compose._release_when_idle()
-    assert not native().large_block_reuse()["active"]
-    assert _faults_of_a_zeroed_frame(pages) > pages / 2, "released blocks go back to the OS"
+    assert not native().freed_memory_state()["active"]
+    for pages in sizes:
+        assert _faults_of_a_zeroed_frame(pages) > pages / 2, f"released blocks of {pages} pages go back to the OS"
     # The preference turns it off: the next render keeps nothing.
     prefs = bpy.context.preferences.addons["livecanvas"].preferences
-    prefs.reuse_large_blocks = False
+    prefs.reuse_frame_memory = False
     try:
         render_exr(os.path.join(harness.tmp_dir(), "blocks2.exr"))
-        assert not native().large_block_reuse()["active"]
+        assert not native().freed_memory_state()["active"]
     finally:
-        prefs.reuse_large_blocks = True
+        prefs.reuse_frame_memory = True
 
 
 def test_draw_order_depth_and_order_offset():

@@ -28,7 +28,7 @@ add_library(livecanvas_core STATIC
   src/draw_strokes.cpp
   src/painterly_strokes.cpp
   src/mosaic_tiles.cpp
-  src/reuse_large_blocks.cpp
+  src/keep_freed_memory.cpp
 )
 target_include_directories(livecanvas_core PUBLIC include PRIVATE src)
 # OpenImageIO through pkg-config: Debian's CMake package for it insists on command-line tools
@@ -36,7 +36,7 @@ target_include_directories(livecanvas_core PUBLIC include PRIVATE src)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
 find_package(Threads REQUIRED)
-# ${CMAKE_DL_LIBS}: reuse_large_blocks finds the host's jemalloc with dlsym.
+# ${CMAKE_DL_LIBS}: keep_freed_memory finds the host's jemalloc with dlsym.
 target_link_libraries(livecanvas_core PUBLIC Eigen3::Eigen Threads::Threads ${CMAKE_DL_LIBS}
                       PRIVATE CGAL::CGAL PkgConfig::OIIO)
 target_compile_options(livecanvas_core PRIVATE -Wall -Wextra)

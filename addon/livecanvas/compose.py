@@ -18,7 +18,7 @@ def mapped_array(shape):
     """A float32 array of its own anonymous memory map (zero-filled), for frame-sized arrays
     kept between frames. Kept where numpy would put it, in one of Blender's jemalloc blocks of
     8 MB or more, it shares the arena of Blender's own big blocks for as long as it is held
-    (measured on the development VM before keep_large_blocks: the render result's copies each
+    (measured on the development VM before keep_freed_memory: the render result's copies each
     frame went from ~9 and ~14 ms to ~90 and ~93 ms). A map of its own leaves them alone, and
     is handed back to the OS the moment it is dropped, whatever the allocator does."""
     count = int(np.prod(shape))
@@ -60,35 +60,35 @@ _state = {"rendering": False, "ended": 0.0}
 
 def release_kept_frames():
     """Gives back every kept frame buffer and paper (memory maps: the OS gets them at once),
-    and the large blocks Blender freed while rendering (see keep_large_blocks)."""
+    and the freed memory kept while rendering (see keep_freed_memory)."""
     for buffers in _all_buffers:
         buffers.clear()
     _papers.clear()
-    release_large_blocks()
+    release_freed_memory()
 
 
 _told = set()
 
 
-def keep_large_blocks(wanted):
-    """Asked at each render: Blender allocates every frame's render result passes afresh (33 MB
-    per 1080p RGBA pass), and its jemalloc hands such blocks back to the OS when they are
-    freed, so each frame's copies into them took a page fault per 4 KB: ~180 of a ~360 ms
-    1080p frame on the development VM. Kept for reuse (native reuse_large_blocks.h), they come
+def keep_freed_memory(wanted):
+    """Asked at each render. Blender allocates every frame's render result passes afresh (33 MB
+    per 1080p RGBA pass), and its jemalloc hands freed pages back to the OS, so each frame's
+    copies into them, and numpy's temporaries, took a page fault per 4 KB: ~200 of a ~370 ms
+    1080p frame on the development VM. Kept for reuse (native keep_freed_memory.h), they come
     back warm. `wanted` is the add-on preference; the state is said once per process in the
     console, for render-farm logs."""
     lc = native()
-    state = lc.keep_large_blocks() if wanted else lc.release_large_blocks()
+    state = lc.keep_freed_memory() if wanted else lc.release_freed_memory()
     if wanted and state["detail"] not in _told:
         _told.add(state["detail"])
         print(f"LiveCanvas: frame memory: {state['detail']}" + (f" ({state['allocator']})" if state["allocator"] else ""))
     return state
 
 
-def release_large_blocks():
+def release_freed_memory():
     try:
-        native().release_large_blocks()
-    except LiveCanvasError:  # no native module (it is what would have kept them): nothing kept
+        native().release_freed_memory()
+    except LiveCanvasError:  # no native module (it is what would have kept any): nothing kept
         pass
 
 

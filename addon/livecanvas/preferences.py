@@ -5,42 +5,42 @@ import bpy
 from .core.errors import LiveCanvasError
 
 
-def reuse_large_blocks_wanted(context=None):
-    """Whether renders may keep the process's large freed blocks for reuse (on unless the user
-    turned it off; also on where the preferences cannot be read, as in a bare `blender -b`)."""
+def keep_freed_memory_wanted(context=None):
+    """Whether renders may keep the process's freed memory for reuse (on unless the user turned
+    it off; also on where the preferences cannot be read)."""
     context = context or bpy.context
     addon = context.preferences.addons.get(__package__)
-    return addon is None or addon.preferences is None or addon.preferences.reuse_large_blocks
+    return addon is None or addon.preferences is None or addon.preferences.reuse_frame_memory
 
 
 def _reuse_changed(self, _context):
-    if not self.reuse_large_blocks:
-        from .compose import release_large_blocks
+    if not self.reuse_frame_memory:
+        from .compose import release_freed_memory
 
-        release_large_blocks()
+        release_freed_memory()
 
 
 class LiveCanvasPreferences(bpy.types.AddonPreferences):
     bl_idname = __package__
 
-    reuse_large_blocks: bpy.props.BoolProperty(
+    reuse_frame_memory: bpy.props.BoolProperty(
         name="Reuse Frame Memory",
         description=(
-            "While rendering, keep Blender's freed blocks of 8 MB or more (render result passes) for the next "
-            "frame instead of handing them back to the system at once. Saves a page fault per 4 KB of each "
-            "frame, ~90 ms per 1080p pass on a VM. Given back 10 s after the last render (at exit in "
-            "blender -b). Needs Blender's jemalloc allocator (Linux); elsewhere it does nothing"),
+            "While rendering, keep the memory Blender frees (render result passes, frame-sized temporaries) for "
+            "the next frame instead of handing it back to the system. Saves a page fault per 4 KB of each frame, "
+            "~90 ms per 1080p pass on a VM. Given back 10 s after the last render (at exit in blender -b). Needs "
+            "Blender's jemalloc allocator (Linux builds); elsewhere it does nothing"),
         default=True,
         update=_reuse_changed,
     )
 
     def draw(self, _context):
         layout = self.layout
-        layout.prop(self, "reuse_large_blocks")
+        layout.prop(self, "reuse_frame_memory")
         from .engine import native
 
         try:
-            state = native().large_block_reuse()
+            state = native().freed_memory_state()
         except LiveCanvasError as error:
             layout.label(text=str(error), icon="ERROR")
             return

@@ -8,12 +8,12 @@ import traceback
 
 import numpy as np
 
-from .compose import FrameBuffers, draw_layers, keep_large_blocks, paper_image
+from .compose import FrameBuffers, draw_layers, keep_freed_memory, paper_image
 from .core.camera import render_size
 from .core.errors import LiveCanvasError
 from .core.render_plan import check_render_size, draw_order
 from .engine import native
-from .preferences import reuse_large_blocks_wanted
+from .preferences import keep_freed_memory_wanted
 from .references import ReferenceProblem
 from .sync import camera_matrices, draw_items
 
@@ -44,7 +44,7 @@ _buffers = FrameBuffers()
 
 def render_frame(engine, depsgraph):
     try:
-        keep_large_blocks(reuse_large_blocks_wanted())
+        keep_freed_memory(keep_freed_memory_wanted())
         view_layer = depsgraph.view_layer
         passes = wanted_passes(view_layer)
         layers = _draw(engine, depsgraph, want_index=any(p[0] == INDEX_PASS for p in passes))

@@ -11,6 +11,7 @@
 #include "livecanvas/draw_lines.h"
 #include "livecanvas/draw_stamps.h"
 #include "livecanvas/draw_strokes.h"
+#include "livecanvas/keep_freed_memory.h"
 #include "livecanvas/composite_over.h"
 #include "livecanvas/load_texture.h"
 #include "livecanvas/mosaic_tiles.h"
@@ -19,7 +20,6 @@
 #include "livecanvas/oriented_region.h"
 #include "livecanvas/particles.h"
 #include "livecanvas/region_boolean.h"
-#include "livecanvas/reuse_large_blocks.h"
 #include "livecanvas/trace_alpha_contours.h"
 #include "livecanvas/validate_region.h"
 #include "livecanvas/weighted_voronoi_stipples.h"
@@ -468,26 +468,26 @@ void bind_strokes(py::module_& m) {
         "Hausner 2001 mosaic tiles on a reference (H, W, 4): {'centers' (N, 2) px, 'angles' (N,), 'colors', 'energy'}.");
 }
 
-// The host allocator's state as the add-on shows it (reuse_large_blocks.h).
-py::dict large_block_dict(const LargeBlockReuse& r) {
+// The host allocator's state as the add-on shows it (keep_freed_memory.h).
+py::dict freed_memory_dict(const FreedMemoryState& state) {
   py::dict d;
-  d["active"] = r.active;
-  d["allocator"] = r.allocator;
-  d["detail"] = r.detail;
-  d["arena"] = r.arena;
-  d["threshold"] = r.threshold;
+  d["active"] = state.active;
+  d["arenas"] = state.arenas;
+  d["allocator"] = state.allocator;
+  d["detail"] = state.detail;
   return d;
 }
 
 void bind_host_memory(py::module_& m) {
-  m.def("keep_large_blocks", [] { return large_block_dict(keep_large_blocks()); },
-        "Keep the process's freed blocks of 8 MB or more (jemalloc's oversize arena) for reuse, so that frame-sized "
-        "buffers come back without page faults. Returns {active, allocator, detail, arena, threshold}; changes "
-        "nothing (active False, detail says why) where the allocator is not jemalloc 5.");
-  m.def("release_large_blocks", [] { return large_block_dict(release_large_blocks()); },
-        "Undo keep_large_blocks and hand the kept pages back to the OS now.");
-  m.def("large_block_reuse", [] { return large_block_dict(large_block_reuse()); },
-        "The state keep_large_blocks / release_large_blocks left, changing nothing.");
+  m.def("keep_freed_memory", [] { return freed_memory_dict(keep_freed_memory()); },
+        "Keep the process's freed memory (jemalloc's arenas) for reuse instead of handing it back to the OS, so that "
+        "frame-sized buffers come back without page faults; takes in arenas started since the last call. Returns "
+        "{active, arenas, allocator, detail}; changes nothing (active False, detail says why) where the allocator "
+        "is not jemalloc 5.");
+  m.def("release_freed_memory", [] { return freed_memory_dict(release_freed_memory()); },
+        "Undo keep_freed_memory and hand the kept pages back to the OS now.");
+  m.def("freed_memory_state", [] { return freed_memory_dict(freed_memory_state()); },
+        "The state keep_freed_memory / release_freed_memory left, changing nothing.");
 }
 
 }  // namespace

@@ -1,4 +1,4 @@
-#include "livecanvas/reuse_large_blocks.h"
+#include "livecanvas/keep_freed_memory.h"
 
 #include <gtest/gtest.h>
 #include <sys/resource.h>
@@ -49,39 +49,47 @@ BlockUse use_a_zeroed_block(std::size_t bytes) {
   return use;
 }
 
-constexpr std::size_t kBlock = 48u << 20;  // above jemalloc's 8 MB oversize threshold
-constexpr long kPages = kBlock / 4096;
+// Above jemalloc's 8 MB oversize threshold (a render result pass), and a mid-size block
+// (a numpy temporary of 100k doubles is 800 KB) that only calloc's clearing hands back.
+constexpr std::size_t kSizes[] = {48u << 20, 1u << 20};
 
 }  // namespace
 
-TEST(ReuseLargeBlocks, KeptBlocksComeBackWarmAndZeroedThenGoBackToTheOS) {
-  const LargeBlockReuse kept = keep_large_blocks();
+TEST(KeepFreedMemory, KeptBlocksComeBackWarmAndZeroedThenGoBackToTheOS) {
+  const FreedMemoryState kept = keep_freed_memory();
   if (!expect_jemalloc()) {
     EXPECT_FALSE(kept.active);
     EXPECT_NE(kept.detail.find("does not allocate with jemalloc"), std::string::npos) << kept.detail;
-    EXPECT_FALSE(release_large_blocks().active);
+    EXPECT_FALSE(release_freed_memory().active);
     return;
   }
   ASSERT_TRUE(kept.active) << kept.detail;
   EXPECT_EQ(kept.allocator.rfind("jemalloc 5.", 0), 0u) << kept.allocator;
-  EXPECT_GT(kept.threshold, 0u);
-  EXPECT_TRUE(keep_large_blocks().active);  // idempotent
+  EXPECT_GE(kept.arenas, 2) << "the main thread's arena and the oversize one, at least";
+  EXPECT_TRUE(keep_freed_memory().active);  // again: takes in new arenas, keeps the rest
 
-  use_a_zeroed_block(kBlock);  // the first use may fault: the block is new
-  for (int frame = 0; frame < 3; ++frame) {
-    const BlockUse use = use_a_zeroed_block(kBlock);
-    EXPECT_TRUE(use.read_zero) << "a reused block must still read as zeros (calloc), frame " << frame;
-    EXPECT_LT(use.faults, kPages / 20) << "a kept block should come back without page faults, frame " << frame;
+  for (const std::size_t bytes : kSizes) {
+    const long pages = static_cast<long>(bytes / 4096);
+    use_a_zeroed_block(bytes);  // the first use may fault: the block is new
+    for (int frame = 0; frame < 3; ++frame) {
+      const BlockUse use = use_a_zeroed_block(bytes);
+      EXPECT_TRUE(use.read_zero) << "a reused block must still read as zeros (calloc), " << bytes << " bytes";
+      EXPECT_LT(use.faults, pages / 20) << "a kept block should come back without page faults, " << bytes << " bytes";
+    }
   }
 
-  const LargeBlockReuse released = release_large_blocks();
+  const FreedMemoryState released = release_freed_memory();
   EXPECT_FALSE(released.active);
+  EXPECT_EQ(released.arenas, 0);
   EXPECT_NE(released.detail.find("released"), std::string::npos) << released.detail;
-  EXPECT_FALSE(large_block_reuse().active);
-  const BlockUse cold = use_a_zeroed_block(kBlock);
-  EXPECT_TRUE(cold.read_zero);
-  EXPECT_GT(cold.faults, kPages / 2) << "after release, jemalloc should hand the pages to the OS again";
+  EXPECT_FALSE(freed_memory_state().active);
+  for (const std::size_t bytes : kSizes) {
+    const BlockUse cold = use_a_zeroed_block(bytes);
+    EXPECT_TRUE(cold.read_zero);
+    EXPECT_GT(cold.faults, static_cast<long>(bytes / 4096) / 2)
+        << "after release, jemalloc should hand the pages to the OS again, " << bytes << " bytes";
+  }
 
-  EXPECT_TRUE(keep_large_blocks().active) << "keeping again after a release";
-  release_large_blocks();
+  EXPECT_TRUE(keep_freed_memory().active) << "keeping again after a release";
+  release_freed_memory();
 }
