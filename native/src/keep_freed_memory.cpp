@@ -140,7 +140,9 @@ FreedMemoryState keep_freed_memory() {
       write_ctl(je, arena_ctl(arena, "dirty_decay_ms"), decay);
       continue;
     }
-    kept[arena] = {hooks, decay};
+    // An arena started while memory was kept took the never-decay default from us: what it
+    // should go back to is the default from before.
+    kept[arena] = {hooks, decay == -1 && default_decay_changed ? original_default_decay_ms : decay};
   }
   if (!default_decay_changed && read_ctl(je, "arenas.dirty_decay_ms", original_default_decay_ms) &&
       write_ctl(je, "arenas.dirty_decay_ms", ssize_t(-1))) {
@@ -173,7 +175,7 @@ FreedMemoryState release_freed_memory() {
   if (default_decay_changed) {
     write_ctl(je, "arenas.dirty_decay_ms", original_default_decay_ms);
     default_decay_changed = false;
-    // Arenas started while memory was kept took the never-decay default: give them the
+    // Arenas started since the last keep call took the never-decay default: give them the
     // original one (and purge them) too.
     unsigned count = 0;
     read_ctl(je, "arenas.narenas", count);

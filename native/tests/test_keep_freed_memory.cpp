@@ -1,11 +1,14 @@
 #include "livecanvas/keep_freed_memory.h"
 
+#include <dlfcn.h>
 #include <gtest/gtest.h>
 #include <sys/resource.h>
+#include <sys/types.h>
 
 #include <cstdlib>
 #include <cstring>
 #include <string>
+#include <thread>
 
 using namespace livecanvas;
 
@@ -92,4 +95,64 @@ TEST(KeepFreedMemory, KeptBlocksComeBackWarmAndZeroedThenGoBackToTheOS) {
 
   EXPECT_TRUE(keep_freed_memory().active) << "keeping again after a release";
   release_freed_memory();
+}
+
+namespace {
+
+using MallctlFn = int (*)(const char*, void*, std::size_t*, void*, std::size_t);
+
+// jemalloc's own answer for one ssize_t setting, or false where it has none (an arena not
+// started).
+bool read_decay(MallctlFn mallctl, const std::string& name, ssize_t& value) {
+  std::size_t size = sizeof(value);
+  return mallctl(name.c_str(), &value, &size, nullptr, 0) == 0;
+}
+
+int started_arenas(MallctlFn mallctl) {
+  unsigned count = 0;
+  std::size_t size = sizeof(count);
+  mallctl("arenas.narenas", &count, &size, nullptr, 0);
+  int started = 0;
+  for (unsigned arena = 0; arena < count; ++arena) {
+    ssize_t decay = 0;
+    started += read_decay(mallctl, "arena." + std::to_string(arena) + ".dirty_decay_ms", decay) ? 1 : 0;
+  }
+  return started;
+}
+
+void allocate_on_a_new_thread() {
+  std::thread([] { use_a_zeroed_block(1u << 20); }).join();
+}
+
+}  // namespace
+
+TEST(KeepFreedMemory, ArenasStartedWhileKeptDecayAgainAfterRelease) {
+  if (!expect_jemalloc()) GTEST_SKIP() << "jemalloc's arenas: the run with jemalloc preloaded checks this";
+  auto mallctl = reinterpret_cast<MallctlFn>(dlsym(RTLD_DEFAULT, "mallctl"));
+  ASSERT_NE(mallctl, nullptr);
+  ssize_t default_before = 0;
+  ASSERT_TRUE(read_decay(mallctl, "arenas.dirty_decay_ms", default_before));
+  ASSERT_NE(default_before, -1);
+
+  ASSERT_TRUE(keep_freed_memory().active);
+  const int before = started_arenas(mallctl);
+  allocate_on_a_new_thread();  // jemalloc starts an arena for a new thread while it has spare ones
+  const FreedMemoryState again = keep_freed_memory();  // takes that arena in
+  allocate_on_a_new_thread();  // and one it does not take in
+  EXPECT_GT(started_arenas(mallctl), before) << "the test needs new threads to start new arenas";
+  EXPECT_GT(again.arenas, 0);
+  release_freed_memory();
+
+  ssize_t default_after = 0;
+  ASSERT_TRUE(read_decay(mallctl, "arenas.dirty_decay_ms", default_after));
+  EXPECT_EQ(default_after, default_before);
+  unsigned count = 0;
+  std::size_t size = sizeof(count);
+  mallctl("arenas.narenas", &count, &size, nullptr, 0);
+  for (unsigned arena = 0; arena < count; ++arena) {
+    ssize_t decay = 0;
+    if (read_decay(mallctl, "arena." + std::to_string(arena) + ".dirty_decay_ms", decay)) {
+      EXPECT_NE(decay, -1) << "arena " << arena << " was left never handing memory back";
+    }
+  }
 }
