@@ -309,6 +309,32 @@ def test_several_passes_are_all_drawn():
     assert sum(len(call.radii) for call in item.calls) == 300
 
 
+def test_remove_operators_take_an_index_and_keep_the_active_item():
+    obj = dotted_bar(count=700)
+    settings = obj.livecanvas
+    for count in (100, 200):
+        assert bpy.ops.livecanvas.particle_pass_add(distribution="UNIFORM", count=count, seed=1) == {"FINISHED"}
+    assert [p.count for p in settings.particle_passes] == [700, 100, 200] and settings.active_pass == 2
+    assert bpy.ops.livecanvas.particle_pass_remove(index=0) == {"FINISHED"}
+    assert [p.count for p in settings.particle_passes] == [100, 200]
+    assert settings.particle_passes[settings.active_pass].count == 200, "the active pass should stay active"
+    try:
+        bpy.ops.livecanvas.particle_pass_remove(index=5)
+    except RuntimeError as error:
+        assert "no particle pass 5" in str(error)
+    else:
+        raise AssertionError("removing a pass that does not exist should fail in words")
+    assert len(settings.particle_passes) == 2
+
+    image_uv = settings.references[0].uv_map
+    assert image_uv in obj.data.uv_layers
+    assert bpy.ops.livecanvas.reference_add(kind="COLOR") == {"FINISHED"}
+    assert bpy.ops.livecanvas.reference_remove(index=0) == {"FINISHED"}
+    assert [r.kind for r in settings.references] == ["COLOR"]
+    assert image_uv not in obj.data.uv_layers, "the removed reference's own UV map goes with it"
+    assert settings.active_reference == 0
+
+
 def test_project_from_current_pose_places_the_reference_on_the_deformed_mesh():
     ortho_camera(4.0)
     obj = dotted_bar(handles=True)

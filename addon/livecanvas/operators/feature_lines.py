@@ -7,6 +7,7 @@ import bpy
 from bpy.props import IntProperty
 
 from .. import deform
+from ..core.collection_items import index_to_remove
 from .region_object import active_region
 
 
@@ -54,9 +55,8 @@ class LIVECANVAS_OT_feature_line_remove(bpy.types.Operator):
     def execute(self, context):
         obj = active_region(context)
         lines = obj.livecanvas.feature_lines
-        index = len(lines) - 1 if self.index < 0 else self.index
-        if not 0 <= index < len(lines):
-            self.report({"ERROR"}, f"no feature line {index}")
+        index = index_to_remove(self, lines, len(lines) - 1, "feature line")
+        if index is None:
             return {"CANCELLED"}
         lines.remove(index)
         deform.refresh(obj)

@@ -10,6 +10,7 @@ import numpy as np
 from bpy.props import BoolProperty, FloatProperty, IntProperty
 
 from .. import deform
+from ..core.collection_items import active_after_removal, index_to_remove
 from .region_object import active_region, active_region_with_handles
 
 
@@ -100,9 +101,8 @@ class LIVECANVAS_OT_remove_handle(bpy.types.Operator):
     def execute(self, context):
         obj = active_region(context)
         settings = obj.livecanvas
-        index = settings.active_handle if self.index < 0 else self.index
-        if not 0 <= index < len(settings.handles):
-            self.report({"ERROR"}, f"no handle {index}")
+        index = index_to_remove(self, settings.handles, settings.active_handle, "handle")
+        if index is None:
             return {"CANCELLED"}
         handle = settings.handles[index]
         name = handle.vertex_group
@@ -112,7 +112,7 @@ class LIVECANVAS_OT_remove_handle(bpy.types.Operator):
         if handle.object is not None and not self.keep_object:
             bpy.data.objects.remove(handle.object)
         settings.handles.remove(index)
-        settings.active_handle = max(0, min(settings.active_handle, len(settings.handles) - 1))
+        settings.active_handle = active_after_removal(settings.active_handle, index, len(settings.handles))
         deform.refresh(obj)
         if len(settings.handles) == 0 and obj.data.shape_keys and deform.SHAPE_KEY in obj.data.shape_keys.key_blocks:
             obj.shape_key_remove(obj.data.shape_keys.key_blocks[deform.SHAPE_KEY])  # back to rest

@@ -4,6 +4,7 @@ import numpy as np
 from bpy.props import EnumProperty, IntProperty, StringProperty
 
 from .. import deform
+from ..core.collection_items import active_after_removal, index_to_remove
 from ..core.camera import project_to_pixels, render_size
 from ..core.errors import LiveCanvasError
 from ..core.planar import matrix_array
@@ -129,6 +130,8 @@ class LIVECANVAS_OT_reference_remove(bpy.types.Operator):
     bl_label = "Remove Reference"
     bl_options = {"REGISTER", "UNDO"}
 
+    index: IntProperty(name="Index", default=-1, description="Reference to remove (-1 = the active one)")
+
     @classmethod
     def poll(cls, context):
         obj = _region(context)
@@ -137,13 +140,18 @@ class LIVECANVAS_OT_reference_remove(bpy.types.Operator):
     def execute(self, context):
         obj = _region(context)
         settings = obj.livecanvas
-        index = min(settings.active_reference, len(settings.references) - 1)
+        default = min(settings.active_reference, len(settings.references) - 1)
+        index = index_to_remove(self, settings.references, default, "reference")
+        if index is None:
+            return {"CANCELLED"}
         uv_map = settings.references[index].uv_map
         settings.references.remove(index)
-        if uv_map and all(r.uv_map != uv_map for r in settings.references) and uv_map in obj.data.uv_layers:
+        removed_uv = uv_map and all(r.uv_map != uv_map for r in settings.references) and uv_map in obj.data.uv_layers
+        if removed_uv:
             obj.data.uv_layers.remove(obj.data.uv_layers[uv_map])
-        settings.active_reference = max(0, index - 1)
+        settings.active_reference = active_after_removal(settings.active_reference, index, len(settings.references))
         obj.data.update()
+        self.report({"INFO"}, f"Removed reference {index + 1}" + (f" and its UV map '{uv_map}'" if removed_uv else ""))
         return {"FINISHED"}
 
 
@@ -214,6 +222,8 @@ class LIVECANVAS_OT_particle_pass_remove(bpy.types.Operator):
     bl_label = "Remove Particle Pass"
     bl_options = {"REGISTER", "UNDO"}
 
+    index: IntProperty(name="Index", default=-1, description="Particle pass to remove (-1 = the active one)")
+
     @classmethod
     def poll(cls, context):
         obj = _region(context)
@@ -221,9 +231,14 @@ class LIVECANVAS_OT_particle_pass_remove(bpy.types.Operator):
 
     def execute(self, context):
         settings = _region(context).livecanvas
-        index = min(settings.active_pass, len(settings.particle_passes) - 1)
+        default = min(settings.active_pass, len(settings.particle_passes) - 1)
+        index = index_to_remove(self, settings.particle_passes, default, "particle pass")
+        if index is None:
+            return {"CANCELLED"}
+        name = settings.particle_passes[index].name
         settings.particle_passes.remove(index)
-        settings.active_pass = max(0, index - 1)
+        settings.active_pass = active_after_removal(settings.active_pass, index, len(settings.particle_passes))
+        self.report({"INFO"}, f"Removed particle pass '{name}'")
         return {"FINISHED"}
 
 
