@@ -61,6 +61,16 @@ def native_results(build, out):
             "notes": ("one weighted Voronoi stippling Lloyd iteration (Voronoi cells, exact row-integrated centroids) "
                       "on a 1000 x 1000 density with 20k stipples; target >= 40 iterations per second"),
         },
+        "painterly_strokes_1080p": {
+            "ours_ms": round(ms("BM_painterly_strokes_1080p"), 3),
+            "peer_ms": None,
+            "speedup": None,
+            "ours_1thread_ms": round(ms("BM_painterly_strokes_1080p_1thread"), 3),
+            "notes": (f"draw_strokes of a three-layer PAINTERLY frame's strokes at 1920x1080 "
+                      f"({int(runs['BM_painterly_strokes_1080p']['strokes'])} strokes, "
+                      f"{int(runs['BM_painterly_strokes_1080p']['points'])} points after smoothing), the native "
+                      "part of painterly_1080p; reported"),
+        },
         "lloyd_10k_vs_cgal": {
             "ours_ms": round(ms("BM_lloyd_ours_10k"), 3),
             "peer_ms": round(ms("BM_lloyd_cgal_10k"), 3),

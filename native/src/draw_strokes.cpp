@@ -161,47 +161,65 @@ bool band_span(const Shape& h, double ylo, double yhi, double& lo, double& hi) {
   return true;
 }
 
-// x-interval [lo, hi] (local) of the points on the line y = yc within distance rad of the
-// segment: the two end discs and the band between them. Tighter than band_span (which bounds
-// a whole band of rows), so that a short, wide segment is not evaluated over its bounding
-// box. Rounding (~1e-12 px) stays far below kMargin. False when the line misses them.
-bool capsule_row(const Shape& h, double rad, double yc, double& lo, double& hi) {
-  lo = std::numeric_limits<double>::infinity();
-  hi = -lo;
-  const double r2 = rad * rad;
+// The x-intervals (local) of the points on the line y = yc within distance `reach` and within
+// distance `inner` of the segment: the two end discs and the band between them, for both radii
+// at once (they share everything but the radius; a row of a segment is asked for both).
+// Tighter than band_span (which bounds a whole band of rows), so that a short, wide segment is
+// not evaluated over its bounding box. Rounding (~1e-12 px) stays far below kMargin. An empty
+// interval has lo > hi; inner <= 0 asks for no inner interval.
+struct RowSpans {
+  double lo, hi;    // within reach: the pixels that may have coverage
+  double ilo, ihi;  // within inner: the pixels surely covered fully
+};
+
+RowSpans capsule_rows(const Shape& h, double yc) {
+  const double inf = std::numeric_limits<double>::infinity();
+  RowSpans r{inf, -inf, inf, -inf};
+  const double reach = h.reach, inner = h.inner;
+  const bool want_inner = inner > 0.0;
+  const double reach2 = reach * reach, inner2 = inner * inner;
   const double ends[2][2] = {{h.ax, h.ay}, {h.bx, h.by}};
   for (const auto& e : ends) {
-    const double dy = yc - e[1];
-    if (dy * dy > r2) continue;
-    const double half = std::sqrt(r2 - dy * dy);
-    lo = std::min(lo, e[0] - half);
-    hi = std::max(hi, e[0] + half);
+    const double dy = yc - e[1], dy2 = dy * dy;
+    if (dy2 > reach2) continue;  // inner < reach: outside the one, outside the other
+    const double half = std::sqrt(reach2 - dy2);
+    r.lo = std::min(r.lo, e[0] - half);
+    r.hi = std::max(r.hi, e[0] + half);
+    if (want_inner && dy2 <= inner2) {
+      const double ihalf = std::sqrt(inner2 - dy2);
+      r.ilo = std::min(r.ilo, e[0] - ihalf);
+      r.ihi = std::max(r.ihi, e[0] + ihalf);
+    }
   }
   if (h.len > 0.0) {
     const double Y = yc - h.ay;
     if (h.dux != 0.0 && h.duy != 0.0) {
       // Points a + (X, Y) with 0 <= along = dux·X + duy·Y <= len and |across| =
-      // |−duy·X + dux·Y| <= rad: two intervals of X.
+      // |−duy·X + dux·Y| <= rad: two intervals of X, the first the same for both radii.
       double p0 = -h.duy * Y * h.inv_dux, p1 = (h.len - h.duy * Y) * h.inv_dux;
-      double q0 = (h.dux * Y - rad) * h.inv_duy, q1 = (h.dux * Y + rad) * h.inv_duy;
       if (p0 > p1) std::swap(p0, p1);
-      if (q0 > q1) std::swap(q0, q1);
-      const double x0 = std::max(p0, q0), x1 = std::min(p1, q1);
-      if (x0 <= x1) {
-        lo = std::min(lo, h.ax + x0);
-        hi = std::max(hi, h.ax + x1);
-      }
+      const double across = h.dux * Y;
+      const auto band = [&](double rad, double& lo, double& hi) {
+        double q0 = (across - rad) * h.inv_duy, q1 = (across + rad) * h.inv_duy;
+        if (q0 > q1) std::swap(q0, q1);
+        const double x0 = std::max(p0, q0), x1 = std::min(p1, q1);
+        if (x0 <= x1) {
+          lo = std::min(lo, h.ax + x0);
+          hi = std::max(hi, h.ax + x1);
+        }
+      };
+      band(reach, r.lo, r.hi);
+      if (want_inner) band(inner, r.ilo, r.ihi);
     } else if (h.duy == 0.0) {  // horizontal
-      if (std::abs(Y) <= rad) {
-        lo = std::min(lo, std::min(h.ax, h.bx));
-        hi = std::max(hi, std::max(h.ax, h.bx));
-      }
+      const double xa = std::min(h.ax, h.bx), xb = std::max(h.ax, h.bx);
+      if (std::abs(Y) <= reach) r.lo = std::min(r.lo, xa), r.hi = std::max(r.hi, xb);
+      if (want_inner && std::abs(Y) <= inner) r.ilo = std::min(r.ilo, xa), r.ihi = std::max(r.ihi, xb);
     } else if (yc >= std::min(h.ay, h.by) && yc <= std::max(h.ay, h.by)) {  // vertical
-      lo = std::min(lo, h.ax - rad);
-      hi = std::max(hi, h.ax + rad);
+      r.lo = std::min(r.lo, h.ax - reach), r.hi = std::max(r.hi, h.ax + reach);
+      if (want_inner) r.ilo = std::min(r.ilo, h.ax - inner), r.ihi = std::max(r.ihi, h.ax + inner);
     }
   }
-  return lo <= hi;
+  return r;
 }
 
 // Local pixel indices whose centres (index + 0.5) lie in [lo, hi].
@@ -286,17 +304,17 @@ void segment_coverage(const Segment& s, int tx0, int tx1, int ty0, int ty1, floa
   const Shape h = make_shape(s);
   for (int j = y0; j <= y1; ++j) {
     const double yc = static_cast<double>(j - s.oy) + 0.5;
-    double lo, hi;
-    if (!capsule_row(h, h.reach, yc, lo, hi)) continue;
+    const RowSpans spans = capsule_rows(h, yc);
+    if (!(spans.lo <= spans.hi)) continue;
     std::int64_t first, last;
-    centre_range(lo, hi, first, last);
+    centre_range(spans.lo, spans.hi, first, last);
     const int i0 = static_cast<int>(std::max<std::int64_t>(x0, s.ox + first));
     const int i1 = static_cast<int>(std::min<std::int64_t>(x1, s.ox + last));
     if (i0 > i1) continue;
     // The surely covered middle of the row is set without evaluating it (same value).
     int k0 = i1 + 1, k1 = i1;
-    if (h.inner > 0.0 && capsule_row(h, h.inner, yc, lo, hi)) {
-      centre_range(lo, hi, first, last);
+    if (spans.ilo <= spans.ihi) {
+      centre_range(spans.ilo, spans.ihi, first, last);
       k0 = static_cast<int>(std::max<std::int64_t>(i0, s.ox + first));
       k1 = static_cast<int>(std::min<std::int64_t>(i1, s.ox + last));
       if (k0 > k1) k0 = i1 + 1, k1 = i1;

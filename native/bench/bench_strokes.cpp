@@ -1,0 +1,86 @@
+// painterly_strokes_1080p: drawing the strokes of a three-layer PAINTERLY frame (what a frame
+// of the PAINTERLY style spends most of its time on once the strokes are planned): Hertzmann
+// strokes planned on a 960 x 540 picture with brushes of radius 15, 7.2 and 3.6 px, carried
+// to a 1920 x 1080 frame (x2), smoothed with 2 samples per control segment as the style does,
+// drawn by draw_strokes on 2 threads. The picture is the one scripts/bench_blender.py paints
+// for painterly_1080p, so the two see strokes alike. Reported, no peer.
+#include "livecanvas/draw_strokes.h"
+#include "livecanvas/painterly_strokes.h"
+
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <vector>
+
+using namespace livecanvas;
+
+namespace {
+
+constexpr int kPlanW = 960, kPlanH = 540, kScale = 2;
+
+const Strokes& frame_strokes() {
+  static const Strokes strokes = [] {
+    std::vector<float> picture(static_cast<std::size_t>(kPlanW) * kPlanH * 4);
+    for (int j = 0; j < kPlanH; ++j) {
+      for (int i = 0; i < kPlanW; ++i) {
+        const double x = (i + 0.5) / kPlanW, y = (j + 0.5) / kPlanH;
+        float* p = picture.data() + (static_cast<std::size_t>(j) * kPlanW + i) * 4;
+        p[0] = static_cast<float>(0.5 + 0.4 * std::sin(9 * x + 3 * y));
+        p[1] = static_cast<float>(0.5 + 0.4 * std::sin(5 * y - 4 * x * x));
+        p[2] = static_cast<float>(0.45 + 0.3 * x);
+        p[3] = 1.0f;
+      }
+    }
+    PainterlySettings settings;
+    settings.brush_radii = {15.0, 7.2, 3.6};
+    const PainterlyStrokes planned = painterly_strokes(picture.data(), kPlanW, kPlanH, nullptr, settings);
+    Strokes out;
+    std::vector<Eigen::RowVector2d> points;
+    std::vector<double> widths;
+    out.first.push_back(0);
+    out.colors.resize(static_cast<Eigen::Index>(planned.first.size()) - 1, 4);
+    for (std::size_t k = 0; k + 1 < planned.first.size(); ++k) {
+      const int p0 = planned.first[k], p1 = planned.first[k + 1];
+      const Points smooth = smooth_stroke(planned.points.middleRows(p0, p1 - p0) * kScale, 2);
+      for (Eigen::Index i = 0; i < smooth.rows(); ++i) {
+        points.push_back(smooth.row(i));
+        widths.push_back(2.0 * planned.radius(static_cast<Eigen::Index>(k)) * kScale);
+      }
+      out.first.push_back(static_cast<int>(points.size()));
+      const float a = planned.colors(static_cast<Eigen::Index>(k), 3);
+      for (int c = 0; c < 3; ++c) out.colors(static_cast<Eigen::Index>(k), c) = planned.colors(static_cast<Eigen::Index>(k), c) * a;
+      out.colors(static_cast<Eigen::Index>(k), 3) = a;
+    }
+    out.points.resize(static_cast<Eigen::Index>(points.size()), 2);
+    out.widths.resize(static_cast<Eigen::Index>(points.size()));
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      out.points.row(static_cast<Eigen::Index>(i)) = points[i];
+      out.widths(static_cast<Eigen::Index>(i)) = widths[i];
+    }
+    return out;
+  }();
+  return strokes;
+}
+
+void draw_frame(benchmark::State& state, int threads) {
+  const Strokes& strokes = frame_strokes();
+  std::vector<float> pixels(1920u * 1080u * 4u);
+  Frame frame{1920, 1080, pixels.data()};
+  DrawSettings settings;
+  settings.threads = threads;
+  for (auto _ : state) {
+    std::fill(pixels.begin(), pixels.end(), 0.0f);
+    draw_strokes(strokes, settings, frame);
+    benchmark::DoNotOptimize(pixels.data());
+  }
+  state.counters["strokes"] = static_cast<double>(strokes.colors.rows());
+  state.counters["points"] = static_cast<double>(strokes.points.rows());
+}
+
+}  // namespace
+
+static void BM_painterly_strokes_1080p(benchmark::State& state) { draw_frame(state, 2); }
+BENCHMARK(BM_painterly_strokes_1080p)->Unit(benchmark::kMillisecond);
+
+static void BM_painterly_strokes_1080p_1thread(benchmark::State& state) { draw_frame(state, 1); }
+BENCHMARK(BM_painterly_strokes_1080p_1thread)->Unit(benchmark::kMillisecond);
