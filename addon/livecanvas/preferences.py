@@ -44,7 +44,9 @@ class LiveCanvasPreferences(bpy.types.AddonPreferences):
         except LiveCanvasError as error:
             layout.label(text=str(error), icon="ERROR")
             return
-        layout.label(text=f"Now: {state['detail']}", icon="CHECKMARK" if state["active"] else "INFO")
+        # The native state names its own function; the panel says it in the user's words.
+        detail = state["detail"].replace("(keep_freed_memory has not been called)", "(no LiveCanvas render so far)")
+        layout.label(text=f"Now: {detail}", icon="CHECKMARK" if state["active"] else "INFO")
 
 
 def register():

@@ -43,7 +43,7 @@ struct KeptArena {
 };
 
 std::mutex state_mutex;  // guards everything below
-FreedMemoryState state{false, 0, "", "keep_freed_memory has not been called"};
+FreedMemoryState state{false, 0, "", "nothing is kept yet (keep_freed_memory has not been called)"};
 std::map<unsigned, KeptArena> kept;
 bool default_decay_changed = false;
 ssize_t original_default_decay_ms = 0;
