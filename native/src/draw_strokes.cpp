@@ -296,13 +296,17 @@ void make_segment(double px, double py, double qx, double qy, double wp, double 
 }
 
 // Adds the coverage of segment s within the tile's rows and columns to cov (the tile's
-// coverage buffer, row stride T, origin (tx0, ty0)) by taking the maximum.
-void segment_coverage(const Segment& s, int tx0, int tx1, int ty0, int ty1, float* cov) {
+// coverage buffer, row stride T, origin (tx0, ty0)) by taking the maximum. Pixels whose
+// transmittance `through` (same layout) is 0 are hidden by strokes above: they are skipped.
+// row_open[j − ty0] counts the pixels of row j that are not hidden.
+void segment_coverage(const Segment& s, int tx0, int tx1, int ty0, int ty1, const float* through,
+                      const int* row_open, float* cov) {
   const int y0 = std::max(s.y0, ty0), y1 = std::min(s.y1, ty1);
   const int x0 = std::max(s.x0, tx0), x1 = std::min(s.x1, tx1);
   if (y0 > y1 || x0 > x1) return;
   const Shape h = make_shape(s);
   for (int j = y0; j <= y1; ++j) {
+    if (row_open[j - ty0] == 0) continue;
     const double yc = static_cast<double>(j - s.oy) + 0.5;
     const RowSpans spans = capsule_rows(h, yc);
     if (!(spans.lo <= spans.hi)) continue;
@@ -320,12 +324,13 @@ void segment_coverage(const Segment& s, int tx0, int tx1, int ty0, int ty1, floa
       if (k0 > k1) k0 = i1 + 1, k1 = i1;
     }
     float* row = cov + static_cast<std::size_t>(j - ty0) * T;
+    const float* seen = through + static_cast<std::size_t>(j - ty0) * T;
     const auto evaluate = [&](int from, int to) {
       for (int i = from; i < to; ++i) {
         float& dst = row[i - tx0];
         // Already fully covered by an earlier segment of the stroke (common inside a stroke
-        // whose segments are short next to its width): the maximum cannot grow.
-        if (dst >= 1.0f) continue;
+        // whose segments are short next to its width): the maximum cannot grow. Or hidden.
+        if (dst >= 1.0f || seen[i - tx0] == 0.0f) continue;
         const float c = static_cast<float>(coverage(h, static_cast<double>(i - s.ox) + 0.5, yc));
         if (c > dst) dst = c;
       }
@@ -431,16 +436,31 @@ void draw_strokes(const Strokes& strokes, const DrawSettings& settings, Frame& f
     for (int t : touched) add(t);
   });
 
+  // Each tile composites its strokes front to back (the last one first), keeping per pixel
+  // the colour gathered so far and the transmittance left (the product of 1 − alpha·coverage
+  // of the strokes above): out = gathered + transmittance · frame, the same picture as stroke
+  // after stroke "over" the frame up to float rounding. A pixel under an opaque stroke's
+  // fully covered inside has transmittance exactly 0, and nothing beneath it is evaluated;
+  // a tile with no pixel left to see through stops. PAINTERLY frames stack ~45 strokes on
+  // every pixel, most of them under others.
   draw_detail::run_tiles(bins, threads, [&](int t) {
     const int tx0 = (t % tiles_x) * T, ty0 = (t / tiles_x) * T;
     const int tx1 = std::min(tx0 + T, w) - 1, ty1 = std::min(ty0 + T, h) - 1;
     draw_detail::prefetch_tile(frame, tx0, tx1, ty0, ty1);
     // The stroke's coverage in this tile: the maximum over its segments (the coverage of
     // their union), gathered before the stroke is composited once.
-    std::array<float, T * T> cov;
-    const std::size_t end = bins.first[t + 1];
-    for (std::size_t k = bins.first[t]; k < end; ++k) {
-      const Stroke& s = visible[bins.items[k]];
+    std::array<float, T * T> cov, through;
+    std::array<float, T * T * 4> gathered;
+    std::array<int, T> row_open;  // per row, the pixels with transmittance left
+    for (int j = ty0; j <= ty1; ++j) {
+      std::fill_n(through.data() + (j - ty0) * T, tx1 - tx0 + 1, 1.0f);
+      std::fill_n(gathered.data() + (j - ty0) * T * 4, 4 * (tx1 - tx0 + 1), 0.0f);
+      row_open[j - ty0] = tx1 - tx0 + 1;
+    }
+    int open = (tx1 - tx0 + 1) * (ty1 - ty0 + 1);  // in the whole tile
+    const std::size_t begin = bins.first[t];
+    for (std::size_t k = bins.first[t + 1]; k > begin && open > 0; --k) {
+      const Stroke& s = visible[bins.items[k - 1]];
       int rx0 = tx1 + 1, rx1 = tx0 - 1, ry0 = ty1 + 1, ry1 = ty0 - 1;
       for (std::size_t g = s.seg_begin; g < s.seg_end; ++g) {
         const Segment& sg = segments[g];
@@ -451,13 +471,38 @@ void draw_strokes(const Strokes& strokes, const DrawSettings& settings, Frame& f
         ry0 = std::min(ry0, y0), ry1 = std::max(ry1, y1);
       }
       if (rx0 > rx1) continue;
+      // Hidden everywhere it could show in this tile: nothing to evaluate.
+      bool hidden = true;
+      for (int j = ry0; j <= ry1 && hidden; ++j) {
+        if (row_open[j - ty0] == 0) continue;
+        const float* left = through.data() + (j - ty0) * T - tx0;
+        for (int i = rx0; i <= rx1; ++i) hidden = hidden && left[i] == 0.0f;
+      }
+      if (hidden) continue;
       for (int j = ry0; j <= ry1; ++j) std::fill_n(cov.data() + (j - ty0) * T + (rx0 - tx0), rx1 - rx0 + 1, 0.0f);
-      for (std::size_t g = s.seg_begin; g < s.seg_end; ++g) segment_coverage(segments[g], tx0, tx1, ty0, ty1, cov.data());
+      for (std::size_t g = s.seg_begin; g < s.seg_end; ++g)
+        segment_coverage(segments[g], tx0, tx1, ty0, ty1, through.data(), row_open.data(), cov.data());
       for (int j = ry0; j <= ry1; ++j) {
-        float* row = frame.rgba + (static_cast<std::size_t>(j) * w) * 4;
-        const float* c = cov.data() + (j - ty0) * T;
-        for (int i = rx0; i <= rx1; ++i)
-          if (c[i - tx0] > 0.0f) draw_detail::over(row + static_cast<std::size_t>(i) * 4, s.color, c[i - tx0]);
+        if (row_open[j - ty0] == 0) continue;
+        const float* c = cov.data() + (j - ty0) * T - tx0;
+        float* left = through.data() + (j - ty0) * T - tx0;
+        float* sum = gathered.data() + (static_cast<std::ptrdiff_t>(j - ty0) * T - tx0) * 4;
+        for (int i = rx0; i <= rx1; ++i) {
+          if (!(c[i] > 0.0f) || left[i] == 0.0f) continue;
+          const float weight = left[i] * c[i];
+          for (int ch = 0; ch < 4; ++ch) sum[4 * i + ch] += s.color[ch] * weight;
+          left[i] *= 1.0f - s.color[3] * c[i];
+          if (left[i] == 0.0f) --open, --row_open[j - ty0];
+        }
+      }
+    }
+    for (int j = ty0; j <= ty1; ++j) {
+      float* row = frame.rgba + (static_cast<std::size_t>(j) * w) * 4;
+      const float* left = through.data() + (j - ty0) * T - tx0;
+      const float* sum = gathered.data() + (static_cast<std::ptrdiff_t>(j - ty0) * T - tx0) * 4;
+      for (int i = tx0; i <= tx1; ++i) {
+        float* px = row + static_cast<std::size_t>(i) * 4;
+        for (int ch = 0; ch < 4; ++ch) px[ch] = sum[4 * i + ch] + left[i] * px[ch];
       }
     }
   });
