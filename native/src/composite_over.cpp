@@ -3,13 +3,10 @@
 #include "livecanvas/draw_dots.h"
 
 #include <algorithm>
-#include <atomic>
 #include <cstddef>
 #include <cstdint>
 #include <stdexcept>
 #include <string>
-#include <system_error>
-#include <thread>
 #include <vector>
 
 namespace livecanvas {
@@ -54,27 +51,11 @@ void composite_over(Frame& dst, const Frame& src, int threads) {
   constexpr int kBandRows = 32;
   const int rows = dst.height;
   const int bands = (rows + kBandRows - 1) / kBandRows;
-  std::atomic<int> next{0};
-  auto worker = [&]() {
-    for (int b; (b = next.fetch_add(1, std::memory_order_relaxed)) < bands;) {
-      const int j0 = b * kBandRows, j1 = std::min(rows, j0 + kBandRows);
-      const std::size_t first = static_cast<std::size_t>(j0) * static_cast<std::size_t>(dst.width);
-      over_span(dst.rgba + 4 * first, src.rgba + 4 * first, static_cast<std::size_t>(j1 - j0) * static_cast<std::size_t>(dst.width));
-    }
-  };
-  const int helpers = std::min(workers, bands) - 1;
-  std::vector<std::thread> pool;
-  pool.reserve(static_cast<std::size_t>(std::max(helpers, 0)));
-  for (int t = 0; t < helpers; ++t) {
-    // Running out of threads is no error: this thread does the bands left over.
-    try {
-      pool.emplace_back(worker);
-    } catch (const std::system_error&) {
-      break;
-    }
-  }
-  worker();
-  for (std::thread& t : pool) t.join();
+  draw_detail::parallel_chunks(bands, workers, [&](int b) {
+    const int j0 = b * kBandRows, j1 = std::min(rows, j0 + kBandRows);
+    const std::size_t first = static_cast<std::size_t>(j0) * static_cast<std::size_t>(dst.width);
+    over_span(dst.rgba + 4 * first, src.rgba + 4 * first, static_cast<std::size_t>(j1 - j0) * static_cast<std::size_t>(dst.width));
+  });
 }
 
 }  // namespace livecanvas

@@ -26,23 +26,13 @@ int thread_count(const DrawSettings& settings) {
   return static_cast<int>(std::clamp(std::thread::hardware_concurrency(), 1u, 1024u));
 }
 
-void run_tiles(const TileBins& bins, int threads, const std::function<void(int)>& work) {
-  const auto load = [&](int t) { return bins.first[t + 1] - bins.first[t]; };
-  std::vector<int> todo;
-  for (std::size_t t = 0; t + 1 < bins.first.size(); ++t)
-    if (load(static_cast<int>(t)) > 0) todo.push_back(static_cast<int>(t));
-  // Busiest tiles first, so that no thread is left with a heavy tile at the end. Which thread
-  // does a tile has no effect on its pixels.
-  std::stable_sort(todo.begin(), todo.end(), [&](int p, int q) { return load(p) > load(q); });
-  std::atomic<std::size_t> next{0};
+void parallel_chunks(int chunks, int threads, const std::function<void(int)>& work) {
+  std::atomic<int> next{0};
   auto worker = [&]() {
-    for (std::size_t k; (k = next.fetch_add(1, std::memory_order_relaxed)) < todo.size();) work(todo[k]);
+    for (int c; (c = next.fetch_add(1, std::memory_order_relaxed)) < chunks;) work(c);
   };
-  const std::size_t helpers = std::min<std::size_t>(static_cast<std::size_t>(std::max(threads, 1)), todo.size());
   std::vector<std::thread> pool;
-  pool.reserve(helpers);
-  for (std::size_t i = 1; i < helpers; ++i) {
-    // Running out of threads is no error: the others (this one at least) take the tiles.
+  for (int t = 1; t < std::min(threads, chunks); ++t) {
     try {
       pool.emplace_back(worker);
     } catch (const std::system_error&) {
@@ -51,6 +41,17 @@ void run_tiles(const TileBins& bins, int threads, const std::function<void(int)>
   }
   worker();
   for (std::thread& t : pool) t.join();
+}
+
+void run_tiles(const TileBins& bins, int threads, const std::function<void(int)>& work) {
+  const auto load = [&](int t) { return bins.first[t + 1] - bins.first[t]; };
+  std::vector<int> todo;
+  for (std::size_t t = 0; t + 1 < bins.first.size(); ++t)
+    if (load(static_cast<int>(t)) > 0) todo.push_back(static_cast<int>(t));
+  // Busiest tiles first, so that no thread is left with a heavy tile at the end. Which thread
+  // does a tile has no effect on its pixels.
+  std::stable_sort(todo.begin(), todo.end(), [&](int p, int q) { return load(p) > load(q); });
+  parallel_chunks(static_cast<int>(todo.size()), threads, [&](int k) { work(todo[k]); });
 }
 
 void prefetch_tile(const Frame& frame, int tx0, int tx1, int ty0, int ty1) {

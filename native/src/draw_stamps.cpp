@@ -8,8 +8,6 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
-#include <system_error>
-#include <thread>
 #include <vector>
 
 #if defined(__SSE2__) || defined(_M_X64)
@@ -503,26 +501,6 @@ void set_level(Stamp& d, int slot, const Texture& t, const float* padded, double
   d.M[2 * slot + 1] = static_cast<float>(t.height - 1);
 }
 
-// Runs work(c) for c = 0 … chunks−1 on up to `threads` threads (this one included; fewer
-// if threads cannot be started). work must not throw.
-template <class Work>
-void parallel_chunks(int chunks, int threads, const Work& work) {
-  std::atomic<int> next{0};
-  auto worker = [&]() {
-    for (int c; (c = next.fetch_add(1, std::memory_order_relaxed)) < chunks;) work(c);
-  };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < std::min(threads, chunks); ++t) {
-    try {
-      pool.emplace_back(worker);
-    } catch (const std::system_error&) {
-      break;
-    }
-  }
-  worker();
-  for (std::thread& t : pool) t.join();
-}
-
 // Room for a call's prepared stamps. Not value-initialised: every entry is written before
 // it is read. A frame's worth (tens of MB at 100k stamps) is kept by the calling thread for
 // its next call, only ever growing, up to kKeptStampBytes (~550k stamps): fresh pages every
@@ -688,7 +666,7 @@ void draw_stamps(const Points& centers, const Eigen::Matrix<double, Eigen::Dynam
   constexpr Eigen::Index kChunk = 8192;
   const int chunks = static_cast<int>((n + kChunk - 1) / kChunk);
   std::vector<std::size_t> offset(static_cast<std::size_t>(chunks) + 1, 0);
-  parallel_chunks(chunks, threads, [&](int c) {
+  draw_detail::parallel_chunks(chunks, threads, [&](int c) {
     std::size_t count = 0;
     for (Eigen::Index i = c * kChunk, e = std::min(n, i + kChunk); i < e; ++i) count += maybe_visible(i);
     offset[static_cast<std::size_t>(c) + 1] = count;
@@ -698,7 +676,7 @@ void draw_stamps(const Points& centers, const Eigen::Matrix<double, Eigen::Dynam
   if (count == 0) return;
   StampBuffer buffer(count);
   Stamp* const stamps = buffer.stamps;
-  parallel_chunks(chunks, threads, [&](int c) {
+  draw_detail::parallel_chunks(chunks, threads, [&](int c) {
     std::size_t k = offset[static_cast<std::size_t>(c)];
     for (Eigen::Index i = c * kChunk, e = std::min(n, i + kChunk); i < e; ++i)
       if (maybe_visible(i)) {

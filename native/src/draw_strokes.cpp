@@ -36,6 +36,34 @@ struct Segment {
   int x0, x1, y0, y1;     // pixels with coverage lie in here (inclusive, clipped to the frame)
 };
 
+// The segments of a call, in a vector the calling thread keeps for its next call (its
+// capacity, up to kKeptSegmentBytes, ~800k segments): fresh memory costs a page fault per
+// 4 KB where it is first written, and the 285k segments of a 1080p PAINTERLY frame (23 MB,
+// plus the copies of a growing vector) took 230 ms of a 370 ms call that way on the
+// development VM.
+constexpr std::size_t kKeptSegmentBytes = std::size_t{64} << 20;
+
+class SegmentBuffer {
+ public:
+  explicit SegmentBuffer(std::size_t expected) : segments_(kept()) {
+    segments_.clear();
+    if (expected * sizeof(Segment) <= kKeptSegmentBytes) segments_.reserve(expected);
+  }
+  ~SegmentBuffer() {
+    if (segments_.capacity() * sizeof(Segment) > kKeptSegmentBytes) std::vector<Segment>().swap(segments_);
+  }
+  SegmentBuffer(const SegmentBuffer&) = delete;
+  SegmentBuffer& operator=(const SegmentBuffer&) = delete;
+  std::vector<Segment>& get() { return segments_; }
+
+ private:
+  static std::vector<Segment>& kept() {
+    thread_local std::vector<Segment> buffer;
+    return buffer;
+  }
+  std::vector<Segment>& segments_;
+};
+
 struct Stroke {
   std::size_t seg_begin, seg_end;  // its visible segments
   float color[4];
@@ -389,7 +417,9 @@ void draw_strokes(const Strokes& strokes, const DrawSettings& settings, Frame& f
 
   // Visible strokes and their visible segments, in input order.
   const int w = frame.width, h = frame.height;
-  std::vector<Segment> segments;
+  // A stroke of n points has n − 1 segments (one for a dot), each split in two at most.
+  SegmentBuffer segment_buffer(static_cast<std::size_t>(np));
+  std::vector<Segment>& segments = segment_buffer.get();
   std::vector<Stroke> visible;
   for (Eigen::Index k = 0; k < ns; ++k) {
     const int p0 = first[k], p1 = first[k + 1];
@@ -412,28 +442,38 @@ void draw_strokes(const Strokes& strokes, const DrawSettings& settings, Frame& f
   if (visible.empty()) return;
 
   // Bins in stroke order. Per band of tile rows only the tiles under a segment's span there
-  // are listed, so a long diagonal stroke is not given every tile of its bounding box.
+  // are listed, so a long diagonal stroke is not given every tile of its bounding box. Each
+  // stroke's tiles are found once, in parallel (strokes in chunks; a stroke's list does not
+  // depend on which thread makes it), then binned in order.
   const int tiles_x = (w + T - 1) / T, tiles_y = (h + T - 1) / T;
-  std::vector<int> touched;
-  const draw_detail::TileBins bins = draw_detail::bin_by_tile(tiles_x * tiles_y, visible.size(), [&](std::size_t k, auto&& add) {
-    touched.clear();
-    for (std::size_t g = visible[k].seg_begin; g < visible[k].seg_end; ++g) {
-      const Segment& s = segments[g];
-      const Shape sh = make_shape(s);
-      for (int ty = s.y0 / T; ty <= s.y1 / T; ++ty) {
-        const int r0 = std::max(s.y0, ty * T), r1 = std::min(s.y1, ty * T + T - 1);
-        double lo, hi;
-        if (!band_span(sh, static_cast<double>(r0 - s.oy) + 0.5, static_cast<double>(r1 - s.oy) + 0.5, lo, hi)) continue;
-        std::int64_t fx, lx;
-        centre_range(lo, hi, fx, lx);
-        const std::int64_t c0 = std::max<std::int64_t>(s.x0, s.ox + fx), c1 = std::min<std::int64_t>(s.x1, s.ox + lx);
-        for (std::int64_t tx = c0 / T; c0 <= c1 && tx <= c1 / T; ++tx) touched.push_back(ty * tiles_x + static_cast<int>(tx));
+  std::vector<std::vector<int>> stroke_tiles(visible.size());
+  constexpr int kStrokesPerChunk = 256;
+  const int chunks = static_cast<int>((visible.size() + kStrokesPerChunk - 1) / kStrokesPerChunk);
+  draw_detail::parallel_chunks(chunks, threads, [&](int c) {
+    const std::size_t k0 = static_cast<std::size_t>(c) * kStrokesPerChunk;
+    const std::size_t k1 = std::min(visible.size(), k0 + kStrokesPerChunk);
+    for (std::size_t k = k0; k < k1; ++k) {
+      std::vector<int>& touched = stroke_tiles[k];
+      for (std::size_t g = visible[k].seg_begin; g < visible[k].seg_end; ++g) {
+        const Segment& s = segments[g];
+        const Shape sh = make_shape(s);
+        for (int ty = s.y0 / T; ty <= s.y1 / T; ++ty) {
+          const int r0 = std::max(s.y0, ty * T), r1 = std::min(s.y1, ty * T + T - 1);
+          double lo, hi;
+          if (!band_span(sh, static_cast<double>(r0 - s.oy) + 0.5, static_cast<double>(r1 - s.oy) + 0.5, lo, hi)) continue;
+          std::int64_t fx, lx;
+          centre_range(lo, hi, fx, lx);
+          const std::int64_t c0 = std::max<std::int64_t>(s.x0, s.ox + fx), c1 = std::min<std::int64_t>(s.x1, s.ox + lx);
+          for (std::int64_t tx = c0 / T; c0 <= c1 && tx <= c1 / T; ++tx) touched.push_back(ty * tiles_x + static_cast<int>(tx));
+        }
       }
+      // A stroke is composited once per pixel: each tile lists it once.
+      std::sort(touched.begin(), touched.end());
+      touched.erase(std::unique(touched.begin(), touched.end()), touched.end());
     }
-    // A stroke is composited once per pixel: each tile lists it once.
-    std::sort(touched.begin(), touched.end());
-    touched.erase(std::unique(touched.begin(), touched.end()), touched.end());
-    for (int t : touched) add(t);
+  });
+  const draw_detail::TileBins bins = draw_detail::bin_by_tile(tiles_x * tiles_y, visible.size(), [&](std::size_t k, auto&& add) {
+    for (int t : stroke_tiles[k]) add(t);
   });
 
   // Each tile composites its strokes front to back (the last one first), keeping per pixel
