@@ -50,7 +50,9 @@ struct Strokes {
 // Output:
 //   frame     stroke k is composited over it after strokes 0 … k−1 (index 0 is at the bottom):
 //             out = src·cov + out·(1 − src.a·cov) per channel, cov = coverage of the stroke
-//             (the union of its segments) as described above
+//             (the union of its segments) as described above. Computed front to back (the
+//             same up to float rounding), so that what lies under an opaque stroke's inside
+//             costs nothing: see draw_strokes.cpp.
 // Throws std::invalid_argument for mismatched sizes, bad offsets, non-finite values, widths
 //   out of range, too many points or strokes, a negative thread count or a frame without
 //   pixels (or larger than 32768 px per side); the frame is untouched then.
