@@ -107,7 +107,7 @@ def test_a_render_keeps_freed_memory_warm_until_the_kept_frames_go_back():
     render_exr(os.path.join(harness.tmp_dir(), "blocks.exr"))
     state = native().freed_memory_state()
     if not has_jemalloc:
-        assert not state["active"] and "does not allocate with jemalloc" in state["detail"], state
+        assert not state["active"] and "found no jemalloc to tune" in state["detail"], state
         return
     assert state["active"], state
     sizes = (12288, 256)  # a 48 MB render result pass, a 1 MB numpy temporary

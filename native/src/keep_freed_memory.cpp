@@ -66,7 +66,7 @@ bool find_jemalloc(Jemalloc& je, std::string& why) {
   je.mallocx = reinterpret_cast<MallocxFn>(dlsym(RTLD_DEFAULT, "mallocx"));
   je.dallocx = reinterpret_cast<DallocxFn>(dlsym(RTLD_DEFAULT, "dallocx"));
   if (je.mallctl == nullptr || je.mallocx == nullptr || je.dallocx == nullptr) {
-    why = "the process does not allocate with jemalloc (no mallctl/mallocx found), so there is nothing to tune";
+    why = "found no jemalloc to tune: mallctl and mallocx are not visible in this process (another allocator, or one linked in hidden)";
     return false;
   }
   const char* version = nullptr;

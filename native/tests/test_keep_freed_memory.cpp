@@ -62,7 +62,7 @@ TEST(KeepFreedMemory, KeptBlocksComeBackWarmAndZeroedThenGoBackToTheOS) {
   const FreedMemoryState kept = keep_freed_memory();
   if (!expect_jemalloc()) {
     EXPECT_FALSE(kept.active);
-    EXPECT_NE(kept.detail.find("does not allocate with jemalloc"), std::string::npos) << kept.detail;
+    EXPECT_NE(kept.detail.find("found no jemalloc to tune"), std::string::npos) << kept.detail;
     EXPECT_FALSE(release_freed_memory().active);
     return;
   }
