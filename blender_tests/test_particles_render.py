@@ -255,6 +255,22 @@ def test_viewport_preview_shows_what_the_render_shows():
     view, projection = camera_matrices(depsgraph, camera, 200, 200)
     preview = viewport.preview_pixels(depsgraph, view, projection, 200, 200)
     assert np.abs(preview - rendered).max() < 1e-6
+    # A preview keeps freed memory as a render does, and the idle timer gives it back 10 s
+    # after the last preview (not sooner).
+    import ctypes
+
+    from livecanvas import compose
+    from livecanvas.engine import native
+
+    if hasattr(ctypes.CDLL(None), "mallctl"):  # Debian's Blender links jemalloc
+        compose.release_kept_frames()
+        viewport.preview_pixels(depsgraph, view, projection, 200, 200)
+        assert native().freed_memory_state()["active"]
+        compose._release_when_idle()
+        assert native().freed_memory_state()["active"], "given back right after the preview"
+        compose._state["ended"] -= compose.RELEASE_AFTER_S
+        compose._release_when_idle()
+        assert not native().freed_memory_state()["active"]
 
 
 def test_stipple_pass_follows_the_reference_darkness():

@@ -71,7 +71,7 @@ _told = set()
 
 
 def keep_freed_memory(wanted):
-    """Asked at each render. Blender allocates every frame's render result passes afresh (33 MB
+    """Asked at each render and viewport preview. Blender allocates every frame's render result passes afresh (33 MB
     per 1080p RGBA pass), and its jemalloc hands freed pages back to the OS, so each frame's
     copies into them, and numpy's temporaries, took a page fault per 4 KB: ~200 of a ~370 ms
     1080p frame on the development VM. Kept for reuse (native keep_freed_memory.h), they come
@@ -111,6 +111,13 @@ def _on_render_init(*_args):
 @bpy.app.handlers.persistent
 def _on_render_end(*_args):
     _state["rendering"], _state["ended"] = False, time.monotonic()
+
+
+def note_preview_drawn():
+    """A viewport preview was drawn (main thread): what it keeps is given back RELEASE_AFTER_S
+    after the last one, as after a render."""
+    if not _state["rendering"]:
+        _state["ended"] = time.monotonic()
 
 
 _HANDLERS = (

@@ -26,10 +26,11 @@ class LiveCanvasPreferences(bpy.types.AddonPreferences):
     reuse_frame_memory: bpy.props.BoolProperty(
         name="Reuse Frame Memory",
         description=(
-            "While rendering, keep the memory Blender frees (render result passes, frame-sized temporaries) for "
-            "the next frame instead of handing it back to the system. Saves a page fault per 4 KB of each frame, "
-            "~90 ms per 1080p pass on a VM. Given back 10 s after the last render (at exit in blender -b). Needs "
-            "Blender's jemalloc allocator (Linux builds); elsewhere it does nothing"),
+            "While rendering or redrawing the rendered viewport, keep the memory Blender frees (render result "
+            "passes, frame-sized temporaries) for the next frame instead of handing it back to the system. Saves "
+            "a page fault per 4 KB of each frame, ~90 ms per 1080p pass on a VM. Given back 10 s after the last "
+            "render or redraw (at exit in blender -b). Needs a Blender whose jemalloc allocator it can find "
+            "(Debian's); elsewhere it does nothing"),
         default=True,
         update=_reuse_changed,
     )

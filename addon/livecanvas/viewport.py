@@ -7,11 +7,12 @@ view_draw touches the gpu module.
 """
 import numpy as np
 
-from .compose import draw_layers, paper_image
+from .compose import draw_layers, keep_freed_memory, note_preview_drawn, paper_image
 from .core.errors import LiveCanvasError
 from .core.planar import matrix_array
 from .core.render_plan import draw_order
 from .engine import native
+from .preferences import keep_freed_memory_wanted
 from .references import ReferenceProblem
 from .render_frame import render_threads
 from .sync import draw_items
@@ -20,14 +21,19 @@ _previews = {}  # engine pointer → {"key": …, "texture": GPUTexture, "update
 
 
 def preview_pixels(depsgraph, view, projection, width, height):
-    """(H, W, 4) float32 linear RGBA of the scene seen through view and projection (4x4)."""
+    """(H, W, 4) float32 linear RGBA of the scene seen through view and projection (4x4).
+    Keeps freed memory like a render (a 1080p preview of 100k BRUSH strokes: ~205 → ~138 ms,
+    its ~9k page faults gone), given back 10 s after the last preview."""
+    keep_freed_memory(keep_freed_memory_wanted())
     scene = depsgraph.scene
     problems = ReferenceProblem(strict=False)  # the preview warns, it never refuses
     items = draw_order(draw_items(depsgraph, view, projection, width, height, problems))
     samples = min(int(scene.livecanvas.samples), 2)  # interactive: 4 coverage samples at most
     layers = draw_layers(native(), items, width, height, samples, render_threads(scene.render))
     paper = None if scene.render.film_transparent else paper_image(scene.livecanvas, width, height)
-    return layers.combined(paper, render_threads(scene.render))
+    pixels = layers.combined(paper, render_threads(scene.render))
+    note_preview_drawn()
+    return pixels
 
 
 def view_update(engine, context, depsgraph):
