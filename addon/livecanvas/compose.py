@@ -71,10 +71,10 @@ _told = set()
 
 
 def keep_freed_memory(wanted):
-    """Asked at each render and viewport preview. Blender allocates every frame's render result passes afresh (33 MB
-    per 1080p RGBA pass), and its jemalloc hands freed pages back to the OS, so each frame's
-    copies into them, and numpy's temporaries, took a page fault per 4 KB: ~200 of a ~370 ms
-    1080p frame on the development VM. Kept for reuse (native keep_freed_memory.h), they come
+    """Asked at each render and viewport preview. Blender allocates every frame's render result
+    passes afresh (33 MB per 1080p RGBA pass), and its jemalloc hands freed pages back to the
+    OS, so each frame's copies into them, and numpy's temporaries, took a page fault per 4 KB:
+    ~200 of a ~370 ms 1080p frame on the development VM. Kept for reuse (native keep_freed_memory.h), they come
     back warm. `wanted` is the add-on preference; the state is said once per process in the
     console, for render-farm logs."""
     lc = native()

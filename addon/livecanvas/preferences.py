@@ -8,8 +8,10 @@ from .core.errors import LiveCanvasError
 def keep_freed_memory_wanted(context=None):
     """Whether renders may keep the process's freed memory for reuse (on unless the user turned
     it off; also on where the preferences cannot be read)."""
-    context = context or bpy.context
-    addon = context.preferences.addons.get(__package__)
+    try:  # a render job's thread may see a restricted context: then the default holds
+        addon = (context or bpy.context).preferences.addons.get(__package__)
+    except AttributeError:
+        return True
     return addon is None or addon.preferences is None or addon.preferences.reuse_frame_memory
 
 
