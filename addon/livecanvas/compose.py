@@ -86,10 +86,15 @@ def keep_freed_memory(wanted):
 
 
 def release_freed_memory():
+    """The drawing buffers this thread keeps between frames (the main thread: previews and
+    `blender -b` renders; a render job's thread takes its own with it), then Blender's freed
+    memory kept while rendering."""
     try:
-        native().release_freed_memory()
+        lc = native()
     except LiveCanvasError:  # no native module (it is what would have kept any): nothing kept
-        pass
+        return
+    lc.release_thread_buffers()
+    lc.release_freed_memory()
 
 
 def _release_when_idle():

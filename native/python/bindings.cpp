@@ -488,6 +488,10 @@ void bind_host_memory(py::module_& m) {
         "Undo keep_freed_memory and hand the kept pages back to the OS now.");
   m.def("freed_memory_state", [] { return freed_memory_dict(freed_memory_state()); },
         "The state keep_freed_memory / release_freed_memory left, changing nothing.");
+  m.def("release_thread_buffers", [] {
+        release_kept_stamps();
+        release_kept_segments();
+      }, "Give back the buffers the calling thread keeps between frames (prepared stamps, stroke segments).");
 }
 
 }  // namespace

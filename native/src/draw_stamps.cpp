@@ -508,23 +508,32 @@ void set_level(Stamp& d, int slot, const Texture& t, const float* padded, double
 // of 130.
 constexpr std::size_t kKeptStampBytes = std::size_t{128} << 20;
 
+struct KeptStamps {
+  std::unique_ptr<Stamp[]> block;
+  std::size_t count = 0;
+};
+
+KeptStamps& kept_stamps() {
+  thread_local KeptStamps kept;
+  return kept;
+}
+
 struct StampBuffer {
   Stamp* stamps;
   std::unique_ptr<Stamp[]> once;  // a call too large to keep
   explicit StampBuffer(std::size_t count) {
-    thread_local std::unique_ptr<Stamp[]> kept;
-    thread_local std::size_t kept_count = 0;
+    KeptStamps& kept = kept_stamps();
     if (count * sizeof(Stamp) > kKeptStampBytes) {
       once.reset(new Stamp[count]);
       stamps = once.get();
       return;
     }
-    if (count > kept_count) {
-      kept.reset();  // the old block goes back before the new one is taken
-      kept.reset(new Stamp[count]);
-      kept_count = count;
+    if (count > kept.count) {
+      kept.block.reset();  // the old block goes back before the new one is taken
+      kept.block.reset(new Stamp[count]);
+      kept.count = count;
     }
-    stamps = kept.get();
+    stamps = kept.block.get();
   }
 };
 
@@ -709,6 +718,12 @@ void draw_stamps(const Points& centers, const Eigen::Matrix<double, Eigen::Dynam
       draw_stamp_in_tile(stamps[bins.items[k]], tx0, tx1, ty0, ty1, frame, limit);
     }
   });
+}
+
+void release_kept_stamps() {
+  KeptStamps& kept = kept_stamps();
+  kept.block.reset();
+  kept.count = 0;
 }
 
 draw_detail::StampLoop draw_detail::limit_stamp_loop(StampLoop loop) {

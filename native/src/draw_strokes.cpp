@@ -43,9 +43,14 @@ struct Segment {
 // development VM.
 constexpr std::size_t kKeptSegmentBytes = std::size_t{64} << 20;
 
+std::vector<Segment>& kept_segments() {
+  thread_local std::vector<Segment> buffer;
+  return buffer;
+}
+
 class SegmentBuffer {
  public:
-  explicit SegmentBuffer(std::size_t expected) : segments_(kept()) {
+  explicit SegmentBuffer(std::size_t expected) : segments_(kept_segments()) {
     segments_.clear();
     if (expected * sizeof(Segment) <= kKeptSegmentBytes) segments_.reserve(expected);
   }
@@ -57,10 +62,6 @@ class SegmentBuffer {
   std::vector<Segment>& get() { return segments_; }
 
  private:
-  static std::vector<Segment>& kept() {
-    thread_local std::vector<Segment> buffer;
-    return buffer;
-  }
   std::vector<Segment>& segments_;
 };
 
@@ -370,6 +371,8 @@ void segment_coverage(const Segment& s, int tx0, int tx1, int ty0, int ty1, cons
 }
 
 }  // namespace
+
+void release_kept_segments() { std::vector<Segment>().swap(kept_segments()); }
 
 void draw_strokes(const Strokes& strokes, const DrawSettings& settings, Frame& frame) {
   // Everything is checked before the frame is touched.

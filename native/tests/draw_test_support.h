@@ -5,10 +5,27 @@
 #include "livecanvas/deterministic_random.h"
 #include "livecanvas/draw_dots.h"
 
+#include <malloc.h>
+
 #include <cstddef>
 #include <vector>
 
 namespace livecanvas::test {
+
+// Bytes the process's malloc has handed out and not had back (glibc's count, where the
+// tests run without a sanitizer): to see a kept buffer go back.
+inline std::size_t heap_in_use() {
+  const struct mallinfo2 info = mallinfo2();
+  return info.uordblks + info.hblkhd;
+}
+
+// The sanitizers' allocators keep freed memory in quarantine, and glibc's counts do not
+// see them.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kPlainMalloc = false;
+#else
+constexpr bool kPlainMalloc = true;
+#endif
 
 // A premultiplied float RGBA frame, row 0 at the bottom.
 struct Image {

@@ -587,3 +587,16 @@ TEST(TextureMipmaps, HalveToOneTexelKeepingTheMean) {
   EXPECT_THROW(build_mipmaps(broken), std::invalid_argument);
   EXPECT_THROW(build_mipmaps(Texture{}), std::invalid_argument);
 }
+
+TEST(StampBuffers, ReleaseGivesTheKeptStampsBack) {
+  if (!kPlainMalloc) GTEST_SKIP() << "needs glibc's own allocator counts";
+  const std::vector<MipTexture> tex = scene_textures();
+  const Scene s = random_scene(100000, 300, 200, 3, 17);
+  Image img(300, 200);
+  draw(s, tex, img, 1);
+  const std::size_t kept = heap_in_use();
+  draw(s, tex, img, 1);
+  EXPECT_LT(heap_in_use(), kept + (1u << 20)) << "a second frame reuses the kept buffer";
+  release_kept_stamps();
+  EXPECT_GT(kept, heap_in_use() + (4u << 20)) << "the prepared stamps' buffer should be given back";
+}

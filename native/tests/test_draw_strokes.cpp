@@ -330,3 +330,27 @@ TEST(StrokeValidation, BadInputThrowsAndLeavesTheFrameUnchanged) {
   draw_strokes(good, DrawSettings{}, f);
   EXPECT_NE(img.px, before);
 }
+
+TEST(StrokeBuffers, ReleaseGivesTheKeptSegmentsBack) {
+  if (!kPlainMalloc) GTEST_SKIP() << "needs glibc's own allocator counts";
+  // 40k strokes of 8 points over a small frame: 280k segments, a kept buffer of ~25 MB.
+  StrokeBuilder b;
+  Rng rng(5);
+  for (int k = 0; k < 40000; ++k) {
+    std::vector<double> pts;
+    double x = rng.uniform(0, 128), y = rng.uniform(0, 128);
+    for (int p = 0; p < 8; ++p) pts.insert(pts.end(), {x += rng.uniform(-2, 2), y += rng.uniform(-2, 2)});
+    b.add(pts, std::vector<double>(8, 1.5), 0.1f, 0.1f, 0.1f, 0.1f);
+  }
+  const Strokes strokes = b.build();
+  Image img(128, 128);
+  Frame f = img.frame();
+  draw_strokes(strokes, threads(1), f);
+  const std::size_t kept = heap_in_use();
+  draw_strokes(strokes, threads(1), f);
+  EXPECT_LT(heap_in_use(), kept + (1u << 20)) << "a second frame reuses the kept buffer";
+  release_kept_segments();
+  EXPECT_GT(kept, heap_in_use() + (20u << 20)) << "the ~25 MB segment buffer should be given back";
+  draw_strokes(strokes, threads(1), f);  // and taken again
+  EXPECT_GT(heap_in_use(), kept - (1u << 20));
+}

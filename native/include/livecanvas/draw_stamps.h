@@ -73,6 +73,11 @@ void draw_stamps(const Points& centers, const Eigen::Matrix<double, Eigen::Dynam
                  const Eigen::VectorXi& texture_index, const std::vector<MipTexture>& textures,
                  const DrawSettings& settings, Frame& frame);
 
+// Gives back the buffer of prepared stamps that the calling thread keeps from one
+// draw_stamps call to the next (up to 128 MB; fresh memory each frame costs a page fault per
+// 4 KB): for when frames stop coming. The next call on this thread allocates afresh.
+void release_kept_stamps();
+
 namespace draw_detail {
 
 // The inner loops draw_stamps chooses from (see the top of this header).

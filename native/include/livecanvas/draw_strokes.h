@@ -58,4 +58,9 @@ struct Strokes {
 //   pixels (or larger than 32768 px per side); the frame is untouched then.
 void draw_strokes(const Strokes& strokes, const DrawSettings& settings, Frame& frame);
 
+// Gives back the segment buffer that the calling thread keeps from one draw_strokes call to
+// the next (up to 64 MB; fresh memory each frame costs a page fault per 4 KB): for when
+// frames stop coming. The next call on this thread allocates afresh.
+void release_kept_segments();
+
 }  // namespace livecanvas
