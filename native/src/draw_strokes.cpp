@@ -324,18 +324,26 @@ void make_segment(double px, double py, double qx, double qy, double wp, double 
   push_segment(s, w, h, out);
 }
 
+// Per row of a tile: how many of its pixels are not hidden yet (by strokes above, whose
+// transmittance left is exactly 0), and the columns [lo, hi] they all lie within.
+struct OpenRow {
+  int count, lo, hi;
+};
+
 // Adds the coverage of segment s within the tile's rows and columns to cov (the tile's
 // coverage buffer, row stride T, origin (tx0, ty0)) by taking the maximum. Pixels whose
-// transmittance `through` (same layout) is 0 are hidden by strokes above: they are skipped.
-// row_open[j − ty0] counts the pixels of row j that are not hidden.
+// transmittance `through` (same layout) is 0 are hidden by strokes above: they are skipped,
+// whole rows and the ends of rows at once (rows[j − ty0]).
 void segment_coverage(const Segment& s, int tx0, int tx1, int ty0, int ty1, const float* through,
-                      const int* row_open, float* cov) {
+                      const OpenRow* rows, float* cov) {
   const int y0 = std::max(s.y0, ty0), y1 = std::min(s.y1, ty1);
-  const int x0 = std::max(s.x0, tx0), x1 = std::min(s.x1, tx1);
-  if (y0 > y1 || x0 > x1) return;
+  const int sx0 = std::max(s.x0, tx0), sx1 = std::min(s.x1, tx1);
+  if (y0 > y1 || sx0 > sx1) return;
   const Shape h = make_shape(s);
   for (int j = y0; j <= y1; ++j) {
-    if (row_open[j - ty0] == 0) continue;
+    const OpenRow& open = rows[j - ty0];
+    const int x0 = std::max(sx0, open.lo), x1 = std::min(sx1, open.hi);
+    if (open.count == 0 || x0 > x1) continue;
     const double yc = static_cast<double>(j - s.oy) + 0.5;
     const RowSpans spans = capsule_rows(h, yc);
     if (!(spans.lo <= spans.hi)) continue;
@@ -494,11 +502,11 @@ void draw_strokes(const Strokes& strokes, const DrawSettings& settings, Frame& f
     // their union), gathered before the stroke is composited once.
     std::array<float, T * T> cov, through;
     std::array<float, T * T * 4> gathered;
-    std::array<int, T> row_open;  // per row, the pixels with transmittance left
+    std::array<OpenRow, T> rows;
     for (int j = ty0; j <= ty1; ++j) {
       std::fill_n(through.data() + (j - ty0) * T, tx1 - tx0 + 1, 1.0f);
       std::fill_n(gathered.data() + (j - ty0) * T * 4, 4 * (tx1 - tx0 + 1), 0.0f);
-      row_open[j - ty0] = tx1 - tx0 + 1;
+      rows[j - ty0] = {tx1 - tx0 + 1, tx0, tx1};
     }
     int open = (tx1 - tx0 + 1) * (ty1 - ty0 + 1);  // in the whole tile
     const std::size_t begin = bins.first[t];
@@ -517,25 +525,33 @@ void draw_strokes(const Strokes& strokes, const DrawSettings& settings, Frame& f
       // Hidden everywhere it could show in this tile: nothing to evaluate.
       bool hidden = true;
       for (int j = ry0; j <= ry1 && hidden; ++j) {
-        if (row_open[j - ty0] == 0) continue;
+        const OpenRow& row = rows[j - ty0];
+        if (row.count == 0) continue;
         const float* left = through.data() + (j - ty0) * T - tx0;
-        for (int i = rx0; i <= rx1; ++i) hidden = hidden && left[i] == 0.0f;
+        for (int i = std::max(rx0, row.lo), end = std::min(rx1, row.hi); i <= end; ++i)
+          hidden = hidden && left[i] == 0.0f;
       }
       if (hidden) continue;
       for (int j = ry0; j <= ry1; ++j) std::fill_n(cov.data() + (j - ty0) * T + (rx0 - tx0), rx1 - rx0 + 1, 0.0f);
       for (std::size_t g = s.seg_begin; g < s.seg_end; ++g)
-        segment_coverage(segments[g], tx0, tx1, ty0, ty1, through.data(), row_open.data(), cov.data());
+        segment_coverage(segments[g], tx0, tx1, ty0, ty1, through.data(), rows.data(), cov.data());
       for (int j = ry0; j <= ry1; ++j) {
-        if (row_open[j - ty0] == 0) continue;
+        OpenRow& row = rows[j - ty0];
+        if (row.count == 0) continue;
         const float* c = cov.data() + (j - ty0) * T - tx0;
         float* left = through.data() + (j - ty0) * T - tx0;
         float* sum = gathered.data() + (static_cast<std::ptrdiff_t>(j - ty0) * T - tx0) * 4;
-        for (int i = rx0; i <= rx1; ++i) {
+        const int before = row.count;
+        for (int i = std::max(rx0, row.lo), end = std::min(rx1, row.hi); i <= end; ++i) {
           if (!(c[i] > 0.0f) || left[i] == 0.0f) continue;
           const float weight = left[i] * c[i];
           for (int ch = 0; ch < 4; ++ch) sum[4 * i + ch] += s.color[ch] * weight;
           left[i] *= 1.0f - s.color[3] * c[i];
-          if (left[i] == 0.0f) --open, --row_open[j - ty0];
+          if (left[i] == 0.0f) --open, --row.count;
+        }
+        if (row.count != before) {  // pixels closed: the open ones may lie in fewer columns
+          while (row.lo <= row.hi && left[row.lo] == 0.0f) ++row.lo;
+          while (row.hi >= row.lo && left[row.hi] == 0.0f) --row.hi;
         }
       }
     }
