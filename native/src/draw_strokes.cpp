@@ -378,6 +378,89 @@ void segment_coverage(const Segment& s, int tx0, int tx1, int ty0, int ty1, cons
   }
 }
 
+// One tile's strokes composited front to back (the last one first), keeping per pixel the
+// colour gathered so far and the transmittance left (the product of 1 − alpha·coverage of the
+// strokes above): out = gathered + transmittance · frame, the same picture as stroke after
+// stroke "over" the frame up to float rounding. A pixel under an opaque stroke's fully
+// covered inside has transmittance exactly 0, and nothing beneath it is evaluated again; rows,
+// strokes and at last the whole tile with nothing left to see through are skipped. PAINTERLY
+// frames stack ~45 strokes on every pixel, most of them under others.
+struct TileLayers {
+  int tx0, tx1, ty0, ty1;
+  std::array<float, T * T> cov;      // the stroke's coverage: the maximum over its segments
+  std::array<float, T * T> through;  // transmittance left
+  std::array<float, T * T * 4> gathered;
+  std::array<OpenRow, T> rows;
+  int open;  // pixels of the tile not hidden yet
+
+  TileLayers(int x0, int x1, int y0, int y1) : tx0(x0), tx1(x1), ty0(y0), ty1(y1) {
+    for (int j = ty0; j <= ty1; ++j) {
+      std::fill_n(through.data() + (j - ty0) * T, tx1 - tx0 + 1, 1.0f);
+      std::fill_n(gathered.data() + (j - ty0) * T * 4, 4 * (tx1 - tx0 + 1), 0.0f);
+      rows[j - ty0] = {tx1 - tx0 + 1, tx0, tx1};
+    }
+    open = (tx1 - tx0 + 1) * (ty1 - ty0 + 1);
+  }
+
+  // Rows of these arrays, indexed by absolute pixel column.
+  float* left(int j) { return through.data() + (j - ty0) * T - tx0; }
+  float* sum(int j) { return gathered.data() + (static_cast<std::ptrdiff_t>(j - ty0) * T - tx0) * 4; }
+  float* coverage_row(int j) { return cov.data() + (j - ty0) * T - tx0; }
+
+  // Whether every pixel of the box is hidden already.
+  bool hidden(int x0, int x1, int y0, int y1) {
+    for (int j = y0; j <= y1; ++j) {
+      const OpenRow& row = rows[j - ty0];
+      if (row.count == 0) continue;
+      const float* l = left(j);
+      bool all = true;
+      for (int i = std::max(x0, row.lo), end = std::min(x1, row.hi); i <= end; ++i) all = all && l[i] == 0.0f;
+      if (!all) return false;
+    }
+    return true;
+  }
+
+  void clear_coverage(int x0, int x1, int y0, int y1) {
+    for (int j = y0; j <= y1; ++j) std::fill_n(coverage_row(j) + x0, x1 - x0 + 1, 0.0f);
+  }
+
+  // The stroke of this colour, at the coverage in cov over the box, goes under what is there.
+  void gather(const float* color, int x0, int x1, int y0, int y1) {
+    for (int j = y0; j <= y1; ++j) {
+      OpenRow& row = rows[j - ty0];
+      if (row.count == 0) continue;
+      const float* c = coverage_row(j);
+      float* l = left(j);
+      float* acc = sum(j);
+      const int before = row.count;
+      for (int i = std::max(x0, row.lo), end = std::min(x1, row.hi); i <= end; ++i) {
+        if (!(c[i] > 0.0f) || l[i] == 0.0f) continue;
+        const float weight = l[i] * c[i];
+        for (int ch = 0; ch < 4; ++ch) acc[4 * i + ch] += color[ch] * weight;
+        l[i] *= 1.0f - color[3] * c[i];
+        if (l[i] == 0.0f) --open, --row.count;
+      }
+      if (row.count != before) {  // pixels closed: the open ones may lie in fewer columns
+        while (row.lo <= row.hi && l[row.lo] == 0.0f) ++row.lo;
+        while (row.hi >= row.lo && l[row.hi] == 0.0f) --row.hi;
+      }
+    }
+  }
+
+  // out = gathered + transmittance · frame over the tile.
+  void composite_over(Frame& frame) {
+    for (int j = ty0; j <= ty1; ++j) {
+      float* row = frame.rgba + (static_cast<std::size_t>(j) * frame.width) * 4;
+      const float* l = left(j);
+      const float* acc = sum(j);
+      for (int i = tx0; i <= tx1; ++i) {
+        float* px = row + static_cast<std::size_t>(i) * 4;
+        for (int ch = 0; ch < 4; ++ch) px[ch] = acc[4 * i + ch] + l[i] * px[ch];
+      }
+    }
+  }
+};
+
 }  // namespace
 
 void release_kept_segments() { std::vector<Segment>().swap(kept_segments()); }
@@ -487,32 +570,16 @@ void draw_strokes(const Strokes& strokes, const DrawSettings& settings, Frame& f
     for (int t : stroke_tiles[k]) add(t);
   });
 
-  // Each tile composites its strokes front to back (the last one first), keeping per pixel
-  // the colour gathered so far and the transmittance left (the product of 1 − alpha·coverage
-  // of the strokes above): out = gathered + transmittance · frame, the same picture as stroke
-  // after stroke "over" the frame up to float rounding. A pixel under an opaque stroke's
-  // fully covered inside has transmittance exactly 0, and nothing beneath it is evaluated;
-  // a tile with no pixel left to see through stops. PAINTERLY frames stack ~45 strokes on
-  // every pixel, most of them under others.
+  // Each tile composites its strokes front to back (the last one first): see TileLayers.
   draw_detail::run_tiles(bins, threads, [&](int t) {
     const int tx0 = (t % tiles_x) * T, ty0 = (t / tiles_x) * T;
     const int tx1 = std::min(tx0 + T, w) - 1, ty1 = std::min(ty0 + T, h) - 1;
     draw_detail::prefetch_tile(frame, tx0, tx1, ty0, ty1);
-    // The stroke's coverage in this tile: the maximum over its segments (the coverage of
-    // their union), gathered before the stroke is composited once.
-    std::array<float, T * T> cov, through;
-    std::array<float, T * T * 4> gathered;
-    std::array<OpenRow, T> rows;
-    for (int j = ty0; j <= ty1; ++j) {
-      std::fill_n(through.data() + (j - ty0) * T, tx1 - tx0 + 1, 1.0f);
-      std::fill_n(gathered.data() + (j - ty0) * T * 4, 4 * (tx1 - tx0 + 1), 0.0f);
-      rows[j - ty0] = {tx1 - tx0 + 1, tx0, tx1};
-    }
-    int open = (tx1 - tx0 + 1) * (ty1 - ty0 + 1);  // in the whole tile
+    TileLayers tile(tx0, tx1, ty0, ty1);
     const std::size_t begin = bins.first[t];
-    for (std::size_t k = bins.first[t + 1]; k > begin && open > 0; --k) {
+    for (std::size_t k = bins.first[t + 1]; k > begin && tile.open > 0; --k) {
       const Stroke& s = visible[bins.items[k - 1]];
-      int rx0 = tx1 + 1, rx1 = tx0 - 1, ry0 = ty1 + 1, ry1 = ty0 - 1;
+      int rx0 = tx1 + 1, rx1 = tx0 - 1, ry0 = ty1 + 1, ry1 = ty0 - 1;  // its box in the tile
       for (std::size_t g = s.seg_begin; g < s.seg_end; ++g) {
         const Segment& sg = segments[g];
         const int x0 = std::max(sg.x0, tx0), x1 = std::min(sg.x1, tx1);
@@ -521,49 +588,13 @@ void draw_strokes(const Strokes& strokes, const DrawSettings& settings, Frame& f
         rx0 = std::min(rx0, x0), rx1 = std::max(rx1, x1);
         ry0 = std::min(ry0, y0), ry1 = std::max(ry1, y1);
       }
-      if (rx0 > rx1) continue;
-      // Hidden everywhere it could show in this tile: nothing to evaluate.
-      bool hidden = true;
-      for (int j = ry0; j <= ry1 && hidden; ++j) {
-        const OpenRow& row = rows[j - ty0];
-        if (row.count == 0) continue;
-        const float* left = through.data() + (j - ty0) * T - tx0;
-        for (int i = std::max(rx0, row.lo), end = std::min(rx1, row.hi); i <= end; ++i)
-          hidden = hidden && left[i] == 0.0f;
-      }
-      if (hidden) continue;
-      for (int j = ry0; j <= ry1; ++j) std::fill_n(cov.data() + (j - ty0) * T + (rx0 - tx0), rx1 - rx0 + 1, 0.0f);
+      if (rx0 > rx1 || tile.hidden(rx0, rx1, ry0, ry1)) continue;
+      tile.clear_coverage(rx0, rx1, ry0, ry1);
       for (std::size_t g = s.seg_begin; g < s.seg_end; ++g)
-        segment_coverage(segments[g], tx0, tx1, ty0, ty1, through.data(), rows.data(), cov.data());
-      for (int j = ry0; j <= ry1; ++j) {
-        OpenRow& row = rows[j - ty0];
-        if (row.count == 0) continue;
-        const float* c = cov.data() + (j - ty0) * T - tx0;
-        float* left = through.data() + (j - ty0) * T - tx0;
-        float* sum = gathered.data() + (static_cast<std::ptrdiff_t>(j - ty0) * T - tx0) * 4;
-        const int before = row.count;
-        for (int i = std::max(rx0, row.lo), end = std::min(rx1, row.hi); i <= end; ++i) {
-          if (!(c[i] > 0.0f) || left[i] == 0.0f) continue;
-          const float weight = left[i] * c[i];
-          for (int ch = 0; ch < 4; ++ch) sum[4 * i + ch] += s.color[ch] * weight;
-          left[i] *= 1.0f - s.color[3] * c[i];
-          if (left[i] == 0.0f) --open, --row.count;
-        }
-        if (row.count != before) {  // pixels closed: the open ones may lie in fewer columns
-          while (row.lo <= row.hi && left[row.lo] == 0.0f) ++row.lo;
-          while (row.hi >= row.lo && left[row.hi] == 0.0f) --row.hi;
-        }
-      }
+        segment_coverage(segments[g], tx0, tx1, ty0, ty1, tile.through.data(), tile.rows.data(), tile.cov.data());
+      tile.gather(s.color, rx0, rx1, ry0, ry1);
     }
-    for (int j = ty0; j <= ty1; ++j) {
-      float* row = frame.rgba + (static_cast<std::size_t>(j) * w) * 4;
-      const float* left = through.data() + (j - ty0) * T - tx0;
-      const float* sum = gathered.data() + (static_cast<std::ptrdiff_t>(j - ty0) * T - tx0) * 4;
-      for (int i = tx0; i <= tx1; ++i) {
-        float* px = row + static_cast<std::size_t>(i) * 4;
-        for (int ch = 0; ch < 4; ++ch) px[ch] = sum[4 * i + ch] + left[i] * px[ch];
-      }
-    }
+    tile.composite_over(frame);
   });
 }
 
