@@ -8,7 +8,7 @@ import time
 import bpy
 import numpy as np
 
-from . import textures
+from . import app_handlers, textures
 from .core.draw_calls import Dots, Faces, Lines, Stamps, Strokes
 from .core.errors import LiveCanvasError
 from .engine import native
@@ -133,17 +133,13 @@ _HANDLERS = (
 
 
 def register():
-    for handlers, fn in _HANDLERS:
-        if fn not in handlers:
-            handlers.append(fn)
+    app_handlers.connect(_HANDLERS)
     if not bpy.app.timers.is_registered(_release_when_idle):
         bpy.app.timers.register(_release_when_idle, first_interval=RELEASE_AFTER_S / 4, persistent=True)
 
 
 def unregister():
-    for handlers, fn in _HANDLERS:
-        if fn in handlers:
-            handlers.remove(fn)
+    app_handlers.disconnect(_HANDLERS)
     if bpy.app.timers.is_registered(_release_when_idle):
         bpy.app.timers.unregister(_release_when_idle)
     release_kept_frames()

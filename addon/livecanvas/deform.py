@@ -13,6 +13,7 @@ deformer is rebuilt: after reassigning group members, press Re-bind.
 import bpy
 import numpy as np
 
+from . import app_handlers
 from .core.errors import LiveCanvasError
 from .core.handle_math import local_affine, stack_affines
 from .engine import native
@@ -296,13 +297,9 @@ _HANDLERS = (
 
 
 def register():
-    for handlers, fn in _HANDLERS:
-        if fn not in handlers:
-            handlers.append(fn)
+    app_handlers.connect(_HANDLERS)
 
 
 def unregister():
-    for handlers, fn in _HANDLERS:
-        if fn in handlers:
-            handlers.remove(fn)
+    app_handlers.disconnect(_HANDLERS)
     invalidate()
