@@ -83,8 +83,12 @@ bool find_jemalloc(Jemalloc& je, std::string& why) {
 }
 
 // jemalloc makes its arena for oversize blocks on the first one: make one (through its own
-// mallocx) so that arena exists to be kept before the first frame needs it.
+// mallocx) so that arena exists to be kept before the first frame needs it. Once is enough:
+// the arena stays for the life of the process (keep runs every frame; state_mutex held).
 void make_the_oversize_arena(const Jemalloc& je) {
+  static bool made = false;
+  if (made) return;
+  made = true;
   std::size_t threshold = 0;
   if (!read_ctl(je, "opt.oversize_threshold", threshold) || threshold == 0) return;
   if (void* probe = je.mallocx(threshold, 0)) je.dallocx(probe, 0);
