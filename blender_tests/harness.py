@@ -2,7 +2,11 @@
 
 A test file defines `test_*` functions and ends with `harness.run(globals())`. Each test gets a
 fresh empty scene with the add-on enabled; a failing assert is reported with its traceback and
-makes Blender exit with status 1 (the runner passes --python-exit-code 1).
+makes Blender exit with status 1 (the runner passes --python-exit-code 1). A test that cannot
+run in this Blender calls `skip(reason)`; the reason is printed in the version's summary.
+
+The same files run in Debian's `blender -b` and in Blender as a Python module (the bpy wheel,
+through scripts/bpy_blender.py): `blender_command()` starts another Blender of the same kind.
 """
 import os
 import subprocess
@@ -24,6 +28,27 @@ def _raise(error):
     raise error
 
 
+class Skipped(Exception):
+    """Raised by skip(): the test cannot run in this Blender, for the reason given."""
+
+
+def skip(reason):
+    raise Skipped(reason)
+
+
+def blender_command():
+    """The argv prefix that starts another Blender like this one: the binary of `blender -b`, or
+    for the bpy module this Python with Blender's command line (scripts/bpy_blender.py)."""
+    if bpy.app.binary_path:
+        return [bpy.app.binary_path]
+    here = os.path.dirname(os.path.abspath(__file__))
+    return [sys.executable, os.path.join(os.path.dirname(here), "scripts", "bpy_blender.py")]
+
+
+def version_label():
+    return ("blender " if bpy.app.binary_path else "bpy ") + bpy.app.version_string
+
+
 def tmp_dir():
     path = tempfile.mkdtemp(dir=os.environ.get("LIVECANVAS_TEST_TMP"))
     return path
@@ -31,11 +56,14 @@ def tmp_dir():
 
 def run(namespace):
     tests = [(name, fn) for name, fn in sorted(namespace.items()) if name.startswith("test_") and callable(fn)]
-    passed = failed = 0
+    passed = failed = skipped = 0
     for name, fn in tests:
         try:
             fresh_scene()
             fn()
+        except Skipped as reason:
+            skipped += 1
+            print(f"SKIP {name} ({reason})")
         except Exception:
             failed += 1
             print(f"FAIL {name}")
@@ -43,7 +71,7 @@ def run(namespace):
         else:
             passed += 1
             print(f"PASS {name}")
-    print(f"HARNESS {passed} passed, {failed} failed", flush=True)
+    print(f"HARNESS {passed} passed, {failed} failed, {skipped} skipped", flush=True)
     sys.exit(1 if failed else 0)
 
 
@@ -158,7 +186,7 @@ def farm_env():
     env = dict(os.environ, BLENDER_USER_CONFIG=config)
     if not os.path.exists(os.path.join(config, "userpref.blend")):
         os.makedirs(config, exist_ok=True)
-        subprocess.run([bpy.app.binary_path, "-b", "--python-expr",
+        subprocess.run(blender_command() + ["-b", "--python-expr",
                         "import addon_utils, bpy; addon_utils.enable('livecanvas', default_set=True); "
                         "bpy.ops.wm.save_userpref()"], env=env, check=True, capture_output=True)
     return env

@@ -59,7 +59,7 @@ def test_native_module_loads_and_bl_info_and_manifest_agree():
 def _fresh_blender(script, scripts_dir):
     """Runs `script` in a new Blender whose user scripts and config are empty temp folders."""
     env = dict(os.environ, BLENDER_USER_SCRIPTS=scripts_dir, BLENDER_USER_CONFIG=harness.tmp_dir())
-    return subprocess.run([bpy.app.binary_path, "-b", "--factory-startup", "--python-exit-code", "1",
+    return subprocess.run(harness.blender_command() + ["-b", "--factory-startup", "--python-exit-code", "1",
                            "--python-expr", script], env=env, capture_output=True, text=True)
 
 

@@ -270,7 +270,7 @@ def test_render_computes_deformation_from_the_frame_alone():
     scene.render.filepath = os.path.join(directory, "f_")
     blend = os.path.join(directory, "deform.blend")
     bpy.ops.wm.save_as_mainfile(filepath=blend)
-    proc = subprocess.run([bpy.app.binary_path, "-b", blend, "-f", "13"], env=harness.farm_env(), capture_output=True, text=True)
+    proc = subprocess.run(harness.blender_command() + ["-b", blend, "-f", "13"], env=harness.farm_env(), capture_output=True, text=True)
     assert proc.returncode == 0, proc.stdout[-2000:]
     image = bpy.data.images.load(os.path.join(directory, "f_0013.exr"))
     px = np.empty(200 * 200 * 4, np.float32)

@@ -126,7 +126,7 @@ def test_frame_order_and_thread_count_do_not_change_a_frame():
     blend = os.path.join(harness.tmp_dir(), "shot.blend")
     bpy.ops.wm.save_as_mainfile(filepath=blend)
     out = os.path.join(harness.tmp_dir(), "alone_")
-    subprocess.run([bpy.app.binary_path, "-b", blend, "-o", out + "#", "-F", "OPEN_EXR", "-f", "3"],
+    subprocess.run(harness.blender_command() + ["-b", blend, "-o", out + "#", "-F", "OPEN_EXR", "-f", "3"],
                    env=harness.farm_env(), check=True, capture_output=True)
     image = bpy.data.images.load(out + "3.exr")
     alone = np.empty(image.size[0] * image.size[1] * 4, np.float32)
@@ -185,7 +185,7 @@ def test_missing_image_warns_with_a_placeholder_or_fails_when_strict():
     bpy.context.scene.livecanvas.strict_references = True
     blend = os.path.join(harness.tmp_dir(), "strict.blend")
     bpy.ops.wm.save_as_mainfile(filepath=blend)
-    run = subprocess.run([bpy.app.binary_path, "-b", blend, "-o", os.path.join(harness.tmp_dir(), "strict_#"),
+    run = subprocess.run(harness.blender_command() + ["-b", blend, "-o", os.path.join(harness.tmp_dir(), "strict_#"),
                           "-F", "PNG", "-f", "1"], env=harness.farm_env(), capture_output=True, text=True)
     assert run.returncode == 1, run.returncode
     assert "strict references are on" in run.stdout + run.stderr

@@ -201,7 +201,7 @@ def _save_animation(directory, nan=False):
 def test_blender_b_animation_writes_frames_that_follow_keyframes():
     directory = harness.tmp_dir()
     blend = _save_animation(directory)
-    proc = subprocess.run([bpy.app.binary_path, "-b", blend, "-a"], env=harness.farm_env(),
+    proc = subprocess.run(harness.blender_command() + ["-b", blend, "-a"], env=harness.farm_env(),
                           capture_output=True, text=True)
     assert proc.returncode == 0, proc.stdout[-2000:] + proc.stderr[-2000:]
     frames = sorted(glob.glob(os.path.join(directory, "frame_*.exr")))
@@ -219,7 +219,7 @@ def test_blender_b_animation_writes_frames_that_follow_keyframes():
 def test_fatal_error_fails_blender_b_and_saves_no_frame():
     directory = harness.tmp_dir()
     blend = _save_animation(directory, nan=True)
-    proc = subprocess.run([bpy.app.binary_path, "-b", blend, "-f", "2"], env=harness.farm_env(),
+    proc = subprocess.run(harness.blender_command() + ["-b", blend, "-f", "2"], env=harness.farm_env(),
                           capture_output=True, text=True)
     assert proc.returncode == 1, proc.returncode
     assert "LiveCanvas: object 'Ball': vertex" in proc.stdout + proc.stderr

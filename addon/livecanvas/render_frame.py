@@ -6,7 +6,6 @@ with status 1 and keeps a blank frame from being saved as if it had succeeded.
 import time
 import traceback
 
-import numpy as np
 
 from .compose import FrameBuffers, draw_layers, keep_freed_memory, paper_image
 from .core.camera import render_size
@@ -15,6 +14,7 @@ from .core.render_plan import check_render_size, draw_order
 from .engine import native
 from .preferences import keep_freed_memory_wanted
 from .references import ReferenceProblem
+from .render_compat import set_pass_pixels
 from .sync import camera_matrices, draw_items
 
 COVERAGE_PASS = "LC Coverage"
@@ -76,8 +76,7 @@ def write_result(engine, layer_name, planes):
     result = engine.begin_result(0, 0, width, height, layer=layer_name)
     layer = result.layers[0]
     for name, data in planes:
-        # The render result wants (w*h, channels) rows, bottom row first.
-        layer.passes[name].rect.foreach_set(np.ascontiguousarray(data).reshape(-1, data.shape[2]))
+        set_pass_pixels(layer.passes[name], data)
     engine.end_result(result)
 
 
