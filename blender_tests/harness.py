@@ -106,6 +106,37 @@ def circle_curve(name, radius, location=(0.0, 0.0, 0.0), splines=None):
     return obj
 
 
+def grease_pencil_object(name, strokes):
+    """A Grease Pencil object with one layer whose current frame holds `strokes`, each an
+    (N, 3) list of local points: v2 data before Blender 4.3, v3 (GREASEPENCIL) after."""
+    frame_number = bpy.context.scene.frame_current
+    v3 = getattr(bpy.data, "grease_pencils_v3", None)  # 4.3 – 4.5; 5.0 made it bpy.data.grease_pencils
+    if v3 is None and bpy.app.version < (5, 0, 0):
+        gp = bpy.data.grease_pencils.new(name)
+        frame = gp.layers.new("L").frames.new(frame_number)
+        for points in strokes:
+            stroke = frame.strokes.new()
+            stroke.points.add(len(points))
+            stroke.points.foreach_set("co", np.asarray(points, np.float32).ravel())
+    else:
+        gp = (v3 if v3 is not None else bpy.data.grease_pencils).new(name)
+        drawing = gp.layers.new("L").frames.new(frame_number).drawing
+        drawing.add_strokes([len(points) for points in strokes])
+        co = np.concatenate([np.asarray(points, np.float32) for points in strokes])
+        drawing.attributes["position"].data.foreach_set("vector", co.ravel())
+    obj = bpy.data.objects.new(name, gp)
+    bpy.context.scene.collection.objects.link(obj)
+    return obj
+
+
+def animated_fcurves(id_data):
+    """The F-curves animating a data-block, through the add-on's compat helper (Blender 5.0 has
+    no Action.fcurves)."""
+    from livecanvas.fcurve_compat import animated_fcurves as fcurves
+
+    return fcurves(id_data)
+
+
 def make_active(*objects):
     for o in bpy.context.view_layer.objects:
         o.select_set(False)
@@ -138,10 +169,12 @@ def positions(obj, evaluated=True):
 def add_handle(obj, mask):
     make_active(obj)
     sel = mask(positions(obj, evaluated=False))
+    # Clear edge and face selection first, or edit mode would flush it back onto their vertices.
+    # (Through the operator: Blender 5.0 crashes in foreach_set of edge selection.)
+    bpy.ops.object.mode_set(mode="EDIT")
+    bpy.ops.mesh.select_all(action="DESELECT")
+    bpy.ops.object.mode_set(mode="OBJECT")
     obj.data.vertices.foreach_set("select", sel)
-    # Clear edge and face selection too, or edit mode would flush it back onto their vertices.
-    obj.data.edges.foreach_set("select", np.zeros(len(obj.data.edges), bool))
-    obj.data.polygons.foreach_set("select", np.zeros(len(obj.data.polygons), bool))
     bpy.ops.object.mode_set(mode="EDIT")
     assert bpy.ops.livecanvas.add_handle() == {"FINISHED"}
     bpy.ops.object.mode_set(mode="OBJECT")
@@ -182,6 +215,9 @@ def render_exr(path):
 def farm_env():
     """Environment for a separate `blender -b file.blend ...` process, as on a render farm:
     a user config in which the add-on is enabled (made once per test run)."""
+    if not bpy.app.binary_path and bpy.app.version < (4, 5, 0):
+        skip(f"bpy {bpy.app.version_string} module cannot read user preferences (wm.read_userpref crashes it), "
+             "so a farm process cannot enable the add-on")
     config = os.path.join(os.environ["LIVECANVAS_TEST_TMP"], "farm-config")
     env = dict(os.environ, BLENDER_USER_CONFIG=config)
     if not os.path.exists(os.path.join(config, "userpref.blend")):

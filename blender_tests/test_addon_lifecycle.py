@@ -1,4 +1,5 @@
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -32,7 +33,7 @@ def test_enable_disable_enable_in_one_process():
 
 
 def test_engine_is_labelled_and_settings_live_on_id_data():
-    cls = next(c for c in bpy.types.RenderEngine.__subclasses__() if c.bl_idname == "LIVECANVAS")
+    cls = next(c for c in bpy.types.RenderEngine.__subclasses__() if getattr(c, "bl_idname", None) == "LIVECANVAS")
     assert cls.bl_label == "LiveCanvas"
     scene = bpy.context.scene
     assert len(scene.livecanvas.paper_color) == 3
@@ -76,24 +77,57 @@ def test_installable_zip_installs_enables_and_meshes():
     assert proc.returncode == 0 and "ZIP-OK" in proc.stdout, proc.stdout[-3000:] + proc.stderr[-3000:]
 
 
-def test_missing_native_module_is_a_readable_error():
+def _addon_copy(rename_native=None):
+    """A copy of the built add-on in a fresh user scripts folder, without its native module, or
+    with the module renamed to `rename_native` (as a build for another Python would be named)."""
     import livecanvas
 
     scripts = harness.tmp_dir()
+    source = os.path.dirname(livecanvas.__file__)
     target = os.path.join(scripts, "addons", "livecanvas")
-    shutil.copytree(os.path.dirname(livecanvas.__file__), target,
-                    ignore=shutil.ignore_patterns("livecanvas_native*", "__pycache__"))
-    script = (
-        "import bpy, addon_utils\n"
-        "addon_utils.enable('livecanvas', default_set=True)\n"
-        "bpy.ops.curve.primitive_bezier_circle_add(radius=1)\n"
-        "try:\n"
-        "    bpy.ops.livecanvas.mesh_from_region()\n"
-        "except RuntimeError as e:\n"
-        "    print('REPORTED:', e)\n")
-    proc = _fresh_blender(script, scripts)
+    shutil.copytree(source, target, ignore=shutil.ignore_patterns("livecanvas_native*", "__pycache__"))
+    if rename_native:
+        built = [name for name in os.listdir(source) if name.startswith("livecanvas_native")]
+        shutil.copy(os.path.join(source, built[0]), os.path.join(target, rename_native))
+    return scripts
+
+
+_REPORT_SCRIPT = (
+    "import bpy, addon_utils\n"
+    "addon_utils.enable('livecanvas', default_set=True)\n"
+    "print('ENGINES', bpy.types.RenderSettings.bl_rna.properties['engine'].enum_items.keys())\n"
+    "import livecanvas.engine\n"
+    "print('PREFERENCES-SAY', livecanvas.engine.native_problem())\n"
+    "bpy.ops.curve.primitive_bezier_circle_add(radius=1)\n"
+    "try:\n"
+    "    bpy.ops.livecanvas.mesh_from_region()\n"
+    "except RuntimeError as e:\n"
+    "    print('REPORTED:', e)\n")
+
+
+def test_missing_native_module_is_a_readable_error():
+    proc = _fresh_blender(_REPORT_SCRIPT, _addon_copy())
     assert proc.returncode == 0, proc.stderr[-3000:]
-    assert "REPORTED: Error: 'BezierCircle': the LiveCanvas native library could not be loaded" in proc.stdout, proc.stdout[-3000:]
+    out = proc.stdout + proc.stderr
+    assert re.search(r"REPORTED: Error: '\w+Circle': the LiveCanvas native library could not be loaded", out), out[-3000:]
+    assert "'LIVECANVAS'" not in out.split("ENGINES", 1)[1].splitlines()[0], "an engine that cannot draw was registered"
+    assert "Traceback" not in out, out[-3000:]
+
+
+def test_native_module_of_another_python_names_both_versions():
+    here = "%d.%d" % sys.version_info[:2]
+    other = "3.13" if here != "3.13" else "3.11"
+    suffix = f"cpython-{other.replace('.', '')}-x86_64-linux-gnu.so"
+    proc = _fresh_blender(_REPORT_SCRIPT, _addon_copy(rename_native=f"livecanvas_native.{suffix}"))
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    out = proc.stdout + proc.stderr
+    sentence = (f"the LiveCanvas native library was built for Python {other}, but this Blender runs Python {here}; "
+                f"install the LiveCanvas zip built for Python {here}")
+    assert f"LiveCanvas: {sentence}; the LiveCanvas render engine is not available" in out, out[-3000:]
+    assert f"PREFERENCES-SAY {sentence}" in out, out[-3000:]
+    assert "'LIVECANVAS'" not in out.split("ENGINES", 1)[1].splitlines()[0], "an engine that cannot draw was registered"
+    assert "REPORTED: Error:" in out and sentence in out.split("REPORTED:", 1)[1], out[-3000:]
+    assert "Traceback" not in out, out[-3000:]
 
 
 harness.run(globals())

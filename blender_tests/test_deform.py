@@ -212,7 +212,7 @@ def test_timing_presets_shape_the_tween():
         empty.location.x = x
         empty.keyframe_insert("location", index=0, frame=frame)
     make_active(empty)
-    fc = empty.animation_data.action.fcurves[0]
+    fc = harness.animated_fcurves(empty)[0]
     for k in fc.keyframe_points:
         k.select_control_point = True
     assert bpy.ops.livecanvas.timing_preset(preset="EASE_IN_OUT") == {"FINISHED"}
@@ -262,7 +262,7 @@ def test_render_computes_deformation_from_the_frame_alone():
         for frame, y in ((1, y0), (25, y0 + 2.0)):
             h.location.y = y
             h.keyframe_insert("location", index=1, frame=frame)
-        for fc in h.animation_data.action.fcurves:
+        for fc in harness.animated_fcurves(h):
             for k in fc.keyframe_points:
                 k.interpolation = "LINEAR"
     scene.frame_set(1)  # the live shape key now holds frame 1

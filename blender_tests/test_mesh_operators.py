@@ -71,14 +71,7 @@ def test_mesh_boundary_loops_become_region():
 
 
 def test_grease_pencil_stroke_becomes_region():
-    gp = bpy.data.grease_pencils.new("GP")
-    layer = gp.layers.new("L")
-    frame = layer.frames.new(bpy.context.scene.frame_current)
-    stroke = frame.strokes.new()
-    stroke.points.add(4)
-    stroke.points.foreach_set("co", [0, 0, 0, 2, 0, 0, 2, 1, 0, 0, 1, 0])
-    obj = bpy.data.objects.new("GP", gp)
-    bpy.context.scene.collection.objects.link(obj)
+    obj = harness.grease_pencil_object("GP", [[(0, 0, 0), (2, 0, 0), (2, 1, 0), (0, 1, 0)]])
     make_active(obj)
     assert bpy.ops.livecanvas.mesh_from_region(density=200) == {"FINISHED"}
     assert abs(mesh_area(bpy.context.active_object) - 2.0) / 2.0 < 1e-6

@@ -191,20 +191,35 @@ def test_missing_image_warns_with_a_placeholder_or_fails_when_strict():
     assert "strict references are on" in run.stdout + run.stderr
 
 
-def through_compositor(pass_name, name):
-    """Renders with the compositor sending one pass of the Render Layers node to the output."""
-    scene = bpy.context.scene
+def compositor_output(scene):
+    """An emptied compositor node tree of the scene and the input socket that makes the
+    render's picture: Blender 5.0 keeps the tree as a node group with an output socket, before
+    it the scene's own tree had a Composite node."""
+    if hasattr(scene, "compositing_node_group"):
+        tree = bpy.data.node_groups.new("Compositor", "CompositorNodeTree")
+        tree.interface.new_socket("Image", in_out="OUTPUT", socket_type="NodeSocketColor")
+        scene.compositing_node_group = tree
+        return tree, tree.nodes.new("NodeGroupOutput").inputs["Image"]
     scene.use_nodes = True
     tree = scene.node_tree
     tree.nodes.clear()
+    return tree, tree.nodes.new("CompositorNodeComposite").inputs["Image"]
+
+
+def through_compositor(pass_name, name):
+    """Renders with the compositor sending one pass of the Render Layers node to the output."""
+    scene = bpy.context.scene
+    tree, output = compositor_output(scene)
     layers = tree.nodes.new("CompositorNodeRLayers")
-    composite = tree.nodes.new("CompositorNodeComposite")
     assert pass_name in layers.outputs, f"the Render Layers node has no '{pass_name}' output"
-    tree.links.new(layers.outputs[pass_name], composite.inputs["Image"])
+    tree.links.new(layers.outputs[pass_name], output)
     try:
         return render(name)
     finally:
-        scene.use_nodes = False
+        if hasattr(scene, "compositing_node_group"):
+            scene.compositing_node_group = None
+        else:
+            scene.use_nodes = False
 
 
 def test_coverage_and_object_index_passes_reach_the_compositor():

@@ -164,7 +164,7 @@ def test_animated_colour_is_rendered_at_each_frame():
     for frame, color in ((1, (1.0, 0.0, 0.0, 1.0)), (11, (0.0, 0.0, 1.0, 1.0))):
         obj.livecanvas.color = color
         obj.keyframe_insert('livecanvas.color', frame=frame)
-    for fc in obj.animation_data.action.fcurves:
+    for fc in harness.animated_fcurves(obj):
         for key in fc.keyframe_points:
             key.interpolation = "LINEAR"
     path = os.path.join(harness.tmp_dir(), "anim.exr")
@@ -182,7 +182,7 @@ def _save_animation(directory, nan=False):
     for frame, x in ((1, -1.0), (3, 1.0)):
         obj.location.x = x
         obj.keyframe_insert("location", index=0, frame=frame)
-    for fc in obj.animation_data.action.fcurves:
+    for fc in harness.animated_fcurves(obj):
         for key in fc.keyframe_points:
             key.interpolation = "LINEAR"
     if nan:

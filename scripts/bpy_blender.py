@@ -17,16 +17,31 @@ Without --factory-startup the user preferences of BLENDER_USER_CONFIG are read f
 add-ons enabled there are enabled, as on a farm node. A render that fails (an engine's ERROR
 report) prints its message and exits with status 1, as `blender -b` does.
 """
+import atexit
 import os
 import runpy
 import sys
 import traceback
 
 
+# The first bpy module whose wm.read_userpref works in background mode (4.2 crashes in it).
+USERPREF_READABLE = (4, 5, 0)
+
+
+def _exit(status):
+    """Ends the process as Blender's own exit would: Python's exit functions run (the module's
+    own among them), then the process ends without C++ static destructors, which in the bpy
+    4.2 module free Python classes registered on a space type after Python is gone (a crash at
+    exit whenever an add-on registered a panel)."""
+    atexit._run_exitfuncs()
+    sys.stdout.flush()
+    sys.stderr.flush()
+    os._exit(status)
+
+
 def _fail(message, status=1):
     print(message, flush=True)
-    sys.stdout.flush()
-    os._exit(status)  # the module's atexit handlers can hang on a half-finished render
+    _exit(status)
 
 
 def _render(bpy, animation, frame=None):
@@ -60,8 +75,11 @@ def main(argv):
 
     if factory:
         bpy.ops.wm.read_factory_settings()
-    else:
+    elif bpy.app.version >= USERPREF_READABLE:
         bpy.ops.wm.read_userpref()
+    else:
+        _fail(f"bpy {bpy.app.version_string}: the module cannot read user preferences (wm.read_userpref "
+              "crashes it while reloading icons without a GPU); use --factory-startup")
     exit_code = 0
     i = 0
     while i < len(args):
@@ -79,7 +97,7 @@ def main(argv):
                 else:
                     runpy.run_path(value, run_name="__main__")
             except SystemExit as stop:
-                raise
+                _exit(stop.code if isinstance(stop.code, int) else (0 if stop.code is None else 1))
             except BaseException:
                 traceback.print_exc()
                 if exit_code:
@@ -116,7 +134,7 @@ def main(argv):
         else:
             _fail(f"bpy_blender.py: unsupported argument {arg!r}")
         i += 1
-    sys.stdout.flush()
+    _exit(0)
 
 
 if __name__ == "__main__":

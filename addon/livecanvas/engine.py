@@ -3,14 +3,31 @@
 Everything else reaches the native library through `native()`, so that a missing or broken
 build is one readable message in the UI instead of a traceback at add-on load time.
 """
+import glob
+import os
+import re
+import sys
+
 from .core.errors import LiveCanvasError
 
 _native = None
 _import_error = None
 
 
-def native():
-    """The livecanvas_native module, or LiveCanvasError saying why it cannot be loaded."""
+def _built_for():
+    """The Python versions that the native module files beside this one were built for, as
+    "3.13" strings, read from their names (livecanvas_native.cpython-313-x86_64-linux-gnu.so)."""
+    versions = set()
+    for path in glob.glob(os.path.join(os.path.dirname(os.path.abspath(__file__)), "livecanvas_native*")):
+        match = re.search(r"\.cp(?:ython-)?3(\d+)", os.path.basename(path))
+        if match:
+            versions.add(f"3.{match.group(1)}")
+    return sorted(versions, key=lambda v: int(v.split(".")[1]))
+
+
+def native_problem():
+    """None when the native module loads, else one sentence saying why it does not: for a build
+    of another Python, both versions and which zip to install."""
     global _native, _import_error
     if _native is None and _import_error is None:
         try:
@@ -19,10 +36,22 @@ def native():
             _import_error = str(error)
         else:
             _native = module
-    if _native is None:
-        raise LiveCanvasError(
-            "the LiveCanvas native library could not be loaded "
-            f"({_import_error}); install the add-on zip built for this Blender's Python")
+    if _native is not None:
+        return None
+    here = "%d.%d" % sys.version_info[:2]
+    others = [v for v in _built_for() if v != here]
+    if others:
+        return (f"the LiveCanvas native library was built for Python {' and '.join(others)}, but this Blender "
+                f"runs Python {here}; install the LiveCanvas zip built for Python {here}")
+    return (f"the LiveCanvas native library could not be loaded ({_import_error}); "
+            "install the add-on zip built for this Blender's Python")
+
+
+def native():
+    """The livecanvas_native module, or LiveCanvasError saying why it cannot be loaded."""
+    problem = native_problem()
+    if problem is not None:
+        raise LiveCanvasError(problem)
     return _native
 
 

@@ -1,29 +1,46 @@
 """Grease Pencil behind one adapter: the v2 API (Blender 3.4 – 4.2, object type 'GPENCIL') and
-the v3 API (Blender 4.3+, object type 'GREASEPENCIL')."""
+the v3 API (Blender 4.3+, object type 'GREASEPENCIL', strokes stored as curve attributes)."""
 import numpy as np
 
 GPENCIL_TYPES = {"GPENCIL", "GREASEPENCIL"}
 
 
 def stroke_points(obj):
-    """Each stroke of the layers' current frames as an (N, 3) float64 array of local points."""
-    data = obj.data
+    """Each stroke of the visible layers' current frames as an (N, 3) float64 array of local points."""
     strokes = []
-    for layer in data.layers:
+    for layer in obj.data.layers:
         if getattr(layer, "hide", False):
             continue
-        if obj.type == "GPENCIL":  # v2
-            frame = layer.active_frame
-            if frame is None:
-                continue
-            for stroke in frame.strokes:
-                co = np.empty(len(stroke.points) * 3, dtype=np.float64)
-                stroke.points.foreach_get("co", co)
-                strokes.append(co.reshape(-1, 3))
-        else:  # v3: drawings hold strokes whose points have `position`
-            frame = layer.current_frame()
-            if frame is None or frame.drawing is None:
-                continue
-            for stroke in frame.drawing.strokes:
-                strokes.append(np.array([tuple(p.position) for p in stroke.points], dtype=np.float64))
+        if obj.type == "GPENCIL":
+            strokes.extend(_v2_strokes(layer))
+        else:
+            strokes.extend(_v3_strokes(layer))
     return strokes
+
+
+def _v2_strokes(layer):
+    frame = layer.active_frame
+    if frame is None:
+        return []
+    strokes = []
+    for stroke in frame.strokes:
+        co = np.empty(len(stroke.points) * 3, dtype=np.float64)
+        stroke.points.foreach_get("co", co)
+        strokes.append(co.reshape(-1, 3))
+    return strokes
+
+
+def _v3_strokes(layer):
+    """A v3 drawing keeps every point's position in one attribute; curve_offsets (one more than
+    the stroke count) split it into strokes."""
+    frame = layer.current_frame()
+    drawing = frame.drawing if frame is not None else None
+    if drawing is None or len(drawing.strokes) == 0:
+        return []
+    position = drawing.attributes["position"]
+    co = np.empty(len(position.data) * 3, dtype=np.float32)
+    position.data.foreach_get("vector", co)
+    co = co.reshape(-1, 3).astype(np.float64)
+    offsets = np.empty(len(drawing.curve_offsets), dtype=np.int32)
+    drawing.curve_offsets.foreach_get("value", offsets)
+    return [co[start:end] for start, end in zip(offsets[:-1], offsets[1:])]

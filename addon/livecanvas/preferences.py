@@ -1,8 +1,9 @@
 """Add-on preferences (Edit > Preferences > Add-ons > LiveCanvas): settings of the process,
 not of a scene."""
+import textwrap
+
 import bpy
 
-from .core.errors import LiveCanvasError
 
 
 def keep_freed_memory_wanted(context=None):
@@ -39,15 +40,18 @@ class LiveCanvasPreferences(bpy.types.AddonPreferences):
 
     def draw(self, _context):
         layout = self.layout
-        layout.prop(self, "reuse_frame_memory")
-        from .engine import native
+        from .engine import native, native_problem
 
-        try:
-            state = native().freed_memory_state()
-        except LiveCanvasError as error:
-            layout.label(text=str(error), icon="ERROR")
+        problem = native_problem()
+        if problem is not None:  # the whole sentence, wrapped: a label cuts long text
+            box = layout.box()
+            for number, line in enumerate(textwrap.wrap(f"LiveCanvas cannot render here: {problem}.", 90)):
+                box.label(text=line, icon="ERROR" if number == 0 else "BLANK1")
+        layout.prop(self, "reuse_frame_memory")
+        if problem is not None:
             return
         # The native state names its own function; the panel says it in the user's words.
+        state = native().freed_memory_state()
         detail = state["detail"].replace("(keep_freed_memory has not been called)", "(no LiveCanvas render so far)")
         layout.label(text=f"Now: {detail}", icon="CHECKMARK" if state["active"] else "INFO")
 

@@ -43,13 +43,29 @@ def _panels():
             yield panel
 
 
+_registered = False
+
+
 def register():
+    """Registers the engine only where the native library loads: a render engine that cannot
+    draw would offer itself and then fail every frame. The reason goes to the console here and
+    to the add-on's preferences."""
+    global _registered
+    problem = engine.native_problem()
+    if problem is not None:
+        print(f"LiveCanvas: {problem}; the LiveCanvas render engine is not available", flush=True)
+        return
     bpy.utils.register_class(LiveCanvasRenderEngine)
     for panel in _panels():
         panel.COMPAT_ENGINES.add(LiveCanvasRenderEngine.bl_idname)
+    _registered = True
 
 
 def unregister():
+    global _registered
+    if not _registered:
+        return
+    _registered = False
     for panel in _panels():
         panel.COMPAT_ENGINES.discard(LiveCanvasRenderEngine.bl_idname)
     bpy.utils.unregister_class(LiveCanvasRenderEngine)

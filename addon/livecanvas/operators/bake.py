@@ -6,7 +6,7 @@ from bpy.props import IntProperty
 
 from .. import deform
 from ..core.errors import LiveCanvasError
-from ..fcurve_compat import action_fcurves
+from ..fcurve_compat import animated_fcurves
 
 
 class LIVECANVAS_OT_bake_deformation(bpy.types.Operator):
@@ -58,7 +58,7 @@ class LIVECANVAS_OT_bake_deformation(bpy.types.Operator):
             for f, value in ((frame - 1, 0.0), (frame, 1.0), (frame + 1, 0.0)):
                 key.value = value
                 key.keyframe_insert("value", frame=f)
-        for fcurve in action_fcurves(obj.data.shape_keys.animation_data.action):
+        for fcurve in animated_fcurves(obj.data.shape_keys):
             for point in fcurve.keyframe_points:
                 point.interpolation = "LINEAR"
         self.report({"INFO"}, f"Baked '{obj.name}' frames {start}–{end} into {len(frames)} shape keys")

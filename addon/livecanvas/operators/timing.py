@@ -8,7 +8,7 @@ from bpy.props import EnumProperty, FloatProperty
 
 from ..core.errors import LiveCanvasError
 from ..core.timing import PRESETS, bezier_handles
-from ..fcurve_compat import object_fcurves
+from ..fcurve_compat import animated_fcurves
 
 
 class LIVECANVAS_OT_timing_preset(bpy.types.Operator):
@@ -47,7 +47,7 @@ class LIVECANVAS_OT_timing_preset(bpy.types.Operator):
         segments = 0
         try:
             for obj in objects:
-                for fcurve in object_fcurves(obj):
+                for fcurve in animated_fcurves(obj):
                     segments += self._apply(fcurve)
         except LiveCanvasError as error:
             self.report({"ERROR"}, str(error))
