@@ -8,6 +8,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import addon_utils  # noqa: E402
 import bpy  # noqa: E402
 import harness  # noqa: E402
+import numpy as np  # noqa: E402
 
 
 def engine_selectable():
@@ -39,6 +40,43 @@ def test_engine_is_labelled_and_settings_live_on_id_data():
     assert len(scene.livecanvas.paper_color) == 3
     obj = bpy.data.objects.new("M", bpy.data.meshes.new("M"))
     assert obj.livecanvas.is_region is False
+
+
+def test_extension_zip_installs_through_blender_and_renders_a_frame():
+    if bpy.app.version < (4, 2, 0):
+        harness.skip("Blender 3.4 has no extensions (4.2+); its legacy zip is tested above")
+    folder = harness.tmp_dir()
+    out = os.path.join(folder, "frame.exr")
+    script = (
+        "import bpy, numpy as np\n"
+        f"assert bpy.ops.extensions.package_install_files(filepath={os.environ['LIVECANVAS_EXTENSION_ZIP']!r}, "
+        "repo='user_default', enable_on_install=True) == {'FINISHED'}\n"
+        "print('ENABLED', [m for m in bpy.context.preferences.addons.keys() if 'livecanvas' in m])\n"
+        "bpy.ops.wm.read_homefile(use_empty=True)\n"
+        "bpy.ops.curve.primitive_bezier_circle_add(radius=1)\n"
+        "assert bpy.ops.livecanvas.mesh_from_region() == {'FINISHED'}\n"
+        "scene = bpy.context.scene\n"
+        "camera = bpy.data.objects.new('Camera', bpy.data.cameras.new('Camera'))\n"
+        "camera.data.type, camera.data.ortho_scale, camera.location = 'ORTHO', 4.0, (0, 0, 10)\n"
+        "scene.collection.objects.link(camera)\n"
+        "scene.camera, scene.render.engine = camera, 'LIVECANVAS'\n"
+        "scene.render.resolution_x = scene.render.resolution_y = 100\n"
+        "scene.render.resolution_percentage, scene.render.film_transparent = 100, True\n"
+        "scene.render.image_settings.file_format = 'OPEN_EXR'\n"
+        f"scene.render.filepath = {out!r}\n"
+        "bpy.ops.render.render(write_still=True)\n")
+    env = dict(os.environ, BLENDER_USER_SCRIPTS=harness.tmp_dir(), BLENDER_USER_CONFIG=harness.tmp_dir(),
+               BLENDER_USER_EXTENSIONS=os.path.join(folder, "extensions"))
+    proc = subprocess.run(harness.blender_command() + ["-b", "--factory-startup", "--python-exit-code", "1",
+                                                       "--python-expr", script], env=env, capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-3000:]
+    assert "ENABLED ['bl_ext.user_default.livecanvas']" in proc.stdout, proc.stdout[-3000:]
+    image = bpy.data.images.load(out)
+    px = np.empty(100 * 100 * 4, np.float32)
+    image.pixels.foreach_get(px)
+    alpha = px.reshape(100, 100, 4)[:, :, 3]
+    # A disc of radius 1 in a 4-unit frame covers pi/16 of it.
+    assert abs(alpha.mean() - np.pi / 16) < 0.01, alpha.mean()
 
 
 def test_native_module_loads_and_bl_info_and_manifest_agree():
@@ -95,7 +133,11 @@ def _addon_copy(rename_native=None):
 _REPORT_SCRIPT = (
     "import bpy, addon_utils\n"
     "addon_utils.enable('livecanvas', default_set=True)\n"
-    "print('ENGINES', bpy.types.RenderSettings.bl_rna.properties['engine'].enum_items.keys())\n"
+    "try:\n"
+    "    bpy.context.scene.render.engine = 'LIVECANVAS'\n"
+    "    print('ENGINE: registered')\n"
+    "except TypeError:\n"
+    "    print('ENGINE: not registered')\n"
     "import livecanvas.engine\n"
     "print('PREFERENCES-SAY', livecanvas.engine.native_problem())\n"
     "bpy.ops.curve.primitive_bezier_circle_add(radius=1)\n"
@@ -110,7 +152,7 @@ def test_missing_native_module_is_a_readable_error():
     assert proc.returncode == 0, proc.stderr[-3000:]
     out = proc.stdout + proc.stderr
     assert re.search(r"REPORTED: Error: '\w+Circle': the LiveCanvas native library could not be loaded", out), out[-3000:]
-    assert "'LIVECANVAS'" not in out.split("ENGINES", 1)[1].splitlines()[0], "an engine that cannot draw was registered"
+    assert "ENGINE: not registered" in out, "an engine that cannot draw was registered"
     assert "Traceback" not in out, out[-3000:]
 
 
@@ -125,7 +167,7 @@ def test_native_module_of_another_python_names_both_versions():
                 f"install the LiveCanvas zip built for Python {here}")
     assert f"LiveCanvas: {sentence}; the LiveCanvas render engine is not available" in out, out[-3000:]
     assert f"PREFERENCES-SAY {sentence}" in out, out[-3000:]
-    assert "'LIVECANVAS'" not in out.split("ENGINES", 1)[1].splitlines()[0], "an engine that cannot draw was registered"
+    assert "ENGINE: not registered" in out, "an engine that cannot draw was registered"
     assert "REPORTED: Error:" in out and sentence in out.split("REPORTED:", 1)[1], out[-3000:]
     assert "Traceback" not in out, out[-3000:]
 

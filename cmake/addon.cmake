@@ -1,6 +1,8 @@
 # The pybind11 module, built for the Python that the target Blender runs, and the add-on folder
-# `livecanvas` assembled around it (build/blender_scripts/addons/livecanvas) plus an installable
-# zip (build/livecanvas.zip).
+# `livecanvas` assembled around it (build/blender_scripts/addons/livecanvas) plus two installable
+# zips of the same files: build/livecanvas.zip, a legacy add-on (the folder inside; Blender 3.4+,
+# Preferences > Add-ons > Install), and build/livecanvas-extension.zip, a Blender 4.2+ extension
+# (blender_manifest.toml at the top; Preferences > Get Extensions > Install from Disk).
 find_package(Python3 ${LIVECANVAS_PYTHON_VERSION} EXACT REQUIRED COMPONENTS Interpreter Development.Module)
 find_package(pybind11 CONFIG REQUIRED)
 
@@ -18,6 +20,9 @@ add_custom_target(addon ALL
   COMMAND ${CMAKE_COMMAND} -E rm -rf ${LIVECANVAS_ADDON_DIR}/__pycache__ ${LIVECANVAS_ADDON_DIR}/core/__pycache__
   COMMAND ${CMAKE_COMMAND} -E chdir ${CMAKE_BINARY_DIR}/blender_scripts/addons
           ${CMAKE_COMMAND} -E tar cf ${CMAKE_BINARY_DIR}/livecanvas.zip --format=zip livecanvas
+  COMMAND ${CMAKE_COMMAND} -E rm -f ${CMAKE_BINARY_DIR}/livecanvas-extension.zip
+  COMMAND ${CMAKE_COMMAND} -E chdir ${LIVECANVAS_ADDON_DIR}
+          ${CMAKE_COMMAND} -E tar cf ${CMAKE_BINARY_DIR}/livecanvas-extension.zip --format=zip .
   DEPENDS livecanvas_native ${LIVECANVAS_ADDON_SOURCES}
-  COMMENT "Assembling the livecanvas add-on and livecanvas.zip"
+  COMMENT "Assembling the livecanvas add-on, livecanvas.zip and livecanvas-extension.zip"
   VERBATIM)
