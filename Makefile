@@ -10,12 +10,17 @@ PYTHON  ?= /usr/bin/python3
 BUILD   ?= build
 JOBS    ?= $(shell nproc)
 
-.PHONY: all setup build test test-native test-sanitize test-python test-blender demo bench docs-images clean
+.PHONY: all setup setup-bpy build build-py313 test test-py313 compat-table test-native test-sanitize test-python test-blender demo bench docs-images clean
 
 all: build
 
 setup:
 	bash scripts/setup.sh
+
+# One virtual environment per bpy release in blender_tests/bpy-requirements.txt (reused while
+# its pins are unchanged), for the Blender version matrix of test-blender and bench.
+setup-bpy: setup
+	$(PYTHON) scripts/setup_bpy.py --build $(BUILD)
 
 # The module must match the Python inside Blender, so ask Blender which one it runs.
 $(BUILD)/CMakeCache.txt:
@@ -28,8 +33,8 @@ $(BUILD)/CMakeCache.txt:
 build: setup $(BUILD)/CMakeCache.txt
 	cmake --build $(BUILD) -j $(JOBS)
 
-test: build
-	$(MAKE) --no-print-directory test-native test-sanitize test-python test-blender
+test: build setup-bpy
+	$(MAKE) --no-print-directory test-native test-sanitize test-python test-blender test-py313 compat-table
 
 test-native:
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
@@ -47,13 +52,26 @@ test-sanitize:
 test-python:
 	$(PYTHON) -m pytest -q addon/livecanvas/core/tests
 
+# Every Blender of the matrix: Debian's blender and each bpy environment (writes
+# $(BUILD)/test-matrix.json).
 test-blender:
 	BLENDER=$(BLENDER) $(PYTHON) blender_tests/run.py --build $(BUILD)
+
+# The module for Python 3.13 (Blender 5.1+), built and tested in a Debian 13 root (scripts/py313.sh).
+build-py313: setup
+	bash scripts/py313.sh build $(BUILD)
+
+test-py313: setup
+	bash scripts/py313.sh test $(BUILD)
+
+# docs/compatibility.md from the matrices the last test-blender and test-py313 recorded.
+compat-table:
+	$(PYTHON) scripts/compat_table.py --build $(BUILD)
 
 demo: build
 	BLENDER=$(BLENDER) $(PYTHON) scripts/render_demo.py --build $(BUILD) --out out/demo
 
-bench: build
+bench: build setup-bpy
 	BLENDER=$(BLENDER) $(PYTHON) scripts/run_bench.py --build $(BUILD) --out out/bench
 
 # The pictures in docs/, rendered by the project itself.

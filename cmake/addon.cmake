@@ -13,11 +13,26 @@ target_link_libraries(livecanvas_native PRIVATE livecanvas_core)
 set(LIVECANVAS_ADDON_DIR ${CMAKE_BINARY_DIR}/blender_scripts/addons/livecanvas)
 set_target_properties(livecanvas_native PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${LIVECANVAS_ADDON_DIR})
 
+# The extension platform of this build (Blender's names), written into the manifest.
+if(WIN32)
+  set(LIVECANVAS_PLATFORM windows-x64)
+elseif(APPLE AND CMAKE_SYSTEM_PROCESSOR MATCHES "arm64|aarch64")
+  set(LIVECANVAS_PLATFORM macos-arm64)
+elseif(APPLE)
+  set(LIVECANVAS_PLATFORM macos-x64)
+elseif(CMAKE_SYSTEM_PROCESSOR MATCHES "aarch64|arm64")
+  set(LIVECANVAS_PLATFORM linux-arm64)
+else()
+  set(LIVECANVAS_PLATFORM linux-x64)
+endif()
+
 file(GLOB_RECURSE LIVECANVAS_ADDON_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_SOURCE_DIR}/addon/livecanvas/*.py ${CMAKE_SOURCE_DIR}/addon/livecanvas/*.toml)
 add_custom_target(addon ALL
   COMMAND ${CMAKE_COMMAND} -E copy_directory ${CMAKE_SOURCE_DIR}/addon/livecanvas ${LIVECANVAS_ADDON_DIR}
   COMMAND ${CMAKE_COMMAND} -E rm -rf ${LIVECANVAS_ADDON_DIR}/__pycache__ ${LIVECANVAS_ADDON_DIR}/core/__pycache__
+  COMMAND ${CMAKE_COMMAND} -DMANIFEST=${LIVECANVAS_ADDON_DIR}/blender_manifest.toml -DPLATFORM=${LIVECANVAS_PLATFORM}
+          -P ${CMAKE_SOURCE_DIR}/cmake/write_manifest.cmake
   COMMAND ${CMAKE_COMMAND} -E chdir ${CMAKE_BINARY_DIR}/blender_scripts/addons
           ${CMAKE_COMMAND} -E tar cf ${CMAKE_BINARY_DIR}/livecanvas.zip --format=zip livecanvas
   COMMAND ${CMAKE_COMMAND} -E rm -f ${CMAKE_BINARY_DIR}/livecanvas-extension.zip

@@ -5,13 +5,14 @@ set -euo pipefail
 
 packages=(
   build-essential cmake ninja-build ccache pkg-config
-  blender python3-numpy python3-pytest
+  blender python3-numpy python3-pytest python3-venv  # python3-venv: the bpy environments (scripts/setup_bpy.py)
   libcgal-dev libeigen3-dev libgmp-dev libmpfr-dev libboost-dev
   pybind11-dev python3-dev
   libopenimageio-dev libcairo2-dev
   libgtest-dev libbenchmark-dev
   libjemalloc2  # Blender's allocator (a dependency of blender anyway), preloaded by a native test
   ffmpeg zip xvfb xauth
+  debootstrap  # the Debian 13 root of the Python 3.13 build (scripts/py313.sh)
 )
 
 missing=()

@@ -1,0 +1,83 @@
+#!/usr/bin/env bash
+# The Python 3.13 build and test (Blender 5.1 and newer embed Python 3.13; Debian 12 has 3.11).
+#
+#   scripts/py313.sh build BUILD   builds the native module and add-on for Python 3.13
+#   scripts/py313.sh test BUILD    ... and runs blender_tests/run.py there
+#
+# Both run inside a Debian 13 root made with debootstrap from Debian's packages under
+# BUILD/py313/root (Python 3.13, CGAL, OpenImageIO, and Debian 13's own Blender 4.3), made once
+# and reused. Inside it the project's own scripts do the rest: the CMake build with
+# LIVECANVAS_PYTHON_VERSION=3.13 into /lc/build, the bpy 3.13 environments of
+# blender_tests/bpy-requirements.txt (scripts/setup_bpy.py), and the test matrix, whose result
+# lands in BUILD/py313/root/lc/build/test-matrix.json for docs/compatibility.md.
+# The source tree is bind-mounted read-only at /src. Needs root (debootstrap, chroot, mount).
+set -euo pipefail
+
+action=${1:?usage: py313.sh build|test BUILD}
+build=$(mkdir -p "${2:?usage: py313.sh build|test BUILD}" && cd "$2" && pwd)
+src=$(cd "$(dirname "$0")/.." && pwd)
+root="$build/py313/root"
+suite=trixie
+mirror=${LIVECANVAS_DEBIAN_MIRROR:-http://deb.debian.org/debian}
+packages=(python3-dev python3-venv build-essential cmake ninja-build ccache pybind11-dev
+          libcgal-dev libeigen3-dev libgmp-dev libmpfr-dev libboost-dev libopenimageio-dev
+          blender python3-numpy ca-certificates)
+stamp="$root/.livecanvas-root"
+status="$build/py313/status.txt"
+mkdir -p "$build/py313"
+
+if [ "$(id -u)" -ne 0 ]; then
+  echo "py313: needs root (debootstrap, chroot, mount); not built" | tee "$status"
+  exit 0
+fi
+
+if [ ! -f "$stamp" ] || [ "$(cat "$stamp")" != "${packages[*]}" ]; then
+  echo "py313: making a Debian 13 ($suite) root in $root (once; a few minutes)"
+  rm -rf "$root"
+  if ! debootstrap --variant=minbase --include="$(IFS=,; echo "${packages[*]}")" "$suite" "$root" "$mirror" \
+       > "$build/py313/debootstrap.log" 2>&1; then
+    echo "py313: debootstrap of Debian $suite from $mirror failed: $(tail -n 1 "$build/py313/debootstrap.log")" | tee "$status"
+    exit 0
+  fi
+  echo "${packages[*]}" > "$stamp"
+fi
+
+mounted=()
+cleanup() {
+  for ((i = ${#mounted[@]} - 1; i >= 0; i--)); do umount -l "${mounted[$i]}" 2>/dev/null || true; done
+}
+trap cleanup EXIT
+bind() {  # bind SOURCE TARGET [ro]
+  mkdir -p "$2"
+  mount --bind "$1" "$2"
+  mounted+=("$2")
+  if [ "${3:-}" = ro ]; then mount -o remount,bind,ro "$2"; fi
+}
+bind /proc "$root/proc"
+bind /dev "$root/dev"
+bind /sys "$root/sys"
+bind "$src" "$root/src" ro
+cp -L /etc/resolv.conf "$root/etc/resolv.conf"
+mkdir -p "$root/lc"
+
+in_root() {
+  chroot "$root" /usr/bin/env -i PATH=/usr/bin:/bin HOME=/root LANG=C.UTF-8 CCACHE_DIR=/lc/ccache "$@"
+}
+
+echo "py313: building the module for $(in_root python3 --version) in the Debian 13 root"
+in_root cmake -S /src -B /lc/build -G Ninja -DCMAKE_BUILD_TYPE=Release -DLIVECANVAS_PYTHON_VERSION=3.13 \
+  -DPython3_EXECUTABLE=/usr/bin/python3.13 -DLIVECANVAS_BUILD_TESTS=OFF -DLIVECANVAS_BUILD_BENCH=OFF > /dev/null
+if ! in_root cmake --build /lc/build -j "$(nproc)" > "$build/py313/build.log" 2>&1; then
+  tail -n 30 "$build/py313/build.log"
+  echo "py313: the Python 3.13 build failed (log: $build/py313/build.log)" | tee "$status"
+  exit 1
+fi
+cp "$root"/lc/build/livecanvas.zip "$build/livecanvas-py313.zip"
+cp "$root"/lc/build/livecanvas-extension.zip "$build/livecanvas-extension-py313.zip"
+echo "py313: built $build/livecanvas-py313.zip and $build/livecanvas-extension-py313.zip"
+echo "built" > "$status"
+
+if [ "$action" = test ]; then
+  in_root python3 /src/scripts/setup_bpy.py --build /lc/build
+  in_root python3 /src/blender_tests/run.py --build /lc/build
+fi
