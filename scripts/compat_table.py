@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Writes docs/compatibility.md from the test matrix that the last `make test` recorded in
-BUILD/test-matrix.json (blender_tests/run.py) and BUILD/py313/test-matrix.json (the Python 3.13
-run, scripts/test_py313.sh), so the table says what was run, not what was hoped.
+BUILD/test-matrix.json (blender_tests/run.py) and BUILD/py313/lc/build/test-matrix.json (the
+Python 3.13 run, scripts/py313.sh), so the table says what was run, not what was hoped.
 
 Usage: compat_table.py --build BUILD [--out docs/compatibility.md]
 """
@@ -59,7 +59,7 @@ def _py313_note(build):
             status = stream.read().strip()
     except FileNotFoundError:
         status = "py313: not attempted (make test-py313)"
-    if status == "built" and os.path.exists(os.path.join(build, "py313", "root", "lc", "build", "test-matrix.json")):
+    if status == "built" and os.path.exists(os.path.join(build, "py313", "lc", "build", "test-matrix.json")):
         return None
     return {"notes": [{"label": "module for Python 3.13", "python": "3.13", "how": "scripts/py313.sh",
                        "result": status}]}
@@ -83,7 +83,7 @@ def main():
     parser.add_argument("--out", default=os.path.join(ROOT, "docs", "compatibility.md"))
     args = parser.parse_args()
     matrices = [m for m in (_load(os.path.join(args.build, "test-matrix.json")),
-                            _load(os.path.join(args.build, "py313", "root", "lc", "build", "test-matrix.json")),
+                            _load(os.path.join(args.build, "py313", "lc", "build", "test-matrix.json")),
                             _py313_note(args.build)) if m]
     if not matrices:
         raise SystemExit(f"no test matrix in {args.build}: run `make test` first")

@@ -4,19 +4,21 @@
 #   scripts/py313.sh build BUILD   builds the native module and add-on for Python 3.13
 #   scripts/py313.sh test BUILD    ... and runs blender_tests/run.py there
 #
-# Both run inside a Debian 13 root made with debootstrap from Debian's packages under
-# BUILD/py313/root (Python 3.13, CGAL, OpenImageIO, and Debian 13's own Blender 4.3), made once
-# and reused. Inside it the project's own scripts do the rest: the CMake build with
+# Both run inside a Debian 13 root made with debootstrap from Debian's packages (Python 3.13,
+# CGAL, OpenImageIO, and Debian 13's own Blender 4.3). Making it takes a while, so it is made
+# once per machine, in LIVECANVAS_PY313_ROOT (default /var/cache/livecanvas/debian13-root), and
+# reused by every clone. Inside it the project's own scripts do the rest: the CMake build with
 # LIVECANVAS_PYTHON_VERSION=3.13 into /lc/build, the bpy 3.13 environments of
-# blender_tests/bpy-requirements.txt (scripts/setup_bpy.py), and the test matrix, whose result
-# lands in BUILD/py313/root/lc/build/test-matrix.json for docs/compatibility.md.
-# The source tree is bind-mounted read-only at /src. Needs root (debootstrap, chroot, mount).
+# blender_tests/bpy-requirements.txt (scripts/setup_bpy.py), and the test matrix. /lc is
+# BUILD/py313/lc, so the results (BUILD/py313/lc/build/test-matrix.json, read for
+# docs/compatibility.md) stay with the build; the source tree is bind-mounted read-only at /src.
+# Needs root (debootstrap, chroot, mount).
 set -euo pipefail
 
 action=${1:?usage: py313.sh build|test BUILD}
 build=$(mkdir -p "${2:?usage: py313.sh build|test BUILD}" && cd "$2" && pwd)
 src=$(cd "$(dirname "$0")/.." && pwd)
-root="$build/py313/root"
+root=${LIVECANVAS_PY313_ROOT:-/var/cache/livecanvas/debian13-root}
 suite=trixie
 mirror=${LIVECANVAS_DEBIAN_MIRROR:-http://deb.debian.org/debian}
 packages=(python3-dev python3-venv build-essential cmake ninja-build ccache pybind11-dev
@@ -34,6 +36,7 @@ fi
 if [ ! -f "$stamp" ] || [ "$(cat "$stamp")" != "${packages[*]}" ]; then
   echo "py313: making a Debian 13 ($suite) root in $root (once; a few minutes)"
   rm -rf "$root"
+  mkdir -p "$(dirname "$root")"
   if ! debootstrap --variant=minbase --include="$(IFS=,; echo "${packages[*]}")" "$suite" "$root" "$mirror" \
        > "$build/py313/debootstrap.log" 2>&1; then
     echo "py313: debootstrap of Debian $suite from $mirror failed: $(tail -n 1 "$build/py313/debootstrap.log")" | tee "$status"
@@ -57,11 +60,12 @@ bind /proc "$root/proc"
 bind /dev "$root/dev"
 bind /sys "$root/sys"
 bind "$src" "$root/src" ro
+mkdir -p "$build/py313/lc"
+bind "$build/py313/lc" "$root/lc"
 cp -L /etc/resolv.conf "$root/etc/resolv.conf"
-mkdir -p "$root/lc"
 
 in_root() {
-  chroot "$root" /usr/bin/env -i PATH=/usr/bin:/bin HOME=/root LANG=C.UTF-8 CCACHE_DIR=/lc/ccache "$@"
+  chroot "$root" /usr/bin/env -i PATH=/usr/bin:/bin HOME=/root LANG=C.UTF-8 CCACHE_DIR=/var/cache/ccache "$@"
 }
 
 echo "py313: building the module for $(in_root python3 --version) in the Debian 13 root"
@@ -72,8 +76,8 @@ if ! in_root cmake --build /lc/build -j "$(nproc)" > "$build/py313/build.log" 2>
   echo "py313: the Python 3.13 build failed (log: $build/py313/build.log)" | tee "$status"
   exit 1
 fi
-cp "$root"/lc/build/livecanvas.zip "$build/livecanvas-py313.zip"
-cp "$root"/lc/build/livecanvas-extension.zip "$build/livecanvas-extension-py313.zip"
+cp "$build"/py313/lc/build/livecanvas.zip "$build/livecanvas-py313.zip"
+cp "$build"/py313/lc/build/livecanvas-extension.zip "$build/livecanvas-extension-py313.zip"
 echo "py313: built $build/livecanvas-py313.zip and $build/livecanvas-extension-py313.zip"
 echo "built" > "$status"
 
