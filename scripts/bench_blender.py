@@ -264,8 +264,12 @@ def cycles_peer(scene, positions, angles, lengths, widths, brush_png):
     links.new(mix.outputs[0], out.inputs["Surface"])
     quad.data.materials.append(material)
     group = bpy.data.node_groups.new("Stamps", "GeometryNodeTree")
-    group.inputs.new("NodeSocketGeometry", "Geometry")
-    group.outputs.new("NodeSocketGeometry", "Geometry")
+    if hasattr(group, "interface"):  # Blender 4.0+: sockets are declared on the group's interface
+        group.interface.new_socket("Geometry", in_out="INPUT", socket_type="NodeSocketGeometry")
+        group.interface.new_socket("Geometry", in_out="OUTPUT", socket_type="NodeSocketGeometry")
+    else:
+        group.inputs.new("NodeSocketGeometry", "Geometry")
+        group.outputs.new("NodeSocketGeometry", "Geometry")
     n = group.nodes
     gin, gout = n.new("NodeGroupInput"), n.new("NodeGroupOutput")
     info, inst = n.new("GeometryNodeObjectInfo"), n.new("GeometryNodeInstanceOnPoints")

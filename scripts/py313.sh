@@ -34,12 +34,23 @@ if [ "$(id -u)" -ne 0 ]; then
 fi
 
 if [ ! -f "$stamp" ] || [ "$(cat "$stamp")" != "${packages[*]}" ]; then
-  echo "py313: making a Debian 13 ($suite) root in $root (once; a few minutes)"
-  rm -rf "$root"
-  mkdir -p "$(dirname "$root")"
-  if ! debootstrap --variant=minbase --include="$(IFS=,; echo "${packages[*]}")" "$suite" "$root" "$mirror" \
-       > "$build/py313/debootstrap.log" 2>&1; then
-    echo "py313: debootstrap of Debian $suite from $mirror failed: $(tail -n 1 "$build/py313/debootstrap.log")" | tee "$status"
+  echo "py313: making a Debian 13 ($suite) root in $root (once per machine; several minutes)"
+  log="$build/py313/debootstrap.log"
+  if [ ! -x "$root/usr/bin/apt-get" ]; then
+    rm -rf "$root"
+    mkdir -p "$(dirname "$root")"
+    # The base system only: debootstrap's own resolver cannot pick among alternatives
+    # (libopenimageio-dev's), so apt inside the root installs the rest.
+    if ! debootstrap --variant=minbase "$suite" "$root" "$mirror" > "$log" 2>&1; then
+      echo "py313: debootstrap of Debian $suite from $mirror failed: $(tail -n 1 "$log")" | tee "$status"
+      exit 0
+    fi
+  fi
+  cp -L /etc/resolv.conf "$root/etc/resolv.conf"
+  if ! { chroot "$root" apt-get update -q && DEBIAN_FRONTEND=noninteractive chroot "$root" apt-get -f install -y -q &&
+         DEBIAN_FRONTEND=noninteractive chroot "$root" apt-get install -y -q --no-install-recommends "${packages[@]}"; } \
+       >> "$log" 2>&1; then
+    echo "py313: installing Debian $suite packages in the root failed: $(tail -n 1 "$log")" | tee "$status"
     exit 0
   fi
   echo "${packages[*]}" > "$stamp"

@@ -1,7 +1,11 @@
 #!/usr/bin/env python3
 """`make bench`: runs the native Google Benchmark suite and the Blender-side benchmarks, and
-writes out/bench/results.json as {"<name>": {"ours_ms", "peer_ms", "speedup", "notes"}}
-(speedup = peer_ms / ours_ms), plus the raw native JSON beside it."""
+writes out/bench/results.json as {"<name>": {"ours_ms", "peer_ms", "speedup", "notes", "blender"}}
+(speedup = peer_ms / ours_ms), plus the raw native JSON beside it.
+
+The Blender-side benchmarks run in Debian's `blender` (their entries at the top level, as the
+table in docs/benchmarks.md has always shown) and again in the newest bpy environment of the
+matrix, ours and the peer in the same process each time, under results["in bpy X.Y.Z"]."""
 import argparse
 import json
 import os
@@ -10,6 +14,8 @@ import sys
 import tempfile
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.join(ROOT, "scripts"))
+import blender_matrix  # noqa: E402
 
 
 def native_results(build, out):
@@ -82,16 +88,32 @@ def native_results(build, out):
     }
 
 
-def blender_results(build, out):
-    path = os.path.join(out, "blender.json")
+def blender_results(build, out, target):
+    """The Blender-side benchmarks in one Blender of the matrix, each entry naming it."""
+    path = os.path.join(out, "blender-" + target.label.replace(" ", "-") + ".json")
     with tempfile.TemporaryDirectory(prefix="livecanvas-bench-") as config:
         env = dict(os.environ, BLENDER_USER_SCRIPTS=os.path.abspath(os.path.join(build, "blender_scripts")),
                    BLENDER_USER_CONFIG=config)
-        subprocess.run([os.environ.get("BLENDER", "blender"), "-b", "--factory-startup", "--python-exit-code", "1",
-                        "--python", os.path.join(ROOT, "scripts", "bench_blender.py"), "--", path], env=env, check=True,
-                       stdout=subprocess.DEVNULL)
+        subprocess.run(target.command + ["-b", "--factory-startup", "--python-exit-code", "1",
+                                         "--python", os.path.join(ROOT, "scripts", "bench_blender.py"), "--", path],
+                       env=env, check=True, stdout=subprocess.DEVNULL)
     with open(path) as f:
-        return json.load(f)
+        results = json.load(f)
+    for entry in results.values():
+        entry["blender"] = target.label
+    return results
+
+
+def print_table(title, results):
+    print(title)
+    print(f"{'benchmark':28} {'ours ms':>10} {'peer ms':>10} {'speedup':>8}")
+    for name, r in sorted(results.items()):
+        if "ours_ms" not in r:
+            continue
+        peer = f"{r['peer_ms']:10.2f}" if r["peer_ms"] is not None else f"{'-':>10}"
+        speedup = f"{r['speedup']:8.2f}" if r["speedup"] is not None else f"{'-':>8}"
+        extra = f"  ({r['iterations_per_second']} it/s)" if "iterations_per_second" in r else ""
+        print(f"{name:28} {r['ours_ms']:10.2f} {peer} {speedup}{extra}")
 
 
 def main():
@@ -102,15 +124,18 @@ def main():
     os.makedirs(args.out, exist_ok=True)
     results = {}
     results.update(native_results(args.build, args.out))
-    results.update(blender_results(args.build, args.out))
+    debian = blender_matrix.debian_blender()
+    if debian is None:
+        sys.exit("no `blender` on PATH: run `make setup`")
+    results.update(blender_results(args.build, args.out, debian))
+    newest = max(blender_matrix.bpy_targets(args.build), key=lambda t: t.version, default=None)
+    if newest is not None:
+        results[f"in {newest.label}"] = blender_results(args.build, args.out, newest)
     with open(os.path.join(args.out, "results.json"), "w") as f:
         json.dump(results, f, indent=2, sort_keys=True)
-    print(f"{'benchmark':28} {'ours ms':>10} {'peer ms':>10} {'speedup':>8}")
-    for name, r in sorted(results.items()):
-        peer = f"{r['peer_ms']:10.2f}" if r["peer_ms"] is not None else f"{'-':>10}"
-        speedup = f"{r['speedup']:8.2f}" if r["speedup"] is not None else f"{'-':>8}"
-        extra = f"  ({r['iterations_per_second']} it/s)" if "iterations_per_second" in r else ""
-        print(f"{name:28} {r['ours_ms']:10.2f} {peer} {speedup}{extra}")
+    print_table(f"native, and Blender-side in {debian.label}", results)
+    if newest is not None:
+        print_table(f"Blender-side in {newest.label}", results[f"in {newest.label}"])
     print(f"wrote {os.path.join(args.out, 'results.json')}")
 
 
