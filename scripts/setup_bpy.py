@@ -39,16 +39,17 @@ def make_environment(env, pins):
 def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--build", default="build")
+    parser.add_argument("--requirements", default=blender_matrix.REQUIREMENTS)
     args = parser.parse_args()
     python = "%d.%d" % sys.version_info[:2]
-    status = blender_matrix.read_status(args.build)
-    versions = [v for v, _ in blender_matrix.bpy_versions(python)]
-    others = [v for v, p in blender_matrix.bpy_versions() if p != python]
+    status = {}  # this run's word on each version of the file, nothing older
+    versions = [v for v, _ in blender_matrix.bpy_versions(python, args.requirements)]
+    others = [v for v, p in blender_matrix.bpy_versions(None, args.requirements) if p != python]
     if others:
         print(f"setup-bpy: not for Python {python}, left out here: bpy {', '.join(others)}")
     for version in versions:
         env = blender_matrix.environment_dir(args.build, version)
-        pins = [f"bpy=={version}"] + blender_matrix.environment_pins(python)
+        pins = [f"bpy=={version}"] + blender_matrix.environment_pins(python, args.requirements)
         ready = os.path.join(env, blender_matrix.READY)
         if os.path.exists(ready) and open(ready, encoding="utf-8").read().split() == pins:
             status[version] = "ready"
