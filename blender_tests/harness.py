@@ -132,7 +132,7 @@ def grease_pencil_object(name, strokes):
 def animated_fcurves(id_data):
     """The F-curves animating a data-block, through the add-on's compat helper (Blender 5.0 has
     no Action.fcurves)."""
-    from livecanvas.fcurve_compat import animated_fcurves as fcurves
+    from livecanvas.blender.compat.fcurves import animated_fcurves as fcurves
 
     return fcurves(id_data)
 
@@ -210,6 +210,25 @@ def render_exr(path):
     image.pixels.foreach_get(px)
     bpy.data.images.remove(image)
     return px.reshape(h, w, 4)
+
+
+def frame_snapshot(width, height):
+    """The FrameSnapshot of the current frame through the scene camera (as an F12 render of
+    width x height reads it, but never strict about references)."""
+    from livecanvas.blender.snapshot import camera_matrices, frame_snapshot as read
+
+    depsgraph = bpy.context.evaluated_depsgraph_get()
+    camera = bpy.context.scene.camera.evaluated_get(depsgraph)
+    view, projection = camera_matrices(depsgraph, camera, width, height)
+    return read(depsgraph, view, projection, width, height, 2, 2, strict_references=False)
+
+
+def draw_items(width, height):
+    """The frame's draw items (frame.render.draw_items), in draw order."""
+    from livecanvas.frame.references import ReferenceProblem
+    from livecanvas.frame.render import draw_items as items
+
+    return items(frame_snapshot(width, height), ReferenceProblem(False))
 
 
 def farm_env():

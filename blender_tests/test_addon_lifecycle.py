@@ -83,9 +83,9 @@ def test_native_module_loads_and_bl_info_and_manifest_agree():
     import tomllib
 
     import livecanvas
-    from livecanvas import engine
+    from livecanvas import native
 
-    lc = engine.native()
+    lc = native.module()
     assert lc.__version__ == "0.1.0"
     path = os.path.join(os.path.dirname(livecanvas.__file__), "blender_manifest.toml")
     with open(path, "rb") as f:
@@ -138,8 +138,8 @@ _REPORT_SCRIPT = (
     "    print('ENGINE: registered')\n"
     "except TypeError:\n"
     "    print('ENGINE: not registered')\n"
-    "import livecanvas.engine\n"
-    "print('PREFERENCES-SAY', livecanvas.engine.native_problem())\n"
+    "import livecanvas.native\n"
+    "print('PREFERENCES-SAY', livecanvas.native.problem())\n"
     "bpy.ops.curve.primitive_bezier_circle_add(radius=1)\n"
     "try:\n"
     "    bpy.ops.livecanvas.mesh_from_region()\n"

@@ -88,10 +88,10 @@ def test_keyed_rotation_is_rigid_mid_tween_and_equals_the_solve():
     angle = right.matrix_world.to_euler().z
     assert 0.1 < angle < math.pi / 2 - 0.1
     # And the whole mesh equals a direct solve at the handle's frame-13 transform.
-    from livecanvas import engine
-    from livecanvas.deform import handle_vertex_sets
+    from livecanvas import native
+    from livecanvas.blender.mesh_data import handle_vertex_sets
 
-    lc = engine.native()
+    lc = native.module()
     mesh = obj.data
     mesh.calc_loop_triangles()
     tri = np.empty(len(mesh.loop_triangles) * 3, np.int32)
@@ -107,7 +107,8 @@ def test_keyed_rotation_is_rigid_mid_tween_and_equals_the_solve():
 
 
 def test_broken_handles_report_and_keep_the_mesh():
-    from livecanvas import deform
+    from livecanvas.blender import live_deform as deform
+    from livecanvas.frame import deformation
 
     obj = bar_region()
     left, _ = add_handle(obj, lambda p: p[:, 0] < -1.8)
@@ -134,7 +135,8 @@ def test_broken_handles_report_and_keep_the_mesh():
 
 
 def test_feature_lines_choose_which_handles_drive_the_warp():
-    from livecanvas import deform
+    from livecanvas.blender import live_deform as deform
+    from livecanvas.frame import deformation
 
     obj = bar_region("FEATURE")
     add_handle(obj, lambda p: p[:, 0] < -1.8)
@@ -146,12 +148,12 @@ def test_feature_lines_choose_which_handles_drive_the_warp():
     right.location.y += 0.5
     update()
     assert deform.last_error(obj) is None, deform.last_error(obj)
-    assert deform._cache[obj.as_pointer()].deformer.feature_lines == [(0, 2)]
+    assert deformation.cached(obj.as_pointer()).deformer.feature_lines == [(0, 2)]
     moved = positions(obj)
     assert moved[:, 1].max() > 0.9  # the right end rose with its handle
     assert bpy.ops.livecanvas.feature_line_remove() == {"FINISHED"}
     update()
-    assert deform._cache[obj.as_pointer()].deformer.feature_lines == [(0, 1), (1, 2)]
+    assert deformation.cached(obj.as_pointer()).deformer.feature_lines == [(0, 1), (1, 2)]
 
 
 def test_edit_mode_leaves_the_mesh_alone_until_object_mode():

@@ -135,11 +135,13 @@ def test_frame_order_and_thread_count_do_not_change_a_frame():
 
 
 def test_particles_are_made_once_and_again_only_when_their_inputs_change():
-    from livecanvas import particles
+    import types
+
+    from livecanvas.frame import cache, particles
 
     ortho_camera(4.0)
     obj = dotted_bar(handles=True)
-    particles.clear_cache()
+    cache.clear_all()
     calls = []
 
     class CountingNative:
@@ -154,8 +156,8 @@ def test_particles_are_made_once_and_again_only_when_their_inputs_change():
             return getattr(self.real, name)
 
     original = particles.native
-    real = original()
-    particles.native = lambda: CountingNative(real)
+    real = original.module()
+    particles.native = types.SimpleNamespace(module=lambda: CountingNative(real))
     try:
         for frame in (1, 2, 3):
             bpy.context.scene.frame_set(frame)
@@ -257,8 +259,8 @@ def test_mesh_style_draws_the_wireframe():
 
 
 def test_viewport_preview_shows_what_the_render_shows():
-    from livecanvas import viewport
-    from livecanvas.sync import camera_matrices
+    from livecanvas.blender import viewport
+    from livecanvas.blender.snapshot import camera_matrices
 
     ortho_camera(4.0)
     scene = bpy.context.scene
@@ -274,18 +276,18 @@ def test_viewport_preview_shows_what_the_render_shows():
     # after the last preview (not sooner).
     import ctypes
 
-    from livecanvas import compose
-    from livecanvas.engine import native
+    from livecanvas import native
+    from livecanvas.blender import memory, render_state
 
     if hasattr(ctypes.CDLL(None), "mallctl"):  # Debian's Blender links jemalloc
-        compose.release_kept_frames()
+        memory.release_kept_frames()
         viewport.preview_pixels(depsgraph, view, projection, 200, 200)
-        assert native().freed_memory_state()["active"]
-        compose._release_when_idle()
-        assert native().freed_memory_state()["active"], "given back right after the preview"
-        compose._state["ended"] -= compose.RELEASE_AFTER_S
-        compose._release_when_idle()
-        assert not native().freed_memory_state()["active"]
+        assert native.module().freed_memory_state()["active"]
+        memory._release_when_idle()
+        assert native.module().freed_memory_state()["active"], "given back right after the preview"
+        render_state._state["ended"] -= memory.RELEASE_AFTER_S
+        memory._release_when_idle()
+        assert not native.module().freed_memory_state()["active"]
 
 
 def test_stipple_pass_follows_the_reference_darkness():
@@ -295,24 +297,20 @@ def test_stipple_pass_follows_the_reference_darkness():
     ref.kind = "LINEAR"
     ref.color, ref.color_b = (1, 1, 1, 1), (0, 0, 0, 1)  # white on the left, black on the right
     ref.gradient_start, ref.gradient_end = (0.0, 0.5), (1.0, 0.5)
-    from livecanvas import particles
-    from livecanvas.references import ReferenceProblem
+    from livecanvas import native
+    from livecanvas.frame import particles
+    from livecanvas.frame.references import ReferenceProblem
 
-    rest = particles.RestMesh(obj)
-    (_, p), = particles.object_particles(obj, rest, ReferenceProblem(False))
-    xy = particles.native().map_particles(rest.xy, rest.triangles, p)
+    snapshot = harness.frame_snapshot(200, 200)
+    (item,) = [o for o in snapshot.objects if o.name == obj.name]
+    (_, p), = particles.object_particles(item, snapshot.images, ReferenceProblem(False))
+    xy = native.module().map_particles(item.rest.xy, item.rest.triangles, p)
     counts, _ = np.histogram(xy[:, 0], bins=5, range=(-1, 1))
     assert all(a < b for a, b in zip(counts, counts[1:])), f"stipple density does not rise with darkness: {counts}"
 
 
 def frame_items(obj_name=None):
-    from livecanvas import sync
-    from livecanvas.references import ReferenceProblem
-
-    depsgraph = bpy.context.evaluated_depsgraph_get()
-    camera = bpy.context.scene.camera.evaluated_get(depsgraph)
-    view, projection = sync.camera_matrices(depsgraph, camera, 200, 200)
-    return sync.draw_items(depsgraph, view, projection, 200, 200, ReferenceProblem(False))
+    return harness.draw_items(200, 200)
 
 
 def test_tone_pass_is_denser_where_the_reference_is_darker():

@@ -62,7 +62,8 @@ def test_paper_colour_and_resolution_percentage():
 
 
 def test_kept_frames_are_given_back_after_a_render_and_rebuilt_on_the_next():
-    from livecanvas import compose, render_frame
+    from livecanvas.blender import memory, render as render_frame, render_state
+    from livecanvas.frame import paper
 
     ortho_camera(4.0)
     region("Disc")
@@ -70,12 +71,12 @@ def test_kept_frames_are_given_back_after_a_render_and_rebuilt_on_the_next():
     assert render_frame._buffers._arrays, "a render keeps its frame buffers for the next frame"
     # The main thread's timer (it runs in an interactive session only) gives them back once
     # the last render ended RELEASE_AFTER_S ago, not sooner.
-    assert bpy.app.timers.is_registered(compose._release_when_idle)
-    compose._release_when_idle()
+    assert bpy.app.timers.is_registered(memory._release_when_idle)
+    memory._release_when_idle()
     assert render_frame._buffers._arrays, "released right after the render"
-    compose._state["ended"] -= compose.RELEASE_AFTER_S
-    compose._release_when_idle()
-    assert not render_frame._buffers._arrays and not compose._papers
+    render_state._state["ended"] -= memory.RELEASE_AFTER_S
+    memory._release_when_idle()
+    assert not render_frame._buffers._arrays and not len(paper._papers)
     again = render_exr(os.path.join(harness.tmp_dir(), "kept2.exr"))
     assert np.array_equal(first, again)
 
@@ -98,14 +99,14 @@ def _faults_of_a_zeroed_frame(pages):
 def test_a_render_keeps_freed_memory_warm_until_the_kept_frames_go_back():
     import ctypes
 
-    from livecanvas import compose
-    from livecanvas.engine import native
+    from livecanvas import native
+    from livecanvas.blender import memory, render_state
 
     has_jemalloc = hasattr(ctypes.CDLL(None), "mallctl")  # Debian's Blender links jemalloc
     ortho_camera(4.0)
     region("Disc")
     render_exr(os.path.join(harness.tmp_dir(), "blocks.exr"))
-    state = native().freed_memory_state()
+    state = native.module().freed_memory_state()
     if not has_jemalloc:
         assert not state["active"] and "found no jemalloc to tune" in state["detail"], state
         return
@@ -119,9 +120,9 @@ def test_a_render_keeps_freed_memory_warm_until_the_kept_frames_go_back():
         warm = [_faults_of_a_zeroed_frame(pages) for _ in range(3)]
         assert max(warm) < pages / 20, f"kept blocks of {pages} pages should come back without page faults: {warm}"
     # Given back with the kept frames, by the main thread's timer.
-    compose._state["ended"] -= compose.RELEASE_AFTER_S
-    compose._release_when_idle()
-    assert not native().freed_memory_state()["active"]
+    render_state._state["ended"] -= memory.RELEASE_AFTER_S
+    memory._release_when_idle()
+    assert not native.module().freed_memory_state()["active"]
     for pages in sizes:
         assert _faults_of_a_zeroed_frame(pages) > pages / 2, f"released blocks of {pages} pages go back to the OS"
     # The preference turns it off: the next render keeps nothing.
@@ -129,7 +130,7 @@ def test_a_render_keeps_freed_memory_warm_until_the_kept_frames_go_back():
     prefs.reuse_frame_memory = False
     try:
         render_exr(os.path.join(harness.tmp_dir(), "blocks2.exr"))
-        assert not native().freed_memory_state()["active"]
+        assert not native.module().freed_memory_state()["active"]
     finally:
         prefs.reuse_frame_memory = True
 

@@ -37,15 +37,8 @@ def styled(style):
 
 def frame_pixels(obj):
     """The mesh's vertices in pixels at the current frame, as the render projects them."""
-    from livecanvas import sync
-    from livecanvas.references import ReferenceProblem
-
-    depsgraph = bpy.context.evaluated_depsgraph_get()
-    camera = bpy.context.scene.camera.evaluated_get(depsgraph)
     w, h = character.SIZE
-    view, projection = sync.camera_matrices(depsgraph, camera, w, h)
-    (item,) = [i for i in sync.draw_items(depsgraph, view, projection, w, h, ReferenceProblem(False))
-               if i.name == obj.name]
+    (item,) = [i for i in harness.draw_items(w, h) if i.name == obj.name]
     return item.pixels
 
 
@@ -62,17 +55,17 @@ def render_step(obj, tail, boil, name):
 
 
 def coherence_ratio(style, with_errors=False):
-    from livecanvas import particles
+    from livecanvas import native
+    from livecanvas.blender.snapshot import rest_mesh
     from livecanvas.core.coherence import unexplained_change
-    from livecanvas.engine import native
 
     obj, tail = styled(style)
-    triangles = particles.RestMesh(obj).triangles
+    triangles = rest_mesh(obj.data, ()).triangles
     errors = {}
     for boil in (0, 1):
         a, b, pa, pb = render_step(obj, tail, boil, style.lower())
         assert b[:, :, 3].sum() > 500, f"{style} drew almost nothing"
-        errors[boil] = unexplained_change(native(), a, b, pa, pb, triangles)
+        errors[boil] = unexplained_change(native.module(), a, b, pa, pb, triangles)
     ratio = errors[1] / max(errors[0], 1e-12)
     print(f"COHERENCE {style:10} unexplained change {errors[0]:.5f} (boil 0) vs {errors[1]:.5f} (boil 1): "
           f"ratio {ratio:.1f}")

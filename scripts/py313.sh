@@ -23,7 +23,7 @@ suite=trixie
 mirror=${LIVECANVAS_DEBIAN_MIRROR:-http://deb.debian.org/debian}
 packages=(python3-dev python3-venv build-essential cmake ninja-build ccache pybind11-dev
           libcgal-dev libeigen3-dev libgmp-dev libmpfr-dev libboost-dev libopenimageio-dev
-          blender python3-numpy ca-certificates)
+          blender python3-numpy ca-certificates libsm6 libice6 libxt6)
 stamp="$root/.livecanvas-root"
 status="$build/py313/status.txt"
 mkdir -p "$build/py313"

@@ -1,6 +1,7 @@
 # LiveCanvas for Blender: stylised 2D animation whose strokes stay glued to the drawing.
-# This file is a switchboard: bl_info for Blender 3.4's legacy add-on install, and the order in
-# which the add-on's modules register. The work lives in the modules it names.
+# This file is a switchboard: bl_info for Blender 3.4's legacy add-on install (the build writes
+# the version from the VERSION file into it), and register/unregister into blender/. It imports
+# no bpy itself, so the pure packages (core/, frame/) import without Blender.
 
 bl_info = {
     "name": "LiveCanvas",
@@ -12,28 +13,29 @@ bl_info = {
     "category": "Render",
 }
 
-if "bpy" in locals():  # "Reload Scripts": pick up edited modules
-    import importlib
 
-    for _module in _modules:  # noqa: F821 - defined on first load
-        importlib.reload(_module)
+def _forget_submodules():
+    """Reload Scripts re-imports this module only: drop the add-on's own submodules so that the
+    next register() imports the edited ones (not the native extension, which cannot reload)."""
+    import sys
 
-import bpy  # noqa: E402
+    for name in [n for n in sys.modules if n.startswith(__name__ + ".")]:
+        if not name.endswith(".livecanvas_native") and not name.endswith(".native"):
+            del sys.modules[name]
 
-from . import compose, deform, preferences, properties, references, render_engine, ui  # noqa: E402
-from .operators import (bake, feature_lines, handles, mesh_from_image, mesh_from_region,  # noqa: E402
-                        region_boolean, timing)
-from .operators import references as reference_operators  # noqa: E402
 
-_modules = (preferences, properties, mesh_from_region, mesh_from_image, region_boolean, handles, feature_lines, timing, bake,
-            reference_operators, deform, references, compose, render_engine, ui)
+if "_loaded" in globals():
+    _forget_submodules()
+_loaded = True
 
 
 def register():
-    for module in _modules:
-        module.register()
+    from . import blender
+
+    blender.register()
 
 
 def unregister():
-    for module in reversed(_modules):
-        module.unregister()
+    from . import blender
+
+    blender.unregister()

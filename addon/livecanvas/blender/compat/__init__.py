@@ -1,0 +1,1 @@
+"""Where Blender versions differ: each module hides one difference behind one function."""

@@ -1,0 +1,105 @@
+"""Reading a region's meshes and handles from Blender (foreach_get): the evaluated mesh, the
+rest pose, the handles' vertex groups and their transforms. Shared by the snapshot and the
+live deformation handlers."""
+import numpy as np
+
+from ..core.errors import LiveCanvasError
+from ..core.handle_math import local_affine, stack_affines
+from ..core.planar import matrix_array
+from ..frame.cache import BoundedCache
+
+# (object pointer, deformer signature) → [(n,) int32] per handle. Which vertices a group holds
+# is read when this changes or the caches are invalidated (Re-bind does that).
+_handle_sets = BoundedCache("handle vertex sets", max_bytes=256 << 20)
+
+
+def mesh_arrays(mesh):
+    """(V, 3) float64 vertex positions and (F, 3) int32 triangles of a mesh."""
+    vertices = np.empty(len(mesh.vertices) * 3, dtype=np.float64)
+    mesh.vertices.foreach_get("co", vertices)
+    mesh.calc_loop_triangles()
+    triangles = np.empty(len(mesh.loop_triangles) * 3, dtype=np.int32)
+    mesh.loop_triangles.foreach_get("vertices", triangles)
+    return vertices.reshape(-1, 3), triangles.reshape(-1, 3)
+
+
+def triangles(mesh):
+    """(F, 3) int32 triangles of a mesh."""
+    mesh.calc_loop_triangles()
+    tri = np.empty(len(mesh.loop_triangles) * 3, dtype=np.int32)
+    mesh.loop_triangles.foreach_get("vertices", tri)
+    return tri.reshape(-1, 3)
+
+
+def has_deformation(obj):
+    settings = obj.livecanvas
+    return obj.type == "MESH" and settings.is_region and settings.deformer != "NONE" and len(settings.handles) > 0
+
+
+def rest_positions_f32(mesh):
+    """(V, 3) float32 rest positions, Blender's own type (a bulk copy): the Basis shape key when
+    there is one, else the vertices."""
+    source = mesh.shape_keys.reference_key.data if mesh.shape_keys else mesh.vertices
+    co = np.empty(len(mesh.vertices) * 3, dtype=np.float32)
+    source.foreach_get("co", co)
+    return co.reshape(-1, 3)
+
+
+def rest_positions(mesh):
+    """(V, 3) float64 rest positions (see rest_positions_f32)."""
+    return rest_positions_f32(mesh).astype(np.float64)
+
+
+def deformer_signature(obj):
+    """What, besides the rest positions, a precomputed deformer depends on. Cheap: the
+    vertex-group scan and the precompute only run when this or the rest pose changes."""
+    mesh, s = obj.data, obj.livecanvas
+    groups = obj.vertex_groups
+    handles = tuple((h.vertex_group, groups[h.vertex_group].index if h.vertex_group in groups else -1,
+                     h.object.name if h.object else None) for h in s.handles)
+    lines = tuple((l.start, l.end) for l in s.feature_lines)
+    return (mesh.as_pointer(), len(mesh.vertices), len(mesh.polygons), len(mesh.loops), handles, s.deformer,
+            s.tps_regularization, s.feature_a, s.feature_b, s.feature_p, s.feature_uniform_scale, lines)
+
+
+def scan_handle_vertex_sets(obj):
+    """Vertex indices of each handle's group, in handle order (LiveCanvasError when broken)."""
+    groups = {g.name: g.index for g in obj.vertex_groups}
+    wanted = {}
+    for i, handle in enumerate(obj.livecanvas.handles):
+        if handle.object is None:
+            raise LiveCanvasError(f"handle {i} ('{handle.vertex_group}') has lost its handle object; re-bind or remove it")
+        if handle.vertex_group not in groups:
+            raise LiveCanvasError(f"handle {i}: vertex group '{handle.vertex_group}' is missing (renamed or deleted?)")
+        wanted[groups[handle.vertex_group]] = i
+    members = [[] for _ in obj.livecanvas.handles]
+    for v in obj.data.vertices:
+        for g in v.groups:
+            if g.group in wanted and g.weight > 0.0:
+                members[wanted[g.group]].append(v.index)
+    for i, m in enumerate(members):
+        if not m:
+            raise LiveCanvasError(f"handle {i} ('{obj.livecanvas.handles[i].vertex_group}') has no vertices")
+    return [np.array(m, dtype=np.int32) for m in members]
+
+
+def handle_vertex_sets(obj, signature=None):
+    """scan_handle_vertex_sets, kept while the deformer signature stays."""
+    key = (obj.as_pointer(), deformer_signature(obj) if signature is None else signature)
+    cached = _handle_sets.get(key)
+    if cached is None:
+        cached = _handle_sets.put(key, scan_handle_vertex_sets(obj))
+    return cached
+
+
+def handle_affines(obj, depsgraph):
+    """(H, 2, 3) handle maps rest → now in the object's local XY, from evaluated transforms."""
+    obj_matrix = matrix_array(obj.evaluated_get(depsgraph).matrix_world)
+    affines = []
+    for i, handle in enumerate(obj.livecanvas.handles):
+        if handle.object is None:
+            raise LiveCanvasError(f"handle {i} ('{handle.vertex_group}') has lost its handle object; re-bind or remove it")
+        current = matrix_array(handle.object.evaluated_get(depsgraph).matrix_world)
+        rest = matrix_array(handle.rest_matrix)
+        affines.append(local_affine(obj_matrix, current, rest))
+    return stack_affines(affines)

@@ -1,0 +1,96 @@
+"""livecanvas.mesh_from_image: a grid over an image, or a mesh of its alpha silhouette."""
+import bpy
+import numpy as np
+from bpy.props import EnumProperty, FloatProperty, IntProperty, StringProperty
+
+from ...core.errors import LiveCanvasError
+from ...core.grid_mesh import grid_mesh, grid_rows_for
+from ... import native
+from .mesh_settings_props import MeshSettingsProperties, mesh_report
+from .region_object import add_region_object, build_mesh
+
+
+def image_alpha(image):
+    """(H, W) float32 alpha, row 0 at the bottom (Blender's pixel order)."""
+    width, height = image.size
+    rgba = np.empty(width * height * 4, dtype=np.float32)
+    image.pixels.foreach_get(rgba)
+    return np.ascontiguousarray(rgba.reshape(height, width, 4)[:, :, 3])
+
+
+class LIVECANVAS_OT_mesh_from_image(MeshSettingsProperties, bpy.types.Operator):
+    """Create a LiveCanvas region from an image: a regular grid covering it, or a mesh of its
+    opaque silhouette (alpha outline traced, simplified, then meshed)"""
+
+    bl_idname = "livecanvas.mesh_from_image"
+    bl_label = "Mesh from Image"
+    bl_options = {"REGISTER", "UNDO"}
+
+    image: StringProperty(name="Image", description="Name of the image datablock")
+    mode: EnumProperty(
+        name="Mode", default="GRID",
+        items=[("GRID", "Grid", "A regular grid of square cells covering the whole image"),
+               ("SILHOUETTE", "Silhouette", "A mesh of the pixels whose alpha reaches the threshold")])
+    size: FloatProperty(name="Size", default=2.0, min=1e-4, description="Length of the image's longer side, in local units")
+    columns: IntProperty(name="Columns", default=32, min=1, soft_max=1000, description="Grid cells across the image")
+    threshold: FloatProperty(name="Alpha Threshold", default=0.5, min=0.001, max=1.0,
+                             description="Pixels with at least this alpha are inside the silhouette")
+    tolerance: FloatProperty(name="Simplify", default=1.0, min=0.0, soft_max=10.0,
+                             description="Largest distance, in pixels, the simplified outline may stray from the traced one")
+
+    def draw(self, context):
+        layout = self.layout
+        layout.prop_search(self, "image", bpy.data, "images")
+        layout.prop(self, "mode")
+        layout.prop(self, "size")
+        if self.mode == "GRID":
+            layout.prop(self, "columns")
+        else:
+            layout.prop(self, "threshold")
+            layout.prop(self, "tolerance")
+            self.draw_mesh_settings(layout)
+
+    def invoke(self, context, event):
+        return context.window_manager.invoke_props_dialog(self)
+
+    def execute(self, context):
+        image = bpy.data.images.get(self.image)
+        if image is None:
+            self.report({"ERROR"}, f"no image named '{self.image}'" if self.image else "choose an image")
+            return {"CANCELLED"}
+        wm = context.window_manager
+        wm.progress_begin(0, 3)
+        try:
+            width_px, height_px = image.size
+            if width_px == 0 or height_px == 0:
+                raise LiveCanvasError("it has no pixels (is its file missing?)")
+            scale = self.size / max(width_px, height_px)
+            sx, sy = width_px * scale, height_px * scale
+            if self.mode == "GRID":
+                vertices, triangles = grid_mesh(sx, sy, self.columns, grid_rows_for(self.columns, width_px, height_px))
+                summary = f"{len(vertices)} vertices, {len(triangles)} triangles"
+            else:
+                arguments = self.mesh_arguments()
+                loops_px = native.module().trace_alpha_contours(image_alpha(image), self.threshold, self.tolerance)
+                wm.progress_update(1)
+                if not loops_px:
+                    raise LiveCanvasError(f"no pixels with alpha >= {self.threshold:g}")
+                result = native.module().mesh_region([loop * scale for loop in loops_px], **arguments)
+                vertices, triangles = result["vertices"], result["triangles"]
+                summary = mesh_report(result)
+            wm.progress_update(2)
+        except (LiveCanvasError, ValueError) as error:
+            self.report({"ERROR"}, f"image '{self.image}': {error}")
+            return {"CANCELLED"}
+        finally:
+            wm.progress_end()
+        uv = np.asarray(vertices) / np.array([sx, sy])
+        centred = np.asarray(vertices) - np.array([sx, sy]) / 2.0
+        mesh = build_mesh(f"{image.name}_LiveCanvas", centred, triangles, uv=uv)
+        matrix = context.scene.cursor.matrix.copy()
+        add_region_object(context, f"{image.name}_LiveCanvas", mesh, matrix, density=self.density, seed=self.seed)
+        self.report({"INFO"}, f"Meshed image '{image.name}' ({self.mode.lower()}): {summary}")
+        return {"FINISHED"}
+
+
+register, unregister = bpy.utils.register_classes_factory((LIVECANVAS_OT_mesh_from_image,))

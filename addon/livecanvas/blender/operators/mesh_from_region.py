@@ -1,0 +1,48 @@
+"""livecanvas.mesh_from_region: a curve, Grease Pencil or mesh outline → a LiveCanvas mesh."""
+import bpy
+
+from ...core.errors import LiveCanvasError
+from ... import native
+from .mesh_settings_props import MeshSettingsProperties, mesh_report
+from .region_object import add_region_object, build_mesh
+from .region_sources import SOURCE_TYPES, region_loops
+
+
+class LIVECANVAS_OT_mesh_from_region(MeshSettingsProperties, bpy.types.Operator):
+    """Mesh the active curve, Grease Pencil or mesh outline as a new LiveCanvas region (thesis Algorithm 4)"""
+
+    bl_idname = "livecanvas.mesh_from_region"
+    bl_label = "Mesh from Region"
+    bl_options = {"REGISTER", "UNDO"}
+
+    @classmethod
+    def poll(cls, context):
+        obj = context.active_object
+        return obj is not None and obj.type in SOURCE_TYPES and context.mode == "OBJECT"
+
+    def draw(self, context):
+        self.draw_mesh_settings(self.layout)
+
+    def execute(self, context):
+        source = context.active_object
+        wm = context.window_manager
+        wm.progress_begin(0, 3)
+        try:
+            arguments = self.mesh_arguments()
+            loops = region_loops(source)
+            wm.progress_update(1)
+            result = native.module().mesh_region(loops, **arguments)
+            wm.progress_update(2)
+        except (LiveCanvasError, ValueError) as error:
+            self.report({"ERROR"}, f"'{source.name}': {error}" if source else str(error))
+            return {"CANCELLED"}
+        finally:
+            wm.progress_end()
+        mesh = build_mesh(f"{source.name}_LiveCanvas", result["vertices"], result["triangles"])
+        add_region_object(context, f"{source.name}_LiveCanvas", mesh, source.matrix_world.copy(),
+                          density=self.density, seed=self.seed)
+        self.report({"INFO"}, f"Meshed '{source.name}': {mesh_report(result)}")
+        return {"FINISHED"}
+
+
+register, unregister = bpy.utils.register_classes_factory((LIVECANVAS_OT_mesh_from_region,))

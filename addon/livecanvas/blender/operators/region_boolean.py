@@ -1,0 +1,86 @@
+"""livecanvas.region_boolean: Join / Intersect / Subtract two regions (thesis fig. 4.3)."""
+import bpy
+from bpy.props import EnumProperty
+
+from ...core.errors import LiveCanvasError
+from ...core.planar import transform_points
+from ... import native
+from ...core.planar import matrix_array
+from .mesh_settings_props import MeshSettingsProperties, mesh_report
+from .region_object import add_region_object, build_mesh
+from .region_sources import SOURCE_TYPES, region_loops
+
+_LABELS = {"UNION": "Union", "INTERSECTION": "Intersection", "DIFFERENCE": "Difference"}
+
+
+def _into_space_of(loops, source, target):
+    """Loops of `source` (its local XY) expressed in `target`'s local XY plane."""
+    to_target = matrix_array(target.matrix_world.inverted() @ source.matrix_world)
+    out = []
+    for loop in loops:
+        xyz = transform_points([(x, y, 0.0) for x, y in loop], to_target)
+        out.append(xyz[:, :2].copy())
+    return out
+
+
+class LIVECANVAS_OT_region_boolean(MeshSettingsProperties, bpy.types.Operator):
+    """Combine the active region with the other selected one into a new, freshly meshed region
+    (Difference subtracts the other from the active)"""
+
+    bl_idname = "livecanvas.region_boolean"
+    bl_label = "Region Boolean"
+    bl_options = {"REGISTER", "UNDO"}
+
+    operation: EnumProperty(
+        name="Operation", default="UNION",
+        items=[("UNION", "Union", "Join: everything inside either region"),
+               ("INTERSECTION", "Intersection", "Only what is inside both regions"),
+               ("DIFFERENCE", "Difference", "The active region minus the other one")])
+
+    @classmethod
+    def poll(cls, context):
+        return context.mode == "OBJECT" and context.active_object is not None
+
+    def draw(self, context):
+        self.layout.prop(self, "operation")
+        self.draw_mesh_settings(self.layout)
+
+    def execute(self, context):
+        active = context.active_object
+        others = [o for o in context.selected_objects if o != active]
+        if active is None or len(others) != 1 or not active.select_get():
+            self.report({"ERROR"}, "select exactly two regions (the active one and one other)")
+            return {"CANCELLED"}
+        other = others[0]
+        for obj in (active, other):
+            if obj.type not in SOURCE_TYPES:
+                self.report({"ERROR"}, f"'{obj.name}' is a {obj.type.lower()}, not a region")
+                return {"CANCELLED"}
+        wm = context.window_manager
+        wm.progress_begin(0, 3)
+        try:
+            arguments = self.mesh_arguments()
+            a = region_loops(active)
+            b = _into_space_of(region_loops(other), other, active)
+            loops = native.module().region_boolean(a, b, self.operation)
+            wm.progress_update(1)
+            if not loops:
+                raise LiveCanvasError(f"the {_LABELS[self.operation].lower()} of '{active.name}' and "
+                                      f"'{other.name}' is empty")
+            result = native.module().mesh_region(loops, **arguments)
+            wm.progress_update(2)
+        except (LiveCanvasError, ValueError) as error:
+            self.report({"ERROR"}, str(error))
+            return {"CANCELLED"}
+        finally:
+            wm.progress_end()
+        name = f"{active.name}_{_LABELS[self.operation]}_{other.name}"
+        mesh = build_mesh(name, result["vertices"], result["triangles"])
+        color = tuple(active.livecanvas.color) if active.livecanvas.is_region else None
+        add_region_object(context, name, mesh, active.matrix_world.copy(), color=color,
+                          density=self.density, seed=self.seed)
+        self.report({"INFO"}, f"{_LABELS[self.operation]} of '{active.name}' and '{other.name}': {mesh_report(result)}")
+        return {"FINISHED"}
+
+
+register, unregister = bpy.utils.register_classes_factory((LIVECANVAS_OT_region_boolean,))

@@ -1,0 +1,82 @@
+"""Region loops from Blender objects: curves, Grease Pencil strokes and mesh boundaries.
+
+Loops come back as (P, 2) float64 arrays in the object's local XY plane.
+"""
+import numpy as np
+
+from ...core.boundary_loops import boundary_edges, chain_loops
+from ...core.curves import flatten_bezier
+from ...core.errors import LiveCanvasError
+from ...core.planar import flat_xy
+from ..compat.gpencil import GPENCIL_TYPES, stroke_points
+
+SOURCE_TYPES = {"CURVE", "MESH"} | GPENCIL_TYPES
+
+
+def _spline_points(spline, resolution):
+    if spline.type == "BEZIER":
+        n = len(spline.bezier_points)
+        arrays = {}
+        for attr in ("co", "handle_left", "handle_right"):
+            a = np.empty(n * 3, dtype=np.float64)
+            spline.bezier_points.foreach_get(attr, a)
+            arrays[attr] = a.reshape(-1, 3)
+        return flatten_bezier(arrays["co"], arrays["handle_left"], arrays["handle_right"],
+                              spline.resolution_u or resolution, cyclic=True)
+    co = np.empty(len(spline.points) * 4, dtype=np.float64)  # POLY and NURBS: (x, y, z, w)
+    spline.points.foreach_get("co", co)
+    return co.reshape(-1, 4)[:, :3]
+
+
+def curve_loops(obj):
+    loops = []
+    for index, spline in enumerate(obj.data.splines):
+        points = _spline_points(spline, obj.data.resolution_u)
+        loops.append(flat_xy(points, f"curve '{obj.name}' spline {index}"))
+    return loops
+
+
+def mesh_loops(obj, mesh=None):
+    mesh = mesh or obj.data
+    co = np.empty(len(mesh.vertices) * 3, dtype=np.float64)
+    mesh.vertices.foreach_get("co", co)
+    co = co.reshape(-1, 3)
+    edges = np.empty(len(mesh.edges) * 2, dtype=np.int64)
+    mesh.edges.foreach_get("vertices", edges)
+    starts = np.empty(len(mesh.polygons), dtype=np.int64)
+    totals = np.empty(len(mesh.polygons), dtype=np.int64)
+    mesh.polygons.foreach_get("loop_start", starts)
+    mesh.polygons.foreach_get("loop_total", totals)
+    loop_vertices = np.empty(len(mesh.loops), dtype=np.int64)
+    mesh.loops.foreach_get("vertex_index", loop_vertices)
+    try:
+        chains = chain_loops(boundary_edges(edges.reshape(-1, 2), starts, totals, loop_vertices))
+    except LiveCanvasError as error:
+        raise LiveCanvasError(f"mesh '{obj.name}': {error}") from None
+    xy = flat_xy(co, f"mesh '{obj.name}'")
+    return [xy[chain] for chain in chains]
+
+
+def gpencil_loops(obj):
+    strokes = [s for s in stroke_points(obj) if len(s) >= 3]
+    if not strokes:
+        raise LiveCanvasError(f"Grease Pencil '{obj.name}' has no strokes with 3 or more points on its current frame")
+    return [flat_xy(s, f"Grease Pencil '{obj.name}' stroke {i}") for i, s in enumerate(strokes)]
+
+
+def region_loops(obj):
+    """The loops of a source object, or LiveCanvasError saying why it is not a region."""
+    if obj is None:
+        raise LiveCanvasError("no active object: select a curve, Grease Pencil or mesh")
+    if obj.type == "CURVE":
+        loops = curve_loops(obj)
+    elif obj.type == "MESH":
+        loops = mesh_loops(obj)
+    elif obj.type in GPENCIL_TYPES:
+        loops = gpencil_loops(obj)
+    else:
+        raise LiveCanvasError(
+            f"'{obj.name}' is a {obj.type.lower()}; a region comes from a curve, Grease Pencil or mesh")
+    if not loops:
+        raise LiveCanvasError(f"'{obj.name}' has no closed outline to mesh")
+    return loops

@@ -1,0 +1,284 @@
+"""Settings that affect a render live here, in PropertyGroups on ID data, so they are saved in
+the .blend, animatable where it makes sense, and the same on a render farm."""
+import bpy
+from bpy.props import (BoolProperty, CollectionProperty, EnumProperty, FloatProperty, FloatVectorProperty,
+                       IntProperty, PointerProperty, StringProperty)
+
+from . import live_deform
+
+
+def _touch(self, context):
+    """Settings that change the deformer: let the live deformation recompute."""
+    live_deform.refresh(self.id_data)
+
+
+class LiveCanvasHandle(bpy.types.PropertyGroup):
+    """A control handle: a vertex group moved rigidly by a handle object (thesis control points)."""
+
+    object: PointerProperty(name="Handle Object", type=bpy.types.Object,
+                            description="The object (usually an Empty) whose transform moves the group")
+    vertex_group: StringProperty(name="Vertex Group", description="Vertices this handle moves")
+    rest_matrix: FloatVectorProperty(
+        name="Rest Matrix", size=(4, 4), subtype="MATRIX", options=set(),
+        description="The handle's matrix relative to the region object when it was bound")
+
+
+class LiveCanvasFeatureLine(bpy.types.PropertyGroup):
+    start: IntProperty(name="From Handle", min=0, update=_touch)
+    end: IntProperty(name="To Handle", min=0, default=1, update=_touch)
+
+
+class LiveCanvasParticlePass(bpy.types.PropertyGroup):
+    """One set of particles on the rest mesh (thesis §3.1 item 9): born once, carried by the mesh.
+    A painterly look wants several, one per brush size."""
+
+    enabled: BoolProperty(name="Enabled", default=True)
+    distribution: EnumProperty(
+        name="Distribution", default="UNIFORM",
+        items=[("UNIFORM", "Uniform", "Area-weighted random points (thesis Algorithm 3)"),
+               ("BLUE_NOISE", "Blue Noise", "Evenly spread: no two particles close together"),
+               ("TONE", "Tone", "Denser where the tone reference is darker (overlap accounted for)"),
+               ("STIPPLE", "Stipple", "Weighted Voronoi stippling of the tone reference (Secord 2002)")],
+        description="How particles are spread over the mesh")
+    count: IntProperty(name="Count", default=2000, min=0, soft_max=200000, max=50000000, options=set(),
+                       description="Particles in this pass (TONE: before thinning by tone)")
+    seed: IntProperty(name="Seed", default=0, min=0, options=set(),
+                      description="Random seed: the same seed gives the same particles on every machine")
+    coverage: FloatProperty(name="Coverage", default=0.9, min=0.01, max=0.99, options=set(),
+                            description="TONE: fraction of the paper the dots cover where the reference is black")
+    tone_reference: IntProperty(name="Tone Reference", default=0, min=0, options=set(),
+                                description="TONE and STIPPLE: which reference's darkness sets the density")
+    stipple_iterations: IntProperty(name="Iterations", default=30, min=0, max=500, options=set(),
+                                    description="STIPPLE: Lloyd iterations")
+    stipple_resolution: IntProperty(name="Resolution", default=512, min=16, max=4096, options=set(),
+                                    description="STIPPLE: pixels along the longer side of the density image")
+
+
+class LiveCanvasReference(bpy.types.PropertyGroup):
+    """A background reference (thesis §3.1 items 10–11): where strokes take their colour."""
+
+    kind: EnumProperty(
+        name="Kind", default="IMAGE",
+        items=[("IMAGE", "Image", "A Blender image: packed, generated, EXR or on disk"),
+               ("COLOR", "Colour", "One solid colour"),
+               ("LINEAR", "Linear Gradient", "Colour A at Start to colour B at End"),
+               ("RADIAL", "Radial Gradient", "Colour A at Start (the centre) to colour B at the distance of End")])
+    image: PointerProperty(name="Image", type=bpy.types.Image)
+    color: FloatVectorProperty(name="Colour A", subtype="COLOR", size=4, min=0.0, soft_max=1.0,
+                               default=(0.8, 0.3, 0.2, 1.0))
+    color_b: FloatVectorProperty(name="Colour B", subtype="COLOR", size=4, min=0.0, soft_max=1.0,
+                                 default=(0.1, 0.1, 0.4, 1.0))
+    gradient_start: FloatVectorProperty(name="Start", size=2, default=(0.0, 0.5),
+                                        description="Gradient start in the reference's UV space")
+    gradient_end: FloatVectorProperty(name="End", size=2, default=(1.0, 0.5),
+                                      description="Gradient end in the reference's UV space")
+    uv_map: StringProperty(name="UV Map", description="The UV map that places this reference on the mesh")
+    projection: EnumProperty(
+        name="Projection", default="BOUNDS",
+        items=[("BOUNDS", "Object Bounds", "The mesh's bounding box onto the image"),
+               ("CAMERA", "Camera Frame", "The image fills the scene camera's frame")],
+        description="How the UV map is projected")
+    alignment: EnumProperty(
+        name="Alignment", default="FIT",
+        items=[("STRETCH", "Stretch", "Bounds fill the image, aspect ignored"),
+               ("FIT", "Fit", "Bounds inside the image, centred, aspect kept"),
+               ("FILL", "Fill", "Bounds cover the image, centred, aspect kept")])
+
+
+_SHIPPED_BRUSHES = [("ROUND", "Round", "A soft round brush"), ("FLAT", "Flat", "A flat bristle brush"),
+                    ("SPLATTER", "Splatter", "A dry, broken brush"), ("IMAGE", "Image", "Any Blender image")]
+
+
+class LiveCanvasStrokeSettings(bpy.types.PropertyGroup):
+    """Parameters of the stroke styles (docs/styles.md). Sizes are in the object's rest units
+    unless they say px, so strokes scale with the drawing; all are animatable except seeds."""
+
+    # Shared.
+    boil: IntProperty(name="Boil", default=0, min=0, soft_max=12, options=set(),
+                      description="Re-seed every N frames for deliberate line boil (0 = never: strokes stay put)")
+    opacity: FloatProperty(name="Opacity", default=1.0, min=0.0, max=1.0, subtype="FACTOR")
+    angle: FloatProperty(name="Angle", default=0.7854, subtype="ANGLE",
+                         description="Stroke direction in rest space (SKETCHY, BRUSH)")
+    follow_reference: BoolProperty(
+        name="Follow Reference", default=False,
+        description="Orient strokes along the reference's edges (across its gradient) instead of the fixed angle")
+    angle_jitter: FloatProperty(name="Angle Jitter", default=0.2618, min=0.0, max=3.1416, subtype="ANGLE",
+                                description="Each stroke's own random turn, up to ± this")
+    use_reference_color: BoolProperty(name="Reference Colour", default=True,
+                                      description="Colour strokes from the references (else the pencil colour)")
+    pencil_color: FloatVectorProperty(name="Pencil", subtype="COLOR", size=4, min=0.0, soft_max=1.0,
+                                      default=(0.12, 0.11, 0.13, 1.0))
+    # SKETCHY.
+    length: FloatProperty(name="Length", default=0.15, min=0.0, soft_max=2.0,
+                          description="SKETCHY: line length (rest units)")
+    width: FloatProperty(name="Width", default=0.012, min=0.0, soft_max=0.2,
+                         description="SKETCHY, CONTOUR: line width (rest units)")
+    taper: FloatProperty(name="Taper", default=0.7, min=0.0, max=1.0, subtype="FACTOR",
+                         description="SKETCHY, CONTOUR: how much thinner line ends are than their middle")
+    # BRUSH, SAND.
+    brush: EnumProperty(name="Brush", default="ROUND", items=_SHIPPED_BRUSHES)
+    brush_image: PointerProperty(name="Brush Image", type=bpy.types.Image,
+                                 description="BRUSH with Image: the texture to stamp (alpha = paint)")
+    size: FloatProperty(name="Size", default=0.08, min=0.0, soft_max=1.0,
+                        description="BRUSH, SAND: stamp size (rest units)")
+    aspect: FloatProperty(name="Aspect", default=2.0, min=0.05, soft_max=8.0,
+                          description="BRUSH: stamp length over width")
+    size_jitter: FloatProperty(name="Size Jitter", default=0.3, min=0.0, max=1.0, subtype="FACTOR")
+    color_jitter: FloatProperty(name="Colour Jitter", default=0.1, min=0.0, max=1.0, subtype="FACTOR")
+    # HALFTONE, SAND, STIPPLE.
+    threshold: FloatProperty(name="Threshold", default=0.1, min=0.0, max=1.0, subtype="FACTOR",
+                             description="HALFTONE: darkness below which no dot; SAND: dark/light sand split")
+    dot_size: FloatProperty(name="Dot Size", default=0.03, min=0.0, soft_max=0.5,
+                            description="HALFTONE, STIPPLE: radius of a full-darkness dot (rest units)")
+    # MOSAIC.
+    tile_size: FloatProperty(name="Tile Size", default=0.12, min=1e-4, soft_max=1.0,
+                             description="MOSAIC: tile side (rest units)")
+    grout: FloatProperty(name="Grout", default=0.15, min=0.0, max=0.9, subtype="FACTOR",
+                         description="MOSAIC: grout width as a fraction of the tile")
+    grout_color: FloatVectorProperty(name="Grout Colour", subtype="COLOR", size=4, min=0.0, soft_max=1.0,
+                                     default=(0.85, 0.84, 0.80, 1.0))
+    mosaic_iterations: IntProperty(name="Iterations", default=20, min=0, max=200, options=set())
+    edge_threshold: FloatProperty(name="Edge Threshold", default=0.1, min=0.0, soft_max=1.0, options=set(),
+                                  description="MOSAIC, FOLLOW: luminance gradient that counts as an edge")
+    # PAINTERLY (Hertzmann 1998).
+    brush_radii: FloatVectorProperty(name="Brush Radii", size=3, default=(0.12, 0.06, 0.03), min=0.0, options=set(),
+                                     description="PAINTERLY: R1 > R2 > R3 in rest units (0 = unused)")
+    error_threshold: FloatProperty(name="Error Threshold", default=0.08, min=0.0, soft_max=1.0, options=set(),
+                                   description="PAINTERLY: mean colour error T that starts a stroke")
+    blur_factor: FloatProperty(name="Blur Factor", default=1.0, min=0.0, soft_max=4.0, options=set())
+    grid_factor: FloatProperty(name="Grid Factor", default=1.0, min=0.1, soft_max=4.0, options=set())
+    min_length: IntProperty(name="Min Length", default=4, min=1, max=64, options=set())
+    max_length: IntProperty(name="Max Length", default=16, min=1, max=256, options=set())
+    curvature_filter: FloatProperty(name="Curvature Filter", default=1.0, min=0.0, max=1.0, options=set())
+    plan_resolution: IntProperty(name="Plan Resolution", default=512, min=32, max=4096, options=set(),
+                                 description="PAINTERLY, MOSAIC: pixels along the longer side of the planning image")
+    stroke_seed: IntProperty(name="Seed", default=0, min=0, options=set(),
+                             description="PAINTERLY, MOSAIC, CONTOUR: random seed of the planned strokes")
+    # CONTOUR.
+    contour_passes: IntProperty(name="Passes", default=2, min=1, max=8,
+                                description="CONTOUR: overlapping sketchy lines per outline")
+    wobble: FloatProperty(name="Wobble", default=0.01, min=0.0, soft_max=0.2,
+                          description="CONTOUR: how far each line strays from the outline (rest units)")
+
+
+class LiveCanvasObjectSettings(bpy.types.PropertyGroup):
+    is_region: BoolProperty(
+        name="LiveCanvas Region", default=False,
+        description="Render this mesh object with LiveCanvas")
+    color: FloatVectorProperty(
+        name="Color", subtype="COLOR", size=4, min=0.0, soft_max=1.0, default=(0.8, 0.3, 0.2, 1.0),
+        description="Fill colour of the FACES style (linear RGBA) until references exist")
+    style: EnumProperty(
+        name="Style", default="FACES",
+        items=[("FACES", "Faces", "Flat-filled triangles"),
+               ("DOTS", "Dots", "A dot per particle, sized and coloured by the references"),
+               ("MESH", "Mesh", "The deformed wireframe, for checking"),
+               ("SKETCHY", "Sketchy", "A pencil line at each particle"),
+               ("BRUSH", "Brush", "A textured brush stamp at each particle"),
+               ("MOSAIC", "Mosaic", "Square tiles along the reference's edges (Hausner 2001)"),
+               ("HALFTONE", "Halftone", "Dots sized by tone"),
+               ("SAND", "Sand", "Dark and light sand grains"),
+               ("PAINTERLY", "Painterly", "Curved brush strokes of several sizes (Hertzmann 1998)"),
+               ("STIPPLE", "Stipple", "Weighted Voronoi stipples sized by tone"),
+               ("CONTOUR", "Contour", "Sketchy outlines along the region's boundary")],
+        description="How the object is drawn")
+    dot_size: FloatProperty(name="Dot Size", default=0.02, min=0.0, soft_max=1.0, unit="LENGTH",
+                            description="DOTS: dot radius in the object's rest units (it scales with the mesh)")
+    dot_size_jitter: FloatProperty(name="Size Jitter", default=0.3, min=0.0, max=1.0, subtype="FACTOR",
+                                   description="DOTS: each dot's own random size variation")
+    dot_size_by_tone: BoolProperty(name="Size by Tone", default=False,
+                                   description="DOTS: darker reference, bigger dot (halftone-like)")
+    color_jitter: FloatProperty(name="Colour Jitter", default=0.0, min=0.0, max=1.0, subtype="FACTOR",
+                                description="Each particle's own random brightness variation")
+    line_width: FloatProperty(name="Line Width", default=1.0, min=0.0, soft_max=10.0,
+                              description="MESH: wire width in pixels")
+    stroke: PointerProperty(type=LiveCanvasStrokeSettings)
+    particle_passes: CollectionProperty(type=LiveCanvasParticlePass)
+    active_pass: IntProperty(name="Active Pass", default=0, min=0)
+    references: CollectionProperty(type=LiveCanvasReference)
+    active_reference: IntProperty(name="Active Reference", default=0, min=0)
+    reference_index: FloatProperty(
+        name="Reference", default=0.0, min=0.0, soft_max=8.0,
+        description="Which reference colours the strokes; between two whole values the neighbours blend "
+                    "(key it to morph colours between key frames)")
+    order_offset: IntProperty(
+        name="Order Offset", default=0,
+        description="Draw order: higher offsets draw on top, whatever their depth")
+    # How the mesh was made, kept so that the region can be re-meshed with the same settings.
+    density: FloatProperty(name="Density", default=100.0, min=1e-6, options=set(),
+                           description="Vertices per unit area used when the mesh was generated")
+    seed: IntProperty(name="Seed", default=0, min=0, options=set(),  # seeds are never animatable
+                      description="Random seed used when the mesh was generated")
+    # Deformation (thesis §3.3): handles move the mesh, the deformer fills in the rest.
+    deformer: EnumProperty(
+        name="Deformer", default="ARAP", update=_touch,
+        items=[("NONE", "None", "The mesh stays at rest"),
+               ("ARAP", "As Rigid As Possible", "Igarashi et al. 2005: keeps triangles' shapes; for characters"),
+               ("TPS", "Thin-Plate Spline", "A smooth warp through every handle vertex; for morphs"),
+               ("FEATURE", "Feature Lines", "Beier–Neely warp along lines between handles; for morphs")],
+        description="How the handles deform the mesh")
+    handles: CollectionProperty(type=LiveCanvasHandle)
+    active_handle: IntProperty(name="Active Handle", default=0, min=0)
+    tps_regularization: FloatProperty(
+        name="Regularization", default=0.0, min=0.0, soft_max=1.0, update=_touch,
+        description="TPS smoothing λ: 0 passes exactly through the handles, larger values relax them")
+    feature_a: FloatProperty(name="a", default=0.05, min=1e-6, soft_max=10.0, update=_touch,
+                             description="Feature lines: smoothness; larger a lessens the effect of distance")
+    feature_b: FloatProperty(name="b", default=2.0, min=0.0, soft_max=4.0, update=_touch,
+                             description="Feature lines: how fast a line's influence falls off with distance")
+    feature_p: FloatProperty(name="p", default=0.5, min=0.0, soft_max=1.0, update=_touch,
+                             description="Feature lines: how much a line's length adds to its weight (0 = all equal)")
+    feature_uniform_scale: BoolProperty(
+        name="Uniform Scale", default=False, update=_touch,
+        description="Feature lines: scale distances from a line when it stretches (one line then gives a similarity)")
+    feature_lines: CollectionProperty(type=LiveCanvasFeatureLine,
+                                      description="Pairs of handles; empty = consecutive handles, as the prototype did")
+
+
+class LiveCanvasSceneSettings(bpy.types.PropertyGroup):
+    paper_color: FloatVectorProperty(
+        name="Paper", subtype="COLOR", size=3, min=0.0, soft_max=1.0, default=(0.94, 0.92, 0.87),
+        description="Canvas colour behind all strokes (ignored with a transparent film)")
+    paper_texture: EnumProperty(
+        name="Paper Texture", default="NONE",
+        items=[("NONE", "None", "Flat paper"), ("GRAIN", "Grain", "The shipped paper grain"),
+               ("IMAGE", "Image", "Any Blender image, tiled")],
+        description="A texture multiplied into the paper")
+    paper_image: PointerProperty(name="Paper Image", type=bpy.types.Image)
+    paper_strength: FloatProperty(name="Strength", default=0.5, min=0.0, max=1.0, subtype="FACTOR")
+    paper_scale: FloatProperty(name="Scale", default=1.0, min=0.05, soft_max=8.0,
+                               description="Paper texture pixels per render pixel")
+    samples: EnumProperty(
+        name="Antialiasing", default="4",
+        items=[("1", "1 sample", "No antialiasing"), ("2", "4 samples", "2 x 2 per pixel"),
+               ("4", "16 samples", "4 x 4 per pixel"), ("8", "64 samples", "8 x 8 per pixel")],
+        description="Coverage samples per pixel for filled faces")
+    strict_references: BoolProperty(
+        name="Strict References", default=False,
+        description="A missing or unreadable reference image stops the render instead of showing a placeholder")
+
+
+class LiveCanvasViewLayerSettings(bpy.types.PropertyGroup):
+    use_pass_coverage: BoolProperty(
+        name="Stroke Coverage", default=False,
+        description="A pass with the strokes' alpha alone, without the paper, for compositing")
+
+
+_classes = (LiveCanvasHandle, LiveCanvasFeatureLine, LiveCanvasParticlePass, LiveCanvasReference, LiveCanvasStrokeSettings,
+            LiveCanvasObjectSettings, LiveCanvasSceneSettings, LiveCanvasViewLayerSettings)
+
+
+def register():
+    for cls in _classes:
+        bpy.utils.register_class(cls)
+    bpy.types.Object.livecanvas = PointerProperty(type=LiveCanvasObjectSettings)
+    bpy.types.Scene.livecanvas = PointerProperty(type=LiveCanvasSceneSettings)
+    bpy.types.ViewLayer.livecanvas = PointerProperty(type=LiveCanvasViewLayerSettings)
+
+
+def unregister():
+    del bpy.types.ViewLayer.livecanvas
+    del bpy.types.Scene.livecanvas
+    del bpy.types.Object.livecanvas
+    for cls in reversed(_classes):
+        bpy.utils.unregister_class(cls)

@@ -1,0 +1,67 @@
+"""The rendered viewport preview (Viewport Shading: Rendered): the same pipeline as an F12
+render (snapshot → frame.render), for the 3D View's own view and size, redrawn when the scene
+or the view changes, so scrubbing the timeline or dragging a handle shows the strokes riding
+the mesh.
+
+The pixels are computed without the GPU (preview_pixels, tested in background mode); only
+view_draw touches the gpu module.
+"""
+import numpy as np
+
+from ..core.errors import LiveCanvasError
+from ..core.planar import matrix_array
+from ..frame import render as frame_render
+from . import memory, render_state
+from .render import render_threads
+from .snapshot import frame_snapshot
+
+_previews = {}  # engine pointer → {"key": …, "texture": GPUTexture, "updates": int}
+
+
+def preview_snapshot(depsgraph, view, projection, width, height):
+    """The FrameSnapshot a preview draws: at most 4 coverage samples (interactive), and missing
+    references warn instead of refusing."""
+    scene = depsgraph.scene
+    return frame_snapshot(depsgraph, view, projection, width, height, min(int(scene.livecanvas.samples), 2),
+                          render_threads(scene.render), strict_references=False)
+
+
+def preview_pixels(depsgraph, view, projection, width, height):
+    """(H, W, 4) float32 linear RGBA of the scene seen through view and projection (4x4)."""
+    memory.before_frame()
+    pixels = frame_render.render_pixels(preview_snapshot(depsgraph, view, projection, width, height))
+    render_state.note_preview_drawn()
+    return pixels
+
+
+def view_update(engine, context, depsgraph):
+    state = _previews.setdefault(engine.as_pointer(), {"key": None, "texture": None, "updates": 0})
+    state["updates"] += 1  # something in the scene changed: the next draw recomputes
+
+
+def view_draw(engine, context, depsgraph):
+    import gpu
+    from gpu_extras.presets import draw_texture_2d
+
+    state = _previews.setdefault(engine.as_pointer(), {"key": None, "texture": None, "updates": 0})
+    region, rv3d = context.region, context.region_data
+    width, height = region.width, region.height
+    view, projection = matrix_array(rv3d.view_matrix), matrix_array(rv3d.window_matrix)
+    key = (view.tobytes(), projection.tobytes(), width, height, depsgraph.scene.frame_current, state["updates"])
+    if key != state["key"]:
+        try:
+            # Linear values: Blender colour-manages the viewport with the scene's view transform.
+            pixels = np.ascontiguousarray(preview_pixels(depsgraph, view, projection, width, height))
+        except LiveCanvasError as error:
+            engine.update_stats("", f"LiveCanvas: {error}")
+            state["key"], state["texture"] = key, None
+            return
+        buffer = gpu.types.Buffer("FLOAT", width * height * 4, pixels.ravel())
+        state["texture"] = gpu.types.GPUTexture((width, height), format="RGBA16F", data=buffer)
+        state["key"] = key
+        engine.update_stats("", "")
+    if state["texture"] is not None:
+        gpu.state.blend_set("ALPHA_PREMULT")
+        draw_texture_2d(state["texture"], (0, 0), width, height)
+        gpu.state.blend_set("NONE")
+

@@ -1,0 +1,1 @@
+"""The pure frame pipeline: a FrameSnapshot in, pixels out. No bpy here (see README.md)."""

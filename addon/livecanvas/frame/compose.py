@@ -1,0 +1,80 @@
+"""Draw calls → the layers of a frame: the strokes (premultiplied RGBA over nothing) and the
+object index where objects cover a pixel; then the strokes over the paper."""
+import numpy as np
+
+from .. import native
+from ..core.draw_calls import Dots, Faces, Lines, Stamps, Strokes
+from ..core.errors import LiveCanvasError
+from . import textures
+
+
+def _fresh(slot, shape):
+    return np.zeros(shape, np.float32)
+
+
+class Layers:
+    def __init__(self, strokes, index):
+        self.strokes = strokes  # (H, W, 4) float32 premultiplied, transparent where nothing is drawn
+        self.index = index      # (H, W) float32 object pass index of the top object, or None
+
+    def combined(self, paper, threads=0, out=None):
+        """The strokes over paper ((H, W, 4) float32 opaque, from paper_image), or the strokes
+        alone where paper is None (a transparent film). out: an (H, W, 4) float32 array to
+        write into (its contents are replaced), or None for a new one."""
+        if paper is None:
+            return self.strokes
+        out = np.empty_like(self.strokes) if out is None else out
+        np.copyto(out, paper)
+        native.module().composite_over(out, self.strokes, threads)  # the strokes over the paper
+        return out
+
+
+def _draw_item(lc, frame, item, samples, threads, images):
+    for call in item.calls:
+        if isinstance(call, Faces):
+            if len(call.triangles):
+                lc.composite_faces(frame, call.pixels, call.triangles, call.colors, samples)
+        elif isinstance(call, Dots):
+            if len(call.radii):
+                lc.draw_dots(frame, call.centers, call.radii, call.colors, threads=threads)
+        elif isinstance(call, Lines):
+            if len(call.widths):
+                lc.draw_lines(frame, call.a, call.b, call.widths, call.colors, threads=threads)
+        elif isinstance(call, Stamps):
+            if len(call.centers):
+                lc.draw_stamps(frame, call.centers, call.axes, call.colors, call.texture_index,
+                               textures.texture_set(call.textures, images), threads=threads)
+        elif isinstance(call, Strokes):
+            if len(call.first) > 1:
+                lc.draw_strokes(frame, call.points, call.widths, call.first, call.colors, threads=threads)
+        else:
+            raise LiveCanvasError(f"unknown draw call {type(call).__name__}")
+
+
+def draw_layers(lc, items, width, height, samples, threads, images, want_index=False, should_stop=None,
+                progress=None, buffers=None):
+    """Layers of one frame from draw items in draw order; None when should_stop() says so.
+    buffers: a FrameBuffers to draw into (its earlier frames are overwritten), or None for
+    new arrays. images: the snapshot's, for stamps textured by Blender images."""
+    frame = (lambda slot, shape: buffers.get(slot, shape, zero=True)) if buffers is not None else _fresh
+    strokes = frame("strokes", (height, width, 4))
+    index = frame("index", (height, width)) if want_index else None
+    for number, item in enumerate(items):
+        if should_stop is not None and should_stop():
+            return None
+        if progress is not None:
+            progress(number, len(items), item.name)
+        try:
+            if index is None:
+                _draw_item(lc, strokes, item, samples, threads, images)
+            else:
+                # The object alone, then over the rest: where it covers at least half a pixel,
+                # the pixel is its.
+                layer = frame("object", strokes.shape)
+                _draw_item(lc, layer, item, samples, threads, images)
+                strokes *= 1.0 - layer[:, :, 3:4]
+                strokes += layer
+                index[layer[:, :, 3] >= 0.5] = float(item.pass_index)
+        except ValueError as error:
+            raise LiveCanvasError(f"object '{item.name}': {error}") from None
+    return Layers(strokes, index)

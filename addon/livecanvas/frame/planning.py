@@ -1,0 +1,79 @@
+"""Planning on a reference (STIPPLE passes, MOSAIC tiles, PAINTERLY strokes): the reference, as
+its UV map lays it on the rest mesh, is drawn into an image of the rest pose; an algorithm
+places things on that image once, and the places are located on the rest mesh as particles,
+so that every frame carries them.
+"""
+import numpy as np
+
+from .. import native
+from ..core import references as ref_math
+from ..core.errors import LiveCanvasError
+from . import references
+
+
+def _reference(obj, reference_number, what):
+    settings = obj.settings
+    if reference_number >= len(settings.references):
+        raise LiveCanvasError(f"object '{obj.name}': {what} takes its picture from reference {reference_number}, "
+                              f"but the object has {len(settings.references)}")
+    return settings.references[reference_number]
+
+
+def reference_key(obj, reference_number, images, what):
+    """What a plan on reference `reference_number` depends on (cheap: no picture is drawn)."""
+    return references.reference_signature(_reference(obj, reference_number, what), obj.rest, images)
+
+
+class PlanImage:
+    """The reference as it lies on the rest mesh, drawn into an image over the rest pose's
+    bounding box: pixel (i, j) centre ↔ rest point lo + (i + ½, j + ½)·step. Planning in rest
+    space keeps tiles square and brushes round on the drawing whatever the UV map stretches."""
+
+    def __init__(self, obj, reference_number, resolution, images, problems, what):
+        rest = self.rest = obj.rest
+        reference = _reference(obj, reference_number, what)
+        self.signature = references.reference_signature(reference, rest, images)
+        lo, hi = rest.xy.min(axis=0), rest.xy.max(axis=0)
+        side = float(max(hi - lo))
+        if side <= 0:
+            raise LiveCanvasError(f"object '{obj.name}': the mesh has no extent to plan {what} on")
+        self.lo, self.step = lo, side / resolution
+        self.width, self.height = (max(1, int(np.ceil(v / self.step))) for v in (hi - lo))
+        self.px_per_rest = 1.0 / self.step
+        jj, ii = np.mgrid[0:self.height, 0:self.width]
+        centres = np.stack([lo[0] + (ii.ravel() + 0.5) * self.step, lo[1] + (jj.ravel() + 0.5) * self.step], axis=1)
+        lc = native.module()
+        # Where each pixel centre lies on the mesh, and so where it looks at the reference.
+        located = lc.locate_particles(rest.xy, rest.triangles, centres, 0)
+        rgba = np.zeros((len(centres), 4), np.float32)
+        if len(located["triangle"]):
+            if reference.kind == "COLOR":
+                colours = np.tile(np.asarray(reference.color, np.float32), (len(located["triangle"]), 1))
+            else:
+                uv = ref_math.barycentric_uv(references.loop_uvs(rest, reference.uv_map), rest.triangle_loops,
+                                             located["triangle"], located["barycentric"])
+                colours = self._sample(obj, reference, uv, images, problems, what)
+            rgba[located["source"]] = colours
+        self.rgba = np.ascontiguousarray(rgba.reshape(self.height, self.width, 4))
+        mask = np.zeros((self.height, self.width, 4), dtype=np.float32)
+        lc.composite_faces(mask, (rest.xy - lo) / self.step, rest.triangles,
+                           np.ones((len(rest.triangles), 4), np.float32), 4)
+        self.mask = np.ascontiguousarray(mask[:, :, 3])
+
+    @staticmethod
+    def _sample(obj, reference, uv, images, problems, what):
+        if reference.kind == "IMAGE":
+            image = references.image_of(reference, images)
+            if image is None:
+                problems.missing(f"object '{obj.name}': the reference for {what} has no image to read; "
+                                 "planning on a flat grey")
+                return np.tile(np.float32([0.5, 0.5, 0.5, 1.0]), (len(uv), 1))
+            return ref_math.sample_image_bilinear(image.pixels, uv)
+        return ref_math.sample_gradient(reference.kind, uv, reference.color, reference.color_b,
+                                        reference.gradient_start, reference.gradient_end)
+
+    def locate(self, points_px, seed):
+        """Particles at plan-image points (points outside the mesh are dropped); their
+        'source' array says which point each came from."""
+        xy = np.asarray(points_px, dtype=np.float64) * self.step + self.lo
+        return native.module().locate_particles(self.rest.xy, self.rest.triangles, xy, seed)

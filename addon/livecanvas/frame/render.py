@@ -1,0 +1,93 @@
+"""One frame from a snapshot: every object deformed, projected and turned into its style's draw
+calls, drawn in order, then laid over the paper. F12, `blender -b`, the rendered viewport and
+pytest all render through here.
+"""
+from dataclasses import dataclass
+
+import numpy as np
+
+from .. import native
+from ..core.camera import project_to_pixels
+from ..core.errors import LiveCanvasError
+from ..core.render_plan import DrawItem, draw_order, visible_triangles
+from . import deformation, styles
+from .compose import draw_layers
+from .paper import paper_image
+from .references import ReferenceProblem
+from .styles.context import FlatFrame, ObjectFrame
+
+
+@dataclass
+class Frame:
+    layers: object      # compose.Layers: strokes (H, W, 4) premultiplied, index (H, W) or None
+    warnings: list      # sentences to report once (missing images, …)
+    objects: int        # how many objects were drawn
+
+
+def draw_items(snapshot, problems):
+    """A DrawItem with its draw calls for every object of the snapshot, in draw order."""
+    items = [_draw_item(snapshot, obj, problems) for obj in snapshot.objects]
+    return draw_order(items)
+
+
+def _draw_item(snapshot, obj, problems):
+    style = obj.settings.style
+    needs_rest = style in styles.NEEDS_REST
+    points = obj.points
+    if (obj.deformation is not None or needs_rest) and len(points) != len(obj.rest.positions):
+        what = "deformation" if obj.deformation is not None else style.title() + " style"
+        raise LiveCanvasError(f"object '{obj.name}': a modifier changes its vertex count; the LiveCanvas "
+                              f"{what} needs the mesh as it is")
+    if obj.deformation is not None:
+        # From this frame's handle maps, so a frame never depends on what the live handlers wrote.
+        try:
+            points = deformation.deformed_positions(obj)
+        except (LiveCanvasError, ValueError) as error:
+            raise LiveCanvasError(f"object '{obj.name}': {error}") from None
+    width, height = snapshot.width, snapshot.height
+    pixels, _, in_front = project_to_pixels(points, obj.model, snapshot.view, snapshot.projection, width, height)
+    _, origin_depth, _ = project_to_pixels(np.zeros((1, 3)), obj.model, snapshot.view, snapshot.projection,
+                                           width, height)
+    item = DrawItem(name=obj.item_name, order_offset=obj.settings.order_offset, depth=float(origin_depth[0]),
+                    pixels=pixels, triangles=visible_triangles(obj.triangles, in_front), style=style,
+                    pass_index=obj.pass_index)
+    try:
+        if needs_rest:
+            context = ObjectFrame(obj, pixels, in_front, snapshot.frame, snapshot.images, problems)
+        else:
+            context = FlatFrame(obj, pixels, item.triangles)
+        context.visible_triangles = item.triangles
+        item.calls = styles.draw_calls(style, context)
+    except ValueError as error:
+        raise LiveCanvasError(f"object '{obj.name}': {error}") from None
+    return item
+
+
+def render_layers(snapshot, want_index=False, should_stop=None, progress=None, buffers=None):
+    """The Frame of a snapshot, or None when should_stop() says so. progress(number, total,
+    name) is called before each object is drawn; buffers: a buffers.FrameBuffers to draw into."""
+    problems = ReferenceProblem(snapshot.strict_references)
+    items = draw_items(snapshot, problems)
+    layers = draw_layers(native.module(), items, snapshot.width, snapshot.height, snapshot.samples,
+                         snapshot.threads, snapshot.images, want_index=want_index, should_stop=should_stop,
+                         progress=progress, buffers=buffers)
+    if layers is None:
+        return None
+    return Frame(layers, problems.messages, len(items))
+
+
+def paper_of(snapshot):
+    """(H, W, 4) float32 opaque paper of the snapshot, or None for a transparent film."""
+    if snapshot.paper is None:
+        return None
+    return paper_image(snapshot.paper, snapshot.width, snapshot.height, snapshot.images)
+
+
+def combined(snapshot, frame, out=None):
+    """(H, W, 4) float32 linear premultiplied RGBA: the frame's strokes over the paper."""
+    return frame.layers.combined(paper_of(snapshot), snapshot.threads, out=out)
+
+
+def render_pixels(snapshot):
+    """(H, W, 4) float32 of a snapshot, as the Combined pass of a render has it."""
+    return combined(snapshot, render_layers(snapshot))

@@ -1,0 +1,84 @@
+"""What a style sees of one object in one frame: the rest mesh, where it is now (pixels), each
+triangle's map rest → pixels, and the object's particles with their colours."""
+import numpy as np
+
+from ... import native
+from ...core import references as ref_math
+from ...core import strokes
+from .. import particles, references
+
+BOIL_SEED_STEP = 7919  # a prime: successive boil epochs get unrelated seeds
+
+
+class ObjectFrame:
+    """obj: a frame.snapshot.ObjectSnapshot with its rest mesh; pixels (V, 2) where its vertices
+    are in this frame; in_front (V,) which of them are in front of the camera."""
+
+    def __init__(self, obj, pixels, in_front, frame, images, problems):
+        self.object = obj
+        self.settings = obj.settings      # this frame's animated values
+        self.stroke = self.settings.stroke
+        self.frame, self.images, self.problems = frame, images, problems
+        self.pixels, self.in_front = pixels, in_front
+        self.lc = native.module()
+        self.rest = obj.rest
+        self.visible = np.all(in_front[self.rest.triangles], axis=1)
+        self.jacobians = self.lc.triangle_jacobians(self.rest.xy, pixels, self.rest.triangles)
+        self.scales = strokes.triangle_scales(self.jacobians)
+        self.visible_triangles = None  # set by the caller: the evaluated triangles in front
+
+    # --- seeds -----------------------------------------------------------------------------
+    def seed_offset(self):
+        """0 unless the style boils: then the seed changes every `boil` frames."""
+        boil = self.stroke.boil
+        return 0 if boil <= 0 else (self.frame // boil) * BOIL_SEED_STEP
+
+    # --- particles -------------------------------------------------------------------------
+    def particle_sets(self):
+        """[(key, particles)] of the enabled passes (boil applied)."""
+        return particles.object_particles(self.object, self.images, self.problems, self.seed_offset())
+
+    def visible_in_order(self, p):
+        """Indices of a pass's particles on triangles in front of the camera, in draw order."""
+        order = p["draw_order"]
+        return order[self.visible[p["triangle"][order]]]
+
+    def positions(self, p, keep):
+        """(K, 2) pixel positions of the pass's particles at indices keep, in that order."""
+        return self.lc.map_particles(self.pixels, self.rest.triangles, p, indices=keep)
+
+    def colors(self, key, p):
+        """(P, 4) straight linear RGBA of all the pass's particles from the references."""
+        return references.particle_colors(self.object, key, p, self.images, self.problems)
+
+    def stroke_colors(self, key, p, keep):
+        """Straight colours for strokes: the references' or the pencil's, with the particle's
+        own colour jitter, opacity applied."""
+        s = self.stroke
+        if s.use_reference_color:  # the object's colour when it has no references
+            rgba = self.colors(key, p)[keep].copy()
+        else:
+            rgba = np.tile(np.asarray(s.pencil_color, np.float32), (len(keep), 1))
+        if s.color_jitter > 0.0:
+            factor = strokes.jittered(np.ones(len(keep)), p["random"][keep, strokes.COLOR], 0.5 * s.color_jitter)
+            rgba[:, :3] *= factor[:, None].astype(np.float32)
+        rgba[:, 3] *= s.opacity
+        return rgba
+
+    def darkness(self, key, p, keep):
+        return ref_math.darkness(self.colors(key, p)[keep])
+
+    # --- orientation -----------------------------------------------------------------------
+    def base_angles(self, key, p, keep):
+        """Rest-space stroke directions: the fixed angle, or along the reference's edges."""
+        if not self.stroke.follow_reference:
+            return np.full(len(keep), float(self.stroke.angle))
+        return references.edge_angles(self.object, key, p, self.images, self.problems)[keep]
+
+
+class FlatFrame:
+    """What FACES and MESH need: no particles, any mesh (modifiers allowed)."""
+
+    def __init__(self, obj, pixels, visible_triangles):
+        self.object, self.settings = obj, obj.settings
+        self.pixels, self.visible_triangles = pixels, visible_triangles

@@ -1,0 +1,72 @@
+"""PAINTERLY (Hertzmann 1998, thesis Algorithm 1): curved strokes of several brush sizes,
+planned once on the reference's picture (blurred references, error threshold, strokes along
+the normal of the gradient), every control point located on the rest mesh — so the painting
+moves with the character instead of being repainted each frame."""
+import numpy as np
+
+from .. import planning
+from ..cache import BoundedCache
+from ...core import strokes
+from ...core.draw_calls import Strokes
+
+_plans = BoundedCache("painterly plans", max_bytes=256 << 20, max_entries=16)
+
+
+def _plan(f):
+    s = f.stroke
+    reference = int(min(max(round(float(f.settings.reference_index)), 0), max(len(f.settings.references) - 1, 0)))
+    signature = planning.reference_key(f.object, reference, f.images, "PAINTERLY")
+    seed = s.stroke_seed + f.seed_offset()
+    radii = [r for r in s.brush_radii if r > 0]
+    key = ("PAINTERLY", f.rest.digest, signature, tuple(radii), round(s.error_threshold, 6),
+           round(s.blur_factor, 6), round(s.grid_factor, 6), s.min_length, s.max_length,
+           round(s.curvature_filter, 6), s.plan_resolution, seed)
+    cached = _plans.get(key)
+    if cached is not None:
+        return key, cached
+    plan = planning.PlanImage(f.object, reference, s.plan_resolution, f.images, f.problems, "PAINTERLY")
+    planned = f.lc.painterly_strokes(
+        plan.rgba, plan.mask, brush_radii=[r * plan.px_per_rest for r in sorted(radii, reverse=True)],
+        threshold=s.error_threshold, blur_factor=s.blur_factor, grid_factor=s.grid_factor,
+        min_length=s.min_length, max_length=min(s.max_length, 256), curvature_filter=s.curvature_filter, seed=seed)
+    located = plan.locate(planned["points"], seed)
+    # Keep whole strokes only: a stroke whose control point fell off the mesh is dropped.
+    first = np.asarray(planned["first"], np.int64)
+    lengths = np.diff(first)
+    point_particle = np.full(len(planned["points"]), -1, np.int64)
+    point_particle[located["source"]] = np.arange(len(located["source"]))
+    if len(lengths):
+        complete = np.logical_and.reduceat(point_particle >= 0, first[:-1]) & (lengths > 0)
+    else:
+        complete = np.zeros(0, bool)
+    result = {
+        "particles": located,
+        "point_index": point_particle[np.repeat(complete, lengths)],
+        "first": np.concatenate([[0], np.cumsum(lengths[complete])]).astype(np.int64),
+        "radius": np.asarray(planned["radius"])[complete] / plan.px_per_rest,  # rest units
+    }
+    return key, _plans.put(key, result)
+
+
+def draw(f):
+    s = f.stroke
+    key, plan = _plan(f)
+    p, first, idx = plan["particles"], plan["first"], plan["point_index"]
+    count = len(first) - 1
+    if count == 0:
+        return []
+    starts = idx[first[:-1]]
+    visible = f.visible[p["triangle"][idx]]
+    stroke_visible = np.logical_and.reduceat(visible, first[:-1]) if len(idx) else np.zeros(0, bool)
+    chosen = np.flatnonzero(stroke_visible)
+    if len(chosen) == 0:
+        return []
+    positions = f.positions(p, np.arange(len(p["triangle"])))
+    sel = idx[np.repeat(stroke_visible, np.diff(first))]
+    lengths = np.diff(first)[chosen]
+    sub_first = np.concatenate([[0], np.cumsum(lengths)]).astype(np.int32)
+    points = positions[sel]
+    widths = 2.0 * np.repeat(plan["radius"][chosen], lengths) * f.scales[p["triangle"][sel]]
+    points, widths, sub_first = strokes.smooth_strokes(points, widths, sub_first, 2)
+    colors = f.stroke_colors(key, p, starts[chosen])  # each stroke the colour under its start
+    return [Strokes(points, widths, sub_first, strokes.premultiplied(colors))]
