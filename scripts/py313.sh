@@ -21,9 +21,11 @@ src=$(cd "$(dirname "$0")/.." && pwd)
 root=${LIVECANVAS_PY313_ROOT:-/var/cache/livecanvas/debian13-root}
 suite=trixie
 mirror=${LIVECANVAS_DEBIAN_MIRROR:-http://deb.debian.org/debian}
+# libsm6 … libgl1: the X session and GL loader libraries the bpy wheel links or opens at start
+# (Debian's blender package does not pull them in).
 packages=(python3-dev python3-venv build-essential cmake ninja-build ccache pybind11-dev
           libcgal-dev libeigen3-dev libgmp-dev libmpfr-dev libboost-dev libopenimageio-dev
-          blender python3-numpy ca-certificates libsm6 libice6 libxt6)
+          blender python3-numpy ca-certificates libsm6 libice6 libxt6 libegl1 libgl1)
 stamp="$root/.livecanvas-root"
 status="$build/py313/status.txt"
 mkdir -p "$build/py313"
