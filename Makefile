@@ -10,7 +10,7 @@ PYTHON  ?= /usr/bin/python3
 BUILD   ?= build
 JOBS    ?= $(shell nproc)
 
-.PHONY: all setup setup-bpy build build-py313 test test-py313 compat-table test-native test-sanitize test-python test-blender demo bench docs-images clean
+.PHONY: all setup setup-bpy build build-py313 test test-py313 compat-table test-native test-sanitize test-python test-blender demo bench docs-images snapshot-fixtures clean
 
 all: build
 
@@ -49,8 +49,11 @@ test-sanitize:
 	cmake --build $(BUILD)-sanitize -j $(JOBS)
 	cd $(BUILD)-sanitize && ctest --output-on-failure -j $(JOBS)
 
+# Plain pytest, no Blender: core/ on its own, and tests/ (the architecture checks, and frames
+# rendered by the pure pipeline from saved snapshots, with the built native module).
 test-python:
 	$(PYTHON) -m pytest -q addon/livecanvas/core/tests
+	LIVECANVAS_BUILD=$(BUILD) $(PYTHON) -m pytest -q tests
 
 # Every Blender of the matrix: Debian's blender and each bpy environment (writes
 # $(BUILD)/test-matrix.json).
@@ -81,6 +84,12 @@ docs-images: build
 	BLENDER=$(BLENDER) bash scripts/make_ui_screenshots.sh $(BUILD) docs/images
 	BLENDER_USER_SCRIPTS=$(abspath $(BUILD))/blender_scripts $(BLENDER) -b --factory-startup --python-exit-code 1 \
 	    --python scripts/make_style_gallery.py -- docs/images docs/styles.md
+
+# The saved snapshots tests/ renders, and the bytes Blender made of them (after a change meant
+# to change rendered bits).
+snapshot-fixtures: build
+	BLENDER_USER_SCRIPTS=$(abspath $(BUILD))/blender_scripts $(BLENDER) -b --factory-startup --python-exit-code 1 \
+	    --python scripts/make_snapshot_fixtures.py -- tests/snapshots
 
 clean:
 	rm -rf $(BUILD) $(BUILD)-sanitize out

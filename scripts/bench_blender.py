@@ -70,8 +70,8 @@ def make_empty(name, location):
 
 def deform_setup(lc, vertices, kind):
     """Our region object with two handles (left and right ends), and the peer's copy."""
-    from livecanvas import deform
-    from livecanvas.operators.region_object import build_mesh
+    from livecanvas.blender import live_deform as deform
+    from livecanvas.blender.operators.region_object import build_mesh
 
     bpy.ops.wm.read_factory_settings(use_empty=True)
     addon_utils.enable("livecanvas", default_set=True)
@@ -127,7 +127,8 @@ def frame_times(move, finish, frames=41):
 
 
 def deform_benchmarks(lc):
-    from livecanvas import deform
+    from livecanvas.blender import invalidation
+    from livecanvas.blender import live_deform as deform
 
     results = {}
     for name, vertices, kind in (("10k", 10000, "ARAP"), ("40k", 40000, "ARAP"), ("tps10k", 10000, "TPS"),
@@ -136,7 +137,7 @@ def deform_benchmarks(lc):
         # Bind / precompute.
         handle.location.x += 0.01  # a pose the handler has not written yet
         bpy.context.view_layer.update()
-        deform.invalidate()  # forget the precomputed deformer: the next update binds afresh
+        invalidation.invalidate()  # forget the precomputed deformer: the next update binds afresh
         start = time.perf_counter()
         changed = deform.update_object(ours, bpy.context.evaluated_depsgraph_get())
         bpy.context.view_layer.update()
@@ -186,7 +187,7 @@ def deform_benchmarks(lc):
 def brush_scene(lc, strokes, width=1920, height=1080):
     """A 16 x 9 rectangle region filling an orthographic 1080p frame, drawn in BRUSH with a
     UNIFORM pass of `strokes` particles (stamps 6–30 px across)."""
-    from livecanvas.operators.region_object import build_mesh
+    from livecanvas.blender.operators.region_object import build_mesh
 
     bpy.ops.wm.read_factory_settings(use_empty=True)
     addon_utils.enable("livecanvas", default_set=True)
@@ -215,12 +216,17 @@ def brush_scene(lc, strokes, width=1920, height=1080):
 def stamp_instances(lc, obj):
     """The object's BRUSH stamps as (positions (N, 2), angles (N,), lengths, widths) in object
     space, computed as the style does (rest space = object space here: no deformation)."""
-    from livecanvas import particles
+    from livecanvas.blender.snapshot import read_settings, rest_mesh
     from livecanvas.core import strokes
-    from livecanvas.references import ReferenceProblem
+    from livecanvas.frame import particles
+    from livecanvas.frame.references import ReferenceProblem
+    from livecanvas.frame.snapshot import ObjectSnapshot
 
-    rest = particles.RestMesh(obj)
-    (key, p), = particles.object_particles(obj, rest, ReferenceProblem(False))
+    rest = rest_mesh(obj.data, ())
+    found = {}
+    item = ObjectSnapshot(obj.name, obj.name, 0, read_settings(obj.livecanvas, found), np.eye(4), rest.positions,
+                          rest.triangles, rest)
+    (key, p), = particles.object_particles(item, {}, ReferenceProblem(False))
     order = p["draw_order"]
     sub = {k: p[k][order] for k in ("triangle", "barycentric", "random")}
     st = obj.livecanvas.stroke
@@ -303,7 +309,7 @@ def timed_render():
 def render_benchmarks(lc):
     """render_frame_1080p_100k: our BRUSH frame against Cycles' instanced quads, and the
     scaling series of our frame at 1x, 4x and 16x strokes."""
-    from livecanvas import textures
+    from livecanvas.frame import textures
 
     results = {}
     scene, obj = brush_scene(lc, 100000)
@@ -338,7 +344,7 @@ def render_benchmarks(lc):
     scene.render.engine = "LIVECANVAS"
     first = timed_render()
     later = statistics.median(timed_render() for _ in range(3))
-    from livecanvas.styles import painterly
+    from livecanvas.frame.styles import painterly
 
     strokes = sum(len(plan["first"]) - 1 for plan in painterly._plans.values())
     results["painterly_1080p"] = {
@@ -365,9 +371,9 @@ def render_benchmarks(lc):
 
 def main(out_path):
     addon_utils.enable("livecanvas", default_set=True)
-    from livecanvas.engine import native
+    from livecanvas import native
 
-    lc = native()
+    lc = native.module()
     n_boundary = 256
     t = np.arange(n_boundary) * 2 * np.pi / n_boundary
     disc = np.stack([100 * np.cos(t), 100 * np.sin(t)], axis=1)

@@ -59,7 +59,7 @@ def _py313_note(build):
             status = stream.read().strip()
     except FileNotFoundError:
         status = "py313: not attempted (make test-py313)"
-    if status == "built" and os.path.exists(os.path.join(build, "py313", "lc", "build", "test-matrix.json")):
+    if status in ("built", "tested") and os.path.exists(os.path.join(build, "py313", "lc", "build", "test-matrix.json")):
         return None
     return {"notes": [{"label": "module for Python 3.13", "python": "3.13", "how": "scripts/py313.sh",
                        "result": status}]}

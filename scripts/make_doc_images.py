@@ -184,8 +184,10 @@ def main():
     parser.add_argument("--build", default="build")
     parser.add_argument("--out", default="docs/images")
     args = parser.parse_args()
-    sys.path.insert(0, os.path.join(args.build, "blender_scripts", "addons", "livecanvas"))
-    import livecanvas_native as lc
+    sys.path.insert(0, os.path.join(args.build, "blender_scripts", "addons"))
+    from livecanvas import native
+
+    lc = native.module()
 
     os.makedirs(args.out, exist_ok=True)
     region = [disc(0, 0, 10, 96), disc(3, 2, 3.5, 48)]

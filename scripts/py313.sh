@@ -99,8 +99,11 @@ echo "built" > "$status"
 
 if [ "$action" = test ]; then
   in_root python3 /src/scripts/setup_bpy.py --build /lc/build
-  # Reported in the summary and docs/compatibility.md; not yet gating make test (first rounds
-  # of the 3.13 matrix: see the note on issue 11).
-  in_root python3 /src/blender_tests/run.py --build /lc/build ||
-    echo "py313: the Python 3.13 matrix has failures (recorded in docs/compatibility.md); not gating make test yet"
+  # A failure here fails make test, as in the 3.11 matrix. (A root that cannot be made on this
+  # machine, above, is a reason recorded in docs/compatibility.md, not a failure.)
+  if ! in_root python3 /src/blender_tests/run.py --build /lc/build; then
+    echo "py313: the Python 3.13 matrix has failures (recorded in docs/compatibility.md)" | tee "$status"
+    exit 1
+  fi
+  echo "tested" > "$status"
 fi

@@ -4,6 +4,7 @@ render result passes.
 Errors the user can fix stop the render with report({'ERROR'}): that makes `blender -b` exit
 with status 1 and keeps a blank frame from being saved as if it had succeeded.
 """
+import os
 import time
 import traceback
 
@@ -11,6 +12,7 @@ from ..core.camera import render_size
 from ..core.errors import LiveCanvasError
 from ..core.render_plan import check_render_size
 from ..frame import render as frame_render
+from ..frame import snapshot_file
 from ..frame.buffers import FrameBuffers
 from . import memory
 from .compat.render_passes import set_pass_pixels
@@ -54,6 +56,16 @@ def render_snapshot(depsgraph):
                           render_threads(scene.render), scene.livecanvas.strict_references)
 
 
+def save_snapshot(snapshot):
+    """With LIVECANVAS_SAVE_SNAPSHOT=<folder> set, every rendered frame also saves what it was
+    made from as <folder>/frame_<number>.npz (frame/snapshot_file.py): a bug report, or a test,
+    renders exactly that frame again without Blender."""
+    folder = os.environ.get("LIVECANVAS_SAVE_SNAPSHOT")
+    if folder:
+        os.makedirs(folder, exist_ok=True)
+        snapshot_file.save(snapshot, os.path.join(folder, f"frame_{snapshot.frame:04d}.npz"))
+
+
 def render_frame(engine, depsgraph):
     try:
         memory.before_frame()
@@ -62,6 +74,7 @@ def render_frame(engine, depsgraph):
         start = time.perf_counter()
         engine.update_stats("", "LiveCanvas: reading the scene")
         snapshot = render_snapshot(depsgraph)
+        save_snapshot(snapshot)
 
         def progress(number, total, name):
             engine.update_stats("", f"LiveCanvas: drawing {name} ({number + 1}/{total})")

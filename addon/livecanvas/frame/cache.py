@@ -66,6 +66,9 @@ class BoundedCache:
         self.bytes += nbytes
         return value
 
+    def values(self):
+        return [value for value, _ in self._entries.values()]
+
     def pop(self, key):
         entry = self._entries.pop(key, None)
         if entry is not None:
