@@ -64,9 +64,9 @@ def mesh_edges(triangles):
 
 
 def columns(*values):
-    """(N, K) float64 array whose columns are the K given (N,) arrays. Not np.stack(axis=1):
-    numpy 1.24 (Debian 12's) copies such a stack row by row, ~11 ms for two columns of 100k,
-    where filling the columns of an empty array takes ~0.2 ms."""
+    """(N, K) float64 array whose columns are the K given (N,) arrays. Not np.stack(axis=1),
+    which numpy 1.24 (Debian 12's) copies row by row (docs/benchmarks.md, "Measurements behind
+    the code")."""
     out = np.empty((len(values[0]), len(values)))
     for k, value in enumerate(values):
         out[:, k] = value
