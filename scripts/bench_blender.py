@@ -404,4 +404,5 @@ def main(out_path):
         json.dump(results, f, indent=2)
 
 
-main(sys.argv[sys.argv.index("--") + 1])
+if __name__ == "__main__":
+    main(sys.argv[sys.argv.index("--") + 1])

@@ -11,11 +11,21 @@ import numpy as np
 from ..core.errors import LiveCanvasError
 from ..core.planar import matrix_array
 from ..frame import render as frame_render
+from ..frame.cache import BoundedCache
 from . import memory, render_state
 from .render import render_threads
 from .snapshot import frame_snapshot
 
-_previews = {}  # engine pointer → {"key": …, "texture": GPUTexture, "updates": int}
+# engine pointer → {"key": …, "texture": GPUTexture, "updates": int, "bytes": int}; a closed
+# viewport's engine is never told us, so old ones drop out by size (RGBA16F textures).
+_previews = BoundedCache("viewport previews", max_bytes=1 << 30, max_entries=16, size=lambda s: s["bytes"])
+
+
+def _state(engine):
+    state = _previews.get(engine.as_pointer())
+    if state is None:
+        state = _previews.put(engine.as_pointer(), {"key": None, "texture": None, "updates": 0, "bytes": 0})
+    return state
 
 
 def preview_snapshot(depsgraph, view, projection, width, height):
@@ -35,15 +45,14 @@ def preview_pixels(depsgraph, view, projection, width, height):
 
 
 def view_update(engine, context, depsgraph):
-    state = _previews.setdefault(engine.as_pointer(), {"key": None, "texture": None, "updates": 0})
-    state["updates"] += 1  # something in the scene changed: the next draw recomputes
+    _state(engine)["updates"] += 1  # something in the scene changed: the next draw recomputes
 
 
 def view_draw(engine, context, depsgraph):
     import gpu
     from gpu_extras.presets import draw_texture_2d
 
-    state = _previews.setdefault(engine.as_pointer(), {"key": None, "texture": None, "updates": 0})
+    state = _state(engine)
     region, rv3d = context.region, context.region_data
     width, height = region.width, region.height
     view, projection = matrix_array(rv3d.view_matrix), matrix_array(rv3d.window_matrix)
@@ -58,7 +67,8 @@ def view_draw(engine, context, depsgraph):
             return
         buffer = gpu.types.Buffer("FLOAT", width * height * 4, pixels.ravel())
         state["texture"] = gpu.types.GPUTexture((width, height), format="RGBA16F", data=buffer)
-        state["key"] = key
+        state["key"], state["bytes"] = key, width * height * 8
+        _previews.put(engine.as_pointer(), state)  # counted at its new size
         engine.update_stats("", "")
     if state["texture"] is not None:
         gpu.state.blend_set("ALPHA_PREMULT")
