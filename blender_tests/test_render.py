@@ -111,9 +111,25 @@ def test_a_render_keeps_freed_memory_warm_until_the_kept_frames_go_back():
         assert not state["active"] and "found no jemalloc to tune" in state["detail"], state
         return
     assert state["active"], state
-    if sys.version_info[:2] >= (3, 13):
-        harness.skip("Debian 13's Blender 4.3: its jemalloc keeps a released 48 MB block mapped, so release "
-                     "cannot be shown to give memory back; open on issue 12 (allocator policy)")
+    # Faults are counted per 4 KB page: numpy's transparent-huge-page advice (effective in numpy
+    # 2.x, as in Debian 13's Blender 4.3) would fault a big block in per 2 MB instead.
+    hugepages = _numpy_hugepage_advice(False)
+    try:
+        _faults_and_release(memory, render_state, native)
+    finally:
+        _numpy_hugepage_advice(hugepages)
+
+
+def _numpy_hugepage_advice(enabled):
+    """Sets numpy's madvise(MADV_HUGEPAGE) of large arrays; returns what it was."""
+    try:
+        from numpy._core import multiarray
+    except ImportError:  # numpy 1.x
+        from numpy.core import multiarray
+    return multiarray._set_madvise_hugepage(enabled)
+
+
+def _faults_and_release(memory, render_state, native):
     sizes = (12288, 256)  # a 48 MB render result pass, a 1 MB numpy temporary
     for pages in sizes:
         _faults_of_a_zeroed_frame(pages)
