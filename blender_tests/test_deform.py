@@ -231,6 +231,39 @@ def test_timing_presets_shape_the_tween():
     harness.expect_error("no selected keys", bpy.ops.livecanvas.timing_preset, preset="LINEAR")
 
 
+def test_pose_keys_key_and_remove_every_handle_at_once():
+    obj = bar_region()
+    left, _ = add_handle(obj, lambda p: p[:, 0] < -1.8)
+    right, _ = add_handle(obj, lambda p: p[:, 0] > 1.8)
+    right.rotation_mode = "QUATERNION"
+    make_active(obj)
+    scene = bpy.context.scene
+    scene.frame_set(1)
+    assert bpy.ops.livecanvas.key_pose() == {"FINISHED"}
+    scene.frame_set(11)
+    x0 = right.location.x
+    right.location.x += 1.0
+    left.scale = (1.5, 1.5, 1.5)
+    assert bpy.ops.livecanvas.key_pose() == {"FINISHED"}
+    for handle, rotation in ((left, "rotation_euler"), (right, "rotation_quaternion")):
+        curves = harness.animated_fcurves(handle)
+        paths = {(c.data_path, c.array_index) for c in curves}
+        expected = {(p, i) for p in ("location", "scale") for i in range(3)} | {
+            (rotation, i) for i in range(4 if rotation == "rotation_quaternion" else 3)}
+        assert paths == expected, paths
+        assert all(sorted(k.co[0] for k in c.keyframe_points) == [1.0, 11.0] for c in curves)
+        assert all(c.group is not None and c.group.name == obj.name for c in curves)
+    scene.frame_set(6)
+    update()
+    assert 0.0 < right.location.x - x0 < 1.0, "the tween is between the two poses"
+    scene.frame_set(11)
+    assert bpy.ops.livecanvas.delete_pose_key() == {"FINISHED"}
+    assert all(len(c.keyframe_points) == 1 for c in harness.animated_fcurves(right))
+    harness.expect_error("has no pose key at frame 11", bpy.ops.livecanvas.delete_pose_key)
+    bpy.context.view_layer.objects.active = left
+    assert not bpy.ops.livecanvas.key_pose.poll(), "a handle Empty is not a region"
+
+
 def test_bake_deformation_into_keyed_shape_keys():
     obj = bar_region()
     add_handle(obj, lambda p: p[:, 0] < -1.8)

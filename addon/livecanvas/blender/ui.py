@@ -244,6 +244,9 @@ class LIVECANVAS_PT_deform(bpy.types.Panel):
         column.operator("livecanvas.remove_handle", icon="REMOVE", text="")
         column.operator("livecanvas.select_handle", icon="RESTRICT_SELECT_OFF", text="")
         column.operator("livecanvas.rebind_handle", icon="FILE_REFRESH", text="")
+        row = layout.row(align=True)
+        row.operator("livecanvas.key_pose", icon="KEY_HLT")
+        row.operator("livecanvas.delete_pose_key", icon="KEY_DEHLT")
         layout.operator("livecanvas.bake_deformation", icon="SHAPEKEY_DATA")
         error = live_deform.last_error(obj)
         if error:
