@@ -181,6 +181,19 @@ def add_handle(obj, mask):
     return obj.livecanvas.handles[-1].object, np.flatnonzero(sel)
 
 
+def bar_region(deformer="ARAP"):
+    """A 4 x 1 bar region (centred at the origin) with handles on both ends."""
+    curve = circle_curve("Bar", 0, splines=[(0, 0, 1, 4)])
+    spline = curve.data.splines[0]
+    spline.points.foreach_set("co", [-2, -0.5, 0, 1, 2, -0.5, 0, 1, 2, 0.5, 0, 1, -2, 0.5, 0, 1])
+    make_active(curve)
+    assert bpy.ops.livecanvas.mesh_from_region(method="BUDGET", vertex_budget=600, seed=1) == {"FINISHED"}
+    obj = bpy.context.active_object
+    obj.livecanvas.deformer = deformer
+    curve.hide_render = True
+    return obj
+
+
 def ortho_camera(scale, size=(200, 200), location=(0.0, 0.0, 10.0)):
     data = bpy.data.cameras.new("Camera")
     data.type = "ORTHO"

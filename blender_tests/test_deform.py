@@ -8,20 +8,7 @@ import bpy  # noqa: E402
 import numpy as np  # noqa: E402
 from mathutils import Matrix  # noqa: E402
 import harness  # noqa: E402
-from harness import add_handle, make_active, ortho_camera, positions, render_exr  # noqa: E402
-
-
-def bar_region(deformer="ARAP"):
-    """A 4 x 1 bar region (centred at the origin) with handles on both ends."""
-    curve = harness.circle_curve("Bar", 0, splines=[(0, 0, 1, 4)])
-    spline = curve.data.splines[0]
-    spline.points.foreach_set("co", [-2, -0.5, 0, 1, 2, -0.5, 0, 1, 2, 0.5, 0, 1, -2, 0.5, 0, 1])
-    make_active(curve)
-    assert bpy.ops.livecanvas.mesh_from_region(method="BUDGET", vertex_budget=600, seed=1) == {"FINISHED"}
-    obj = bpy.context.active_object
-    obj.livecanvas.deformer = deformer
-    curve.hide_render = True
-    return obj
+from harness import add_handle, bar_region, make_active, ortho_camera, positions, render_exr  # noqa: E402
 
 
 def update():

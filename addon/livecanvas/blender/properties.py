@@ -12,6 +12,13 @@ def _touch(self, context):
     live_deform.refresh(self.id_data)
 
 
+def _redraw_views(_self, context):
+    """Settings drawn by the 3D View overlay (onion skins): redraw it now."""
+    for area in getattr(context.screen, "areas", ()):
+        if area.type == "VIEW_3D":
+            area.tag_redraw()
+
+
 class LiveCanvasHandle(bpy.types.PropertyGroup):
     """A control handle: a vertex group moved rigidly by a handle object (thesis control points)."""
 
@@ -165,6 +172,9 @@ class LiveCanvasObjectSettings(bpy.types.PropertyGroup):
     is_region: BoolProperty(
         name="LiveCanvas Region", default=False,
         description="Render this mesh object with LiveCanvas")
+    use_onion_skin: BoolProperty(
+        name="Onion Skin", default=True, options=set(), update=_redraw_views,
+        description="Show this region's ghosts when onion skinning is on (Scene > LiveCanvas Onion Skinning)")
     color: FloatVectorProperty(
         name="Color", subtype="COLOR", size=4, min=0.0, soft_max=1.0, default=(0.8, 0.3, 0.2, 1.0),
         description="Fill colour of the FACES style (linear RGBA) until references exist")
@@ -235,7 +245,43 @@ class LiveCanvasObjectSettings(bpy.types.PropertyGroup):
                                       description="Pairs of handles; empty = consecutive handles, as the prototype did")
 
 
+class LiveCanvasOnionSkin(bpy.types.PropertyGroup):
+    """Onion skinning of LiveCanvas regions (thesis §4.3), modelled on Grease Pencil's."""
+
+    use: BoolProperty(name="Onion Skinning", default=False, update=_redraw_views,
+                      description="Show the regions as they are deformed at neighbouring frames, in the 3D View")
+    mode: EnumProperty(
+        name="Mode", default="KEYFRAMES", update=_redraw_views,
+        items=[("KEYFRAMES", "Keyframes", "Ghosts at the handles' keyframes before and after the current frame"),
+               ("FRAMES", "Frames", "Ghosts at frames before and after the current frame, every Step frames"),
+               ("SELECTED", "Selected Keyframes", "Ghosts at the handles' selected keyframes")],
+        description="Which frames get a ghost")
+    before: IntProperty(name="Before", default=1, min=0, max=10, update=_redraw_views,
+                        description="Ghosts before the current frame")
+    after: IntProperty(name="After", default=1, min=0, max=10, update=_redraw_views,
+                       description="Ghosts after the current frame")
+    step: IntProperty(name="Step", default=1, min=1, max=100, update=_redraw_views,
+                      description="Frames mode: frames between ghosts")
+    color_before: FloatVectorProperty(name="Before", subtype="COLOR", size=3, min=0.0, max=1.0,
+                                      default=(0.15, 0.35, 1.0), update=_redraw_views,
+                                      description="Colour of the ghosts before the current frame")
+    color_after: FloatVectorProperty(name="After", subtype="COLOR", size=3, min=0.0, max=1.0,
+                                     default=(0.1, 0.8, 0.25), update=_redraw_views,
+                                     description="Colour of the ghosts after the current frame")
+    opacity: FloatProperty(name="Opacity", default=0.5, min=0.0, max=1.0, subtype="FACTOR", update=_redraw_views,
+                           description="Opacity of the nearest ghosts")
+    use_fade: BoolProperty(name="Fade", default=True, update=_redraw_views,
+                           description="Ghosts further from the current frame are fainter")
+    draw: EnumProperty(
+        name="Draw", default="FILL", update=_redraw_views,
+        items=[("FILL", "Fill and Outline", "A translucent fill with its outline"),
+               ("OUTLINE", "Outline", "The outline only"),
+               ("WIRE", "Wire", "The deformed triangles")],
+        description="How a ghost is drawn")
+
+
 class LiveCanvasSceneSettings(bpy.types.PropertyGroup):
+    onion: PointerProperty(type=LiveCanvasOnionSkin)
     paper_color: FloatVectorProperty(
         name="Paper", subtype="COLOR", size=3, min=0.0, soft_max=1.0, default=(0.94, 0.92, 0.87),
         description="Canvas colour behind all strokes (ignored with a transparent film)")
@@ -265,7 +311,7 @@ class LiveCanvasViewLayerSettings(bpy.types.PropertyGroup):
 
 
 _classes = (LiveCanvasHandle, LiveCanvasFeatureLine, LiveCanvasParticlePass, LiveCanvasReference, LiveCanvasStrokeSettings,
-            LiveCanvasObjectSettings, LiveCanvasSceneSettings, LiveCanvasViewLayerSettings)
+            LiveCanvasObjectSettings, LiveCanvasOnionSkin, LiveCanvasSceneSettings, LiveCanvasViewLayerSettings)
 
 
 def register():

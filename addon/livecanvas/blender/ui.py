@@ -268,11 +268,46 @@ class LIVECANVAS_PT_tools(bpy.types.Panel):
         for op, icon in (("UNION", "SELECT_EXTEND"), ("INTERSECTION", "SELECT_INTERSECT"), ("DIFFERENCE", "SELECT_SUBTRACT")):
             row.operator("livecanvas.region_boolean", text=op.title(), icon=icon).operation = op
         layout.operator("livecanvas.add_handle", icon="EMPTY_DATA")
+        row = layout.row(align=True)
+        row.operator("livecanvas.key_pose", icon="KEY_HLT", text="Key Pose")
+        row.operator("livecanvas.delete_pose_key", icon="KEY_DEHLT", text="Delete")
         layout.operator_menu_enum("livecanvas.timing_preset", "preset", icon="IPO_EASE_IN_OUT")
+
+
+class LIVECANVAS_PT_onion_skin(bpy.types.Panel):
+    bl_label = "Onion Skinning"
+    bl_space_type = "VIEW_3D"
+    bl_region_type = "UI"
+    bl_category = "LiveCanvas"
+    bl_parent_id = "LIVECANVAS_PT_tools"
+
+    def draw_header(self, context):
+        self.layout.prop(context.scene.livecanvas.onion, "use", text="")
+
+    def draw(self, context):
+        onion = context.scene.livecanvas.onion
+        layout = self.layout
+        layout.use_property_split = True
+        layout.active = onion.use
+        layout.prop(onion, "mode")
+        column = layout.column(align=True)
+        column.prop(onion, "before")
+        column.prop(onion, "after")
+        if onion.mode == "FRAMES":
+            column.prop(onion, "step")
+        column = layout.column(align=True)
+        column.prop(onion, "color_before", text="Color Before")
+        column.prop(onion, "color_after", text="After")
+        layout.prop(onion, "opacity")
+        layout.prop(onion, "use_fade")
+        layout.prop(onion, "draw")
+        obj = context.active_object
+        if obj is not None and obj.type == "MESH" and obj.livecanvas.is_region:
+            layout.prop(obj.livecanvas, "use_onion_skin", text=f"Show '{obj.name}'")
 
 
 _classes = (LIVECANVAS_PT_render, LIVECANVAS_PT_passes, LIVECANVAS_PT_object, LIVECANVAS_UL_handles, LIVECANVAS_PT_deform,
             LIVECANVAS_PT_strokes, LIVECANVAS_UL_passes, LIVECANVAS_PT_particles, LIVECANVAS_UL_references, LIVECANVAS_PT_references,
-            LIVECANVAS_PT_tools)
+            LIVECANVAS_PT_tools, LIVECANVAS_PT_onion_skin)
 
 register, unregister = bpy.utils.register_classes_factory(_classes)

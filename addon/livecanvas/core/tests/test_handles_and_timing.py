@@ -47,3 +47,14 @@ def test_timing_presets_and_bezier_handles():
     assert right == (25, 0) and left == (1, 10)
     with pytest.raises(LiveCanvasError, match="within"):
         bezier_handles(0, 0, 1, 1, 1.5, 0, 0, 1)
+
+
+def test_onion_frames_and_fading():
+    from core.onion import ghost_frames, ghost_opacity
+
+    assert ghost_frames(10, "FRAMES", 2, 1, step=3) == [(7, True, 1), (4, True, 2), (13, False, 1)]
+    keys = [1.0, 5.0, 10.0, 20.0, 30.0]
+    assert ghost_frames(10, "KEYFRAMES", 1, 2, keys=keys) == [(5.0, True, 1), (20.0, False, 1), (30.0, False, 2)]
+    assert ghost_frames(1, "KEYFRAMES", 3, 0, keys=keys) == []
+    assert ghost_opacity(0.6, 1, 3, True) == 0.6 and abs(ghost_opacity(0.6, 3, 3, True) - 0.2) < 1e-12
+    assert ghost_opacity(0.6, 3, 3, False) == 0.6
