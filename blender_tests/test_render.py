@@ -96,6 +96,23 @@ def _faults_of_a_zeroed_frame(pages):
     return faults
 
 
+def _resident_growth_of_a_zeroed_frame(pages):
+    """How many 4 KB pages the process's resident memory grows by while a np.zeros block of
+    `pages` pages is filled: about all of them where the block's memory had gone back to the OS,
+    none where it was kept. (Counted in resident memory, not faults: memory numpy once advised
+    for huge pages faults back in per 2 MB.)"""
+    def resident():
+        with open("/proc/self/statm") as f:
+            return int(f.read().split()[1]) * os.sysconf("SC_PAGE_SIZE") // 4096
+
+    block = np.zeros(pages * 1024, np.float32)
+    before = resident()
+    block.fill(1.0)
+    growth = resident() - before
+    del block
+    return growth
+
+
 def test_a_render_keeps_freed_memory_warm_until_the_kept_frames_go_back():
     import ctypes
 
@@ -111,25 +128,6 @@ def test_a_render_keeps_freed_memory_warm_until_the_kept_frames_go_back():
         assert not state["active"] and "found no jemalloc to tune" in state["detail"], state
         return
     assert state["active"], state
-    # Faults are counted per 4 KB page: numpy's transparent-huge-page advice (effective in numpy
-    # 2.x, as in Debian 13's Blender 4.3) would fault a big block in per 2 MB instead.
-    hugepages = _numpy_hugepage_advice(False)
-    try:
-        _faults_and_release(memory, render_state, native)
-    finally:
-        _numpy_hugepage_advice(hugepages)
-
-
-def _numpy_hugepage_advice(enabled):
-    """Sets numpy's madvise(MADV_HUGEPAGE) of large arrays; returns what it was."""
-    try:
-        from numpy._core import multiarray
-    except ImportError:  # numpy 1.x
-        from numpy.core import multiarray
-    return multiarray._set_madvise_hugepage(enabled)
-
-
-def _faults_and_release(memory, render_state, native):
     sizes = (12288, 256)  # a 48 MB render result pass, a 1 MB numpy temporary
     for pages in sizes:
         _faults_of_a_zeroed_frame(pages)
@@ -140,7 +138,8 @@ def _faults_and_release(memory, render_state, native):
     memory._release_when_idle()
     assert not native.module().freed_memory_state()["active"]
     for pages in sizes:
-        assert _faults_of_a_zeroed_frame(pages) > pages / 2, f"released blocks of {pages} pages go back to the OS"
+        got = _resident_growth_of_a_zeroed_frame(pages)
+        assert got > pages / 2, f"released blocks of {pages} pages go back to the OS (resident growth {got})"
     # The preference turns it off: the next render keeps nothing.
     prefs = bpy.context.preferences.addons["livecanvas"].preferences
     prefs.reuse_frame_memory = False
