@@ -131,4 +131,27 @@ def test_ghosts_are_kept_until_a_key_changes():
     assert not np.array_equal(moved[-1][3], first[-1][3]), "a changed key changes the ghosts"
 
 
+def test_on_twos_pairs_of_frames_render_the_same_bytes():
+    from livecanvas.blender import onion_skin
+
+    obj, right = posed_bar()
+    obj.livecanvas.style = "DOTS"
+    assert bpy.ops.livecanvas.particle_pass_add(distribution="BLUE_NOISE", count=800, seed=2) == {"FINISHED"}
+    obj.livecanvas.stroke.boil = 1  # boil too changes only on the hold
+    obj.livecanvas.hold = 2
+    scene = bpy.context.scene
+    scene.frame_start = 1
+    frames = {}
+    for frame in (3, 4, 5):
+        scene.frame_set(frame)
+        frames[frame] = harness.render_exr(os.path.join(harness.tmp_dir(), f"hold{frame}.exr"))
+        if frame == 4:
+            live = harness.positions(obj)
+    assert np.array_equal(frames[3], frames[4]), "frame 4 shows frame 3's drawing on twos"
+    assert (frames[5] != frames[4]).any(axis=2).sum() > 50, "frame 5 is the next drawing"
+    scene.frame_set(3)
+    assert np.allclose(harness.positions(obj), live, atol=1e-6), "the live mesh holds too"
+    assert np.array_equal(onion_skin.ghost_positions(obj, 4), onion_skin.ghost_positions(obj, 3))
+
+
 harness.run(globals())

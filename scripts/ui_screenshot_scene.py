@@ -30,9 +30,19 @@ def main(path):
         bpy.ops.object.mode_set(mode="EDIT")
         bpy.ops.livecanvas.add_handle()
         bpy.ops.object.mode_set(mode="OBJECT")
+    # Pose keys at frames 1 (rest), 11 (the pose the screenshots show) and 21, for onion skins.
     moved = region.livecanvas.handles[1].object
-    moved.location.x += 0.6
-    moved.rotation_euler.z = 0.6
+    scene = bpy.context.scene
+    bpy.context.view_layer.objects.active = region
+    for frame, (dx, dy, angle) in ((1, (0.0, 0.0, 0.0)), (11, (0.6, 0.0, 0.6)), (21, (0.3, -0.5, -0.5))):
+        scene.frame_set(frame)
+        rest = moved.matrix_world.copy() if frame == 1 else rest
+        moved.location = (rest.translation.x + dx, rest.translation.y + dy, rest.translation.z)
+        moved.rotation_euler.z = angle
+        bpy.ops.livecanvas.key_pose()
+    scene.frame_set(11)
+    onion = scene.livecanvas.onion
+    onion.mode, onion.before, onion.after = "KEYFRAMES", 1, 1
     region.livecanvas.style = "DOTS"
     region.livecanvas.dot_size = 0.035
     bpy.ops.livecanvas.particle_pass_add(distribution="BLUE_NOISE", count=1500, seed=1)

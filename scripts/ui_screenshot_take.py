@@ -54,6 +54,17 @@ def step_viewport():
 
 def shot_viewport():
     bpy.ops.screen.screenshot(filepath=os.path.join(OUT, "ui_viewport_deformed.png"))
+    bpy.context.scene.livecanvas.onion.use = True  # ghosts of frames 1 and 21 around frame 11
+    for area in bpy.context.screen.areas:
+        if area.type == "VIEW_3D":
+            area.spaces[0].overlay.show_wireframes = False
+            area.tag_redraw()
+    bpy.app.timers.register(shot_onion, first_interval=1.5)
+
+
+def shot_onion():
+    bpy.ops.screen.screenshot(filepath=os.path.join(OUT, "ui_onion_skin.png"))
+    bpy.context.scene.livecanvas.onion.use = False
     for area in bpy.context.screen.areas:
         if area.type == "VIEW_3D":
             area.spaces[0].shading.type = "RENDERED"  # the LIVECANVAS preview (view_draw)

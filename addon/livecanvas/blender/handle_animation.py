@@ -12,6 +12,8 @@ alone.
 import numpy as np
 from mathutils import Euler, Matrix, Quaternion
 
+from ..core.errors import LiveCanvasError
+from ..core.handle_math import local_affine, stack_affines
 from .compat.fcurves import animated_fcurves
 
 F32 = np.float32
@@ -109,3 +111,15 @@ def matrix_world_at(obj, frame):
     """(4, 4) float64 world matrix of obj at frame, row by row (as core.planar.matrix_array
     gives Blender's own matrix_world)."""
     return _world(obj, float(frame)).T.astype(np.float64)
+
+
+def handle_affines_at(region, frame):
+    """(H, 2, 3) handle maps of the region at frame, from the keys (handle_animation.py)."""
+    region_matrix = matrix_world_at(region, frame)
+    affines = []
+    for i, handle in enumerate(region.livecanvas.handles):
+        if handle.object is None:
+            raise LiveCanvasError(f"handle {i} ('{handle.vertex_group}') has lost its handle object; re-bind or remove it")
+        rest = np.array([list(row) for row in handle.rest_matrix], np.float64)
+        affines.append(local_affine(region_matrix, matrix_world_at(handle.object, frame), rest))
+    return stack_affines(affines)

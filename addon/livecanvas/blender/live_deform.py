@@ -64,7 +64,7 @@ def deformed_f32(obj, depsgraph, trust_cached_rest=False):
         _rest_changed.pop(obj.data.as_pointer())
         if obj.data.shape_keys is not None:
             _rest_changed.pop(obj.data.shape_keys.as_pointer())
-    affines = mesh_data.handle_affines(obj, depsgraph)
+    affines = mesh_data.frame_affines(obj, depsgraph)
     return _prepared(obj, signature, rest).solve_f32(affines)
 
 
@@ -73,7 +73,7 @@ def deformed_positions(obj, depsgraph):
     as a render solves them (baking uses these)."""
     signature = mesh_data.deformer_signature(obj)
     rest = mesh_data.rest_positions_f32(obj.data)
-    return _prepared(obj, signature, rest).solve_f64(mesh_data.handle_affines(obj, depsgraph))
+    return _prepared(obj, signature, rest).solve_f64(mesh_data.frame_affines(obj, depsgraph))
 
 
 def ensure_shape_keys(obj):

@@ -6,6 +6,8 @@ import numpy as np
 from ..core.errors import LiveCanvasError
 from ..core.handle_math import local_affine, stack_affines
 from ..core.planar import matrix_array
+from ..core.timing import held_frame
+from . import handle_animation
 from ..frame.cache import BoundedCache
 
 # (object pointer, deformer signature) → [(n,) int32] per handle. Which vertices a group holds
@@ -103,3 +105,19 @@ def handle_affines(obj, depsgraph):
         rest = matrix_array(handle.rest_matrix)
         affines.append(local_affine(obj_matrix, current, rest))
     return stack_affines(affines)
+
+
+def shown_frame(obj, scene):
+    """The frame whose drawing obj shows at the scene's frame: itself, or on holds (Hold 2:
+    on twos) the last frame of the hold, counted from the scene's start."""
+    return held_frame(scene.frame_current, scene.frame_start, obj.livecanvas.hold)
+
+
+def frame_affines(obj, depsgraph):
+    """handle_affines at the frame obj shows (see shown_frame): from the depsgraph on the frame
+    itself, from the keys (handle_animation.py) on a held one."""
+    scene = depsgraph.scene
+    shown = shown_frame(obj, scene)
+    if shown == scene.frame_current:
+        return handle_affines(obj, depsgraph)
+    return handle_animation.handle_affines_at(obj, shown)

@@ -13,8 +13,8 @@ import bpy
 import numpy as np
 
 from ..core.errors import LiveCanvasError
-from ..core.handle_math import local_affine, stack_affines
 from ..core.onion import ghost_frames, ghost_opacity
+from ..core.timing import held_frame
 from ..frame import deformation
 from ..frame.cache import BoundedCache
 from . import handle_animation, mesh_data
@@ -80,27 +80,16 @@ def keyframes(region, selected_only=False):
     return sorted(frames)
 
 
-def handle_affines_at(region, frame):
-    """(H, 2, 3) handle maps of the region at frame, from the keys (handle_animation.py)."""
-    region_matrix = handle_animation.matrix_world_at(region, frame)
-    affines = []
-    for i, handle in enumerate(region.livecanvas.handles):
-        if handle.object is None:
-            raise LiveCanvasError(f"handle {i} ('{handle.vertex_group}') has lost its handle object; re-bind or remove it")
-        rest = np.array([list(row) for row in handle.rest_matrix], np.float64)
-        affines.append(local_affine(region_matrix, handle_animation.matrix_world_at(handle.object, frame), rest))
-    return stack_affines(affines)
-
-
 def ghost_positions(region, frame):
     """(V, 3) float64 local positions of the region as deformed at frame: what a render of that
-    frame solves."""
+    frame solves (on holds: of the frame whose drawing it shows)."""
+    frame = held_frame(frame, bpy.context.scene.frame_start, region.livecanvas.hold)
     signature = mesh_data.deformer_signature(region)
     rest = mesh_data.rest_positions_f32(region.data)
     prepared = deformation.prepared(region.as_pointer(), signature, rest, region.livecanvas,
                                     lambda: mesh_data.triangles(region.data),
                                     lambda: mesh_data.handle_vertex_sets(region, signature))
-    return prepared.solve_f64(handle_affines_at(region, frame))
+    return prepared.solve_f64(handle_animation.handle_affines_at(region, frame))
 
 
 def ghosts(scene, region):
@@ -120,7 +109,8 @@ def ghosts(scene, region):
         world = _ghosts.get(key)
         if world is None:
             local = ghost_positions(region, frame)
-            matrix = handle_animation.matrix_world_at(region, frame)
+            matrix = handle_animation.matrix_world_at(region, held_frame(frame, scene.frame_start,
+                                                                         region.livecanvas.hold))
             world = _ghosts.put(key, (local @ matrix[:3, :3].T + matrix[:3, 3]).astype(np.float32))
         count = onion.before if before else onion.after
         out.append((frame, before, ghost_opacity(onion.opacity, distance, count, onion.use_fade), world, key))

@@ -211,6 +211,10 @@ class LiveCanvasObjectSettings(bpy.types.PropertyGroup):
         name="Reference", default=0.0, min=0.0, soft_max=8.0,
         description="Which reference colours the strokes; between two whole values the neighbours blend "
                     "(key it to morph colours between key frames)")
+    hold: IntProperty(
+        name="Hold", default=1, min=1, max=24, options=set(),
+        description=("Animate on ones, twos, threes…: the deformation, the strokes' motion and boil change only "
+                     "every Hold frames, counted from the scene's start frame, as in limited animation"))
     order_offset: IntProperty(
         name="Order Offset", default=0,
         description="Draw order: higher offsets draw on top, whatever their depth")

@@ -9,7 +9,7 @@ from ..core.errors import LiveCanvasError
 from ..core.planar import matrix_array
 from ..frame import styles
 from ..frame.snapshot import Deformation, FrameSnapshot, ObjectSnapshot, RestMesh, Settings
-from . import images, mesh_data
+from . import handle_animation, images, mesh_data
 
 _layouts = {}  # PropertyGroup class → [(property name, kind)]
 
@@ -123,13 +123,17 @@ def _object_snapshot(depsgraph, instance, obj, settings):
             signature = mesh_data.deformer_signature(original)
             deformation = Deformation(original.as_pointer(), signature,
                                       mesh_data.handle_vertex_sets(original, signature),
-                                      mesh_data.handle_affines(original, depsgraph))
+                                      mesh_data.frame_affines(original, depsgraph))
         except LiveCanvasError as error:
             raise LiveCanvasError(f"object '{obj.name}': {error}") from None
     name = obj.name if not instance.is_instance else f"{obj.name}[{instance.random_id}]"
+    shown = mesh_data.shown_frame(original, depsgraph.scene)
+    model = matrix_array(instance.matrix_world)
+    if shown != depsgraph.scene.frame_current and not instance.is_instance:
+        model = handle_animation.matrix_world_at(original, shown)  # on holds the object moves on its hold too
     return ObjectSnapshot(name=obj.name, item_name=name, pass_index=obj.pass_index, settings=settings,
-                          model=matrix_array(instance.matrix_world), points=points, triangles=triangles,
-                          rest=rest, deformation=deformation)
+                          model=model, points=points, triangles=triangles, rest=rest, deformation=deformation,
+                          frame=shown)
 
 
 def rest_mesh(mesh, uv_names):

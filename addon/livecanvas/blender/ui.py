@@ -77,6 +77,7 @@ class LIVECANVAS_PT_object(bpy.types.Panel):
         elif settings.style == "MESH":
             layout.prop(settings, "line_width")
         layout.prop(settings, "order_offset")
+        layout.prop(settings, "hold")
 
 
 # Which stroke settings each style uses (the panel shows only those).

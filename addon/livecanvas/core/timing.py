@@ -33,3 +33,10 @@ def evaluate(x1, y1, x2, y2, x, iterations=60):
         else:
             hi = mid
     return coord(y1, y2, 0.5 * (lo + hi))
+
+
+def held_frame(frame, start, hold):
+    """The frame whose drawing frame shows when animating on `hold`s (1: every frame, 2: on
+    twos…), counted from the scene's start frame: start, start + hold, start + 2·hold, …"""
+    hold = max(1, int(hold))
+    return start + ((frame - start) // hold) * hold

@@ -53,7 +53,8 @@ def _draw_item(snapshot, obj, problems):
                     pass_index=obj.pass_index)
     try:
         if needs_rest:
-            context = ObjectFrame(obj, pixels, in_front, snapshot.frame, snapshot.images, problems)
+            frame = snapshot.frame if obj.frame is None else obj.frame
+            context = ObjectFrame(obj, pixels, in_front, frame, snapshot.images, problems)
         else:
             context = FlatFrame(obj, pixels, item.triangles)
         context.visible_triangles = item.triangles

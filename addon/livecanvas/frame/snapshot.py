@@ -97,6 +97,7 @@ class ObjectSnapshot:
     triangles: np.ndarray   # (F, 3) int32 evaluated triangles
     rest: Optional[RestMesh] = None
     deformation: Optional[Deformation] = None
+    frame: Optional[int] = None  # the frame its drawing shows (on holds), else the snapshot's
 
 
 @dataclass

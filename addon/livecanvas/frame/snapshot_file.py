@@ -22,7 +22,7 @@ def save(snapshot, path):
         prefix = f"object{n}."
         arrays[prefix + "model"], arrays[prefix + "points"] = obj.model, obj.points
         arrays[prefix + "triangles"] = obj.triangles
-        entry = {"name": obj.name, "item_name": obj.item_name, "pass_index": obj.pass_index,
+        entry = {"name": obj.name, "item_name": obj.item_name, "pass_index": obj.pass_index, "frame": obj.frame,
                  "settings": obj.settings.to_dict(), "rest": None, "deformation": None}
         if obj.rest is not None:
             arrays[prefix + "rest.positions"] = obj.rest.positions
@@ -78,7 +78,8 @@ def load(path):
                                       arrays[prefix + "affines"])
         objects.append(ObjectSnapshot(entry["name"], entry["item_name"], entry["pass_index"],
                                       Settings.from_dict(entry["settings"]), arrays[prefix + "model"],
-                                      arrays[prefix + "points"], arrays[prefix + "triangles"], rest, deformation))
+                                      arrays[prefix + "points"], arrays[prefix + "triangles"], rest, deformation,
+                                      entry.get("frame")))
     images = {name: (ImageData(name, arrays[i["array"]], i["content"], i["colorspace"]) if i is not None else None)
               for name, i in header["images"].items()}
     paper = Settings.from_dict(header["paper"]) if header["paper"] is not None else None
