@@ -4,6 +4,7 @@ import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import bpy  # noqa: E402
+from mathutils import Vector  # noqa: E402
 import numpy as np  # noqa: E402
 import harness  # noqa: E402
 from harness import circle_curve, expect_error, make_active, mesh_area  # noqa: E402
@@ -102,6 +103,35 @@ def test_bad_regions_give_clear_errors_and_change_nothing():
     expect_error("over the limit", bpy.ops.livecanvas.mesh_from_region, method="BUDGET", vertex_budget=10**9)
     expect_error("the limit is", bpy.ops.livecanvas.mesh_from_region, density=1e9)
     assert set(bpy.data.objects.keys()) - before == {"Bow_LiveCanvas"}  # only the repaired one
+
+
+def test_outlines_in_any_plane_become_regions_where_they_were_drawn():
+    # The 2D Animation template draws Grease Pencil in the front (XZ) plane.
+    gp = harness.grease_pencil_object("Front", [[(0, 0, 0), (2, 0, 0), (2, 0, 1), (0, 0, 1)]])
+    make_active(gp)
+    assert bpy.ops.livecanvas.mesh_from_region(density=200) == {"FINISHED"}
+    region = bpy.context.active_object
+    assert abs(mesh_area(region) - 2.0) / 2.0 < 1e-6
+    world = np.array([region.matrix_world @ v.co for v in region.data.vertices])
+    assert np.abs(world[:, 1]).max() < 1e-6, "the region lies in the XZ plane it was drawn in"
+    assert np.allclose(world.min(axis=0), [0, 0, 0], atol=1e-6) and np.allclose(world.max(axis=0), [2, 0, 1], atol=1e-6)
+    normal = region.matrix_world.to_3x3() @ Vector((0, 0, 1))
+    assert normal.y < -0.999, "it faces the front view"
+    # A curve in a tilted plane.
+    src = circle_curve("Tilted", 1.0, location=(5, 0, 0))
+    src.rotation_euler = (0.6, 0.2, 0.0)
+    src.data.dimensions = "3D"
+    for point in src.data.splines[0].points:
+        point.co.z = 0.3 * point.co.x  # still one plane, now tilted in the curve's own space
+    make_active(src)
+    assert bpy.ops.livecanvas.mesh_from_region(density=100) == {"FINISHED"}
+    region = bpy.context.active_object
+    world = np.array([region.matrix_world @ v.co for v in region.data.vertices])
+    centre = world.mean(axis=0)
+    _, _, axes = np.linalg.svd(world - centre)
+    assert np.abs((world - centre) @ axes[2]).max() < 1e-5, "the region is flat"
+    source = np.array([src.matrix_world @ p.co.xyz for p in src.data.splines[0].points])
+    assert np.abs((source - centre) @ axes[2]).max() < 1e-5, "in the outline's own plane"
 
 
 def test_tilted_source_is_refused():

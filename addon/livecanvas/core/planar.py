@@ -11,22 +11,44 @@ def transform_points(points, matrix):
     return points @ m[:3, :3].T + m[:3, 3]
 
 
-def flat_xy(points, what, tolerance=1e-5):
-    """The XY columns of (N, 3) local points, after checking they lie in one plane z = const.
+def planar_loops(loops, what, tolerance=1e-5):
+    """2D loops and the plane they lie in, from (N, 3) loops in an object's local space.
 
-    Raises LiveCanvasError naming `what` when the points are not flat: LiveCanvas regions are
-    drawn in their object's local XY plane.
+    Returns (loops2d, frame): loops2d are (N, 2) float64 coordinates in the plane, and frame the
+    4x4 matrix from plane coordinates (x, y, 0) to the object's local space. Outlines drawn in
+    the local XY plane keep it (frame = identity, z dropped); any other plane gets its own
+    frame: x along the object's X axis (its Y where X is across the plane), y upwards (towards
+    +Z where the plane has a slope), the normal facing the viewer that sees x to the right and
+    y up. Raises LiveCanvasError naming `what` and the deviation when the points do not lie in
+    one plane (within `tolerance` of their extent).
     """
-    points = np.asarray(points, dtype=np.float64).reshape(-1, 3)
-    if points.shape[0] == 0:
-        return points[:, :2]
-    extent = float(np.ptp(points[:, :2], axis=0).max()) if points.shape[0] > 1 else 0.0
-    spread = float(np.ptp(points[:, 2]))
-    if spread > tolerance * max(extent, 1.0):
+    loops = [np.asarray(loop, dtype=np.float64).reshape(-1, 3) for loop in loops]
+    points = np.concatenate(loops) if loops else np.zeros((0, 3))
+    if len(points) == 0:
+        return [loop[:, :2] for loop in loops], np.eye(4)
+    extent = float(np.ptp(points, axis=0).max()) if len(points) > 1 else 0.0
+    limit = tolerance * max(extent, 1.0)
+    # Non-finite points are left for the region validation to name, point by point.
+    if not np.isfinite(points).all() or float(np.ptp(points[:, 2])) <= limit:
+        return [np.ascontiguousarray(loop[:, :2]) for loop in loops], np.eye(4)
+    centre = points.mean(axis=0)
+    _, _, axes = np.linalg.svd(points - centre, full_matrices=False)
+    normal = axes[2] / np.linalg.norm(axes[2])
+    deviation = float(np.abs((points - centre) @ normal).max())
+    if deviation > limit:
         raise LiveCanvasError(
-            f"{what} is not flat in its local XY plane (z varies by {spread:.4g}); "
-            "LiveCanvas regions are 2D")
-    return np.ascontiguousarray(points[:, :2])
+            f"{what} is not flat: its points are up to {deviation:.4g} from their best-fit plane "
+            f"(at most {limit:.2g} allowed); LiveCanvas regions are 2D")
+    along = np.array([1.0, 0.0, 0.0]) if abs(normal[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
+    x = along - (along @ normal) * normal
+    x /= np.linalg.norm(x)
+    y = np.cross(normal, x)
+    if y[2] < -1e-12:  # upwards: flip the normal (and so y)
+        normal, y = -normal, -y
+    frame = np.eye(4)
+    frame[:3, 0], frame[:3, 1], frame[:3, 2], frame[:3, 3] = x, y, normal, centre
+    return [np.ascontiguousarray(np.stack([(loop - centre) @ x, (loop - centre) @ y], axis=1)) for loop in loops], \
+        frame
 
 
 def matrix_array(matrix):

@@ -1,5 +1,6 @@
 """livecanvas.mesh_from_region: a curve, Grease Pencil or mesh outline → a LiveCanvas mesh."""
 import bpy
+from mathutils import Matrix
 
 from ...core.errors import LiveCanvasError
 from ... import native
@@ -29,7 +30,7 @@ class LIVECANVAS_OT_mesh_from_region(MeshSettingsProperties, bpy.types.Operator)
         wm.progress_begin(0, 3)
         try:
             arguments = self.mesh_arguments()
-            loops = region_loops(source)
+            loops, frame = region_loops(source)
             wm.progress_update(1)
             result = native.module().mesh_region(loops, **arguments)
             wm.progress_update(2)
@@ -39,7 +40,8 @@ class LIVECANVAS_OT_mesh_from_region(MeshSettingsProperties, bpy.types.Operator)
         finally:
             wm.progress_end()
         mesh = build_mesh(f"{source.name}_LiveCanvas", result["vertices"], result["triangles"])
-        add_region_object(context, f"{source.name}_LiveCanvas", mesh, source.matrix_world.copy(),
+        # The region lies in the plane its outline was drawn in.
+        add_region_object(context, f"{source.name}_LiveCanvas", mesh, source.matrix_world @ Matrix(frame.tolist()),
                           density=self.density, seed=self.seed)
         self.report({"INFO"}, f"Meshed '{source.name}': {mesh_report(result)}")
         return {"FINISHED"}

@@ -1,6 +1,8 @@
 """livecanvas.region_boolean: Join / Intersect / Subtract two regions (thesis fig. 4.3)."""
 import bpy
+import numpy as np
 from bpy.props import EnumProperty
+from mathutils import Matrix
 
 from ...core.errors import LiveCanvasError
 from ...core.planar import transform_points
@@ -13,12 +15,16 @@ from .region_sources import SOURCE_TYPES, region_loops
 _LABELS = {"UNION": "Union", "INTERSECTION": "Intersection", "DIFFERENCE": "Difference"}
 
 
-def _into_space_of(loops, source, target):
-    """Loops of `source` (its local XY) expressed in `target`'s local XY plane."""
-    to_target = matrix_array(target.matrix_world.inverted() @ source.matrix_world)
+def _into_plane_of(loops, source_frame, source, target_frame, target):
+    """Loops of `source` (in its outline's plane) in the plane of `target`'s outline; refused
+    when they do not lie in it."""
+    to_target = (np.linalg.inv(target_frame) @ matrix_array(target.matrix_world.inverted() @ source.matrix_world)
+                 @ source_frame)
     out = []
     for loop in loops:
         xyz = transform_points([(x, y, 0.0) for x, y in loop], to_target)
+        if np.abs(xyz[:, 2]).max() > 1e-5 * max(float(np.ptp(xyz[:, :2], axis=0).max()), 1.0):
+            raise LiveCanvasError(f"'{source.name}' does not lie in the plane of '{target.name}'")
         out.append(xyz[:, :2].copy())
     return out
 
@@ -60,8 +66,8 @@ class LIVECANVAS_OT_region_boolean(MeshSettingsProperties, bpy.types.Operator):
         wm.progress_begin(0, 3)
         try:
             arguments = self.mesh_arguments()
-            a = region_loops(active)
-            b = _into_space_of(region_loops(other), other, active)
+            a, frame = region_loops(active)
+            b = _into_plane_of(*region_loops(other), other, frame, active)
             loops = native.module().region_boolean(a, b, self.operation)
             wm.progress_update(1)
             if not loops:
@@ -77,7 +83,7 @@ class LIVECANVAS_OT_region_boolean(MeshSettingsProperties, bpy.types.Operator):
         name = f"{active.name}_{_LABELS[self.operation]}_{other.name}"
         mesh = build_mesh(name, result["vertices"], result["triangles"])
         color = tuple(active.livecanvas.color) if active.livecanvas.is_region else None
-        add_region_object(context, name, mesh, active.matrix_world.copy(), color=color,
+        add_region_object(context, name, mesh, active.matrix_world @ Matrix(frame.tolist()), color=color,
                           density=self.density, seed=self.seed)
         self.report({"INFO"}, f"{_LABELS[self.operation]} of '{active.name}' and '{other.name}': {mesh_report(result)}")
         return {"FINISHED"}

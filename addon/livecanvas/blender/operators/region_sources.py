@@ -1,13 +1,14 @@
 """Region loops from Blender objects: curves, Grease Pencil strokes and mesh boundaries.
 
-Loops come back as (P, 2) float64 arrays in the object's local XY plane.
+Loops come back as (P, 2) float64 arrays in the plane the outline was drawn in, with the
+matrix from that plane to the object's local space (core/planar.py planar_loops).
 """
 import numpy as np
 
 from ...core.boundary_loops import boundary_edges, chain_loops
 from ...core.curves import flatten_bezier
 from ...core.errors import LiveCanvasError
-from ...core.planar import flat_xy
+from ...core.planar import planar_loops
 from ..compat.gpencil import GPENCIL_TYPES, stroke_points
 
 SOURCE_TYPES = {"CURVE", "MESH"} | GPENCIL_TYPES
@@ -32,7 +33,7 @@ def curve_loops(obj):
     loops = []
     for index, spline in enumerate(obj.data.splines):
         points = _spline_points(spline, obj.data.resolution_u)
-        loops.append(flat_xy(points, f"curve '{obj.name}' spline {index}"))
+        loops.append(points)
     return loops
 
 
@@ -53,19 +54,22 @@ def mesh_loops(obj, mesh=None):
         chains = chain_loops(boundary_edges(edges.reshape(-1, 2), starts, totals, loop_vertices))
     except LiveCanvasError as error:
         raise LiveCanvasError(f"mesh '{obj.name}': {error}") from None
-    xy = flat_xy(co, f"mesh '{obj.name}'")
-    return [xy[chain] for chain in chains]
+    return [co[chain] for chain in chains]
 
 
 def gpencil_loops(obj):
     strokes = [s for s in stroke_points(obj) if len(s) >= 3]
     if not strokes:
         raise LiveCanvasError(f"Grease Pencil '{obj.name}' has no strokes with 3 or more points on its current frame")
-    return [flat_xy(s, f"Grease Pencil '{obj.name}' stroke {i}") for i, s in enumerate(strokes)]
+    return strokes
+
+
+_KINDS = {"CURVE": "curve", "MESH": "mesh"}
 
 
 def region_loops(obj):
-    """The loops of a source object, or LiveCanvasError saying why it is not a region."""
+    """(loops, frame) of a source object: its loops in their plane and the 4x4 matrix from that
+    plane to the object's local space; or LiveCanvasError saying why it is not a region."""
     if obj is None:
         raise LiveCanvasError("no active object: select a curve, Grease Pencil or mesh")
     if obj.type == "CURVE":
@@ -79,4 +83,4 @@ def region_loops(obj):
             f"'{obj.name}' is a {obj.type.lower()}; a region comes from a curve, Grease Pencil or mesh")
     if not loops:
         raise LiveCanvasError(f"'{obj.name}' has no closed outline to mesh")
-    return loops
+    return planar_loops(loops, f"{_KINDS.get(obj.type, 'Grease Pencil')} '{obj.name}'")

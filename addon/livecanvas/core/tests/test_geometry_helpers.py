@@ -6,7 +6,7 @@ from core.curves import flatten_bezier
 from core.errors import LiveCanvasError
 from core.grid_mesh import grid_mesh, grid_rows_for
 from core.mesh_settings import mesh_arguments
-from core.planar import flat_xy, transform_points
+from core.planar import planar_loops, transform_points
 from core.render_plan import DrawItem, background, check_render_size, draw_order, face_colors, visible_triangles
 
 
@@ -27,11 +27,29 @@ def test_open_bezier_keeps_its_last_point():
     assert pts.shape == (5, 3) and np.allclose(pts[-1], [1, 0, 0])
 
 
-def test_flat_xy_rejects_tilted_points():
-    flat = flat_xy([[0, 0, 2], [1, 0, 2], [0, 1, 2]], "curve 'A'")
-    assert flat.shape == (3, 2)
-    with pytest.raises(LiveCanvasError, match="curve 'A' is not flat"):
-        flat_xy([[0, 0, 0], [1, 0, 0.5], [0, 1, 0]], "curve 'A'")
+def test_planar_loops_keep_the_xy_plane_and_find_any_other():
+    square = np.array([[0, 0], [2, 0], [2, 1], [0, 1]], float)
+    loops, frame = planar_loops([np.c_[square, np.full(4, 2.0)]], "curve 'A'")
+    assert np.array_equal(frame, np.eye(4)) and np.array_equal(loops[0], square)
+    # The 2D Animation template draws in the XZ plane: x stays X, y is Z, the normal faces -Y.
+    xz = np.c_[square[:, 0], np.zeros(4), square[:, 1]]
+    loops, frame = planar_loops([xz], "Grease Pencil 'Stroke'")
+    assert np.allclose(frame[:3, 0], [1, 0, 0]) and np.allclose(frame[:3, 1], [0, 0, 1])
+    assert np.allclose(frame[:3, 2], [0, -1, 0])
+    assert np.allclose(transform_points(np.c_[loops[0], np.zeros(4)], frame), xz)
+    # A tilted plane: the loops keep their shape (area) and map back onto the points.
+    tilt = np.array([[1, 0, 0], [0, np.cos(0.7), np.sin(0.7)], [0, -np.sin(0.7), np.cos(0.7)]])
+    points = np.c_[square, np.zeros(4)] @ tilt.T + [3, 1, -2]
+    loops, frame = planar_loops([points], "curve 'T'")
+    x, y = loops[0][:, 0], loops[0][:, 1]
+    assert abs(0.5 * abs(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1))) - 2.0) < 1e-12
+    assert np.allclose(transform_points(np.c_[loops[0], np.zeros(4)], frame), points)
+    assert np.allclose(np.linalg.det(frame[:3, :3]), 1.0)
+
+
+def test_planar_loops_refuse_points_off_one_plane_with_the_deviation():
+    with pytest.raises(LiveCanvasError, match=r"curve 'A' is not flat: its points are up to 0\.2"):
+        planar_loops([[[0, 0, 0], [1, 0, 0.4], [1, 1, 0], [0, 1, 0.4]]], "curve 'A'")
 
 
 def test_transform_points_applies_translation_and_rotation():
