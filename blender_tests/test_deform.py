@@ -121,6 +121,22 @@ def test_broken_handles_report_and_keep_the_mesh():
     assert np.allclose(positions(obj), rest)  # no handles: the mesh is at rest
 
 
+def test_a_deleted_handle_empty_is_a_missing_handle_not_a_ghost():
+    from livecanvas.blender import live_deform as deform
+
+    ortho_camera(6.0)
+    obj = bar_region()
+    add_handle(obj, lambda p: p[:, 0] < -1.8)
+    right, _ = add_handle(obj, lambda p: p[:, 0] > 1.8)
+    right.location.x += 0.5
+    update()
+    make_active(right)
+    assert bpy.ops.object.delete() == {"FINISHED"}  # the user deletes the Empty in the viewport
+    update()
+    assert "was deleted" in (deform.last_error(obj) or ""), deform.last_error(obj)
+    harness.expect_error("was deleted", bpy.ops.render.render)
+
+
 def test_feature_lines_choose_which_handles_drive_the_warp():
     from livecanvas.blender import live_deform as deform
     from livecanvas.frame import deformation

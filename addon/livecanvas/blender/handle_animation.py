@@ -118,7 +118,7 @@ def handle_affines_at(region, frame):
     region_matrix = matrix_world_at(region, frame)
     affines = []
     for i, handle in enumerate(region.livecanvas.handles):
-        if handle.object is None:
+        if handle.object is None or not handle.object.users_scene:
             raise LiveCanvasError(f"handle {i} ('{handle.vertex_group}') has lost its handle object; re-bind or remove it")
         rest = np.array([list(row) for row in handle.rest_matrix], np.float64)
         affines.append(local_affine(region_matrix, matrix_world_at(handle.object, frame), rest))

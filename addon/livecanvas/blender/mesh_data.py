@@ -64,13 +64,22 @@ def deformer_signature(obj):
             s.tps_regularization, s.feature_a, s.feature_b, s.feature_p, s.feature_uniform_scale, lines)
 
 
+def handle_object(handle, index):
+    """The handle's object, or LiveCanvasError when it has none or it is in no scene (deleted:
+    Blender keeps a deleted object while something points at it)."""
+    obj = handle.object
+    if obj is None or not obj.users_scene:
+        what = "lost its handle object" if obj is None else f"lost its handle object ('{obj.name}' was deleted)"
+        raise LiveCanvasError(f"handle {index} ('{handle.vertex_group}') has {what}; re-bind or remove it")
+    return obj
+
+
 def scan_handle_vertex_sets(obj):
     """Vertex indices of each handle's group, in handle order (LiveCanvasError when broken)."""
     groups = {g.name: g.index for g in obj.vertex_groups}
     wanted = {}
     for i, handle in enumerate(obj.livecanvas.handles):
-        if handle.object is None:
-            raise LiveCanvasError(f"handle {i} ('{handle.vertex_group}') has lost its handle object; re-bind or remove it")
+        handle_object(handle, i)
         if handle.vertex_group not in groups:
             raise LiveCanvasError(f"handle {i}: vertex group '{handle.vertex_group}' is missing (renamed or deleted?)")
         wanted[groups[handle.vertex_group]] = i
@@ -99,9 +108,7 @@ def handle_affines(obj, depsgraph):
     obj_matrix = matrix_array(obj.evaluated_get(depsgraph).matrix_world)
     affines = []
     for i, handle in enumerate(obj.livecanvas.handles):
-        if handle.object is None:
-            raise LiveCanvasError(f"handle {i} ('{handle.vertex_group}') has lost its handle object; re-bind or remove it")
-        current = matrix_array(handle.object.evaluated_get(depsgraph).matrix_world)
+        current = matrix_array(handle_object(handle, i).evaluated_get(depsgraph).matrix_world)
         rest = matrix_array(handle.rest_matrix)
         affines.append(local_affine(obj_matrix, current, rest))
     return stack_affines(affines)

@@ -62,18 +62,18 @@ class LiveCanvasParticlePass(bpy.types.PropertyGroup):
 
 
 class LiveCanvasReference(bpy.types.PropertyGroup):
-    """A background reference (thesis §3.1 items 10–11): where strokes take their colour."""
+    """A background reference (thesis §3.1 items 10–11): where strokes take their color."""
 
     kind: EnumProperty(
         name="Kind", default="IMAGE",
         items=[("IMAGE", "Image", "A Blender image: packed, generated, EXR or on disk"),
-               ("COLOR", "Colour", "One solid colour"),
-               ("LINEAR", "Linear Gradient", "Colour A at Start to colour B at End"),
-               ("RADIAL", "Radial Gradient", "Colour A at Start (the centre) to colour B at the distance of End")])
+               ("COLOR", "Color", "One solid color"),
+               ("LINEAR", "Linear Gradient", "Color A at Start to color B at End"),
+               ("RADIAL", "Radial Gradient", "Color A at Start (the centre) to color B at the distance of End")])
     image: PointerProperty(name="Image", type=bpy.types.Image)
-    color: FloatVectorProperty(name="Colour A", subtype="COLOR", size=4, min=0.0, soft_max=1.0,
+    color: FloatVectorProperty(name="Color A", subtype="COLOR", size=4, min=0.0, soft_max=1.0,
                                default=(0.8, 0.3, 0.2, 1.0))
-    color_b: FloatVectorProperty(name="Colour B", subtype="COLOR", size=4, min=0.0, soft_max=1.0,
+    color_b: FloatVectorProperty(name="Color B", subtype="COLOR", size=4, min=0.0, soft_max=1.0,
                                  default=(0.1, 0.1, 0.4, 1.0))
     gradient_start: FloatVectorProperty(name="Start", size=2, default=(0.0, 0.5),
                                         description="Gradient start in the reference's UV space")
@@ -111,8 +111,8 @@ class LiveCanvasStrokeSettings(bpy.types.PropertyGroup):
         description="Orient strokes along the reference's edges (across its gradient) instead of the fixed angle")
     angle_jitter: FloatProperty(name="Angle Jitter", default=0.2618, min=0.0, max=3.1416, subtype="ANGLE",
                                 description="Each stroke's own random turn, up to ± this")
-    use_reference_color: BoolProperty(name="Reference Colour", default=True,
-                                      description="Colour strokes from the references (else the pencil colour)")
+    use_reference_color: BoolProperty(name="Reference Color", default=True,
+                                      description="Color strokes from the references (else the pencil color)")
     pencil_color: FloatVectorProperty(name="Pencil", subtype="COLOR", size=4, min=0.0, soft_max=1.0,
                                       default=(0.12, 0.11, 0.13, 1.0))
     # SKETCHY.
@@ -131,7 +131,7 @@ class LiveCanvasStrokeSettings(bpy.types.PropertyGroup):
     aspect: FloatProperty(name="Aspect", default=2.0, min=0.05, soft_max=8.0,
                           description="BRUSH: stamp length over width")
     size_jitter: FloatProperty(name="Size Jitter", default=0.3, min=0.0, max=1.0, subtype="FACTOR")
-    color_jitter: FloatProperty(name="Colour Jitter", default=0.1, min=0.0, max=1.0, subtype="FACTOR")
+    color_jitter: FloatProperty(name="Color Jitter", default=0.1, min=0.0, max=1.0, subtype="FACTOR")
     # HALFTONE, SAND, STIPPLE.
     threshold: FloatProperty(name="Threshold", default=0.1, min=0.0, max=1.0, subtype="FACTOR",
                              description="HALFTONE: darkness below which no dot; SAND: dark/light sand split")
@@ -142,7 +142,7 @@ class LiveCanvasStrokeSettings(bpy.types.PropertyGroup):
                              description="MOSAIC: tile side (rest units)")
     grout: FloatProperty(name="Grout", default=0.15, min=0.0, max=0.9, subtype="FACTOR",
                          description="MOSAIC: grout width as a fraction of the tile")
-    grout_color: FloatVectorProperty(name="Grout Colour", subtype="COLOR", size=4, min=0.0, soft_max=1.0,
+    grout_color: FloatVectorProperty(name="Grout Color", subtype="COLOR", size=4, min=0.0, soft_max=1.0,
                                      default=(0.85, 0.84, 0.80, 1.0))
     mosaic_iterations: IntProperty(name="Iterations", default=20, min=0, max=200, options=set())
     edge_threshold: FloatProperty(name="Edge Threshold", default=0.1, min=0.0, soft_max=1.0, options=set(),
@@ -151,7 +151,7 @@ class LiveCanvasStrokeSettings(bpy.types.PropertyGroup):
     brush_radii: FloatVectorProperty(name="Brush Radii", size=3, default=(0.12, 0.06, 0.03), min=0.0, options=set(),
                                      description="PAINTERLY: R1 > R2 > R3 in rest units (0 = unused)")
     error_threshold: FloatProperty(name="Error Threshold", default=0.08, min=0.0, soft_max=1.0, options=set(),
-                                   description="PAINTERLY: mean colour error T that starts a stroke")
+                                   description="PAINTERLY: mean color error T that starts a stroke")
     blur_factor: FloatProperty(name="Blur Factor", default=1.0, min=0.0, soft_max=4.0, options=set())
     grid_factor: FloatProperty(name="Grid Factor", default=1.0, min=0.1, soft_max=4.0, options=set())
     min_length: IntProperty(name="Min Length", default=4, min=1, max=64, options=set())
@@ -177,11 +177,11 @@ class LiveCanvasObjectSettings(bpy.types.PropertyGroup):
         description="Show this region's ghosts when onion skinning is on (Scene > LiveCanvas Onion Skinning)")
     color: FloatVectorProperty(
         name="Color", subtype="COLOR", size=4, min=0.0, soft_max=1.0, default=(0.8, 0.3, 0.2, 1.0),
-        description="Fill colour of the FACES style (linear RGBA) until references exist")
+        description="Fill color of the FACES style (linear RGBA) until references exist")
     style: EnumProperty(
         name="Style", default="FACES",
         items=[("FACES", "Faces", "Flat-filled triangles"),
-               ("DOTS", "Dots", "A dot per particle, sized and coloured by the references"),
+               ("DOTS", "Dots", "A dot per particle, sized and colored by the references"),
                ("MESH", "Mesh", "The deformed wireframe, for checking"),
                ("SKETCHY", "Sketchy", "A pencil line at each particle"),
                ("BRUSH", "Brush", "A textured brush stamp at each particle"),
@@ -198,8 +198,8 @@ class LiveCanvasObjectSettings(bpy.types.PropertyGroup):
                                    description="DOTS: each dot's own random size variation")
     dot_size_by_tone: BoolProperty(name="Size by Tone", default=False,
                                    description="DOTS: darker reference, bigger dot (halftone-like)")
-    color_jitter: FloatProperty(name="Colour Jitter", default=0.0, min=0.0, max=1.0, subtype="FACTOR",
-                                description="Each particle's own random brightness variation")
+    color_jitter: FloatProperty(name="Dot Color Jitter", default=0.0, min=0.0, max=1.0, subtype="FACTOR",
+                                description="DOTS: each dot's own random brightness variation")
     line_width: FloatProperty(name="Line Width", default=1.0, min=0.0, soft_max=10.0,
                               description="MESH: wire width in pixels")
     stroke: PointerProperty(type=LiveCanvasStrokeSettings)
@@ -209,8 +209,8 @@ class LiveCanvasObjectSettings(bpy.types.PropertyGroup):
     active_reference: IntProperty(name="Active Reference", default=0, min=0)
     reference_index: FloatProperty(
         name="Reference", default=0.0, min=0.0, soft_max=8.0,
-        description="Which reference colours the strokes; between two whole values the neighbours blend "
-                    "(key it to morph colours between key frames)")
+        description="Which reference colors the strokes; between two whole values the neighbours blend "
+                    "(key it to morph colors between key frames)")
     hold: IntProperty(
         name="Hold", default=1, min=1, max=24, options=set(),
         description=("Animate on ones, twos, threes…: the deformation, the strokes' motion and boil change only "
@@ -268,10 +268,10 @@ class LiveCanvasOnionSkin(bpy.types.PropertyGroup):
                       description="Frames mode: frames between ghosts")
     color_before: FloatVectorProperty(name="Before", subtype="COLOR", size=3, min=0.0, max=1.0,
                                       default=(0.15, 0.35, 1.0), update=_redraw_views,
-                                      description="Colour of the ghosts before the current frame")
+                                      description="Color of the ghosts before the current frame")
     color_after: FloatVectorProperty(name="After", subtype="COLOR", size=3, min=0.0, max=1.0,
                                      default=(0.1, 0.8, 0.25), update=_redraw_views,
-                                     description="Colour of the ghosts after the current frame")
+                                     description="Color of the ghosts after the current frame")
     opacity: FloatProperty(name="Opacity", default=0.5, min=0.0, max=1.0, subtype="FACTOR", update=_redraw_views,
                            description="Opacity of the nearest ghosts")
     use_fade: BoolProperty(name="Fade", default=True, update=_redraw_views,
@@ -288,7 +288,7 @@ class LiveCanvasSceneSettings(bpy.types.PropertyGroup):
     onion: PointerProperty(type=LiveCanvasOnionSkin)
     paper_color: FloatVectorProperty(
         name="Paper", subtype="COLOR", size=3, min=0.0, soft_max=1.0, default=(0.94, 0.92, 0.87),
-        description="Canvas colour behind all strokes (ignored with a transparent film)")
+        description="Canvas color behind all strokes (ignored with a transparent film)")
     paper_texture: EnumProperty(
         name="Paper Texture", default="NONE",
         items=[("NONE", "None", "Flat paper"), ("GRAIN", "Grain", "The shipped paper grain"),

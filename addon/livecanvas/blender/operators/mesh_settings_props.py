@@ -12,7 +12,7 @@ class MeshSettingsProperties:
         description="How the number of mesh vertices is chosen")
     density: FloatProperty(
         name="Density", default=100.0, min=1e-6, soft_max=10000.0,
-        description="Vertices per unit area (local units), thesis Algorithm 4's D_mesh")
+        description="Vertices per unit area of the region (in its local units): higher makes a finer mesh")
     vertex_budget: IntProperty(
         name="Vertex Budget", default=1000, min=0, soft_max=200000,
         description="Total vertices of the mesh, boundary included")

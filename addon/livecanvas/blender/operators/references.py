@@ -10,7 +10,7 @@ from ...core.errors import LiveCanvasError
 from ...core.planar import matrix_array
 from ...core.references import fit_uv
 
-_KINDS = [("IMAGE", "Image", "A Blender image"), ("COLOR", "Colour", "One solid colour"),
+_KINDS = [("IMAGE", "Image", "A Blender image"), ("COLOR", "Color", "One solid color"),
           ("LINEAR", "Linear Gradient", ""), ("RADIAL", "Radial Gradient", "")]
 _PROJECTIONS = [("BOUNDS", "Object Bounds", "The mesh's bounding box onto the image"),
                 ("CAMERA", "Camera Frame", "The image fills the scene camera's frame")]
@@ -118,7 +118,7 @@ class LIVECANVAS_OT_reference_add(bpy.types.Operator):
             return {"CANCELLED"}
         settings.active_reference = len(settings.references) - 1
         obj.data.update()
-        self.report({"INFO"}, f"reference {len(settings.references)} added"
+        self.report({"INFO"}, f"Added reference '{reference.name}'"
                     + (f", placed by UV map '{reference.uv_map}'" if reference.uv_map else ""))
         return {"FINISHED"}
 
@@ -175,7 +175,7 @@ class LIVECANVAS_OT_reference_project(bpy.types.Operator):
         settings = obj.livecanvas
         reference = settings.references[min(settings.active_reference, len(settings.references) - 1)]
         if reference.kind == "COLOR":
-            self.report({"WARNING"}, "a solid colour needs no placement")
+            self.report({"WARNING"}, "a solid color needs no placement")
             return {"CANCELLED"}
         try:
             if not reference.uv_map:
