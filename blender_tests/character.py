@@ -42,6 +42,7 @@ def build(style="DOTS", count=1500, distribution="BLUE_NOISE"):
     assert bpy.ops.livecanvas.mesh_from_region(method="BUDGET", vertex_budget=900, seed=2) == {"FINISHED"}
     obj = bpy.context.active_object
     curve.hide_render = True
+    obj.livecanvas.particle_passes.clear()  # the scene sets its own passes
     settings = obj.livecanvas
     settings.style = style
     assert bpy.ops.livecanvas.particle_pass_add(distribution=distribution, count=count, seed=4) == {"FINISHED"}

@@ -31,6 +31,7 @@ def dotted_bar(count=3000, distribution="BLUE_NOISE", image=None, handles=False)
     assert bpy.ops.livecanvas.mesh_from_region(method="BUDGET", vertex_budget=400, seed=1) == {"FINISHED"}
     obj = bpy.context.active_object
     curve.hide_render = True
+    obj.livecanvas.particle_passes.clear()  # the scene sets its own passes
     settings = obj.livecanvas
     settings.style = "DOTS"
     settings.dot_size = 0.03
@@ -171,6 +172,34 @@ def test_particles_are_made_once_and_again_only_when_their_inputs_change():
         particles.native = original
 
 
+def test_a_new_region_draws_in_every_style_and_the_preview_leaves_out_what_cannot_be_drawn():
+    from livecanvas.blender import viewport
+    from livecanvas.blender.snapshot import camera_matrices
+
+    ortho_camera(4.0)
+    bpy.context.scene.render.film_transparent = True
+    make_active(circle_curve("Blob", 1.0))
+    assert bpy.ops.livecanvas.mesh_from_region(density=100) == {"FINISHED"}
+    obj = bpy.context.active_object
+    (first,) = obj.livecanvas.particle_passes
+    assert first.distribution == "BLUE_NOISE" and 1000 < first.count < 1500, first.count  # ~400 per unit area
+    for style in ("DOTS", "SKETCHY", "BRUSH", "HALFTONE", "SAND", "STIPPLE", "MOSAIC", "PAINTERLY", "CONTOUR"):
+        obj.livecanvas.style = style  # no reference: the object's colour
+        assert render(f"new_{style}")[:, :, 3].sum() > 200, f"{style} draws nothing on a new region"
+    # A second region a modifier breaks: the preview still shows the first, and says why.
+    make_active(circle_curve("Other", 0.5, location=(1.5, 0, 0)))
+    assert bpy.ops.livecanvas.mesh_from_region(density=100) == {"FINISHED"}
+    broken = bpy.context.active_object
+    broken.livecanvas.style = "DOTS"
+    broken.modifiers.new("More", "SUBSURF")
+    depsgraph = bpy.context.evaluated_depsgraph_get()
+    camera = bpy.context.scene.camera.evaluated_get(depsgraph)
+    view, projection = camera_matrices(depsgraph, camera, 200, 200)
+    pixels, warnings = viewport.preview_frame(depsgraph, view, projection, 200, 200)
+    assert pixels[:, :, 3].sum() > 200, "the other objects are still drawn"
+    assert any("a modifier changes its vertex count" in w for w in warnings), warnings
+
+
 def test_missing_image_warns_with_a_placeholder_or_fails_when_strict():
     ortho_camera(4.0)
     bpy.context.scene.render.film_transparent = True
@@ -190,7 +219,9 @@ def test_missing_image_warns_with_a_placeholder_or_fails_when_strict():
     run = subprocess.run(harness.blender_command() + ["-b", blend, "-o", os.path.join(harness.tmp_dir(), "strict_#"),
                           "-F", "PNG", "-f", "1"], env=harness.farm_env(), capture_output=True, text=True)
     assert run.returncode == 1, run.returncode
-    assert "strict references are on" in run.stdout + run.stderr
+    said = run.stdout + run.stderr
+    assert "image 'Gone' has no pixels (is its file missing?); Strict References stops the render" in said, said[-2000:]
+    assert "magenta" not in said, "a stopped render does not say it draws a placeholder"
 
 
 def compositor_output(scene):

@@ -28,6 +28,7 @@ def region_from_curve(curve_obj, color, density, seed=0):
     result = bpy.ops.livecanvas.mesh_from_region(density=density, seed=seed)
     assert result == {"FINISHED"}, result
     obj = bpy.context.active_object
+    obj.livecanvas.particle_passes.clear()  # the demo sets its own passes
     obj.livecanvas.color = color
     curve_obj.hide_render = curve_obj.hide_viewport = True
     return obj

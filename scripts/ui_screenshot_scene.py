@@ -22,6 +22,7 @@ def main(path):
     bpy.ops.curve.primitive_bezier_circle_add(radius=1)
     bpy.ops.livecanvas.mesh_from_region(density=150)
     region = bpy.context.active_object
+    region.livecanvas.particle_passes.clear()  # the scene sets its own pass
     co = np.empty(len(region.data.vertices) * 3)
     region.data.vertices.foreach_get("co", co)
     co = co.reshape(-1, 3)

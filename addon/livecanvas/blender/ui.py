@@ -68,6 +68,8 @@ class LIVECANVAS_PT_object(bpy.types.Panel):
         layout.use_property_split = True
         layout.active = settings.is_region
         layout.prop(settings, "style")
+        if settings.is_region:
+            _what_is_missing(layout, settings)
         layout.prop(settings, "color")
         if settings.style == "DOTS":
             layout.prop(settings, "dot_size")
@@ -94,6 +96,24 @@ _STYLE_SETTINGS = {
     "CONTOUR": ("width", "taper", "contour_passes", "wobble", "length", "stroke_seed"),
 }
 _SHARED = ("use_reference_color", "pencil_color", "color_jitter", "opacity", "boil")
+
+
+_ON_PARTICLES = {"DOTS", "SKETCHY", "BRUSH", "HALFTONE", "SAND", "STIPPLE"}
+_PLANNED = {"MOSAIC": "tiles", "PAINTERLY": "strokes"}
+
+
+def _what_is_missing(layout, settings):
+    """One sentence, and the button that fixes it, where the style lacks what it draws from."""
+    style = settings.style
+    if style in _ON_PARTICLES and not any(p.enabled and p.count > 0 for p in settings.particle_passes):
+        box = layout.box()
+        box.label(text=f"{style.title()} draws on particles, and this region has none enabled", icon="INFO")
+        box.operator("livecanvas.particle_pass_add", icon="ADD")
+    elif style in _PLANNED and len(settings.references) == 0:
+        box = layout.box()
+        box.label(text=f"{style.title()} {_PLANNED[style]} take the object's color until it has a reference",
+                  icon="INFO")
+        box.operator("livecanvas.reference_add", icon="ADD")
 
 
 class LIVECANVAS_PT_strokes(bpy.types.Panel):

@@ -36,12 +36,20 @@ def preview_snapshot(depsgraph, view, projection, width, height):
                           render_threads(scene.render), strict_references=False)
 
 
-def preview_pixels(depsgraph, view, projection, width, height):
-    """(H, W, 4) float32 linear RGBA of the scene seen through view and projection (4x4)."""
+def preview_frame(depsgraph, view, projection, width, height):
+    """((H, W, 4) float32 linear RGBA, warnings) of the scene seen through view and projection
+    (4x4). An object that cannot be drawn is left out, and says why in the warnings."""
     memory.before_frame()
-    pixels = frame_render.render_pixels(preview_snapshot(depsgraph, view, projection, width, height))
+    snapshot = preview_snapshot(depsgraph, view, projection, width, height)
+    frame = frame_render.render_layers(snapshot, skip_failed=True)
+    pixels = frame_render.combined(snapshot, frame)
     render_state.note_preview_drawn()
-    return pixels
+    return pixels, frame.warnings
+
+
+def preview_pixels(depsgraph, view, projection, width, height):
+    """(H, W, 4) float32 linear RGBA of the preview (see preview_frame)."""
+    return preview_frame(depsgraph, view, projection, width, height)[0]
 
 
 def view_update(engine, context, depsgraph):
@@ -60,7 +68,8 @@ def view_draw(engine, context, depsgraph):
     if key != state["key"]:
         try:
             # Linear values: Blender colour-manages the viewport with the scene's view transform.
-            pixels = np.ascontiguousarray(preview_pixels(depsgraph, view, projection, width, height))
+            pixels, warnings = preview_frame(depsgraph, view, projection, width, height)
+            pixels = np.ascontiguousarray(pixels)
         except LiveCanvasError as error:
             engine.update_stats("", f"LiveCanvas: {error}")
             state["key"], state["texture"] = key, None
@@ -69,7 +78,9 @@ def view_draw(engine, context, depsgraph):
         state["texture"] = gpu.types.GPUTexture((width, height), format="RGBA16F", data=buffer)
         state["key"], state["bytes"] = key, width * height * 8
         _previews.put(engine.as_pointer(), state)  # counted at its new size
-        engine.update_stats("", "")
+        # The header of the view says what is missing (a file, a pass), one sentence at a time.
+        engine.update_stats("", f"LiveCanvas: {warnings[0]}" + (f" (and {len(warnings) - 1} more)" if len(warnings) > 1 else "")
+                            if warnings else "")
     if state["texture"] is not None:
         gpu.state.blend_set("ALPHA_PREMULT")
         draw_texture_2d(state["texture"], (0, 0), width, height)

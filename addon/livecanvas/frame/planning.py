@@ -9,10 +9,15 @@ from .. import native
 from ..core import references as ref_math
 from ..core.errors import LiveCanvasError
 from . import references
+from .snapshot import Settings
 
 
 def _reference(obj, reference_number, what):
+    """The reference a plan is made on; without any, the object's own colour (as every style
+    colours with it until there are references)."""
     settings = obj.settings
+    if len(settings.references) == 0:
+        return Settings(kind="COLOR", color=tuple(settings.color), name="", uv_map="")
     if reference_number >= len(settings.references):
         raise LiveCanvasError(f"object '{obj.name}': {what} takes its picture from reference {reference_number}, "
                               f"but the object has {len(settings.references)}")
@@ -65,8 +70,7 @@ class PlanImage:
         if reference.kind == "IMAGE":
             image = references.image_of(reference, images)
             if image is None:
-                problems.missing(f"object '{obj.name}': the reference for {what} has no image to read; "
-                                 "planning on a flat grey")
+                problems.missing(references.no_pixels_message(obj, reference), f"{what} is planned on a flat grey")
                 return np.tile(np.float32([0.5, 0.5, 0.5, 1.0]), (len(uv), 1))
             return ref_math.sample_image_bilinear(image.pixels, uv)
         return ref_math.sample_gradient(reference.kind, uv, reference.color, reference.color_b,

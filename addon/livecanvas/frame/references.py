@@ -31,11 +31,21 @@ class ReferenceProblem:
     def __init__(self, strict):
         self.strict, self.messages = strict, []
 
-    def missing(self, message):
+    def missing(self, problem, fallback):
+        """problem: what is missing, as a sentence; fallback: what the frame does instead."""
         if self.strict:
-            raise LiveCanvasError(message + " (strict references are on)")
+            raise LiveCanvasError(f"{problem}; Strict References stops the render on a missing image")
+        message = f"{problem}; {fallback}"
         if message not in self.messages:
             self.messages.append(message)
+
+
+def no_pixels_message(obj, reference):
+    """The sentence for a reference whose image cannot be read."""
+    label = reference.name or reference.uv_map
+    if reference.image is None:
+        return f"object '{obj.name}': reference '{label}' has no image chosen"
+    return f"object '{obj.name}': reference '{label}': image '{reference.image}' has no pixels (is its file missing?)"
 
 
 def loop_uvs(rest, name):
@@ -74,9 +84,7 @@ def reference_samples(obj, reference, particles_key, particles, images, problems
     if reference.kind == "IMAGE":
         image = image_of(reference, images)
         if image is None:
-            what = f"image '{reference.image}'" if reference.image else "no image"
-            problems.missing(f"object '{obj.name}': reference '{reference.name or reference.uv_map}' has {what} "
-                             "to read; drawing it in the placeholder colour")
+            problems.missing(no_pixels_message(obj, reference), "its strokes are drawn in magenta until it is found")
             return np.tile(np.asarray(ref_math.PLACEHOLDER_COLOR, dtype=np.float32), (len(particles["triangle"]), 1))
         pixels = image.pixels
         signature = ("IMAGE", reference.image, image.content)
@@ -148,7 +156,7 @@ def edge_angles(obj, particles_key, particles, images, problems):
     if reference.kind == "IMAGE":
         image = image_of(reference, images)
         if image is None:
-            problems.missing(f"object '{obj.name}': its reference has no image to follow; using the fixed angle")
+            problems.missing(no_pixels_message(obj, reference), "the strokes take the fixed angle")
             return np.full(count, fallback)
         pixels = image.pixels
         step = 1.0 / max(pixels.shape[:2])

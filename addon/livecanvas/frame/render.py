@@ -24,9 +24,18 @@ class Frame:
     objects: int        # how many objects were drawn
 
 
-def draw_items(snapshot, problems):
-    """A DrawItem with its draw calls for every object of the snapshot, in draw order."""
-    items = [_draw_item(snapshot, obj, problems) for obj in snapshot.objects]
+def draw_items(snapshot, problems, skip_failed=False):
+    """A DrawItem with its draw calls for every object of the snapshot, in draw order. With
+    skip_failed (the viewport preview), an object that cannot be drawn is left out and its
+    message joins the frame's warnings instead of stopping the frame."""
+    items = []
+    for obj in snapshot.objects:
+        try:
+            items.append(_draw_item(snapshot, obj, problems))
+        except LiveCanvasError as error:
+            if not skip_failed:
+                raise
+            problems.messages.append(str(error))
     return draw_order(items)
 
 
@@ -64,11 +73,12 @@ def _draw_item(snapshot, obj, problems):
     return item
 
 
-def render_layers(snapshot, want_index=False, should_stop=None, progress=None, buffers=None):
+def render_layers(snapshot, want_index=False, should_stop=None, progress=None, buffers=None, skip_failed=False):
     """The Frame of a snapshot, or None when should_stop() says so. progress(number, total,
-    name) is called before each object is drawn; buffers: a buffers.FrameBuffers to draw into."""
+    name) is called before each object is drawn; buffers: a buffers.FrameBuffers to draw into;
+    skip_failed: see draw_items."""
     problems = ReferenceProblem(snapshot.strict_references)
-    items = draw_items(snapshot, problems)
+    items = draw_items(snapshot, problems, skip_failed)
     layers = draw_layers(native.module(), items, snapshot.width, snapshot.height, snapshot.samples,
                          snapshot.threads, snapshot.images, want_index=want_index, should_stop=should_stop,
                          progress=progress, buffers=buffers)

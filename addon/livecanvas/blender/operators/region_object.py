@@ -29,12 +29,23 @@ def build_mesh(name, vertices_xy, triangles, uv=None):
     return mesh
 
 
+def default_particle_count(mesh):
+    """Particles of a new region's first pass: about 400 per unit of area (dots of the default
+    size then cover it), at least 500, at most 20,000."""
+    areas = np.empty(len(mesh.polygons), dtype=np.float64)
+    mesh.polygons.foreach_get("area", areas)
+    return int(min(max(round(400.0 * float(areas.sum())), 500), 20000))
+
+
 def add_region_object(context, name, mesh, matrix_world, color=None, density=None, seed=None):
-    """Links a new LiveCanvas region object into the active collection and selects it."""
+    """Links a new LiveCanvas region object into the active collection and selects it. It gets
+    one blue-noise particle pass, so that every style draws something from the start."""
     obj = bpy.data.objects.new(name, mesh)
     obj.matrix_world = matrix_world
     settings = obj.livecanvas
     settings.is_region = True
+    first = settings.particle_passes.add()
+    first.distribution, first.count, first.seed, first.name = "BLUE_NOISE", default_particle_count(mesh), 0, "Blue Noise 1"
     if color is not None:
         settings.color = color
     if density is not None:
