@@ -6,6 +6,8 @@ the mesh.
 The pixels are computed without the GPU (preview_pixels, tested in background mode); only
 view_draw touches the gpu module.
 """
+import hashlib
+
 import numpy as np
 
 from ..core.errors import LiveCanvasError
@@ -14,7 +16,7 @@ from ..frame import render as frame_render
 from ..frame.cache import BoundedCache
 from . import memory, render_state
 from .render import render_threads
-from .snapshot import frame_snapshot
+from .snapshot import frame_snapshot, read_settings
 
 # engine pointer → {"key": …, "texture": GPUTexture, "updates": int, "bytes": int}; a closed
 # viewport's engine is never told us, so old ones drop out by size (RGBA16F textures).
@@ -52,6 +54,19 @@ def preview_pixels(depsgraph, view, projection, width, height):
     return preview_frame(depsgraph, view, projection, width, height)[0]
 
 
+def settings_digest(depsgraph):
+    """What the preview's settings are now: settings changed through a panel or a script reach
+    no depsgraph update, so the next redraw compares this instead."""
+    digest = hashlib.blake2b(digest_size=16)
+    scene = depsgraph.scene.original
+    digest.update(repr(read_settings(scene.livecanvas, {}).to_dict()).encode())
+    for obj in scene.objects:
+        if obj.type == "MESH" and obj.livecanvas.is_region:
+            digest.update(obj.name.encode())
+            digest.update(repr(read_settings(obj.livecanvas, {}).to_dict()).encode())
+    return digest.digest()
+
+
 def view_update(engine, context, depsgraph):
     _state(engine)["updates"] += 1  # something in the scene changed: the next draw recomputes
 
@@ -64,7 +79,8 @@ def view_draw(engine, context, depsgraph):
     region, rv3d = context.region, context.region_data
     width, height = region.width, region.height
     view, projection = matrix_array(rv3d.view_matrix), matrix_array(rv3d.window_matrix)
-    key = (view.tobytes(), projection.tobytes(), width, height, depsgraph.scene.frame_current, state["updates"])
+    key = (view.tobytes(), projection.tobytes(), width, height, depsgraph.scene.frame_current, state["updates"],
+           settings_digest(depsgraph))
     if key != state["key"]:
         try:
             # Linear values: Blender colour-manages the viewport with the scene's view transform.
@@ -85,4 +101,3 @@ def view_draw(engine, context, depsgraph):
         gpu.state.blend_set("ALPHA_PREMULT")
         draw_texture_2d(state["texture"], (0, 0), width, height)
         gpu.state.blend_set("NONE")
-

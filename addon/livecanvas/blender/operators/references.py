@@ -212,6 +212,7 @@ class LIVECANVAS_OT_particle_pass_add(bpy.types.Operator):
         p.distribution, p.count, p.seed = self.distribution, self.count, self.seed
         p.name = f"{self.distribution.title()} {len(settings.particle_passes)}"
         settings.active_pass = len(settings.particle_passes) - 1
+        _region(context).update_tag()  # the Rendered viewport redraws with the new pass
         return {"FINISHED"}
 
 
@@ -238,6 +239,7 @@ class LIVECANVAS_OT_particle_pass_remove(bpy.types.Operator):
         name = settings.particle_passes[index].name
         settings.particle_passes.remove(index)
         settings.active_pass = active_after_removal(settings.active_pass, index, len(settings.particle_passes))
+        _region(context).update_tag()
         self.report({"INFO"}, f"Removed particle pass '{name}'")
         return {"FINISHED"}
 
