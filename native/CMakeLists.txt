@@ -20,6 +20,7 @@ add_library(livecanvas_core STATIC
   src/deformer.cpp
   src/particles.cpp
   src/weighted_voronoi_stipples.cpp
+  src/parallel_tiles.cpp
   src/draw_dots.cpp
   src/draw_lines.cpp
   src/draw_stamps.cpp

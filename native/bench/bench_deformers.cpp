@@ -10,7 +10,7 @@ using namespace livecanvas;
 namespace {
 
 struct Setup {
-  Vertices2 V;
+  Points2 V;
   Triangles3 F;
   HandleSets handles{2};
   HandleTransforms T;
@@ -49,7 +49,7 @@ void solve(benchmark::State& state, DeformerKind kind) {
   const Setup& s = bar(static_cast<int>(state.range(0)));
   DeformerData d;
   deformer_precompute(kind, s.V, s.F, s.handles, {}, d);
-  Vertices2 U;
+  Points2 U;
   for (auto _ : state) {
     deformer_solve_transforms(d, s.T, U);
     benchmark::DoNotOptimize(U.data());

@@ -55,7 +55,7 @@ void mark_domain(Cdt& cdt) {
 }
 
 double cdt_min_angle(const Cdt& cdt) {
-  Eigen::Matrix<double, Eigen::Dynamic, 2, Eigen::RowMajor> V(cdt.number_of_vertices(), 2);
+  Points2 V(cdt.number_of_vertices(), 2);
   std::map<Cdt::Vertex_handle, int> index;
   int i = 0;
   for (auto v = cdt.finite_vertices_begin(); v != cdt.finite_vertices_end(); ++v, ++i) {

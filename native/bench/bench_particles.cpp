@@ -16,7 +16,7 @@ namespace {
 
 struct MapSetup {
   RegionMesh mesh;
-  Vertices2 deformed;
+  Points2 deformed;
   Particles particles;
 };
 
@@ -40,7 +40,7 @@ const MapSetup& setup() {
 
 static void BM_particle_map_1m(benchmark::State& state) {
   const MapSetup& s = setup();
-  Vertices2 positions(s.particles.size(), 2);
+  Points2 positions(s.particles.size(), 2);
   for (auto _ : state) {
     map_particles(s.deformed, s.mesh.triangles, s.particles, positions);
     benchmark::DoNotOptimize(positions.data());

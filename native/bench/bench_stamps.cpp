@@ -27,7 +27,7 @@ constexpr double kPi = 3.14159265358979323846;
 struct StampScene {
   Texture brush;  // premultiplied white: rgb = alpha, so the tint alone gives the colour
   std::vector<MipTexture> textures;
-  Points centers;
+  Points2 centers;
   Eigen::Matrix<double, Eigen::Dynamic, 4, Eigen::RowMajor> axes;
   Eigen::Matrix<float, Eigen::Dynamic, 4, Eigen::RowMajor> colors;
   Eigen::VectorXi index;

@@ -38,8 +38,8 @@ const std::vector<float>& smooth_density() {
 }
 
 // Sampled stipples after a few iterations, as a relaxation in progress looks.
-const StipplePoints& prepared_points() {
-  static const StipplePoints p = [] {
+const Points2& prepared_points() {
+  static const Points2 p = [] {
     StippleSettings s;
     s.iterations = 3;
     return weighted_voronoi_stipples(smooth_density().data(), kSize, kSize, kStipples, s).points;
@@ -64,7 +64,7 @@ static void BM_stipple_lloyd_1mpx_20k(benchmark::State& state) {
 BENCHMARK(BM_stipple_lloyd_1mpx_20k)->Unit(benchmark::kMillisecond);
 
 static void BM_stipple_cells_1mpx_20k(benchmark::State& state) {
-  StipplePoints points = prepared_points();
+  Points2 points = prepared_points();
   for (auto _ : state) {
     StippleCells cells = weighted_voronoi_cells(smooth_density().data(), kSize, kSize, points);
     points = std::move(cells.centroids);

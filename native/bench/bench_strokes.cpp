@@ -41,7 +41,7 @@ const Strokes& frame_strokes() {
     out.colors.resize(static_cast<Eigen::Index>(planned.first.size()) - 1, 4);
     for (std::size_t k = 0; k + 1 < planned.first.size(); ++k) {
       const int p0 = planned.first[k], p1 = planned.first[k + 1];
-      const Points smooth = smooth_stroke(planned.points.middleRows(p0, p1 - p0) * kScale, 2);
+      const Points2 smooth = smooth_stroke(planned.points.middleRows(p0, p1 - p0) * kScale, 2);
       for (Eigen::Index i = 0; i < smooth.rows(); ++i) {
         points.push_back(smooth.row(i));
         widths.push_back(2.0 * planned.radius(static_cast<Eigen::Index>(k)) * kScale);

@@ -78,7 +78,7 @@ Eigen::SparseMatrix<Scalar> to_sparse(const Pattern& p, const std::vector<Scalar
 
 }  // namespace
 
-void arap_precompute(const Vertices2& V, const Triangles3& F, const std::vector<int>& constrained, ArapData& data) {
+void arap_precompute(const Points2& V, const Triangles3& F, const std::vector<int>& constrained, ArapData& data) {
   const int n = static_cast<int>(V.rows());
   if (!V.allFinite()) throw std::invalid_argument("ARAP: a rest vertex is not finite");
   for (Eigen::Index i = 0; i < F.size(); ++i)
@@ -165,12 +165,12 @@ void arap_precompute(const Vertices2& V, const Triangles3& F, const std::vector<
 
 namespace {
 
-// Per-thread scratch for the per-frame solve. Blender allocates with jemalloc, which hands
-// large blocks back to the OS quickly: fresh 100-KB temporaries every frame cost page faults
-// that doubled the solve time inside Blender. Buffers here only ever grow.
 // More groups than this always read less through the factor.
 constexpr int kMaxResponseGroups = 64;
 
+// Per-thread scratch for the per-frame solve, only ever growing: the host's allocator
+// (jemalloc, in Blender) hands large freed blocks back to the OS quickly, so fresh temporaries
+// every frame would be paid for in page faults.
 struct SolveScratch {
   Eigen::VectorXcd cz, b1, f1, b2, f2;
 };
@@ -210,20 +210,20 @@ void ldlt_solve_in_place(const Eigen::SimplicialLDLT<Eigen::SparseMatrix<Scalar>
   x = f.permutationPinv() * work;
 }
 
-void check_targets(const ArapData& data, const Vertices2& targets) {
+void check_targets(const ArapData& data, const Points2& targets) {
   if (targets.rows() != static_cast<Eigen::Index>(data.constrained.size()))
     throw std::invalid_argument("ARAP: need " + std::to_string(data.constrained.size()) + " targets, got " + std::to_string(targets.rows()));
   if (!targets.allFinite()) throw std::invalid_argument("ARAP: a target is not finite");
 }
 
-void pack_targets(const Vertices2& targets, SolveScratch& s) {
+void pack_targets(const Points2& targets, SolveScratch& s) {
   s.cz.resize(targets.rows());
   for (Eigen::Index k = 0; k < targets.rows(); ++k) s.cz(k) = Complex(targets(k, 0), targets(k, 1));
 }
 
 // The free rows of U from step 1's packed result f (x + iy per free vertex), the constrained
 // rows from the targets.
-void unpack(const ArapData& data, const Eigen::VectorXcd& f, const Vertices2& targets, Vertices2& U) {
+void unpack(const ArapData& data, const Eigen::VectorXcd& f, const Points2& targets, Points2& U) {
   U.resize(data.vertex_count, 2);
   for (int i = 0; i < data.vertex_count; ++i) {
     const int k = data.free_of[i];
@@ -234,7 +234,7 @@ void unpack(const ArapData& data, const Eigen::VectorXcd& f, const Vertices2& ta
 
 // Step 1 into U (#V by 2): the free vertices from G' f = −B c, the constrained ones copied.
 // Needs s.cz packed from targets.
-void step1(const ArapData& data, const Vertices2& targets, SolveScratch& s, Vertices2& U) {
+void step1(const ArapData& data, const Points2& targets, SolveScratch& s, Points2& U) {
   s.b1.noalias() = data.step1_b * s.cz;
   s.b1 = -s.b1;
   ldlt_solve_in_place(*data.step1, s.b1, s.f1);
@@ -242,7 +242,7 @@ void step1(const ArapData& data, const Vertices2& targets, SolveScratch& s, Vert
 }
 
 // Step 1 from the precomputed responses to the groups' maps (arap_precompute_affine_response).
-void step1_affine(const ArapData& data, const HandleTransforms& T, const Vertices2& targets, Vertices2& U) {
+void step1_affine(const ArapData& data, const HandleTransforms& T, const Points2& targets, Points2& U) {
   const Eigen::Index n = data.step1_response.cols();
   double c[3 * kMaxResponseGroups][2];  // the coefficients as (re, im)
   for (Eigen::Index g = 0; g < n / 3; ++g)
@@ -267,8 +267,8 @@ void step1_affine(const ArapData& data, const HandleTransforms& T, const Vertice
 
 // Step 2 (scale adjustment) from the step-1 result in U; the free rows of U are overwritten.
 // Needs s.cz packed from the targets.
-void scale_adjust(const ArapData& data, SolveScratch& s, Vertices2& U) {
-  const Vertices2& mid = U;
+void scale_adjust(const ArapData& data, SolveScratch& s, Points2& U) {
+  const Points2& mid = U;
   const Triangles3& T = data.triangles;
   // Right-hand side L_fᵀ e − D c, accumulated edge by edge from the fitted, rescaled triangles.
   s.b2.noalias() = data.step2_d * s.cz;  // x and y packed as x + iy
@@ -304,14 +304,14 @@ void scale_adjust(const ArapData& data, SolveScratch& s, Vertices2& U) {
 
 }  // namespace
 
-void arap_solve_scale_free(const ArapData& data, const Vertices2& targets, Vertices2& U) {
+void arap_solve_scale_free(const ArapData& data, const Points2& targets, Points2& U) {
   check_targets(data, targets);
   SolveScratch& s = scratch();
   pack_targets(targets, s);
   step1(data, targets, s, U);
 }
 
-void arap_solve(const ArapData& data, const Vertices2& targets, Vertices2& U) {
+void arap_solve(const ArapData& data, const Points2& targets, Points2& U) {
   check_targets(data, targets);
   SolveScratch& s = scratch();
   pack_targets(targets, s);
@@ -319,7 +319,7 @@ void arap_solve(const ArapData& data, const Vertices2& targets, Vertices2& U) {
   scale_adjust(data, s, U);
 }
 
-void arap_precompute_affine_response(const Vertices2& V, const std::vector<int>& first, ArapData& data) {
+void arap_precompute_affine_response(const Points2& V, const std::vector<int>& first, ArapData& data) {
   if (first.size() < 2 || first.front() != 0 || first.back() != static_cast<int>(data.constrained.size()) ||
       !std::is_sorted(first.begin(), first.end()))
     throw std::invalid_argument("ARAP: group offsets must run from 0 to the constrained count, non-decreasing");
@@ -346,7 +346,7 @@ void arap_precompute_affine_response(const Vertices2& V, const std::vector<int>&
   data.group_first = first;
 }
 
-void arap_solve_affine(const ArapData& data, const HandleTransforms& transforms, const Vertices2& targets, Vertices2& U) {
+void arap_solve_affine(const ArapData& data, const HandleTransforms& transforms, const Points2& targets, Points2& U) {
   check_targets(data, targets);
   if (data.group_first.empty()) {
     arap_solve(data, targets, U);

@@ -106,7 +106,7 @@ void cover(P2 a, P2 b, P2 c, const float* color, int spa, Layer& layer) {
 
 }  // namespace
 
-void composite_faces(const Eigen::Matrix<double, Eigen::Dynamic, 2, Eigen::RowMajor>& V,
+void composite_faces(const Points2& V,
                      const Eigen::Matrix<int, Eigen::Dynamic, 3, Eigen::RowMajor>& F,
                      const Eigen::Matrix<float, Eigen::Dynamic, 4, Eigen::RowMajor>& colors,
                      int spa, Frame& frame) {

@@ -1,6 +1,6 @@
 #include "livecanvas/composite_over.h"
 
-#include "livecanvas/draw_dots.h"
+#include "parallel_tiles.h"
 
 #include <algorithm>
 #include <cstddef>

@@ -1,11 +1,12 @@
 #pragma once
 // Internal: constrained Delaunay triangulation of points and segments, keeping the triangles
 // that lie inside the region the segments bound (odd nesting level, i.e. even-odd filling).
+#include "livecanvas/points.h"
+
 #include <Eigen/Core>
 
 namespace livecanvas {
 
-using Points2 = Eigen::Matrix<double, Eigen::Dynamic, 2, Eigen::RowMajor>;
 using Segments = Eigen::Matrix<int, Eigen::Dynamic, 2, Eigen::RowMajor>;
 using Triangles = Eigen::Matrix<int, Eigen::Dynamic, 3, Eigen::RowMajor>;
 

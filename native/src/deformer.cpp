@@ -6,13 +6,13 @@
 namespace livecanvas {
 namespace {
 
-Eigen::RowVector2d handle_centroid(const Vertices2& points, const HandleLayout& layout, int h, bool by_vertex_index) {
+Eigen::RowVector2d handle_centroid(const Points2& points, const HandleLayout& layout, int h, bool by_vertex_index) {
   Eigen::RowVector2d sum(0.0, 0.0);
   for (int k = layout.first[h]; k < layout.first[h + 1]; ++k) sum += points.row(by_vertex_index ? layout.constrained[k] : k);
   return sum / static_cast<double>(layout.first[h + 1] - layout.first[h]);
 }
 
-Eigen::Matrix<double, Eigen::Dynamic, 4, Eigen::RowMajor> lines_between(const DeformerData& d, const Vertices2& points, bool rest) {
+Eigen::Matrix<double, Eigen::Dynamic, 4, Eigen::RowMajor> lines_between(const DeformerData& d, const Points2& points, bool rest) {
   const auto& pairs = d.feature_pairs;
   Eigen::Matrix<double, Eigen::Dynamic, 4, Eigen::RowMajor> lines(pairs.size(), 4);
   for (std::size_t l = 0; l < pairs.size(); ++l) {
@@ -22,13 +22,13 @@ Eigen::Matrix<double, Eigen::Dynamic, 4, Eigen::RowMajor> lines_between(const De
   return lines;
 }
 
-void apply(const Eigen::Matrix<double, 2, 3>& T, const Vertices2& rest, Vertices2& U) {
+void apply(const Eigen::Matrix<double, 2, 3>& T, const Points2& rest, Points2& U) {
   U = (rest * T.leftCols<2>().transpose()).rowwise() + T.col(2).transpose();
 }
 
 }  // namespace
 
-void deformer_precompute(DeformerKind kind, const Vertices2& V, const Triangles3& F, const HandleSets& handles,
+void deformer_precompute(DeformerKind kind, const Points2& V, const Triangles3& F, const HandleSets& handles,
                          const DeformerSettings& settings, DeformerData& data) {
   if (!V.allFinite()) throw std::invalid_argument("a rest vertex is not finite");
   data = DeformerData();
@@ -38,7 +38,7 @@ void deformer_precompute(DeformerKind kind, const Vertices2& V, const Triangles3
   const int h_count = static_cast<int>(handles.size());
   data.single_handle = h_count == 1;
   if (data.single_handle) return;  // the handle's own map moves everything
-  Vertices2 controls(data.layout.constrained.size(), 2);
+  Points2 controls(data.layout.constrained.size(), 2);
   for (std::size_t k = 0; k < data.layout.constrained.size(); ++k) controls.row(k) = V.row(data.layout.constrained[k]);
   switch (kind) {
     case DeformerKind::Arap:
@@ -63,13 +63,13 @@ void deformer_precompute(DeformerKind kind, const Vertices2& V, const Triangles3
   }
 }
 
-void deformer_solve(const DeformerData& data, const Vertices2& targets, Vertices2& U) {
+void deformer_solve(const DeformerData& data, const Points2& targets, Points2& U) {
   if (targets.rows() != static_cast<Eigen::Index>(data.layout.constrained.size()))
     throw std::invalid_argument("need " + std::to_string(data.layout.constrained.size()) + " handle vertex targets, got " +
                                 std::to_string(targets.rows()));
   if (!targets.allFinite()) throw std::invalid_argument("a handle target is not finite");
   if (data.single_handle) {
-    Vertices2 rest(targets.rows(), 2);
+    Points2 rest(targets.rows(), 2);
     for (Eigen::Index k = 0; k < targets.rows(); ++k) rest.row(k) = data.rest.row(data.layout.constrained[k]);
     apply(fit_affine(rest, targets), data.rest, U);
     return;
@@ -81,8 +81,8 @@ void deformer_solve(const DeformerData& data, const Vertices2& targets, Vertices
   }
 }
 
-void deformer_solve_transforms(const DeformerData& data, const HandleTransforms& transforms, Vertices2& U) {
-  const Vertices2 targets = handle_targets(data.rest, data.layout, transforms);
+void deformer_solve_transforms(const DeformerData& data, const HandleTransforms& transforms, Points2& U) {
+  const Points2 targets = handle_targets(data.rest, data.layout, transforms);
   if (data.single_handle) {
     apply(transforms.topRows<2>(), data.rest, U);
     return;

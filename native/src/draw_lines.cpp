@@ -1,6 +1,7 @@
 #include "livecanvas/draw_lines.h"
 
 #include "clip_segment.h"
+#include "parallel_tiles.h"
 
 #include <algorithm>
 #include <cmath>
@@ -189,7 +190,7 @@ void draw_line_in_tile(const Line& l, int tx0, int tx1, int ty0, int ty1, Frame&
 
 }  // namespace
 
-void draw_lines(const Points& a, const Points& b, const Eigen::VectorXd& widths,
+void draw_lines(const Points2& a, const Points2& b, const Eigen::VectorXd& widths,
                 const Eigen::Matrix<float, Eigen::Dynamic, 4, Eigen::RowMajor>& colors,
                 const DrawSettings& settings, Frame& frame) {
   // Everything is checked before the frame is touched.

@@ -1,5 +1,7 @@
 #include "livecanvas/draw_stamps.h"
 
+#include "parallel_tiles.h"
+
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -504,8 +506,7 @@ void set_level(Stamp& d, int slot, const Texture& t, const float* padded, double
 // Room for a call's prepared stamps. Not value-initialised: every entry is written before
 // it is read. A frame's worth (tens of MB at 100k stamps) is kept by the calling thread for
 // its next call, only ever growing, up to kKeptStampBytes (~550k stamps): fresh pages every
-// frame cost a page fault per 4 KB, which inside Blender made 100k stamps take 180 ms instead
-// of 130.
+// frame cost a page fault per 4 KB.
 constexpr std::size_t kKeptStampBytes = std::size_t{128} << 20;
 
 struct KeptStamps {
@@ -607,7 +608,7 @@ bool make_stamp(const Row2& center, const Row4& axes, const RowC& color, const M
 
 }  // namespace
 
-void draw_stamps(const Points& centers, const Eigen::Matrix<double, Eigen::Dynamic, 4, Eigen::RowMajor>& axes,
+void draw_stamps(const Points2& centers, const Eigen::Matrix<double, Eigen::Dynamic, 4, Eigen::RowMajor>& axes,
                  const Eigen::Matrix<float, Eigen::Dynamic, 4, Eigen::RowMajor>& colors,
                  const Eigen::VectorXi& texture_index, const std::vector<MipTexture>& textures,
                  const DrawSettings& settings, Frame& frame) {
@@ -643,7 +644,7 @@ void draw_stamps(const Points& centers, const Eigen::Matrix<double, Eigen::Dynam
     }
   }
   for (Eigen::Index i = 0; i < n; ++i) {
-    // The name only when it is needed: this loop is serial, and 100k strings cost ~2 ms.
+    // The name only when it is needed: this loop is serial, and a string per stamp adds up.
     const auto name = [i] { return "stamp " + std::to_string(i); };
     if (!std::isfinite(centers(i, 0)) || !std::isfinite(centers(i, 1))) throw std::invalid_argument(name() + " has a non-finite centre");
     for (int k = 0; k < 4; ++k)

@@ -1,6 +1,7 @@
 #include "livecanvas/draw_strokes.h"
 
 #include "clip_segment.h"
+#include "parallel_tiles.h"
 
 #include <algorithm>
 #include <array>
@@ -38,9 +39,8 @@ struct Segment {
 
 // The segments of a call, in a vector the calling thread keeps for its next call (its
 // capacity, up to kKeptSegmentBytes, ~800k segments): fresh memory costs a page fault per
-// 4 KB where it is first written, and the 285k segments of a 1080p PAINTERLY frame (23 MB,
-// plus the copies of a growing vector) took 230 ms of a 370 ms call that way on the
-// development VM.
+// 4 KB where it is first written, and a 1080p PAINTERLY frame has hundreds of thousands of
+// segments (plus the copies of a growing vector).
 constexpr std::size_t kKeptSegmentBytes = std::size_t{64} << 20;
 
 std::vector<Segment>& kept_segments() {
@@ -467,7 +467,7 @@ void release_kept_segments() { std::vector<Segment>().swap(kept_segments()); }
 
 void draw_strokes(const Strokes& strokes, const DrawSettings& settings, Frame& frame) {
   // Everything is checked before the frame is touched.
-  const Points& P = strokes.points;
+  const Points2& P = strokes.points;
   const Eigen::Index np = P.rows(), ns = strokes.colors.rows();
   if (np > kMaxDrawPrimitives)
     throw std::invalid_argument("too many stroke points: " + std::to_string(np) + " (at most " +

@@ -6,7 +6,7 @@
 
 namespace livecanvas {
 
-void feature_warp_precompute(const Vertices2& V, const Eigen::Matrix<double, Eigen::Dynamic, 4, Eigen::RowMajor>& lines,
+void feature_warp_precompute(const Points2& V, const Eigen::Matrix<double, Eigen::Dynamic, 4, Eigen::RowMajor>& lines,
                              const FeatureWarpParameters& parameters, FeatureWarpData& data) {
   if (lines.rows() == 0) throw std::invalid_argument("feature warp: no feature lines");
   if (!(parameters.a > 0.0) || !std::isfinite(parameters.b) || !std::isfinite(parameters.p) || parameters.b < 0.0) {
@@ -23,7 +23,7 @@ void feature_warp_precompute(const Vertices2& V, const Eigen::Matrix<double, Eig
 }
 
 void feature_warp_solve(const FeatureWarpData& data, const Eigen::Matrix<double, Eigen::Dynamic, 4, Eigen::RowMajor>& targets,
-                        Vertices2& U) {
+                        Points2& U) {
   const Eigen::Index L = data.lines.rows();
   if (targets.rows() != L) throw std::invalid_argument("feature warp: need " + std::to_string(L) + " target lines");
   if (!targets.allFinite()) throw std::invalid_argument("feature warp: a target line is not finite");

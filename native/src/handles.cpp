@@ -7,7 +7,7 @@
 
 namespace livecanvas {
 
-HandleLayout layout_handles(const Vertices2& V, const HandleSets& handles) {
+HandleLayout layout_handles(const Points2& V, const HandleSets& handles) {
   if (handles.empty()) throw std::invalid_argument("no handles");
   HandleLayout layout;
   std::vector<int> owner(V.rows(), -1);
@@ -39,14 +39,14 @@ HandleLayout layout_handles(const Vertices2& V, const HandleSets& handles) {
   return layout;
 }
 
-Vertices2 handle_targets(const Vertices2& V, const HandleLayout& layout, const HandleTransforms& transforms) {
+Points2 handle_targets(const Points2& V, const HandleLayout& layout, const HandleTransforms& transforms) {
   const int h_count = static_cast<int>(layout.first.size()) - 1;
   if (transforms.rows() != 2 * h_count) {
     throw std::invalid_argument("need one 2x3 transform per handle (" + std::to_string(h_count) + "), got " +
                                 std::to_string(transforms.rows() / 2));
   }
   if (!transforms.allFinite()) throw std::invalid_argument("a handle transform is not finite");
-  Vertices2 targets(layout.constrained.size(), 2);
+  Points2 targets(layout.constrained.size(), 2);
   for (std::size_t k = 0; k < layout.constrained.size(); ++k) {
     const auto T = transforms.middleRows<2>(2 * layout.handle_of[k]);
     const Eigen::Vector2d p = V.row(layout.constrained[k]).transpose();
@@ -55,10 +55,10 @@ Vertices2 handle_targets(const Vertices2& V, const HandleLayout& layout, const H
   return targets;
 }
 
-Eigen::Matrix<double, 2, 3> fit_affine(const Vertices2& rest, const Vertices2& targets) {
+Eigen::Matrix<double, 2, 3> fit_affine(const Points2& rest, const Points2& targets) {
   Eigen::Matrix<double, 2, 3> T = Eigen::Matrix<double, 2, 3>::Zero();
   const Eigen::RowVector2d xm = rest.colwise().mean(), ym = targets.colwise().mean();
-  const Vertices2 x = rest.rowwise() - xm, y = targets.rowwise() - ym;
+  const Points2 x = rest.rowwise() - xm, y = targets.rowwise() - ym;
   const Eigen::Matrix2d xx = x.transpose() * x;
   Eigen::Matrix2d A = Eigen::Matrix2d::Identity();
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(xx);

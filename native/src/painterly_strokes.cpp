@@ -1,6 +1,7 @@
 #include "livecanvas/painterly_strokes.h"
 
 #include "livecanvas/deterministic_random.h"
+#include "livecanvas/draw_dots.h"  // kMaxDrawPrimitives
 
 #include <algorithm>
 #include <array>
@@ -402,20 +403,20 @@ PainterlyStrokes painterly_strokes(const float* reference_rgba, int width, int h
   }
 
   const auto np = static_cast<Eigen::Index>(xy.size() / 2), ns = static_cast<Eigen::Index>(radius.size());
-  out.points = Eigen::Map<const Points>(xy.data(), np, 2);
+  out.points = Eigen::Map<const Points2>(xy.data(), np, 2);
   out.radius = Eigen::Map<const Eigen::VectorXd>(radius.data(), ns);
   out.colors = Eigen::Map<const Eigen::Matrix<float, Eigen::Dynamic, 4, Eigen::RowMajor>>(colors.data(), ns, 4);
   return out;
 }
 
-Points smooth_stroke(const Points& controls, int samples_per_segment) {
+Points2 smooth_stroke(const Points2& controls, int samples_per_segment) {
   const int k = samples_per_segment;
   if (k < 1 || k > 10000)
     throw std::invalid_argument("smooth_stroke: samples_per_segment must be in [1, 10000], got " + std::to_string(k));
   const Eigen::Index n = controls.rows();
   if (!controls.allFinite()) throw std::invalid_argument("smooth_stroke: control points must be finite");
   if (n <= 1) return controls;
-  Points out((n - 1) * k + 1, 2);
+  Points2 out((n - 1) * k + 1, 2);
   // Control i - 1 … i + 2, the ends continued by reflection (P−1 = 2 P0 − P1).
   const auto ctrl = [&](Eigen::Index i) -> Eigen::RowVector2d {
     if (i < 0) return 2.0 * controls.row(0) - controls.row(1);

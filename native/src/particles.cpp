@@ -16,7 +16,7 @@ namespace {
 
 constexpr std::int64_t kMaxParticles = 50'000'000;
 
-void check_mesh(const Vertices2& V, const Triangles3& F, const char* what) {
+void check_mesh(const Points2& V, const Triangles3& F, const char* what) {
   if (!V.allFinite()) throw std::invalid_argument(std::string(what) + ": a vertex is not finite");
   for (Eigen::Index i = 0; i < F.size(); ++i)
     if (F.data()[i] < 0 || F.data()[i] >= V.rows())
@@ -29,7 +29,7 @@ void check_count(std::int64_t count) {
                                 std::to_string(count));
 }
 
-double triangle_area(const Vertices2& V, const Triangles3& F, Eigen::Index t) {
+double triangle_area(const Points2& V, const Triangles3& F, Eigen::Index t) {
   const Eigen::RowVector2d a = V.row(F(t, 0)), b = V.row(F(t, 1)), c = V.row(F(t, 2));
   return 0.5 * std::abs((b(0) - a(0)) * (c(1) - a(1)) - (b(1) - a(1)) * (c(0) - a(0)));
 }
@@ -50,7 +50,7 @@ void fill_attributes(DeterministicRandom& random, Particles& p, Eigen::Index k) 
   for (int a = 0; a < kAttributeCount; ++a) p.random(k, a) = static_cast<float>(random.uniform());
 }
 
-Eigen::RowVector2d position(const Vertices2& V, const Triangles3& F, const Particles& p, Eigen::Index k) {
+Eigen::RowVector2d position(const Points2& V, const Triangles3& F, const Particles& p, Eigen::Index k) {
   const int t = p.triangle(k);
   return p.barycentric(k, 0) * V.row(F(t, 0)) + p.barycentric(k, 1) * V.row(F(t, 1)) + p.barycentric(k, 2) * V.row(F(t, 2));
 }
@@ -107,7 +107,7 @@ Particles sorted_by_triangle(const Particles& p, int triangles, std::vector<Eige
 
 }  // namespace
 
-Particles uniform_particles(const Vertices2& V, const Triangles3& F, std::int64_t count, std::uint64_t seed) {
+Particles uniform_particles(const Points2& V, const Triangles3& F, std::int64_t count, std::uint64_t seed) {
   check_mesh(V, F, "uniform particles");
   check_count(count);
   std::vector<double> cumulative(F.rows());
@@ -131,7 +131,7 @@ Particles uniform_particles(const Vertices2& V, const Triangles3& F, std::int64_
   return sorted_by_triangle(p, static_cast<int>(F.rows()));
 }
 
-Particles blue_noise_particles(const Vertices2& V, const Triangles3& F, std::int64_t count, std::uint64_t seed) {
+Particles blue_noise_particles(const Points2& V, const Triangles3& F, std::int64_t count, std::uint64_t seed) {
   check_count(count);
   if (count > kMaxParticles / 4) throw std::invalid_argument("blue-noise particles: at most " + std::to_string(kMaxParticles / 4));
   const Particles candidates = uniform_particles(V, F, 4 * count, seed);
@@ -145,7 +145,7 @@ Particles blue_noise_particles(const Vertices2& V, const Triangles3& F, std::int
   const double r_max = std::sqrt(area / (2.0 * std::sqrt(3.0) * static_cast<double>(count)));
   const double r_min = r_max * 0.65 * (1.0 - std::pow(static_cast<double>(count) / static_cast<double>(m), 1.5));
   const double reach = 2.0 * r_max;
-  Vertices2 xy(m, 2);
+  Points2 xy(m, 2);
   for (Eigen::Index k = 0; k < m; ++k) xy.row(k) = position(V, F, candidates, k);
   Eigen::Matrix<double, Eigen::Dynamic, 4, Eigen::RowMajor> boxes(m, 4);
   boxes << xy, xy;
@@ -214,7 +214,7 @@ Particles select_by_tone(const Particles& particles, const Eigen::VectorXf& dark
   return out;
 }
 
-Particles locate_particles(const Vertices2& layout, const Triangles3& F, const Vertices2& points, std::uint64_t seed,
+Particles locate_particles(const Points2& layout, const Triangles3& F, const Points2& points, std::uint64_t seed,
                            Eigen::VectorXi* source) {
   check_mesh(layout, F, "locate particles");
   if (!points.allFinite()) throw std::invalid_argument("locate particles: a point is not finite");
@@ -274,8 +274,8 @@ namespace {
 
 // positions[k] = the barycentric image of particle at(k), for k < count; inputs checked.
 template <class At>
-void map_checked(const Vertices2& V, const Triangles3& F, const int* tri, const double* bary, Eigen::Index count, At at,
-                 Vertices2& positions) {
+void map_checked(const Points2& V, const Triangles3& F, const int* tri, const double* bary, Eigen::Index count, At at,
+                 Points2& positions) {
   for (Eigen::Index i = 0; i < F.size(); ++i)
     if (F.data()[i] < 0 || F.data()[i] >= V.rows()) throw std::invalid_argument("map particles: a triangle names a vertex out of range");
   for (Eigen::Index k = 0; k < count; ++k) {
@@ -301,15 +301,15 @@ void map_checked(const Vertices2& V, const Triangles3& F, const int* tri, const 
 
 }  // namespace
 
-void map_particles(const Vertices2& V, const Triangles3& F, const Particles& particles, Vertices2& positions) {
+void map_particles(const Points2& V, const Triangles3& F, const Particles& particles, Points2& positions) {
   const Eigen::Index n = particles.size();
   if (particles.barycentric.rows() != n) throw std::invalid_argument("map particles: barycentric rows do not match");
   map_checked(V, F, particles.triangle.data(), particles.barycentric.data(), n, [](Eigen::Index k) { return k; }, positions);
 }
 
-void map_particle_subset(const Vertices2& V, const Triangles3& F, const Eigen::Ref<const Eigen::VectorXi>& triangle,
+void map_particle_subset(const Points2& V, const Triangles3& F, const Eigen::Ref<const Eigen::VectorXi>& triangle,
                          const Eigen::Ref<const Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>>& barycentric,
-                         const Eigen::Ref<const Eigen::VectorXi>& indices, Vertices2& positions) {
+                         const Eigen::Ref<const Eigen::VectorXi>& indices, Points2& positions) {
   const Eigen::Index n = triangle.size();
   if (barycentric.rows() != n) throw std::invalid_argument("map particles: barycentric rows do not match");
   // Ref<const VectorXi> may have an inner stride; the loop below reads contiguous arrays.
@@ -323,7 +323,7 @@ void map_particle_subset(const Vertices2& V, const Triangles3& F, const Eigen::R
   map_checked(V, F, triangle.data(), barycentric.data(), indices.size(), [idx](Eigen::Index k) { return idx[k]; }, positions);
 }
 
-Eigen::Matrix<double, Eigen::Dynamic, 4, Eigen::RowMajor> triangle_jacobians(const Vertices2& rest, const Vertices2& deformed,
+Eigen::Matrix<double, Eigen::Dynamic, 4, Eigen::RowMajor> triangle_jacobians(const Points2& rest, const Points2& deformed,
                                                                              const Triangles3& F) {
   if (rest.rows() != deformed.rows()) throw std::invalid_argument("triangle jacobians: rest and deformed vertex counts differ");
   check_mesh(rest, F, "triangle jacobians");

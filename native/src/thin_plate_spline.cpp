@@ -15,14 +15,14 @@ constexpr double kMaxEvaluationEntries = 1.0e7;  // 80 MB of doubles
 
 }  // namespace
 
-void tps_precompute(const Vertices2& V, const Vertices2& controls, double regularization, TpsData& data) {
+void tps_precompute(const Points2& V, const Points2& controls, double regularization, TpsData& data) {
   if (!(regularization >= 0.0) || !std::isfinite(regularization)) throw std::invalid_argument("TPS: regularization must be >= 0");
   if (!V.allFinite() || !controls.allFinite()) throw std::invalid_argument("TPS: a position is not finite");
   const Eigen::Index c = controls.rows();
   // The affine part needs three control points that are not on one line.
   bool spread = false;
   if (c >= 3) {
-    const Vertices2 x = controls.rowwise() - controls.colwise().mean();
+    const Points2 x = controls.rowwise() - controls.colwise().mean();
     const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(x.transpose() * x);
     spread = eig.eigenvalues()(0) > 1e-12 * eig.eigenvalues()(1);
   }
@@ -36,7 +36,7 @@ void tps_precompute(const Vertices2& V, const Vertices2& controls, double regula
   data.centre = controls.colwise().mean();
   const double extent = (controls.colwise().maxCoeff() - controls.colwise().minCoeff()).maxCoeff();
   data.scale = 1.0 / extent;
-  const Vertices2 xc = (controls.rowwise() - data.centre) * data.scale;
+  const Points2 xc = (controls.rowwise() - data.centre) * data.scale;
   Eigen::MatrixXd L = Eigen::MatrixXd::Zero(c + 3, c + 3);
   for (Eigen::Index i = 0; i < c; ++i) {
     for (Eigen::Index j = 0; j < c; ++j) L(i, j) = kernel((xc.row(i) - xc.row(j)).squaredNorm());
@@ -47,7 +47,7 @@ void tps_precompute(const Vertices2& V, const Vertices2& controls, double regula
   }
   data.controls = xc;
   data.rest = (V.rowwise() - data.centre) * data.scale;
-  const Vertices2& Vn = data.rest;
+  const Points2& Vn = data.rest;
   data.lu = Eigen::PartialPivLU<Eigen::MatrixXd>(L);
   data.evaluation.resize(0, 0);
   if (static_cast<double>(V.rows()) * static_cast<double>(c) <= kMaxEvaluationEntries) {
@@ -64,7 +64,7 @@ void tps_precompute(const Vertices2& V, const Vertices2& controls, double regula
   }
 }
 
-void tps_solve(const TpsData& data, const Vertices2& targets, Vertices2& U) {
+void tps_solve(const TpsData& data, const Points2& targets, Points2& U) {
   const Eigen::Index c = data.controls.rows();
   if (targets.rows() != c) throw std::invalid_argument("TPS: need " + std::to_string(c) + " targets, got " + std::to_string(targets.rows()));
   if (!targets.allFinite()) throw std::invalid_argument("TPS: a target is not finite");

@@ -5,7 +5,7 @@
 
 namespace livecanvas {
 
-double min_angle_degrees(const Eigen::Matrix<double, Eigen::Dynamic, 2, Eigen::RowMajor>& V,
+double min_angle_degrees(const Points2& V,
                          const Eigen::Matrix<int, Eigen::Dynamic, 3, Eigen::RowMajor>& F) {
   double smallest = 180.0;
   for (Eigen::Index f = 0; f < F.rows(); ++f) {
@@ -20,7 +20,7 @@ double min_angle_degrees(const Eigen::Matrix<double, Eigen::Dynamic, 2, Eigen::R
   return F.rows() ? smallest : 0.0;
 }
 
-double total_area(const Eigen::Matrix<double, Eigen::Dynamic, 2, Eigen::RowMajor>& V,
+double total_area(const Points2& V,
                   const Eigen::Matrix<int, Eigen::Dynamic, 3, Eigen::RowMajor>& F) {
   double area = 0.0;
   for (Eigen::Index f = 0; f < F.rows(); ++f) {

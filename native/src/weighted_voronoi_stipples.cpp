@@ -87,7 +87,7 @@ void check_settings(const StippleSettings& s) {
   }
 }
 
-void check_points(const StipplePoints& p) {
+void check_points(const Points2& p) {
   if (p.rows() < 1) throw std::invalid_argument("weighted Voronoi stipples: no start points");
   if (p.rows() > kMaxStipples) {
     throw std::invalid_argument("weighted Voronoi stipples: more than 10000000 stipples");
@@ -107,11 +107,11 @@ void check_points(const StipplePoints& p) {
 // max/mean tries per stipple, unbounded for a single dark pixel in a white image) and with no
 // per-pixel memory. Sorted uniform targets in [0, total) are matched to the pixels in one sweep
 // of the cumulative density.
-StipplePoints sample_density(const Image& im, int count, DeterministicRandom& rng) {
+Points2 sample_density(const Image& im, int count, DeterministicRandom& rng) {
   std::vector<double> targets(static_cast<std::size_t>(count));
   for (double& t : targets) t = rng.uniform() * im.total;
   std::sort(targets.begin(), targets.end());
-  StipplePoints p(count, 2);
+  Points2 p(count, 2);
   std::size_t next = 0;
   double cumulative = 0.0;
   int last_i = 0, last_j = 0;  // the last dark pixel, for targets that rounding left over
@@ -139,7 +139,7 @@ StipplePoints sample_density(const Image& im, int count, DeterministicRandom& rn
 // index). Inserting along it keeps point location short, and it puts the vertices, faces,
 // per-stipple arrays and density rows of consecutive cells near each other in memory: cache
 // misses, not arithmetic, dominate the cost of the cells otherwise.
-std::vector<int> hilbert_order(const StipplePoints& p) {
+std::vector<int> hilbert_order(const Points2& p) {
   const Eigen::Index n = p.rows();
   const double x0 = p.col(0).minCoeff(), y0 = p.col(1).minCoeff();
   const double extent = std::max({p.col(0).maxCoeff() - x0, p.col(1).maxCoeff() - y0, 1e-300});
@@ -175,7 +175,7 @@ class CellBuilder {
  public:
   // Computes the cells of pts (nudging near-coincident ones apart, in place) into out. Fastest
   // when pts is in Hilbert order.
-  void build(const Image& im, StipplePoints& pts, DeterministicRandom& rng, StippleCells& out) {
+  void build(const Image& im, Points2& pts, DeterministicRandom& rng, StippleCells& out) {
     triangulate(im, pts, rng);
     circumcentres();
     const Eigen::Index n = pts.rows();
@@ -188,7 +188,7 @@ class CellBuilder {
   }
 
  private:
-  void triangulate(const Image& im, StipplePoints& pts, DeterministicRandom& rng) {
+  void triangulate(const Image& im, Points2& pts, DeterministicRandom& rng) {
     if (moved_in_place(pts)) return;
     const Eigen::Index n = pts.rows();
     vertex_of_.resize(static_cast<std::size_t>(n));
@@ -262,7 +262,7 @@ class CellBuilder {
   // the stipples stay in the box the guards were placed for; false (rebuild) otherwise. The
   // result is the Delaunay triangulation again, so the cells are the same; only cocircular
   // ties may split differently, deterministically.
-  bool moved_in_place(const StipplePoints& pts) {
+  bool moved_in_place(const Points2& pts) {
     const Eigen::Index n = pts.rows();
     if (!built_ || static_cast<std::size_t>(n) != vertex_of_.size()) return false;
     for (Eigen::Index i = 0; i < n; ++i) {
@@ -324,7 +324,7 @@ class CellBuilder {
   }
 
   // The cell of stipple s: its mass and centroid into out, its energy returned.
-  double integrate_cell(const Image& im, const StipplePoints& pts, Eigen::Index s, StippleCells& out) {
+  double integrate_cell(const Image& im, const Points2& pts, Eigen::Index s, StippleCells& out) {
     const double px = pts(s, 0), py = pts(s, 1);
     out.centroids(s, 0) = px;
     out.centroids(s, 1) = py;
@@ -473,7 +473,7 @@ DeterministicRandom nudge_random(std::uint64_t seed) { return DeterministicRando
 // reports them in the caller's order.
 class Relaxation {
  public:
-  Relaxation(const Image& im, const StipplePoints& start, std::uint64_t seed)
+  Relaxation(const Image& im, const Points2& start, std::uint64_t seed)
       : im_(im), order_(hilbert_order(start)), rng_(nudge_random(seed)) {
     pts_.resize(start.rows(), 2);
     for (Eigen::Index i = 0; i < start.rows(); ++i) pts_.row(i) = start.row(order_[static_cast<std::size_t>(i)]);
@@ -511,7 +511,7 @@ class Relaxation {
   Image im_;
   std::vector<int> order_;
   DeterministicRandom rng_;
-  StipplePoints pts_;
+  Points2 pts_;
   CellBuilder builder_;
   StippleCells cells_;         // of pts_ when cells_current_
   bool cells_current_ = false;
@@ -519,7 +519,7 @@ class Relaxation {
   int iterations_run_ = 0;
 };
 
-StippleResult relax(const Image& im, const StipplePoints& start, const StippleSettings& s) {
+StippleResult relax(const Image& im, const Points2& start, const StippleSettings& s) {
   Relaxation r(im, start, s.seed);
   for (int it = 0; it < s.iterations; ++it) {
     const double moved = r.step();
@@ -532,7 +532,7 @@ StippleResult relax(const Image& im, const StipplePoints& start, const StippleSe
 }  // namespace
 
 struct StippleRelaxation::Impl {
-  Impl(const float* density, int width, int height, const StipplePoints& start, std::uint64_t seed)
+  Impl(const float* density, int width, int height, const Points2& start, std::uint64_t seed)
       : checked(checked_image(density, width, height)),  // before reading width · height floats
         owned(density, density + static_cast<std::size_t>(width) * height),
         relaxation(Image{owned.data(), width, height, checked.total}, start, seed) {}
@@ -541,7 +541,7 @@ struct StippleRelaxation::Impl {
   Relaxation relaxation;
 };
 
-StippleRelaxation::StippleRelaxation(const float* density, int width, int height, const StipplePoints& start,
+StippleRelaxation::StippleRelaxation(const float* density, int width, int height, const Points2& start,
                                      std::uint64_t seed) {
   check_points(start);
   impl_ = std::make_unique<Impl>(density, width, height, start, seed);
@@ -564,7 +564,7 @@ StippleResult weighted_voronoi_stipples(const float* density, int width, int hei
   return relax(im, sample_density(im, count, rng), s);
 }
 
-StippleResult relax_weighted_voronoi(const float* density, int width, int height, const StipplePoints& start,
+StippleResult relax_weighted_voronoi(const float* density, int width, int height, const Points2& start,
                                      const StippleSettings& s) {
   const Image im = checked_image(density, width, height);
   check_settings(s);
@@ -572,13 +572,13 @@ StippleResult relax_weighted_voronoi(const float* density, int width, int height
   return relax(im, start, s);
 }
 
-StippleCells weighted_voronoi_cells(const float* density, int width, int height, const StipplePoints& points,
+StippleCells weighted_voronoi_cells(const float* density, int width, int height, const Points2& points,
                                     std::uint64_t seed) {
   const Image im = checked_image(density, width, height);
   check_points(points);
   const std::vector<int> order = hilbert_order(points);
   const Eigen::Index n = points.rows();
-  StipplePoints pts(n, 2);
+  Points2 pts(n, 2);
   for (Eigen::Index i = 0; i < n; ++i) pts.row(i) = points.row(order[static_cast<std::size_t>(i)]);
   DeterministicRandom rng = nudge_random(seed);
   StippleCells sorted;

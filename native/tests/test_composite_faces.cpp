@@ -5,7 +5,6 @@
 #include <vector>
 
 using namespace livecanvas;
-using V2 = Eigen::Matrix<double, Eigen::Dynamic, 2, Eigen::RowMajor>;
 using F3 = Eigen::Matrix<int, Eigen::Dynamic, 3, Eigen::RowMajor>;
 using C4 = Eigen::Matrix<float, Eigen::Dynamic, 4, Eigen::RowMajor>;
 
@@ -20,7 +19,7 @@ C4 solid(Eigen::Index n, float r, float g, float b, float a = 1.0f) {
 TEST(CompositeFaces, SquareOfTwoTrianglesHasNoSeamAndExactCoverage) {
   std::vector<float> px(16 * 16 * 4, 0.0f);
   Frame frame{16, 16, px.data()};
-  V2 v(4, 2);
+  Points2 v(4, 2);
   v << 2.3, 2.7, 13.1, 3.2, 12.6, 12.9, 1.9, 13.4;  // a skewed quad, diagonal 0–2
   F3 f(2, 3);
   f << 0, 1, 2, 0, 2, 3;
@@ -71,7 +70,7 @@ TEST(CompositeFaces, OverCompositesPremultiplied) {
     px[i * 4 + 3] = 1.0f;
   }
   Frame frame{4, 4, px.data()};
-  V2 v(3, 2);
+  Points2 v(3, 2);
   v << -10, -10, 30, -10, -10, 30;  // covers the whole frame
   F3 f(1, 3);
   f << 0, 1, 2;
@@ -84,7 +83,7 @@ TEST(CompositeFaces, OverCompositesPremultiplied) {
 TEST(CompositeFaces, HugeTrianglesAreClippedNotDropped) {
   std::vector<float> px(8 * 8 * 4, 0.0f);
   Frame frame{8, 8, px.data()};
-  V2 v(3, 2);
+  Points2 v(3, 2);
   v << -1e7, -1e7, 1e7, -1e7, 0, 1e7;
   F3 f(1, 3);
   f << 0, 1, 2;
@@ -95,7 +94,7 @@ TEST(CompositeFaces, HugeTrianglesAreClippedNotDropped) {
 TEST(CompositeFaces, RejectsNaNAndLeavesFrameUntouched) {
   std::vector<float> px(4 * 4 * 4, 0.5f);
   Frame frame{4, 4, px.data()};
-  V2 v(3, 2);
+  Points2 v(3, 2);
   v << 0, 0, 1, std::nan(""), 0, 1;
   F3 f(1, 3);
   f << 0, 1, 2;

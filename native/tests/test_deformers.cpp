@@ -11,7 +11,7 @@ using namespace livecanvas::test;
 namespace {
 
 struct Bar {
-  Vertices2 V;
+  Points2 V;
   Triangles3 F;
   HandleSets handles;  // 0: left end, 1: right end, 2: a middle patch
 };
@@ -42,12 +42,12 @@ HandleTransforms same_for_all(const Eigen::Matrix<double, 2, 3>& T, int handles)
   return out;
 }
 
-Vertices2 apply(const Eigen::Matrix<double, 2, 3>& T, const Vertices2& V) {
+Points2 apply(const Eigen::Matrix<double, 2, 3>& T, const Points2& V) {
   return (V * T.leftCols<2>().transpose()).rowwise() + T.col(2).transpose();
 }
 
 // Mean relative change of edge lengths: 0 for a rigid motion.
-double edge_distortion(const Vertices2& rest, const Vertices2& U, const Triangles3& F) {
+double edge_distortion(const Points2& rest, const Points2& U, const Triangles3& F) {
   double sum = 0.0;
   for (Eigen::Index f = 0; f < F.rows(); ++f)
     for (int k = 0; k < 3; ++k) {
@@ -58,10 +58,10 @@ double edge_distortion(const Vertices2& rest, const Vertices2& U, const Triangle
   return sum / (3.0 * F.rows());
 }
 
-Vertices2 solve(DeformerKind kind, const Bar& b, const HandleTransforms& T, const DeformerSettings& s = {}) {
+Points2 solve(DeformerKind kind, const Bar& b, const HandleTransforms& T, const DeformerSettings& s = {}) {
   DeformerData d;
   deformer_precompute(kind, b.V, b.F, b.handles, s, d);
-  Vertices2 U;
+  Points2 U;
   deformer_solve_transforms(d, T, U);
   return U;
 }
@@ -71,9 +71,9 @@ Vertices2 solve(DeformerKind kind, const Bar& b, const HandleTransforms& T, cons
 TEST(Deformers, RigidMotionOfAllHandlesIsReproducedExactly) {
   const Bar b = bar();
   const Eigen::Matrix<double, 2, 3> T = rigid(0.7, 3.0, -2.0);
-  const Vertices2 expected = apply(T, b.V);
+  const Points2 expected = apply(T, b.V);
   for (DeformerKind kind : {DeformerKind::Arap, DeformerKind::Tps, DeformerKind::Feature}) {
-    const Vertices2 U = solve(kind, b, same_for_all(T, 3));
+    const Points2 U = solve(kind, b, same_for_all(T, 3));
     EXPECT_LT((U - expected).cwiseAbs().maxCoeff(), 1e-9) << "deformer " << static_cast<int>(kind) << " off by "
                                                           << (U - expected).cwiseAbs().maxCoeff();
   }
@@ -84,7 +84,7 @@ TEST(Deformers, SingleHandleMovesTheMeshWithItsOwnMap) {
   b.handles = {b.handles[2]};
   const Eigen::Matrix<double, 2, 3> T = rigid(1.2, -1.0, 4.0, 1.5);  // rotation and scale
   for (DeformerKind kind : {DeformerKind::Arap, DeformerKind::Tps, DeformerKind::Feature}) {
-    const Vertices2 U = solve(kind, b, T);
+    const Points2 U = solve(kind, b, T);
     EXPECT_LT((U - apply(T, b.V)).cwiseAbs().maxCoeff(), 1e-12);
   }
 }
@@ -94,17 +94,17 @@ TEST(Deformers, TpsInterpolatesControlsAndReproducesAffineMaps) {
   DeformerData d;
   deformer_precompute(DeformerKind::Tps, b.V, b.F, b.handles, {}, d);
   // Arbitrary targets: the control points land exactly on them.
-  Vertices2 targets(d.layout.constrained.size(), 2);
+  Points2 targets(d.layout.constrained.size(), 2);
   for (Eigen::Index k = 0; k < targets.rows(); ++k)
     targets.row(k) = b.V.row(d.layout.constrained[k]) + Eigen::RowVector2d(std::sin(3.0 * k), std::cos(5.0 * k));
-  Vertices2 U;
+  Points2 U;
   deformer_solve(d, targets, U);
   for (Eigen::Index k = 0; k < targets.rows(); ++k) EXPECT_LT((U.row(d.layout.constrained[k]) - targets.row(k)).norm(), 1e-8);
   // An affine (shearing, non-uniformly scaling) map of the controls is reproduced everywhere.
   Eigen::Matrix<double, 2, 3> A;
   A << 1.3, 0.4, 2.0, -0.2, 0.7, 1.0;
-  deformer_solve(d, apply(A, Vertices2(targets.rows(), 2) = [&] {
-                   Vertices2 r(targets.rows(), 2);
+  deformer_solve(d, apply(A, Points2(targets.rows(), 2) = [&] {
+                   Points2 r(targets.rows(), 2);
                    for (Eigen::Index k = 0; k < r.rows(); ++k) r.row(k) = b.V.row(d.layout.constrained[k]);
                    return r;
                  }()),
@@ -122,12 +122,12 @@ TEST(Deformers, SingleFeatureLineGivesASimilarityTransform) {
   settings.feature.uniform_scale = true;
   DeformerData d;
   deformer_precompute(DeformerKind::Feature, b.V, b.F, b.handles, settings, d);
-  Vertices2 U;
+  Points2 U;
   deformer_solve_transforms(d, T, U);
   // The similarity that maps the rest line onto the moved line.
   const Eigen::RowVector2d ps = d.feature.lines.block<1, 2>(0, 0), qs = d.feature.lines.block<1, 2>(0, 2);
   const Eigen::RowVector2d pd = ps, qd = qs + Eigen::RowVector2d(-2.0, 3.0);
-  Vertices2 line_rest(2, 2), line_target(2, 2);
+  Points2 line_rest(2, 2), line_target(2, 2);
   line_rest << ps, qs;
   line_target << pd, qd;
   const Eigen::Matrix<double, 2, 3> S = fit_affine(line_rest, line_target);
@@ -167,7 +167,7 @@ TEST(Deformers, ArapKeepsShapesBetterThanTpsOnABentBar) {
   R.col(2) = pivot - R.leftCols<2>() * pivot;
   T.middleRows<2>(2) = R;
   T.middleRows<2>(4) = rigid(0.0, 0.0, 0.0);
-  const Vertices2 arap = solve(DeformerKind::Arap, b, T), tps = solve(DeformerKind::Tps, b, T);
+  const Points2 arap = solve(DeformerKind::Arap, b, T), tps = solve(DeformerKind::Tps, b, T);
   const double da = edge_distortion(b.V, arap, b.F), dt = edge_distortion(b.V, tps, b.F);
   std::cout << "bent bar, mean edge-length distortion: ARAP " << da << ", TPS " << dt << "\n";
   EXPECT_LT(da, 0.5 * dt);
@@ -183,8 +183,8 @@ TEST(Deformers, ArapScaleAdjustmentUndoesStepOneScaling) {
   T.middleRows<2>(4) = rigid(0.0, 0.0, 0.0);
   DeformerData d;
   deformer_precompute(DeformerKind::Arap, b.V, b.F, b.handles, {}, d);
-  const Vertices2 targets = handle_targets(b.V, d.layout, T);
-  Vertices2 step1, full;
+  const Points2 targets = handle_targets(b.V, d.layout, T);
+  Points2 step1, full;
   arap_solve_scale_free(d.arap, targets, step1);
   arap_solve(d.arap, targets, full);
   EXPECT_LT(edge_distortion(b.V, full, b.F), edge_distortion(b.V, step1, b.F));
@@ -244,7 +244,7 @@ TEST(Deformers, ArapSkipsZeroAreaTriangles) {
   DeformerData d;
   deformer_precompute(DeformerKind::Arap, b.V, F, b.handles, {}, d);
   EXPECT_EQ(d.arap.skipped_degenerate, 1);
-  Vertices2 U;
+  Points2 U;
   deformer_solve_transforms(d, same_for_all(rigid(0.3, 1, 1), 3), U);
   EXPECT_TRUE(U.allFinite());
 }
@@ -253,7 +253,7 @@ namespace {
 
 // The thesis's energies, written out directly: E1 (eq. 3.11 over every triangle corner) and
 // E2 (eq. 3.22 against the fitted, rescaled step-1 triangles).
-double energy1(const Vertices2& V, const Triangles3& F, const Vertices2& U) {
+double energy1(const Points2& V, const Triangles3& F, const Points2& U) {
   double total = 0.0;
   for (Eigen::Index t = 0; t < F.rows(); ++t)
     for (int k = 0; k < 3; ++k) {
@@ -278,7 +278,7 @@ Eigen::Vector4d fit_by_normal_equations(double x, double y, const Eigen::Matrix<
   return (M.transpose() * M).inverse() * M.transpose() * v;
 }
 
-double energy2(const ArapData& d, const Vertices2& mid, const Vertices2& U) {
+double energy2(const ArapData& d, const Points2& mid, const Points2& U) {
   double e = 0.0;
   for (Eigen::Index t = 0; t < d.triangles.rows(); ++t) {
     Eigen::Matrix<double, 6, 1> v;
@@ -312,19 +312,19 @@ TEST(Deformers, ArapStepsMinimiseTheThesisEnergies) {
     if (std::abs(m.vertices(i, 1)) > 0.8) caps.push_back(static_cast<int>(i));
   ArapData d;
   arap_precompute(m.vertices, m.triangles, caps, d);
-  Vertices2 targets(caps.size(), 2);
+  Points2 targets(caps.size(), 2);
   for (std::size_t k = 0; k < caps.size(); ++k) {
     targets.row(k) = m.vertices.row(caps[k]);
     if (targets(k, 1) > 0) targets(k, 1) -= 0.4;
   }
-  Vertices2 mid, U;
+  Points2 mid, U;
   arap_solve_scale_free(d, targets, mid);
   arap_solve(d, targets, U);
   const double e1 = energy1(m.vertices, m.triangles, mid), e2 = energy2(d, mid, U);
   std::mt19937 random(5);
   std::normal_distribution<double> noise(0.0, 1e-3);
   for (int trial = 0; trial < 10; ++trial) {
-    Vertices2 a = mid, b = U;
+    Points2 a = mid, b = U;
     for (Eigen::Index i = 0; i < a.rows(); ++i)
       if (d.free_of[i] >= 0) {
         a.row(i) += Eigen::RowVector2d(noise(random), noise(random));
@@ -366,14 +366,14 @@ TEST(Deformers, ArapFromHandleMapsMatchesTheFactorSolve) {
       T.middleRows<2>(2 * h) = rigid(u(random), 5 * u(random), 5 * u(random), 1.0 + 0.5 * u(random));
       T(2 * h, 1) += 0.3 * u(random);  // a shear
     }
-    const Vertices2 targets = handle_targets(b.V, d.layout, T);
-    Vertices2 via_maps, via_factor, mid_factor;
+    const Points2 targets = handle_targets(b.V, d.layout, T);
+    Points2 via_maps, via_factor, mid_factor;
     deformer_solve_transforms(d, T, via_maps);
     arap_solve(d.arap, targets, via_factor);
     EXPECT_LT((via_maps - via_factor).cwiseAbs().maxCoeff(), 1e-10) << "trial " << trial;
   }
   // Wrong number of maps: a clear error.
-  Vertices2 U;
+  Points2 U;
   HandleTransforms two(4, 3);
   two << 1, 0, 0, 0, 1, 0, 1, 0, 0, 0, 1, 0;
   EXPECT_THROW(arap_solve_affine(d.arap, two, handle_targets(b.V, d.layout, same_for_all(rigid(0, 0, 0), 3)), U),
@@ -390,7 +390,7 @@ TEST(Deformers, ArapKeepsTheFactorSolveWhenResponsesWouldReadMore) {
   deformer_precompute(DeformerKind::Arap, b.V, b.F, many, {}, d);
   EXPECT_TRUE(d.arap.group_first.empty());
   HandleTransforms T = same_for_all(rigid(0.3, 1.0, -2.0), 60);
-  Vertices2 U;
+  Points2 U;
   deformer_solve_transforms(d, T, U);
   EXPECT_LT((U - apply(rigid(0.3, 1.0, -2.0), b.V)).cwiseAbs().maxCoeff(), 1e-9);
 }

@@ -22,10 +22,10 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 
 struct Scene {
-  Points centers;
+  Points2 centers;
   Eigen::VectorXd radii;
   C4 dot_colors;
-  Points a, b;
+  Points2 a, b;
   Eigen::VectorXd widths;
   C4 line_colors;
 };
@@ -90,7 +90,7 @@ TEST(DrawDots, LargeOpaqueDotIsExactInsideUntouchedOutsideAndHasItsArea) {
   Image img(100, 100);
   Frame f = img.frame();
   const double cx = 50.3, cy = 47.6, r = 20.0;
-  Points c(1, 2);
+  Points2 c(1, 2);
   c << cx, cy;
   draw_dots(c, Eigen::VectorXd::Constant(1, r), one_color(0.2f, 0.4f, 0.6f, 1.0f), DrawSettings{}, f);
   int inside = 0, outside = 0;
@@ -127,7 +127,7 @@ TEST(DrawDots, SubPixelDotDepositsItsAreaAtEveryOffset) {
     for (double oy : offsets) {
       Image img(8, 8);
       Frame f = img.frame();
-      Points c(1, 2);
+      Points2 c(1, 2);
       c << 4.0 + ox, 3.0 + oy;
       draw_dots(c, Eigen::VectorXd::Constant(1, r), one_color(1, 1, 1, 1), threads(1), f);
       const double total = img.total_alpha();
@@ -147,7 +147,7 @@ TEST(DrawDots, SubPixelDotMovesItsWeightSmoothly) {
   for (int k = 0; k <= 10; ++k) {
     Image img(8, 8);
     Frame f = img.frame();
-    Points c(1, 2);
+    Points2 c(1, 2);
     c << 3.5 + 0.1 * k, 4.5;
     draw_dots(c, Eigen::VectorXd::Constant(1, 0.3), one_color(1, 1, 1, 1), threads(1), f);
     double sum = 0.0, mx = 0.0;
@@ -168,7 +168,7 @@ TEST(DrawDots, SubPixelDotMovesItsWeightSmoothly) {
 
 TEST(DrawDots, LaterDotsAreOnTop) {
   // Half-transparent red and blue; pixel (11, 10) is fully inside both.
-  Points c(2, 2);
+  Points2 c(2, 2);
   c << 10.0, 10.5, 13.0, 10.5;
   const Eigen::VectorXd r = Eigen::VectorXd::Constant(2, 5.0);
   C4 col(2, 4);
@@ -183,7 +183,7 @@ TEST(DrawDots, LaterDotsAreOnTop) {
   EXPECT_FLOAT_EQ(p[2], 0.5f);
   EXPECT_FLOAT_EQ(p[3], 0.75f);
 
-  Points c2 = c.colwise().reverse();
+  Points2 c2 = c.colwise().reverse();
   C4 col2 = col.colwise().reverse();
   Image blue_then_red(24, 24);
   Frame f2 = blue_then_red.frame();
@@ -197,7 +197,7 @@ TEST(DrawDots, LaterDotsAreOnTop) {
 TEST(DrawDots, CompositesOverTheFrame) {
   Image img(16, 16, 0.5f);  // a grey, half-opaque background
   Frame f = img.frame();
-  Points c(1, 2);
+  Points2 c(1, 2);
   c << 8.0, 8.0;
   draw_dots(c, Eigen::VectorXd::Constant(1, 6.0), one_color(0.1f, 0.2f, 0.3f, 0.4f), DrawSettings{}, f);
   const float* p = img.at(8, 8);
@@ -210,7 +210,7 @@ TEST(DrawDots, NothingDrawnForZeroRadiusZeroColourOrOffFrame) {
   Image img(32, 32, 0.25f);
   const std::vector<float> before = img.px;
   Frame f = img.frame();
-  Points c(4, 2);
+  Points2 c(4, 2);
   c << 10.0, 10.0,  // radius 0
       20.0, 20.0,   // colour 0
       -30.0, 5.0,   // left of the frame
@@ -226,7 +226,7 @@ TEST(DrawDots, NothingDrawnForZeroRadiusZeroColourOrOffFrame) {
 TEST(DrawDots, DotCoveringTheWholeFrameAndClippedDots) {
   Image img(70, 40);
   Frame f = img.frame();
-  Points c(3, 2);
+  Points2 c(3, 2);
   c << 35.0, 20.0, 0.0, 0.0, 70.0, 40.0;  // a huge one, then quarter dots in two corners
   Eigen::VectorXd r(3);
   r << 1e5, 10.0, 10.0;
@@ -244,7 +244,7 @@ TEST(DrawDots, DotCoveringTheWholeFrameAndClippedDots) {
 TEST(DrawLines, HorizontalLineOfWidthTwoCoversTwoRowsPerColumn) {
   Image img(64, 32);
   Frame f = img.frame();
-  Points a(1, 2), b(1, 2);
+  Points2 a(1, 2), b(1, 2);
   a << -5.0, 15.3;  // across the whole frame
   b << 70.0, 15.3;
   draw_lines(a, b, Eigen::VectorXd::Constant(1, 2.0), one_color(1, 1, 1, 1), DrawSettings{}, f);
@@ -264,7 +264,7 @@ TEST(DrawLines, SlantedLineHasItsAreaAndButtEnds) {
   // Length 50, width 1.5, fully inside: total alpha = 75.
   Image img(80, 60);
   Frame f = img.frame();
-  Points a(1, 2), b(1, 2);
+  Points2 a(1, 2), b(1, 2);
   a << 10.2, 10.7;
   b << 50.2, 40.7;
   draw_lines(a, b, Eigen::VectorXd::Constant(1, 1.5), one_color(1, 1, 1, 1), DrawSettings{}, f);
@@ -289,7 +289,7 @@ TEST(DrawLines, ThinLineKeepsItsAreaAsItMovesSubPixel) {
   for (int k = 0; k < 8; ++k) {
     Image img(48, 48);
     Frame f = img.frame();
-    Points a(1, 2), b(1, 2);
+    Points2 a(1, 2), b(1, 2);
     const double d = k / 8.0;
     a << 8.0 + d, 10.0;
     b << 8.0 + d + 30.0 * std::cos(kPi / 6), 10.0 + 30.0 * std::sin(kPi / 6);
@@ -307,7 +307,7 @@ TEST(DrawLines, FarAwayEndPointsAreClippedNotLost) {
   // the frame is still drawn, and nothing overflows.
   Image img(40, 20);
   Frame f = img.frame();
-  Points a(3, 2), b(3, 2);
+  Points2 a(3, 2), b(3, 2);
   a << -1e300, 10.5, -3e7, -3e7, 1e308, -1e308;
   b << 1e300, 10.5, 3e7 + 20, 3e7 + 20, -1e308, 1e308;  // horizontal, diagonal, far diagonal
   C4 col(3, 4);
@@ -330,7 +330,7 @@ TEST(DrawLines, ZeroLengthOrWidthDrawsNothing) {
   Image img(16, 16, 0.5f);
   const std::vector<float> before = img.px;
   Frame f = img.frame();
-  Points a(2, 2), b(2, 2);
+  Points2 a(2, 2), b(2, 2);
   a << 5.0, 5.0, 2.0, 2.0;
   b << 5.0, 5.0, 12.0, 9.0;
   Eigen::VectorXd w(2);
@@ -361,7 +361,7 @@ TEST(DrawTranslation, WholePixelShiftMovesThePictureExactly) {
   Scene moved = s;
   moved.centers.col(0).array() += sx;
   moved.centers.col(1).array() += sy;
-  for (Points* p : {&moved.a, &moved.b}) {
+  for (Points2* p : {&moved.a, &moved.b}) {
     p->col(0).array() += sx;
     p->col(1).array() += sy;
   }
@@ -384,7 +384,7 @@ TEST(DrawInput, BadInputThrowsAndLeavesTheFrameUntouched) {
   Frame f = img.frame();
   const double nan = std::numeric_limits<double>::quiet_NaN();
   // Dot 0 is valid, so a renderer that drew before checking would change the frame.
-  Points c(2, 2);
+  Points2 c(2, 2);
   c << 16.0, 16.0, nan, 4.0;
   Eigen::VectorXd r = Eigen::VectorXd::Constant(2, 5.0);
   C4 col = C4::Constant(2, 4, 1.0f);
@@ -404,7 +404,7 @@ TEST(DrawInput, BadInputThrowsAndLeavesTheFrameUntouched) {
   Frame empty{0, 0, nullptr};
   EXPECT_THROW(draw_dots(c, r, col, DrawSettings{}, empty), std::invalid_argument);
 
-  Points a(2, 2), b(2, 2);
+  Points2 a(2, 2), b(2, 2);
   a << 2.0, 2.0, 3.0, 3.0;
   b << 30.0, 30.0, 20.0, nan;
   Eigen::VectorXd w = Eigen::VectorXd::Constant(2, 2.0);

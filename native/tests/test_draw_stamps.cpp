@@ -52,7 +52,7 @@ Texture opaque_white(int side) {
 
 // One stamp's inputs.
 struct One {
-  Points c{1, 2};
+  Points2 c{1, 2};
   Axes ax{1, 4};
   C4 col{1, 4};
   Eigen::VectorXi idx = Eigen::VectorXi::Zero(1);
@@ -70,7 +70,7 @@ void draw(const One& s, const std::vector<MipTexture>& tex, Image& img, int n_th
 
 // Many random stamps over (and a little beyond) a w by h frame, with `textures` textures.
 struct Scene {
-  Points c;
+  Points2 c;
   Axes ax;
   C4 col;
   Eigen::VectorXi idx;
@@ -238,7 +238,7 @@ TEST(StampDraw, DegenerateAndOffFrameStampsDrawNothing) {
 TEST(StampDraw, StampsCompositeInOrder) {
   const std::vector<MipTexture> tex = {build_mipmaps(opaque_white(4))};
   Image img(64, 64);
-  Points c(2, 2);
+  Points2 c(2, 2);
   c << 30, 30, 32, 32;
   Axes ax(2, 4);
   ax << 20, 0, 0, 20, 20, 0, 0, 20;

@@ -72,7 +72,7 @@ double median(std::vector<double> v) {
   return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
 }
 
-std::vector<double> nearest_neighbour_distances(const Points& p) {
+std::vector<double> nearest_neighbour_distances(const Points2& p) {
   std::vector<double> d(static_cast<std::size_t>(p.rows()), std::numeric_limits<double>::infinity());
   for (Eigen::Index i = 0; i < p.rows(); ++i)
     for (Eigen::Index j = 0; j < p.rows(); ++j)

@@ -295,27 +295,27 @@ TEST(PainterlyValidation, BadInputThrows) {
 }
 
 TEST(PainterlySmooth, SmoothStrokePassesThroughItsControlPoints) {
-  Points c(4, 2);
+  Points2 c(4, 2);
   c << 0.0, 0.0, 4.0, 1.0, 8.0, 0.0, 10.0, 5.0;
-  const Points s = smooth_stroke(c, 5);
+  const Points2 s = smooth_stroke(c, 5);
   ASSERT_EQ(s.rows(), 3 * 5 + 1);
   for (int i = 0; i < 4; ++i) {
     EXPECT_EQ(s(5 * i, 0), c(i, 0));
     EXPECT_EQ(s(5 * i, 1), c(i, 1));
   }
   // Evenly spaced collinear controls give evenly spaced points on the line.
-  Points line(3, 2);
+  Points2 line(3, 2);
   line << 1.0, 2.0, 3.0, 3.0, 5.0, 4.0;
-  const Points l = smooth_stroke(line, 4);
+  const Points2 l = smooth_stroke(line, 4);
   ASSERT_EQ(l.rows(), 9);
   for (int i = 0; i < 9; ++i) {
     EXPECT_NEAR(l(i, 0), 1.0 + 0.5 * i, 1e-12);
     EXPECT_NEAR(l(i, 1), 2.0 + 0.25 * i, 1e-12);
   }
-  Points one(1, 2);
+  Points2 one(1, 2);
   one << 3.0, 4.0;
   EXPECT_EQ(smooth_stroke(one, 8), one);
-  EXPECT_EQ(smooth_stroke(Points(0, 2), 8).rows(), 0);
+  EXPECT_EQ(smooth_stroke(Points2(0, 2), 8).rows(), 0);
   EXPECT_THROW(smooth_stroke(c, 0), std::invalid_argument);
   c(2, 1) = std::numeric_limits<double>::infinity();
   EXPECT_THROW(smooth_stroke(c, 3), std::invalid_argument);

@@ -19,13 +19,13 @@ RegionMesh square_mesh(int vertices) {
   return mesh_region({rectangle(0, 0, 1, 1)}, s);
 }
 
-Vertices2 positions(const Vertices2& V, const Triangles3& F, const Particles& p) {
-  Vertices2 out;
+Points2 positions(const Points2& V, const Triangles3& F, const Particles& p) {
+  Points2 out;
   map_particles(V, F, p, out);
   return out;
 }
 
-double min_neighbour_distance(const Vertices2& P) {
+double min_neighbour_distance(const Points2& P) {
   double best = 1e300;
   for (Eigen::Index i = 0; i < P.rows(); ++i)
     for (Eigen::Index j = i + 1; j < P.rows(); ++j) best = std::min(best, (P.row(i) - P.row(j)).norm());
@@ -42,7 +42,7 @@ bool same_bits(const Particles& a, const Particles& b) {
 
 TEST(Particles, UniformFollowsTriangleArea) {
   // Two triangles of areas 1 and 3: three quarters of the particles land in the big one.
-  Vertices2 V(4, 2);
+  Points2 V(4, 2);
   V << 0, 0, 2, 0, 0, 1, 6, 1;  // (0,1,2): area 1; (1,3,2): area 3
   Triangles3 F(2, 3);
   F << 0, 1, 2, 1, 3, 2;
@@ -82,11 +82,11 @@ TEST(Particles, ToneSelectionCompensatesForOverlap) {
   // Darkness rising left to right; keep ratio per strip follows ln(1 − c t) / ln(1 − c).
   const RegionMesh m = square_mesh(400);
   const Particles all = uniform_particles(m.vertices, m.triangles, 200000, 9);
-  const Vertices2 xy = positions(m.vertices, m.triangles, all);
+  const Points2 xy = positions(m.vertices, m.triangles, all);
   const Eigen::VectorXf darkness = xy.col(0).cast<float>();
   const double c = 0.9;
   const Particles kept = select_by_tone(all, darkness, c);
-  const Vertices2 kxy = positions(m.vertices, m.triangles, kept);
+  const Points2 kxy = positions(m.vertices, m.triangles, kept);
   for (int strip = 0; strip < 10; ++strip) {
     const double lo = strip / 10.0, hi = lo + 0.1;
     const double n_all = ((xy.col(0).array() >= lo) && (xy.col(0).array() < hi)).cast<double>().sum();
@@ -105,10 +105,10 @@ TEST(Particles, MappingFollowsTheDeformedTriangles) {
   Eigen::Matrix2d A;
   A << 1.3, -0.4, 0.2, 0.8;
   const Eigen::RowVector2d shift(3.0, -1.0);
-  const Vertices2 moved = (m.vertices * A.transpose()).rowwise() + shift;
-  const Vertices2 rest_xy = positions(m.vertices, m.triangles, p);
-  const Vertices2 moved_xy = positions(moved, m.triangles, p);
-  const Vertices2 expected = (rest_xy * A.transpose()).rowwise() + shift;
+  const Points2 moved = (m.vertices * A.transpose()).rowwise() + shift;
+  const Points2 rest_xy = positions(m.vertices, m.triangles, p);
+  const Points2 moved_xy = positions(moved, m.triangles, p);
+  const Points2 expected = (rest_xy * A.transpose()).rowwise() + shift;
   EXPECT_LT((moved_xy - expected).cwiseAbs().maxCoeff(), 1e-12);
   const auto J = triangle_jacobians(m.vertices, moved, m.triangles);
   EXPECT_LT((J.col(0).array() - 1.3).abs().maxCoeff(), 1e-9);
@@ -117,17 +117,17 @@ TEST(Particles, MappingFollowsTheDeformedTriangles) {
   EXPECT_LT((J.col(3).array() - 0.8).abs().maxCoeff(), 1e-9);
   Particles broken = p;
   broken.triangle(7) = static_cast<int>(m.triangles.rows());
-  Vertices2 out;
+  Points2 out;
   EXPECT_THROW(map_particles(m.vertices, m.triangles, broken, out), std::invalid_argument);
 }
 
 TEST(Particles, SubsetMappingEqualsMappingAllThenPicking) {
   const RegionMesh m = square_mesh(300);
   const Particles p = uniform_particles(m.vertices, m.triangles, 3000, 6);
-  const Vertices2 all = positions(m.vertices, m.triangles, p);
+  const Points2 all = positions(m.vertices, m.triangles, p);
   Eigen::VectorXi pick(5);
   pick << 2999, 0, 17, 17, 1500;  // any order, repeats allowed
-  Vertices2 some;
+  Points2 some;
   map_particle_subset(m.vertices, m.triangles, p.triangle, p.barycentric, pick, some);
   ASSERT_EQ(some.rows(), 5);
   for (int k = 0; k < 5; ++k) EXPECT_EQ(some.row(k), all.row(pick(k))) << k;
@@ -139,18 +139,18 @@ TEST(Particles, SubsetMappingEqualsMappingAllThenPicking) {
 TEST(Particles, LocateFindsTheTriangleAndBarycentricsOfPoints) {
   const RegionMesh m = square_mesh(300);
   const Particles p = uniform_particles(m.vertices, m.triangles, 3000, 8);
-  Vertices2 points = positions(m.vertices, m.triangles, p);
+  Points2 points = positions(m.vertices, m.triangles, p);
   points.conservativeResize(points.rows() + 1, 2);
   points.row(points.rows() - 1) << 2.0, 2.0;  // outside: dropped
   Eigen::VectorXi source;
   const Particles found = locate_particles(m.vertices, m.triangles, points, 1, &source);
   ASSERT_EQ(found.size(), 3000);
   ASSERT_EQ(source.size(), 3000);
-  const Vertices2 back = positions(m.vertices, m.triangles, found);
+  const Points2 back = positions(m.vertices, m.triangles, found);
   for (Eigen::Index k = 0; k < 3000; ++k)
     ASSERT_LT((back.row(k) - points.row(source(k))).norm(), 1e-12) << "particle " << k << " is not at its source point";
   // Same points back (the particles come sorted by triangle: compare as sorted sets).
-  auto sorted_rows = [](Vertices2 P) {
+  auto sorted_rows = [](Points2 P) {
     std::vector<std::pair<double, double>> rows;
     for (Eigen::Index i = 0; i < P.rows(); ++i) rows.emplace_back(P(i, 0), P(i, 1));
     std::sort(rows.begin(), rows.end());
@@ -167,10 +167,10 @@ TEST(Particles, BadInputIsRefusedClearly) {
   const RegionMesh m = square_mesh(100);
   EXPECT_THROW(uniform_particles(m.vertices, m.triangles, -1, 1), std::invalid_argument);
   EXPECT_THROW(uniform_particles(m.vertices, m.triangles, 60'000'000, 1), std::invalid_argument);
-  Vertices2 bad = m.vertices;
+  Points2 bad = m.vertices;
   bad(0, 0) = std::nan("");
   EXPECT_THROW(uniform_particles(bad, m.triangles, 10, 1), std::invalid_argument);
-  Vertices2 flat(3, 2);
+  Points2 flat(3, 2);
   flat << 0, 0, 1, 0, 2, 0;
   Triangles3 one(1, 3);
   one << 0, 1, 2;

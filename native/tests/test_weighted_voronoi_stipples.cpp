@@ -40,11 +40,11 @@ double total(const std::vector<float>& d) {
   return t;
 }
 
-bool same_bits(const StipplePoints& a, const StipplePoints& b) {
+bool same_bits(const Points2& a, const Points2& b) {
   return a.rows() == b.rows() && std::memcmp(a.data(), b.data(), sizeof(double) * a.size()) == 0;
 }
 
-double min_pair_distance(const StipplePoints& p) {
+double min_pair_distance(const Points2& p) {
   double best = std::numeric_limits<double>::infinity();
   for (Eigen::Index i = 0; i < p.rows(); ++i)
     for (Eigen::Index j = i + 1; j < p.rows(); ++j) best = std::min(best, (p.row(i) - p.row(j)).norm());
@@ -126,7 +126,7 @@ TEST(StippleTest, EnergyMatchesBruteForceIntegration) {
   DeterministicRandom rng(5);
   std::vector<float> d(static_cast<std::size_t>(w) * h);
   for (float& v : d) v = static_cast<float>(rng.uniform());
-  StipplePoints p(7, 2);
+  Points2 p(7, 2);
   for (int k = 0; k < 7; ++k) p.row(k) << -1 + 14 * rng.uniform(), 1 + 7 * rng.uniform();  // some outside
   const StippleCells c = weighted_voronoi_cells(d.data(), w, h, p);
   ASSERT_TRUE(same_bits(c.points, p));
@@ -179,7 +179,7 @@ TEST(StippleTest, SameInputsSameBitsOtherSeedOtherPoints) {
 TEST(StippleTest, UniformDensityOnePointGoesToCentre) {
   const int w = 37, h = 20;
   const std::vector<float> d(static_cast<std::size_t>(w) * h, 0.25f);
-  StipplePoints start(1, 2);
+  Points2 start(1, 2);
   start << 3.3, 17.9;
   StippleSettings s;
   s.iterations = 2;
@@ -192,7 +192,7 @@ TEST(StippleTest, UniformDensityOnePointGoesToCentre) {
 TEST(StippleTest, UniformDensityTwoPointsGoToHalfCentres) {
   const int w = 40, h = 20;
   const std::vector<float> d(static_cast<std::size_t>(w) * h, 1.0f);
-  StipplePoints start(2, 2);
+  Points2 start(2, 2);
   start << 3.0, 4.0, 35.0, 17.0;  // an oblique bisector at first
   StippleSettings s;
   s.iterations = 300;
@@ -236,7 +236,7 @@ TEST(StippleTest, MassSumsToDensityIntegral) {
 TEST(StippleTest, CoincidentStartPointsAreSeparated) {
   const int w = 64, h = 32;
   const std::vector<float> d = blob_and_gradient(w, h);
-  StipplePoints start(50, 2);
+  Points2 start(50, 2);
   for (int k = 0; k < 50; ++k) start.row(k) << (k < 40 ? 20.0 : 44.5), 10.0;  // two stacks
   StippleSettings s;
   s.iterations = 40;
@@ -250,7 +250,7 @@ TEST(StippleTest, CoincidentStartPointsAreSeparated) {
 
   // A thousand stipples on one spot, evaluated once: each gets its own cell (those deep in
   // the cluster miss every row centre line, so they may carry no mass yet).
-  const StipplePoints same = StipplePoints::Constant(1000, 2, 7.0);
+  const Points2 same = Points2::Constant(1000, 2, 7.0);
   const StippleCells c = weighted_voronoi_cells(d.data(), w, h, same);
   EXPECT_GT(min_pair_distance(c.points), 1e-6);
   EXPECT_LT((c.points.rowwise() - same.row(0)).rowwise().norm().maxCoeff(), 1.0);
@@ -260,7 +260,7 @@ TEST(StippleTest, CoincidentStartPointsAreSeparated) {
 
 TEST(StippleTest, SteppedRelaxationMatchesRelaxAndOwnsItsDensity) {
   const int w = 90, h = 70;
-  const StipplePoints start = [&] {
+  const Points2 start = [&] {
     const std::vector<float> d = blob_and_gradient(w, h);
     StippleSettings s;
     s.iterations = 0;
@@ -295,7 +295,7 @@ TEST(StippleTest, KeptTriangulationGivesTheFreshDiagram) {
 
 TEST(StippleTest, TinyAndCrowdedImages) {
   const float one = 0.75f;
-  StipplePoints p(1, 2);
+  Points2 p(1, 2);
   p << 0.1, 0.9;
   const StippleResult single = relax_weighted_voronoi(&one, 1, 1, p);
   EXPECT_NEAR(single.points(0, 0), 0.5, 1e-12);
@@ -312,7 +312,7 @@ TEST(StippleTest, TinyAndCrowdedImages) {
   }
 
   // A start point far outside the image: its cell misses the image, so it stays put.
-  StipplePoints far(3, 2);
+  Points2 far(3, 2);
   far << 1.0, 1.0, 3.0, 3.0, -5000.0, 2.0;
   const StippleResult f = relax_weighted_voronoi(d.data(), 4, 4, far);
   EXPECT_EQ(f.points(2, 0), -5000.0);
@@ -365,11 +365,11 @@ TEST(StippleTest, BadInputThrowsClearly) {
   EXPECT_NE(invalid_argument_message(run(d, w, h, 10)).find("stop_when_moved_below"), std::string::npos);
   s.stop_when_moved_below = 0.0;
 
-  StipplePoints empty(0, 2), bad(2, 2);
+  Points2 empty(0, 2), bad(2, 2);
   bad << 1.0, 1.0, std::numeric_limits<double>::quiet_NaN(), 2.0;
   EXPECT_NE(invalid_argument_message([&] { relax_weighted_voronoi(d.data(), w, h, empty, s); }).find("no start"),
             std::string::npos);
   EXPECT_NE(invalid_argument_message([&] { relax_weighted_voronoi(d.data(), w, h, bad, s); }).find("start point 1"),
             std::string::npos);
-  EXPECT_THROW(weighted_voronoi_cells(zero.data(), w, h, StipplePoints::Zero(1, 2)), std::invalid_argument);
+  EXPECT_THROW(weighted_voronoi_cells(zero.data(), w, h, Points2::Zero(1, 2)), std::invalid_argument);
 }

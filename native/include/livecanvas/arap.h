@@ -64,13 +64,13 @@ inline Eigen::Vector4d arap_fit_triangle(double x, double y, double shrink, cons
 //   constrained  #C vertex indices (distinct, at least 2 not coincident)
 // Throws std::invalid_argument when part of the mesh is not reached by any constrained vertex
 // (the system would be singular) or inputs are malformed.
-void arap_precompute(const Vertices2& V, const Triangles3& F, const std::vector<int>& constrained, ArapData& data);
+void arap_precompute(const Points2& V, const Triangles3& F, const std::vector<int>& constrained, ArapData& data);
 
 // Inputs:
 //   targets  #C by 2 positions of the constrained vertices
 // Output:
 //   U        #V by 2
-void arap_solve(const ArapData& data, const Vertices2& targets, Vertices2& U);
+void arap_solve(const ArapData& data, const Points2& targets, Points2& U);
 
 // Optional, for constrained vertices that move in groups (handles), each group by an affine map
 // of its rest positions: step 1 is then linear in the maps. With a target written as a complex
@@ -84,7 +84,7 @@ void arap_solve(const ArapData& data, const Vertices2& targets, Vertices2& U);
 // Inputs:
 //   V      #V by 2 rest positions, as given to arap_precompute
 //   first  #G+1 offsets: group g is data.constrained[first[g] .. first[g+1])
-void arap_precompute_affine_response(const Vertices2& V, const std::vector<int>& first, ArapData& data);
+void arap_precompute_affine_response(const Points2& V, const std::vector<int>& first, ArapData& data);
 
 // arap_solve for targets that are the groups' affine maps applied to their rest vertices.
 // Inputs:
@@ -92,9 +92,9 @@ void arap_precompute_affine_response(const Vertices2& V, const std::vector<int>&
 //   targets     #C by 2, the same maps applied to the constrained vertices
 // Output:
 //   U           #V by 2
-void arap_solve_affine(const ArapData& data, const HandleTransforms& transforms, const Vertices2& targets, Vertices2& U);
+void arap_solve_affine(const ArapData& data, const HandleTransforms& transforms, const Points2& targets, Points2& U);
 
 // The step-1 (rotation + uniform scale only) result, for tests and pictures.
-void arap_solve_scale_free(const ArapData& data, const Vertices2& targets, Vertices2& U);
+void arap_solve_scale_free(const ArapData& data, const Points2& targets, Points2& U);
 
 }  // namespace livecanvas

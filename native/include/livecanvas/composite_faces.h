@@ -5,6 +5,8 @@
 // Coverage is counted on a regular grid of samples per pixel with exact integer edge functions
 // (vertices snapped to 1/256 px) and a top-left fill rule, so triangles that share an edge
 // split its samples exactly: a mesh shows no seams and no double-covered pixels.
+#include "livecanvas/points.h"
+
 #include <Eigen/Core>
 
 namespace livecanvas {
@@ -25,7 +27,7 @@ struct Frame {
 //   frame              the object's coverage layer is composited over it
 // Throws std::invalid_argument for non-finite coordinates, bad indices or sample counts; the
 //   frame is untouched then.
-void composite_faces(const Eigen::Matrix<double, Eigen::Dynamic, 2, Eigen::RowMajor>& V,
+void composite_faces(const Points2& V,
                      const Eigen::Matrix<int, Eigen::Dynamic, 3, Eigen::RowMajor>& F,
                      const Eigen::Matrix<float, Eigen::Dynamic, 4, Eigen::RowMajor>& colors,
                      int samples_per_axis, Frame& frame);

@@ -25,7 +25,7 @@ struct DeformerSettings {
 
 struct DeformerData {
   DeformerKind kind = DeformerKind::Arap;
-  Vertices2 rest;
+  Points2 rest;
   HandleLayout layout;
   bool single_handle = false;
   std::vector<std::pair<int, int>> feature_pairs;  // handle index pairs actually used
@@ -39,17 +39,17 @@ struct DeformerData {
 //   V         #V by 2 rest positions
 //   F         #F by 3 triangles
 //   handles   #H vertex index lists (at least one)
-void deformer_precompute(DeformerKind kind, const Vertices2& V, const Triangles3& F, const HandleSets& handles,
+void deformer_precompute(DeformerKind kind, const Points2& V, const Triangles3& F, const HandleSets& handles,
                          const DeformerSettings& settings, DeformerData& data);
 
 // Inputs:
 //   targets  #C by 2 positions of the constrained vertices, in data.layout.constrained order
 // Output:
 //   U        #V by 2 deformed positions
-void deformer_solve(const DeformerData& data, const Vertices2& targets, Vertices2& U);
+void deformer_solve(const DeformerData& data, const Points2& targets, Points2& U);
 
 // As deformer_solve, from each handle's affine map (#H*2 by 3); a single handle's map is
 // applied to the whole mesh exactly (rotation and scale included).
-void deformer_solve_transforms(const DeformerData& data, const HandleTransforms& transforms, Vertices2& U);
+void deformer_solve_transforms(const DeformerData& data, const HandleTransforms& transforms, Points2& U);
 
 }  // namespace livecanvas

@@ -32,7 +32,7 @@ namespace livecanvas {
 // Throws std::invalid_argument for mismatched sizes, non-finite values, widths out of range,
 //   more than 50M lines, a negative thread count or a frame without pixels (or larger than
 //   32768 px per side); the frame is untouched then.
-void draw_lines(const Points& a, const Points& b, const Eigen::VectorXd& widths,
+void draw_lines(const Points2& a, const Points2& b, const Eigen::VectorXd& widths,
                 const Eigen::Matrix<float, Eigen::Dynamic, 4, Eigen::RowMajor>& colors,
                 const DrawSettings& settings, Frame& frame);
 

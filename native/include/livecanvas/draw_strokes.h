@@ -34,7 +34,7 @@ namespace livecanvas {
 constexpr double kMaxStrokeWidth = 1e4;
 
 struct Strokes {
-  Points points;           // #P by 2 all strokes' points, in pixels
+  Points2 points;           // #P by 2 all strokes' points, in pixels
   Eigen::VectorXd widths;  // #P full width at each point, px, finite and in [0, 1e4]
   // #S+1 offsets into points, non-decreasing, from 0 to #P: stroke k is
   // points[first[k] .. first[k+1]). A stroke without points draws nothing; an empty `first`

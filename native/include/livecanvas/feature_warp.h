@@ -15,7 +15,7 @@ struct FeatureWarpParameters {
 };
 
 struct FeatureWarpData {
-  Vertices2 rest;                  // #V by 2
+  Points2 rest;                  // #V by 2
   Eigen::Matrix<double, Eigen::Dynamic, 4, Eigen::RowMajor> lines;  // #L by 4: ps, qs
   FeatureWarpParameters parameters;
 };
@@ -23,7 +23,7 @@ struct FeatureWarpData {
 // Inputs:
 //   V      #V by 2 rest positions
 //   lines  #L by 4 rest feature lines (ps.x, ps.y, qs.x, qs.y), each of non-zero length
-void feature_warp_precompute(const Vertices2& V, const Eigen::Matrix<double, Eigen::Dynamic, 4, Eigen::RowMajor>& lines,
+void feature_warp_precompute(const Points2& V, const Eigen::Matrix<double, Eigen::Dynamic, 4, Eigen::RowMajor>& lines,
                              const FeatureWarpParameters& parameters, FeatureWarpData& data);
 
 // Inputs:
@@ -31,6 +31,6 @@ void feature_warp_precompute(const Vertices2& V, const Eigen::Matrix<double, Eig
 // Output:
 //   U        #V by 2
 void feature_warp_solve(const FeatureWarpData& data, const Eigen::Matrix<double, Eigen::Dynamic, 4, Eigen::RowMajor>& targets,
-                        Vertices2& U);
+                        Points2& U);
 
 }  // namespace livecanvas

@@ -1,12 +1,13 @@
 #pragma once
 // Control handles (thesis §3.1 "control points"): each handle is a set of mesh vertices that
 // its handle object moves rigidly. Shared by every deformer.
+#include "livecanvas/points.h"
+
 #include <Eigen/Core>
 #include <vector>
 
 namespace livecanvas {
 
-using Vertices2 = Eigen::Matrix<double, Eigen::Dynamic, 2, Eigen::RowMajor>;
 using Triangles3 = Eigen::Matrix<int, Eigen::Dynamic, 3, Eigen::RowMajor>;
 using HandleSets = std::vector<std::vector<int>>;
 // Per handle, a 2D affine map rest → current as a 2 by 3 matrix [A | t], stacked: #H*2 by 3.
@@ -24,7 +25,7 @@ struct HandleLayout {
 // Inputs:
 //   V        #V by 2 rest positions
 //   handles  #H vertex index lists
-HandleLayout layout_handles(const Vertices2& V, const HandleSets& handles);
+HandleLayout layout_handles(const Points2& V, const HandleSets& handles);
 
 // Targets of the constrained vertices: each handle's affine map applied to its rest vertices.
 // Inputs:
@@ -32,10 +33,10 @@ HandleLayout layout_handles(const Vertices2& V, const HandleSets& handles);
 //   layout      from layout_handles
 //   transforms  #H*2 by 3 stacked [A | t]
 // Returns #C by 2 targets, in layout.constrained order.
-Vertices2 handle_targets(const Vertices2& V, const HandleLayout& layout, const HandleTransforms& transforms);
+Points2 handle_targets(const Points2& V, const HandleLayout& layout, const HandleTransforms& transforms);
 
 // Least-squares affine map from rest points to targets (translation for 1 point, similarity
 // for 2 or collinear points), as a 2 by 3 [A | t].
-Eigen::Matrix<double, 2, 3> fit_affine(const Vertices2& rest, const Vertices2& targets);
+Eigen::Matrix<double, 2, 3> fit_affine(const Points2& rest, const Points2& targets);
 
 }  // namespace livecanvas

@@ -4,6 +4,7 @@
 //   (Algorithm 3) → Lloyd relaxation confined to the region → constrained Delaunay
 //   triangulation with the boundary edges as constraints → triangles outside the region and
 //   inside holes removed.
+#include "livecanvas/points.h"
 #include "livecanvas/region.h"
 #include <cstdint>
 #include <vector>
@@ -28,7 +29,7 @@ struct MeshRegionSettings {
 };
 
 struct RegionMesh {
-  Eigen::Matrix<double, Eigen::Dynamic, 2, Eigen::RowMajor> vertices;  // #V by 2
+  Points2 vertices;  // #V by 2
   Eigen::Matrix<int, Eigen::Dynamic, 3, Eigen::RowMajor> triangles;    // #F by 3, CCW
   int boundary_vertex_count = 0;  // the first rows of vertices are the boundary points
   double region_area = 0.0;       // area of the input region

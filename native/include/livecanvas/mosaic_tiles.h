@@ -33,20 +33,18 @@
 //     A tile whose cell is empty (its centre's pixel taken by a tile less than a pixel away)
 //     is removed.
 //  5. Colours: the mean reference colour over each final cell.
-// Cost: linear in pixels per iteration (a few raster sweeps, no search among tiles): at 1 Mpx
-// with tile_size 8, about 0.25 s of CPU to set up and 0.04 s per iteration.
+// Cost: linear in pixels per iteration (a few raster sweeps, no search among tiles).
 //
 // Coordinates are pixels: x right, y up, pixel (i, j) covers [i, i+1] × [j, j+1], row 0 at
 // the bottom; pixel centres stand for their pixels. Deterministic: the same inputs give the
 // same bits (single-threaded, fixed orders, DeterministicRandom for the start).
+#include "livecanvas/points.h"
+
 #include <Eigen/Core>
 #include <cstdint>
 #include <vector>
 
 namespace livecanvas {
-
-// #N by 2 points in pixels (the same type as draw_dots.h's Points).
-using Points = Eigen::Matrix<double, Eigen::Dynamic, 2, Eigen::RowMajor>;
 
 struct MosaicSettings {
   // Side of a tile in pixels: finite, at least 1 and at most the image's smaller side.
@@ -63,7 +61,7 @@ struct MosaicSettings {
 
 struct MosaicTiles {
   // #N by 2 tile centres in pixels, each on an allowed non-edge pixel.
-  Points centers;
+  Points2 centers;
   // #N tile angles in radians, in (−π/4, π/4]: the direction of one pair of the tile's sides
   // (the other pair is at +90°).
   Eigen::VectorXd angles;

@@ -18,7 +18,7 @@
 //
 // Deterministic: single-threaded, randomness from DeterministicRandom, so the same input and
 // settings give the same strokes, bit for bit, run after run.
-#include "livecanvas/draw_dots.h"  // Points
+#include "livecanvas/points.h"
 
 #include <Eigen/Core>
 #include <cstdint>
@@ -51,7 +51,7 @@ struct PainterlySettings {
 };
 
 struct PainterlyStrokes {
-  Points points;           // #P by 2 control points, px in the reference (x right, y up)
+  Points2 points;           // #P by 2 control points, px in the reference (x right, y up)
   std::vector<int> first;  // #S+1 offsets: stroke k is points[first[k] .. first[k+1])
   Eigen::VectorXd radius;  // #S brush radius of each stroke, px
   // #S by 4 straight (not premultiplied) linear RGBA: the blurred reference colour at the
@@ -89,6 +89,6 @@ PainterlyStrokes painterly_strokes(const float* reference_rgba, int width, int h
 //   i·k); #C points for #C <= 1. Uniform parametrisation suits the evenly spaced points of
 //   painterly_strokes; with very uneven spacing the curve may overshoot a little.
 // Throws std::invalid_argument for non-finite points or k out of range.
-Points smooth_stroke(const Points& controls, int samples_per_segment);
+Points2 smooth_stroke(const Points2& controls, int samples_per_segment);
 
 }  // namespace livecanvas

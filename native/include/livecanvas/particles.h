@@ -39,12 +39,12 @@ struct Particles {
 //   seed   the same seed gives the same particles, bit for bit, on every platform
 // Throws std::invalid_argument for non-finite vertices, bad indices, a mesh without area or a
 // count out of range.
-Particles uniform_particles(const Vertices2& V, const Triangles3& F, std::int64_t count, std::uint64_t seed);
+Particles uniform_particles(const Points2& V, const Triangles3& F, std::int64_t count, std::uint64_t seed);
 
 // As uniform_particles, but spread evenly: 4 × count uniform candidates, then the candidate
 // with the most close neighbours is removed until count remain (Yuksel 2015's weighted sample
 // elimination, r_max from the mesh area). Survivors keep their candidates' random attributes.
-Particles blue_noise_particles(const Vertices2& V, const Triangles3& F, std::int64_t count, std::uint64_t seed);
+Particles blue_noise_particles(const Points2& V, const Triangles3& F, std::int64_t count, std::uint64_t seed);
 
 // Inputs:
 //   particles  any particles
@@ -66,7 +66,7 @@ Particles select_by_tone(const Particles& particles, const Eigen::VectorXf& dark
 //   source  #P index of the point each particle was made from
 // Returns a particle for every point inside a triangle of the layout (points outside every
 // triangle are dropped), sorted by triangle.
-Particles locate_particles(const Vertices2& layout, const Triangles3& F, const Vertices2& points, std::uint64_t seed,
+Particles locate_particles(const Points2& layout, const Triangles3& F, const Points2& points, std::uint64_t seed,
                            Eigen::VectorXi* source = nullptr);
 
 // Inputs:
@@ -76,7 +76,7 @@ Particles locate_particles(const Vertices2& layout, const Triangles3& F, const V
 // Output:
 //   positions  #P by 2 barycentric images of the particles in V
 // Throws std::invalid_argument when a particle names a triangle that F does not have.
-void map_particles(const Vertices2& V, const Triangles3& F, const Particles& particles, Vertices2& positions);
+void map_particles(const Points2& V, const Triangles3& F, const Particles& particles, Points2& positions);
 
 // map_particles for some of the particles, read where they lie (a caller's arrays, no copy):
 //   triangle     #P triangle of each particle
@@ -85,14 +85,14 @@ void map_particles(const Vertices2& V, const Triangles3& F, const Particles& par
 // Output:
 //   positions    #K by 2
 // Throws std::invalid_argument for an index or a triangle out of range.
-void map_particle_subset(const Vertices2& V, const Triangles3& F, const Eigen::Ref<const Eigen::VectorXi>& triangle,
+void map_particle_subset(const Points2& V, const Triangles3& F, const Eigen::Ref<const Eigen::VectorXi>& triangle,
                          const Eigen::Ref<const Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>>& barycentric,
-                         const Eigen::Ref<const Eigen::VectorXi>& indices, Vertices2& positions);
+                         const Eigen::Ref<const Eigen::VectorXi>& indices, Points2& positions);
 
 // The linear part of each triangle's affine map rest → deformed, as #F by 4 rows
 // (a00, a01, a10, a11): a particle's stroke turns and scales with it. Zero-area rest
 // triangles get the identity.
-Eigen::Matrix<double, Eigen::Dynamic, 4, Eigen::RowMajor> triangle_jacobians(const Vertices2& rest, const Vertices2& deformed,
+Eigen::Matrix<double, Eigen::Dynamic, 4, Eigen::RowMajor> triangle_jacobians(const Points2& rest, const Points2& deformed,
                                                                              const Triangles3& F);
 
 }  // namespace livecanvas

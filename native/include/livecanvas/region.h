@@ -1,13 +1,16 @@
 #pragma once
 // A region is the area enclosed by one or more closed boundary loops (thesis §3.1 item 2).
 // Loops are filled even-odd: a loop nested inside an odd number of other loops is a hole.
+#include "livecanvas/points.h"
+
 #include <Eigen/Core>
 #include <vector>
 
 namespace livecanvas {
 
-// One closed loop: #P by 2 points, the closing edge (last → first) is implicit.
-using Loop = Eigen::Matrix<double, Eigen::Dynamic, 2, Eigen::RowMajor>;
+// One closed loop: #P by 2 points, the closing edge (last → first) is implicit. The same type
+// as Points2; the name says that the order of the points and the closing edge matter.
+using Loop = Points2;
 
 // All loops of one region, in any orientation and any order.
 using Region = std::vector<Loop>;

@@ -14,15 +14,14 @@
 // Coordinates are pixels: x right, y up, pixel (i, j) covers [i, i+1] × [j, j+1], row 0 at
 // the bottom. Deterministic: the same inputs give the same bits (single-threaded, fixed
 // summation order, DeterministicRandom for every random choice).
+#include "livecanvas/points.h"
+
 #include <Eigen/Core>
 #include <cstdint>
 #include <memory>
 #include <vector>
 
 namespace livecanvas {
-
-// #N by 2 stipple positions in pixel coordinates.
-using StipplePoints = Eigen::Matrix<double, Eigen::Dynamic, 2, Eigen::RowMajor>;
 
 struct StippleSettings {
   // Lloyd iterations to run at most (0 only evaluates the start points).
@@ -38,7 +37,7 @@ struct StippleSettings {
 struct StippleResult {
   // #N by 2 final stipples, in the order of the start points (for weighted_voronoi_stipples:
   // the order they were sampled in, bottom row first).
-  StipplePoints points;
+  Points2 points;
   // #N density integral of each final cell, for dot size by tone; sums to the density
   // integral of the whole image.
   Eigen::VectorXd mass;
@@ -53,9 +52,9 @@ struct StippleCells {
   // #N by 2 the stipples the cells belong to: the input, except that of two stipples closer
   // than 1e-6 px one is first nudged away by about 1e-3 px (for exact duplicates this never
   // raises the energy: the other still covers everything the nudged one did).
-  StipplePoints points;
+  Points2 points;
   // #N by 2 density-weighted centroid of each cell; a cell with zero mass keeps its stipple.
-  StipplePoints centroids;
+  Points2 centroids;
   // #N density integral of each cell.
   Eigen::VectorXd mass;
   // Lloyd energy of the stipples: Σ over cells of ∫ density · |x − stipple|².
@@ -80,7 +79,7 @@ StippleResult weighted_voronoi_stipples(const float* density, int width, int hei
 //   start    #N by 2 start positions, finite and within ±1e8 px (a stipple whose cell misses
 //            every dark pixel stays put), 1 <= #N <= 10'000'000; coincident ones are separated
 //   s        settings (seed drives the separating nudges only)
-StippleResult relax_weighted_voronoi(const float* density, int width, int height, const StipplePoints& start,
+StippleResult relax_weighted_voronoi(const float* density, int width, int height, const Points2& start,
                                      const StippleSettings& s = {});
 
 // A relaxation the caller steps, e.g. a few iterations per redraw; relax_weighted_voronoi is
@@ -90,7 +89,7 @@ StippleResult relax_weighted_voronoi(const float* density, int width, int height
 class StippleRelaxation {
  public:
   // Copies the density. Inputs as relax_weighted_voronoi; seed drives the separating nudges.
-  StippleRelaxation(const float* density, int width, int height, const StipplePoints& start,
+  StippleRelaxation(const float* density, int width, int height, const Points2& start,
                     std::uint64_t seed = 1);
   ~StippleRelaxation();
   StippleRelaxation(StippleRelaxation&&) noexcept;
@@ -110,7 +109,7 @@ class StippleRelaxation {
 
 // The cells of the given stipples on the density (inputs as relax_weighted_voronoi).
 // seed drives the separating nudges.
-StippleCells weighted_voronoi_cells(const float* density, int width, int height, const StipplePoints& points,
+StippleCells weighted_voronoi_cells(const float* density, int width, int height, const Points2& points,
                                     std::uint64_t seed = 1);
 
 }  // namespace livecanvas

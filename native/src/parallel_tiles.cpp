@@ -1,0 +1,56 @@
+#include "parallel_tiles.h"
+
+#include <algorithm>
+#include <atomic>
+#include <stdexcept>
+#include <string>
+#include <system_error>
+#include <thread>
+
+namespace livecanvas {
+namespace draw_detail {
+
+void check_frame(const Frame& frame) {
+  if (frame.width <= 0 || frame.height <= 0 || !frame.rgba) throw std::invalid_argument("the frame has no pixels");
+  if (frame.width > 32768 || frame.height > 32768)
+    throw std::invalid_argument("frames larger than 32768 px per side are not supported");
+}
+
+int thread_count(const DrawSettings& settings) {
+  if (settings.threads < 0)
+    throw std::invalid_argument("thread count must be >= 0 (0 = hardware concurrency), got " + std::to_string(settings.threads));
+  // More threads than this only add start-up cost; the result is the same for any count.
+  if (settings.threads > 0) return std::min(settings.threads, 1024);
+  return static_cast<int>(std::clamp(std::thread::hardware_concurrency(), 1u, 1024u));
+}
+
+void parallel_chunks(int chunks, int threads, const std::function<void(int)>& work) {
+  std::atomic<int> next{0};
+  auto worker = [&]() {
+    for (int c; (c = next.fetch_add(1, std::memory_order_relaxed)) < chunks;) work(c);
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < std::min(threads, chunks); ++t) {
+    try {
+      pool.emplace_back(worker);
+    } catch (const std::system_error&) {
+      break;
+    }
+  }
+  worker();
+  for (std::thread& t : pool) t.join();
+}
+
+void run_tiles(const TileBins& bins, int threads, const std::function<void(int)>& work) {
+  const auto load = [&](int t) { return bins.first[t + 1] - bins.first[t]; };
+  std::vector<int> todo;
+  for (std::size_t t = 0; t + 1 < bins.first.size(); ++t)
+    if (load(static_cast<int>(t)) > 0) todo.push_back(static_cast<int>(t));
+  // Busiest tiles first, so that no thread is left with a heavy tile at the end. Which thread
+  // does a tile has no effect on its pixels.
+  std::stable_sort(todo.begin(), todo.end(), [&](int p, int q) { return load(p) > load(q); });
+  parallel_chunks(static_cast<int>(todo.size()), threads, [&](int k) { work(todo[k]); });
+}
+
+}  // namespace draw_detail
+}  // namespace livecanvas

@@ -1,0 +1,109 @@
+#pragma once
+// Internal, shared by the draw_*.cpp files and composite_over.cpp: the frame is cut into
+// kTile × kTile tiles, primitives are binned by tile in input order, and each tile is done
+// wholly by one thread, so that every pixel sees the same primitives in the same order with
+// the same arithmetic whatever the thread count. Header-inline where it runs per pixel.
+#include "livecanvas/composite_faces.h"
+#include "livecanvas/draw_dots.h"  // DrawSettings
+
+#include <algorithm>
+#include <cstddef>
+#include <functional>
+#include <vector>
+
+namespace livecanvas {
+namespace draw_detail {
+
+constexpr int kTile = 64;  // tile side in pixels
+
+// Throws std::invalid_argument unless the frame has pixels and at most 32768 per side.
+void check_frame(const Frame& frame);
+
+// settings.threads, or the hardware concurrency for 0 (at least 1); throws for negative.
+int thread_count(const DrawSettings& settings);
+
+// Primitives binned by tile, in primitive order: tile t lists items[first[t] .. first[t+1]).
+struct TileBins {
+  std::vector<std::size_t> first;
+  std::vector<int> items;
+};
+
+// Bins primitives 0 … count−1 into `tiles` tiles: visit(k, add) must call add(t) for each
+// tile t that primitive k touches, the same way each time (it is called twice: to count,
+// then to fill, so that the lists are allocated once).
+template <class Visit>
+TileBins bin_by_tile(int tiles, std::size_t count, const Visit& visit) {
+  TileBins bins;
+  bins.first.assign(static_cast<std::size_t>(tiles) + 1, 0);
+  for (std::size_t k = 0; k < count; ++k) visit(k, [&](int t) { ++bins.first[static_cast<std::size_t>(t) + 1]; });
+  for (int t = 0; t < tiles; ++t) bins.first[t + 1] += bins.first[t];
+  bins.items.resize(bins.first.back());
+  std::vector<std::size_t> fill(bins.first.begin(), bins.first.end() - 1);
+  for (std::size_t k = 0; k < count; ++k) visit(k, [&](int t) { bins.items[fill[t]++] = static_cast<int>(k); });
+  return bins;
+}
+
+// The kTile × kTile tiles of a width × height frame.
+struct TileGrid {
+  int width, height, tiles_x, tiles_y;
+  TileGrid(int w, int h) : width(w), height(h), tiles_x((w + kTile - 1) / kTile), tiles_y((h + kTile - 1) / kTile) {}
+  int count() const { return tiles_x * tiles_y; }
+  // Inclusive pixel bounds of tile t.
+  void bounds(int t, int& x0, int& x1, int& y0, int& y1) const {
+    x0 = (t % tiles_x) * kTile;
+    y0 = (t / tiles_x) * kTile;
+    x1 = std::min(x0 + kTile, width) - 1;
+    y1 = std::min(y0 + kTile, height) - 1;
+  }
+};
+
+// Bins primitives by the tiles their pixel box touches: each has int members x0, x1, y0, y1
+// (inclusive, clipped to the frame); one with x0 > x1 is empty and in no tile.
+template <class Primitive>
+TileBins bin_by_box(const TileGrid& grid, const Primitive* primitives, std::size_t count) {
+  return bin_by_tile(grid.count(), count, [&](std::size_t k, auto&& add) {
+    const Primitive& p = primitives[k];
+    if (p.x0 > p.x1) return;
+    for (int ty = p.y0 / kTile; ty <= p.y1 / kTile; ++ty)
+      for (int tx = p.x0 / kTile; tx <= p.x1 / kTile; ++tx) add(ty * grid.tiles_x + tx);
+  });
+}
+
+// Runs work(c) for c = 0 … chunks−1 on up to `threads` threads (this one included; fewer if
+// threads cannot be started: running out of them is no error, the others take the chunks).
+// work must not throw. Which thread does a chunk must not change what it computes.
+void parallel_chunks(int chunks, int threads, const std::function<void(int)>& work);
+
+// Runs work(t) once for every tile t whose bin is not empty, on up to `threads` threads
+// (fewer if threads cannot be started); each tile is done wholly by one thread. work must
+// not throw.
+void run_tiles(const TileBins& bins, int threads, const std::function<void(int)>& work);
+
+// Asks for the tile's pixels to be brought into cache: a tile's rows lie far apart in the
+// frame, and waiting for them one miss at a time costs more than the drawing.
+inline void prefetch_tile(const Frame& frame, int tx0, int tx1, int ty0, int ty1) {
+#if defined(__GNUC__)
+  for (int j = ty0; j <= ty1; ++j) {
+    const char* p = reinterpret_cast<const char*>(frame.rgba + (static_cast<std::size_t>(j) * frame.width + tx0) * 4);
+    const char* end = reinterpret_cast<const char*>(frame.rgba + (static_cast<std::size_t>(j) * frame.width + tx1 + 1) * 4);
+    for (; p < end; p += 64) __builtin_prefetch(p, 1, 3);
+  }
+#else
+  (void)frame, (void)tx0, (void)tx1, (void)ty0, (void)ty1;
+#endif
+}
+
+// Premultiplied "over" of colour src at coverage cov onto one pixel.
+inline void over(float* dst, const float* src, float cov) {
+  const float keep = 1.0f - src[3] * cov;
+  // Spelled out so that the compiler can do the four channels at once.
+  const float r = src[0] * cov + dst[0] * keep, g = src[1] * cov + dst[1] * keep;
+  const float b = src[2] * cov + dst[2] * keep, a = src[3] * cov + dst[3] * keep;
+  dst[0] = r;
+  dst[1] = g;
+  dst[2] = b;
+  dst[3] = a;
+}
+
+}  // namespace draw_detail
+}  // namespace livecanvas
