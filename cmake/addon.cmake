@@ -8,7 +8,7 @@ find_package(pybind11 CONFIG REQUIRED)
 
 # A unique name: no other add-on or package ships a module called this.
 pybind11_add_module(livecanvas_native MODULE native/python/bindings.cpp)
-target_link_libraries(livecanvas_native PRIVATE livecanvas_core)
+target_link_libraries(livecanvas_native PRIVATE livecanvas_core livecanvas_host)
 
 set(LIVECANVAS_ADDON_DIR ${CMAKE_BINARY_DIR}/blender_scripts/addons/livecanvas)
 set_target_properties(livecanvas_native PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${LIVECANVAS_ADDON_DIR})

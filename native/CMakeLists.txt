@@ -29,7 +29,6 @@ add_library(livecanvas_core STATIC
   src/draw_strokes.cpp
   src/painterly_strokes.cpp
   src/mosaic_tiles.cpp
-  src/keep_freed_memory.cpp
 )
 target_include_directories(livecanvas_core PUBLIC include PRIVATE src)
 # OpenImageIO through pkg-config: Debian's CMake package for it insists on command-line tools
@@ -37,15 +36,14 @@ target_include_directories(livecanvas_core PUBLIC include PRIVATE src)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
 find_package(Threads REQUIRED)
-# ${CMAKE_DL_LIBS}: keep_freed_memory finds the host's jemalloc with dlsym.
-target_link_libraries(livecanvas_core PUBLIC Eigen3::Eigen Threads::Threads ${CMAKE_DL_LIBS}
-                      PRIVATE CGAL::CGAL PkgConfig::OIIO)
+target_link_libraries(livecanvas_core PUBLIC Eigen3::Eigen Threads::Threads PRIVATE CGAL::CGAL PkgConfig::OIIO)
 target_compile_options(livecanvas_core PRIVATE -Wall -Wextra)
 
 if(LIVECANVAS_BUILD_TESTS)
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
 endif()
+add_subdirectory(host)
 if(LIVECANVAS_BUILD_BENCH)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)

@@ -11,7 +11,7 @@
 #include "livecanvas/draw_lines.h"
 #include "livecanvas/draw_stamps.h"
 #include "livecanvas/draw_strokes.h"
-#include "livecanvas/keep_freed_memory.h"
+#include "livecanvas_host/keep_freed_memory.h"
 #include "livecanvas/composite_over.h"
 #include "livecanvas/load_texture.h"
 #include "livecanvas/mosaic_tiles.h"

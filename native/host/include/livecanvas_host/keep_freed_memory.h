@@ -6,11 +6,9 @@
 // within ~4 s (its background thread does so), and at once for "oversize" blocks (8 MB or
 // more, which get an arena of their own); and where a reused block must read as zeros
 // (calloc), jemalloc hands its pages back rather than clearing them. Pages handed back are
-// faulted in again one 4 KB page at a time where they are next written: on the development VM
-// ~11 µs a page. Every frame's render result is such a block (33 MB for a 1080p RGBA pass,
-// 133 MB at 4K), allocated afresh for each frame, so each copy into it cost ~90 ms per pass,
-// about as long as drawing 100k stamps; numpy's per-frame temporaries added ~20–40 ms more.
-// Kept pages are reused warm.
+// faulted in again one 4 KB page at a time where they are next written. Every frame's render
+// result is such a block, allocated afresh for each frame, as are numpy's per-frame
+// temporaries, so every frame would pay those faults again. Kept pages are reused warm.
 //
 // How, with jemalloc's public mallctl interface, on every arena in use:
 //   - arena.<i>.dirty_decay_ms = -1 (and arenas.dirty_decay_ms for arenas created later):

@@ -1,4 +1,4 @@
-#include "livecanvas/keep_freed_memory.h"
+#include "livecanvas_host/keep_freed_memory.h"
 
 #include <dlfcn.h>
 #include <gtest/gtest.h>
