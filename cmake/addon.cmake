@@ -7,7 +7,15 @@ find_package(Python3 ${LIVECANVAS_PYTHON_VERSION} EXACT REQUIRED COMPONENTS Inte
 find_package(pybind11 CONFIG REQUIRED)
 
 # A unique name: no other add-on or package ships a module called this.
-pybind11_add_module(livecanvas_native MODULE native/python/bindings.cpp)
+pybind11_add_module(livecanvas_native MODULE
+  native/python/module.cpp
+  native/python/converters.cpp
+  native/python/bind_mesh.cpp
+  native/python/bind_deform.cpp
+  native/python/bind_particles.cpp
+  native/python/bind_planning.cpp
+  native/python/bind_raster.cpp
+  native/python/bind_host.cpp)
 target_link_libraries(livecanvas_native PRIVATE livecanvas_core livecanvas_host)
 
 set(LIVECANVAS_ADDON_DIR ${CMAKE_BINARY_DIR}/blender_scripts/addons/livecanvas)

@@ -1,0 +1,129 @@
+#include "bind.h"
+#include "converters.h"
+
+#include "livecanvas/composite_faces.h"
+#include "livecanvas/composite_over.h"
+#include "livecanvas/draw_dots.h"
+#include "livecanvas/draw_lines.h"
+#include "livecanvas/draw_stamps.h"
+#include "livecanvas/draw_strokes.h"
+#include "livecanvas/load_texture.h"
+
+#include <algorithm>
+#include <memory>
+
+namespace livecanvas::python {
+
+namespace {
+
+DrawSettings with_threads(int threads) {
+  DrawSettings s;
+  s.threads = threads;
+  return s;
+}
+
+py::array_t<float> texture_array(const Texture& t) {
+  py::array_t<float> out({t.height, t.width, 4});
+  std::copy(t.rgba.begin(), t.rgba.end(), out.mutable_data());
+  return out;
+}
+
+struct TextureSet {
+  std::vector<MipTexture> textures;
+};
+
+}  // namespace
+
+void bind_raster(py::module_& m) {
+  m.def("draw_dots",
+        [](FrameArray frame, const Points2& centers, const Eigen::VectorXd& radii, const Colors& colors, int threads) {
+          Frame f = frame_of(frame);
+          const DrawSettings s = with_threads(threads);
+          py::gil_scoped_release release;
+          draw_dots(centers, radii, colors, s, f);
+        },
+        py::arg("frame"), py::arg("centers"), py::arg("radii"), py::arg("colors"), py::arg("threads") = 0,
+        "DOTS style: antialiased discs (exact area coverage) composited in order over a premultiplied RGBA frame "
+        "(H, W, 4) float32, row 0 at the bottom; pixels; bit-identical for any thread count (0 = all cores).");
+  m.def("draw_lines",
+        [](FrameArray frame, const Points2& a, const Points2& b, const Eigen::VectorXd& widths, const Colors& colors,
+           int threads) {
+          Frame f = frame_of(frame);
+          const DrawSettings s = with_threads(threads);
+          py::gil_scoped_release release;
+          draw_lines(a, b, widths, colors, s, f);
+        },
+        py::arg("frame"), py::arg("a"), py::arg("b"), py::arg("widths"), py::arg("colors"), py::arg("threads") = 0,
+        "MESH style: antialiased butt-capped lines a[i] → b[i] composited in order over the frame.");
+  m.def("load_texture", [](const std::string& path) {
+          Texture t;
+          {
+            py::gil_scoped_release release;
+            t = load_texture(path);
+          }
+          return texture_array(t);
+        },
+        py::arg("path"), "A texture file read with OpenImageIO: (H, W, 4) float32 premultiplied linear RGBA, row 0 "
+                         "at the bottom (8- and 16-bit files are decoded from sRGB).");
+  // Before draw_stamps, so that its signature names the class.
+  py::class_<TextureSet, std::shared_ptr<TextureSet>>(m, "TextureSet", "Textures with their mipmaps, for draw_stamps.")
+      .def(py::init([](const std::vector<Image>& images) {
+             auto set = std::make_shared<TextureSet>();
+             for (const Image& image : images) {
+               check_image(image, "a texture");
+               set->textures.push_back(build_mipmaps(texture_from_pixels(
+                   image.data(), static_cast<int>(image.shape(1)), static_cast<int>(image.shape(0)), true)));
+             }
+             return set;
+           }),
+           py::arg("images"), "From (H, W, 4) float32 premultiplied linear RGBA images, row 0 at the bottom.")
+      .def("__len__", [](const TextureSet& s) { return s.textures.size(); });
+  m.def("draw_stamps",
+        [](FrameArray frame, const Points2& centers, const Eigen::Matrix<double, Eigen::Dynamic, 4, Eigen::RowMajor>& axes,
+           const Colors& colors, const Eigen::VectorXi& texture_index, const TextureSet& textures, int threads) {
+          Frame f = frame_of(frame);
+          const DrawSettings s = with_threads(threads);
+          py::gil_scoped_release release;
+          draw_stamps(centers, axes, colors, texture_index, textures.textures, s, f);
+        },
+        py::arg("frame"), py::arg("centers"), py::arg("axes"), py::arg("colors"), py::arg("texture_index"),
+        py::arg("textures"), py::arg("threads") = 0,
+        "BRUSH-type stamps: stamp i covers centers[i] + s·u + t·v (axes[i] = ux, uy, vx, vy; s, t in [-1/2, 1/2]), "
+        "textured (bilinear, mipmapped) and tinted by colors[i], composited in order.");
+  m.def("composite_over",
+        [](FrameArray dst, FrameArray src, int threads) {
+          Frame d = frame_of(dst), s = frame_of(src);
+          py::gil_scoped_release release;
+          composite_over(d, s, threads);
+        },
+        py::arg("dst"), py::arg("src"), py::arg("threads") = 0, "dst = src over dst, premultiplied RGBA frames.");
+  m.def("draw_strokes",
+        [](FrameArray frame, const Points2& points, const Eigen::VectorXd& widths, const std::vector<int>& first,
+           const Colors& colors, int threads) {
+          Frame f = frame_of(frame);
+          Strokes strokes;
+          strokes.points = points;
+          strokes.widths = widths;
+          strokes.first = first;
+          strokes.colors = colors;
+          const DrawSettings s = with_threads(threads);
+          py::gil_scoped_release release;
+          draw_strokes(strokes, s, f);
+        },
+        py::arg("frame"), py::arg("points"), py::arg("widths"), py::arg("first"), py::arg("colors"),
+        py::arg("threads") = 0,
+        "Polyline strokes (stroke k = points[first[k]:first[k+1]], width per point), each the union of its "
+        "round-capped segments, composited in order.");
+  m.def("composite_faces",
+        [](FrameArray frame, const Points2& vertices, const Tris& triangles, const Colors& colors, int samples_per_axis) {
+          Frame f = frame_of(frame);
+          py::gil_scoped_release release;
+          composite_faces(vertices, triangles, colors, samples_per_axis, f);
+        },
+        py::arg("frame"), py::arg("vertices"), py::arg("triangles"), py::arg("colors"),
+        py::arg("samples_per_axis") = 4,
+        "FACES style: composite flat-filled, antialiased triangles over a premultiplied RGBA "
+        "frame (H, W, 4) float32, row 0 at the bottom; vertices in pixels.");
+}
+
+}  // namespace livecanvas::python
