@@ -1,5 +1,8 @@
 cmake_minimum_required(VERSION 3.18)
-project(livecanvas VERSION 0.1.0 LANGUAGES CXX)
+# The one release number, shared by the native module and the add-on (cmake/addon.cmake).
+file(STRINGS "${CMAKE_CURRENT_SOURCE_DIR}/VERSION" LIVECANVAS_VERSION LIMIT_COUNT 1)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/VERSION")
+project(livecanvas VERSION ${LIVECANVAS_VERSION} LANGUAGES CXX)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)

@@ -17,6 +17,8 @@ pybind11_add_module(livecanvas_native MODULE
   native/python/bind_raster.cpp
   native/python/bind_host.cpp)
 target_link_libraries(livecanvas_native PRIVATE livecanvas_core livecanvas_host)
+# livecanvas_native.__version__, from the VERSION file.
+target_compile_definitions(livecanvas_native PRIVATE LIVECANVAS_VERSION="${PROJECT_VERSION}")
 
 set(LIVECANVAS_ADDON_DIR ${CMAKE_BINARY_DIR}/blender_scripts/addons/livecanvas)
 set_target_properties(livecanvas_native PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${LIVECANVAS_ADDON_DIR})
@@ -38,9 +40,11 @@ file(GLOB_RECURSE LIVECANVAS_ADDON_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_SOURCE_DIR}/addon/livecanvas/*.py ${CMAKE_SOURCE_DIR}/addon/livecanvas/*.toml)
 add_custom_target(addon ALL
   COMMAND ${CMAKE_COMMAND} -E copy_directory ${CMAKE_SOURCE_DIR}/addon/livecanvas ${LIVECANVAS_ADDON_DIR}
-  COMMAND ${CMAKE_COMMAND} -E rm -rf ${LIVECANVAS_ADDON_DIR}/__pycache__ ${LIVECANVAS_ADDON_DIR}/core/__pycache__
+  COMMAND ${CMAKE_COMMAND} -DDIR=${LIVECANVAS_ADDON_DIR} -P ${CMAKE_SOURCE_DIR}/cmake/remove_pycache.cmake
   COMMAND ${CMAKE_COMMAND} -DMANIFEST=${LIVECANVAS_ADDON_DIR}/blender_manifest.toml -DPLATFORM=${LIVECANVAS_PLATFORM}
           -P ${CMAKE_SOURCE_DIR}/cmake/write_manifest.cmake
+  COMMAND ${CMAKE_COMMAND} -DADDON_DIR=${LIVECANVAS_ADDON_DIR} -DVERSION=${PROJECT_VERSION}
+          -P ${CMAKE_SOURCE_DIR}/cmake/write_version.cmake
   COMMAND ${CMAKE_COMMAND} -E chdir ${CMAKE_BINARY_DIR}/blender_scripts/addons
           ${CMAKE_COMMAND} -E tar cf ${CMAKE_BINARY_DIR}/livecanvas.zip --format=zip livecanvas
   COMMAND ${CMAKE_COMMAND} -E rm -f ${CMAKE_BINARY_DIR}/livecanvas-extension.zip

@@ -10,6 +10,6 @@ PYBIND11_MODULE(livecanvas_native, m) {
   bind_planning(m);
   bind_raster(m);
   m.doc() = "LiveCanvas native library: region meshing, region booleans, tracing, rendering";
-  m.attr("__version__") = "0.1.0";
+  m.attr("__version__") = LIVECANVAS_VERSION;
   bind_mesh(m);
 }
