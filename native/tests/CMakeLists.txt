@@ -12,8 +12,23 @@ add_executable(livecanvas_tests
   test_draw_strokes.cpp
   test_painterly_strokes.cpp
   test_mosaic_tiles.cpp
+  test_points.cpp
+  test_region.cpp
+  test_oriented_region.cpp
+  test_resample_loop.cpp
+  test_triangle_quality.cpp
+  test_random_points_in_region.cpp
+  test_lloyd_relax_in_region.cpp
+  test_handles.cpp
+  test_thin_plate_spline.cpp
+  test_feature_warp.cpp
+  test_arap.cpp
+  test_deterministic_random.cpp
+  test_composite_over.cpp
+  test_load_texture.cpp
 )
-target_link_libraries(livecanvas_tests PRIVATE livecanvas_core GTest::gtest_main)
+# OpenImageIO: test_load_texture writes its own image files.
+target_link_libraries(livecanvas_tests PRIVATE livecanvas_core GTest::gtest_main PkgConfig::OIIO)
 include(GoogleTest)
 gtest_discover_tests(livecanvas_tests)
 
