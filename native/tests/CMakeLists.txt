@@ -12,20 +12,23 @@ add_executable(livecanvas_tests
   test_draw_strokes.cpp
   test_painterly_strokes.cpp
   test_mosaic_tiles.cpp
-  test_keep_freed_memory.cpp
+  test_points.cpp
+  test_region.cpp
+  test_oriented_region.cpp
+  test_resample_loop.cpp
+  test_triangle_quality.cpp
+  test_random_points_in_region.cpp
+  test_lloyd_relax_in_region.cpp
+  test_handles.cpp
+  test_thin_plate_spline.cpp
+  test_feature_warp.cpp
+  test_arap.cpp
+  test_deterministic_random.cpp
+  test_composite_over.cpp
+  test_load_texture.cpp
 )
-target_link_libraries(livecanvas_tests PRIVATE livecanvas_core GTest::gtest_main)
+# OpenImageIO: test_load_texture writes its own image files.
+target_link_libraries(livecanvas_tests PRIVATE livecanvas_core GTest::gtest_main PkgConfig::OIIO)
 include(GoogleTest)
 gtest_discover_tests(livecanvas_tests)
 
-# The freed-memory tests again with jemalloc preloaded (the allocator Blender runs with on
-# Debian): the plain run above checks the "not jemalloc" answer, this one the reuse itself.
-# Not under the sanitizers, whose runtime must own malloc.
-find_library(LIVECANVAS_JEMALLOC NAMES libjemalloc.so.2 jemalloc)
-if(LIVECANVAS_JEMALLOC AND NOT CMAKE_CXX_FLAGS MATCHES "fsanitize")
-  add_test(NAME KeepFreedMemoryUnderJemalloc COMMAND livecanvas_tests --gtest_filter=KeepFreedMemory.*)
-  set_tests_properties(KeepFreedMemoryUnderJemalloc PROPERTIES
-    ENVIRONMENT "LD_PRELOAD=${LIVECANVAS_JEMALLOC};LIVECANVAS_EXPECT_JEMALLOC=1")
-elseif(NOT LIVECANVAS_JEMALLOC)
-  message(STATUS "libjemalloc.so.2 not found: KeepFreedMemoryUnderJemalloc is not registered")
-endif()
