@@ -85,8 +85,11 @@ def test_native_module_loads_and_bl_info_and_manifest_agree():
     import livecanvas
     from livecanvas import native
 
+    with open(os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "VERSION")) as f:
+        version = f.read().strip()  # the one place the release number is typed
     lc = native.module()
-    assert lc.__version__ == "0.1.0"
+    assert lc.__version__ == version
+    assert livecanvas.bl_info["version"] == tuple(int(x) for x in version.split("."))
     path = os.path.join(os.path.dirname(livecanvas.__file__), "blender_manifest.toml")
     with open(path, "rb") as f:
         manifest = tomllib.load(f)

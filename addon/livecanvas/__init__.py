@@ -6,7 +6,7 @@
 bl_info = {
     "name": "LiveCanvas",
     "author": "LiveCanvas developers",
-    "version": (0, 1, 0),
+    "version": (0, 0, 0),  # the build writes VERSION here
     "blender": (3, 4, 0),
     "location": "Render Properties > Render Engine; 3D View > Sidebar > LiveCanvas",
     "description": "Non-photorealistic 2D animation of flat meshes (Singh 2011, LiveCanvas)",
