@@ -30,8 +30,8 @@ def measure(reuse, frames=6):
     from livecanvas.blender import memory, viewport
     from livecanvas.blender.snapshot import camera_matrices
 
+    scene, _ = bench_blender.brush_scene(native.module(), 100000)  # factory settings: set the preference after
     bpy.context.preferences.addons["livecanvas"].preferences.reuse_frame_memory = reuse
-    scene, _ = bench_blender.brush_scene(native.module(), 100000)
     scene.render.engine = "LIVECANVAS"
     bench_blender.timed_render()  # particles and textures made: a frame of an animation
     times, rss = [], []
@@ -46,11 +46,12 @@ def measure(reuse, frames=6):
         viewport.preview_pixels(depsgraph, view, projection, 1920, 1080)
         previews.append((time.perf_counter() - start) * 1000.0)
     held = rss_mb()
+    kept = native.module().freed_memory_state()["active"]
     memory.release_kept_frames()
     return {"reuse_frame_memory": reuse, "render_ms": round(statistics.median(times), 1),
             "preview_ms": round(statistics.median(previews), 1), "rss_while_rendering_mb": round(max(rss), 1),
             "rss_held_after_mb": round(held, 1), "rss_after_release_mb": round(rss_mb(), 1),
-            "state": native.module().freed_memory_state()["detail"]}
+            "kept_while_rendering": kept}
 
 
 def main(out):
