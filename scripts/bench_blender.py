@@ -184,6 +184,46 @@ def deform_benchmarks(lc):
     return results
 
 
+def onion_benchmarks(lc):
+    """onion_skin_10k_6ghosts: the ghosts of a 10k-vertex ARAP region, 3 each side of the
+    current frame (Keyframes mode), as the 3D View overlay asks for them on a redraw: kept (the
+    usual redraw) and made again after a key changed. The GPU drawing itself needs a window and
+    is not in this figure."""
+    from livecanvas.blender import onion_skin
+
+    ours, handle, _, _, _ = deform_setup(lc, 10000, "ARAP")
+    scene = bpy.context.scene
+    x0 = handle.location.x
+    for frame in range(1, 71, 10):  # keys at 1, 11, …, 61
+        scene.frame_set(frame)
+        handle.location.x = x0 + 0.02 * frame
+        handle.keyframe_insert("location", frame=frame)
+    scene.frame_set(31)
+    onion = scene.livecanvas.onion
+    onion.use, onion.mode, onion.before, onion.after = True, "KEYFRAMES", 3, 3
+    assert len(onion_skin.ghosts(scene, ours)) == 6
+    cached = median_ms(lambda: onion_skin.ghosts(scene, ours))
+    curve = [c for c in harness_fcurves(handle) if c.data_path == "location" and c.array_index == 0][0]
+    rebuild = []
+    for i in range(7):
+        curve.keyframe_points[0].co[1] += 0.001  # a key changes: every ghost is made again
+        curve.update()
+        start = time.perf_counter()
+        onion_skin.ghosts(scene, ours)
+        rebuild.append((time.perf_counter() - start) * 1000.0)
+    return {"onion_skin_10k_6ghosts": {
+        "ours_ms": round(cached, 3), "peer_ms": None, "speedup": None, "rebuild_ms": round(statistics.median(rebuild), 2),
+        "notes": ("the 6 ghosts (3 before, 3 after) of a 10k-vertex ARAP region as a redraw asks for them: ours_ms "
+                  "kept (goal <= 4 ms), rebuild_ms after a key changed (goal <= 30 ms); CPU only, the GPU drawing "
+                  "needs a window")}}
+
+
+def harness_fcurves(obj):
+    from livecanvas.blender.compat.fcurves import animated_fcurves
+
+    return animated_fcurves(obj)
+
+
 def brush_scene(lc, strokes, width=1920, height=1080):
     """A 16 x 9 rectangle region filling an orthographic 1080p frame, drawn in BRUSH with a
     UNIFORM pass of `strokes` particles (stamps 6–30 px across)."""
@@ -399,6 +439,7 @@ def main(out_path):
         }
     }
     results.update(deform_benchmarks(lc))
+    results.update(onion_benchmarks(lc))
     results.update(render_benchmarks(lc))
     with open(out_path, "w") as f:
         json.dump(results, f, indent=2)
