@@ -32,6 +32,8 @@ OUTRO = """
   `gpu_extras.presets.draw_texture_2d`) runs only in a Blender with a window. The bpy module
   has no window (its `gpu` module refuses to draw in background mode), and neither does
   `blender -b`. What the viewport shows is computed without the GPU and is tested in every row.
+  The same holds for the onion-skin overlay's drawing (`blender/compat/gpu_drawing.py`): the
+  ghosts' geometry is tested in every row, their drawing was looked at on 3.4 under Xvfb.
 - **Windows and macOS** are not built or tested here (see the README: building the module).
 """
 
