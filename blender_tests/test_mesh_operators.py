@@ -134,6 +134,18 @@ def test_outlines_in_any_plane_become_regions_where_they_were_drawn():
     assert np.abs((source - centre) @ axes[2]).max() < 1e-5, "in the outline's own plane"
 
 
+def test_a_new_region_has_nothing_selected_and_its_handles_show_in_front():
+    make_active(circle_curve("C", 1.0))
+    assert bpy.ops.livecanvas.mesh_from_region(density=60) == {"FINISHED"}
+    region = bpy.context.active_object
+    selected = np.empty(len(region.data.vertices), bool)
+    region.data.vertices.foreach_get("select", selected)
+    assert not selected.any(), "Tab + Add Handle would make one handle of the whole mesh"
+    assert not bpy.ops.livecanvas.add_handle.poll(), "Add Handle waits for Edit Mode and a selection"
+    harness.add_handle(region, lambda p: p[:, 0] > 0.8)
+    assert region.livecanvas.handles[0].object.show_in_front
+
+
 def test_tilted_source_is_refused():
     src = circle_curve("C", 1.0)
     src.data.dimensions = "3D"

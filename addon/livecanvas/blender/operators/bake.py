@@ -7,6 +7,7 @@ from bpy.props import IntProperty
 from .. import live_deform, mesh_data
 from ...core.errors import LiveCanvasError
 from ..compat.fcurves import animated_fcurves
+from .region_object import poll_reason
 
 
 class LIVECANVAS_OT_bake_deformation(bpy.types.Operator):
@@ -22,7 +23,18 @@ class LIVECANVAS_OT_bake_deformation(bpy.types.Operator):
     @classmethod
     def poll(cls, context):
         obj = context.active_object
-        return obj is not None and context.mode == "OBJECT" and mesh_data.has_deformation(obj)
+        return poll_reason(cls, [(obj is None or not mesh_data.has_deformation(obj),
+                                  "Select a LiveCanvas region with handles and a deformer"),
+                                 (context.mode != "OBJECT", "Switch to Object Mode")])
+
+    def invoke(self, context, _event):
+        """From the UI, ask which frames to bake (the scene's range to start with)."""
+        scene = context.scene
+        if self.frame_start < 0:
+            self.frame_start = scene.frame_start
+        if self.frame_end < 0:
+            self.frame_end = scene.frame_end
+        return context.window_manager.invoke_props_dialog(self)
 
     def execute(self, context):
         scene, obj = context.scene, context.active_object

@@ -8,7 +8,7 @@ from bpy.props import IntProperty
 
 from .. import live_deform
 from ...core.collection_items import index_to_remove
-from .region_object import active_region
+from .region_object import active_region, poll_reason
 
 
 class LIVECANVAS_OT_feature_line_add(bpy.types.Operator):
@@ -24,7 +24,9 @@ class LIVECANVAS_OT_feature_line_add(bpy.types.Operator):
     @classmethod
     def poll(cls, context):
         obj = active_region(context)
-        return obj is not None and len(obj.livecanvas.handles) >= 2
+        return poll_reason(cls, [(obj is None, "Select a LiveCanvas region"),
+                                 (obj is not None and len(obj.livecanvas.handles) < 2,
+                                  "A feature line joins two handles: add at least two")])
 
     def execute(self, context):
         obj = active_region(context)
@@ -50,7 +52,8 @@ class LIVECANVAS_OT_feature_line_remove(bpy.types.Operator):
     @classmethod
     def poll(cls, context):
         obj = active_region(context)
-        return obj is not None and len(obj.livecanvas.feature_lines) > 0
+        return poll_reason(cls, [(obj is None or len(obj.livecanvas.feature_lines) == 0,
+                                  "The region has no feature lines")])
 
     def execute(self, context):
         obj = active_region(context)

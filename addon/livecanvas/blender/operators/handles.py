@@ -11,7 +11,7 @@ from bpy.props import BoolProperty, FloatProperty, IntProperty
 
 from .. import live_deform, mesh_data
 from ...core.collection_items import active_after_removal, index_to_remove
-from .region_object import active_region, active_region_with_handles
+from .region_object import active_region, active_region_with_handles, poll_reason
 
 
 def bind_handle(obj, handle):
@@ -30,7 +30,9 @@ class LIVECANVAS_OT_add_handle(bpy.types.Operator):
 
     @classmethod
     def poll(cls, context):
-        return active_region(context) is not None and context.mode == "EDIT_MESH"
+        return poll_reason(cls, [(active_region(context) is None, "Select a LiveCanvas region"),
+                                 (context.mode != "EDIT_MESH",
+                                  "Tab into Edit Mode and select the vertices the handle moves")])
 
     def execute(self, context):
         obj = active_region(context)
@@ -59,6 +61,7 @@ class LIVECANVAS_OT_add_handle(bpy.types.Operator):
             group.add([int(i) for i in indices], 1.0, "REPLACE")
             empty = bpy.data.objects.new(name, None)
             empty.empty_display_type = "CIRCLE"
+            empty.show_in_front = True  # not hidden under the mesh in Solid view
             empty.empty_display_size = self.size
             for collection in obj.users_collection:
                 collection.objects.link(empty)
@@ -96,7 +99,8 @@ class LIVECANVAS_OT_remove_handle(bpy.types.Operator):
 
     @classmethod
     def poll(cls, context):
-        return active_region_with_handles(context) is not None
+        return poll_reason(cls, [(active_region_with_handles(context) is None,
+                                  "Select a LiveCanvas region that has handles")])
 
     def execute(self, context):
         obj = active_region(context)
@@ -129,7 +133,8 @@ class LIVECANVAS_OT_rebind_handle(bpy.types.Operator):
 
     @classmethod
     def poll(cls, context):
-        return active_region_with_handles(context) is not None
+        return poll_reason(cls, [(active_region_with_handles(context) is None,
+                                  "Select a LiveCanvas region that has handles")])
 
     def execute(self, context):
         obj = active_region(context)
@@ -152,7 +157,9 @@ class LIVECANVAS_OT_select_handle(bpy.types.Operator):
 
     @classmethod
     def poll(cls, context):
-        return active_region_with_handles(context) is not None and context.mode == "OBJECT"
+        return poll_reason(cls, [(active_region_with_handles(context) is None,
+                                  "Select a LiveCanvas region that has handles"),
+                                 (context.mode != "OBJECT", "Switch to Object Mode")])
 
     def execute(self, context):
         obj = active_region(context)

@@ -5,7 +5,7 @@ from mathutils import Matrix
 from ...core.errors import LiveCanvasError
 from ... import native
 from .mesh_settings_props import MeshSettingsProperties, mesh_report
-from .region_object import add_region_object, build_mesh
+from .region_object import add_region_object, build_mesh, poll_reason
 from .region_sources import SOURCE_TYPES, region_loops
 
 
@@ -19,7 +19,9 @@ class LIVECANVAS_OT_mesh_from_region(MeshSettingsProperties, bpy.types.Operator)
     @classmethod
     def poll(cls, context):
         obj = context.active_object
-        return obj is not None and obj.type in SOURCE_TYPES and context.mode == "OBJECT"
+        return poll_reason(cls, [(obj is None or obj.type not in SOURCE_TYPES,
+                                  "Select a curve, Grease Pencil or mesh outline"),
+                                 (context.mode != "OBJECT", "Switch to Object Mode")])
 
     def draw(self, context):
         self.draw_mesh_settings(self.layout)

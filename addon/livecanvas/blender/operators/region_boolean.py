@@ -9,7 +9,7 @@ from ...core.planar import transform_points
 from ... import native
 from ...core.planar import matrix_array
 from .mesh_settings_props import MeshSettingsProperties, mesh_report
-from .region_object import add_region_object, build_mesh
+from .region_object import add_region_object, build_mesh, poll_reason
 from .region_sources import SOURCE_TYPES, region_loops
 
 _LABELS = {"UNION": "Union", "INTERSECTION": "Intersection", "DIFFERENCE": "Difference"}
@@ -45,7 +45,8 @@ class LIVECANVAS_OT_region_boolean(MeshSettingsProperties, bpy.types.Operator):
 
     @classmethod
     def poll(cls, context):
-        return context.mode == "OBJECT" and context.active_object is not None
+        return poll_reason(cls, [(context.active_object is None, "Select two regions (or outlines)"),
+                                 (context.mode != "OBJECT", "Switch to Object Mode")])
 
     def draw(self, context):
         self.layout.prop(self, "operation")

@@ -26,6 +26,10 @@ def build_mesh(name, vertices_xy, triangles, uv=None):
         layer = mesh.uv_layers.new(name="LiveCanvas")
         layer.data.foreach_set("uv", np.asarray(uv, dtype=np.float32)[triangles.ravel()].ravel())
     mesh.validate()
+    selected = np.empty(len(mesh.vertices), dtype=bool)
+    mesh.vertices.foreach_get("select", selected)
+    if selected.any():  # nothing selected: Tab + Add Handle must not take the whole mesh
+        mesh.vertices.foreach_set("select", np.zeros(len(mesh.vertices), dtype=bool))
     return mesh
 
 
@@ -58,6 +62,16 @@ def add_region_object(context, name, mesh, matrix_world, color=None, density=Non
     obj.select_set(True)
     context.view_layer.objects.active = obj
     return obj
+
+
+def poll_reason(cls, reasons):
+    """True when no reason applies, else False with the first reason as the greyed-out
+    button's tooltip. reasons: [(condition that blocks, message)], checked in order."""
+    for blocked, message in reasons:
+        if blocked:
+            cls.poll_message_set(message)
+            return False
+    return True
 
 
 def active_region(context):
