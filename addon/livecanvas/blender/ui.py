@@ -226,8 +226,9 @@ class LIVECANVAS_PT_references(bpy.types.Panel):
 class LIVECANVAS_UL_handles(bpy.types.UIList):
     def draw_item(self, context, layout, data, item, icon, active_data, active_property, index=0):
         row = layout.row(align=True)
-        row.label(text=item.vertex_group or "(no group)", icon="EMPTY_DATA")
-        row.prop(item, "object", text="")
+        row.prop(item, "object", text="", icon="EMPTY_DATA")  # the handle, by its object's name
+        if item.object is None or item.vertex_group != item.object.name:
+            row.label(text=item.vertex_group or "(no group)")
 
 
 class LIVECANVAS_PT_deform(bpy.types.Panel):
@@ -285,9 +286,9 @@ class LIVECANVAS_PT_tools(bpy.types.Panel):
         column = layout.column(align=True)
         column.operator("livecanvas.mesh_from_region", icon="MESH_DATA")
         column.operator("livecanvas.mesh_from_image", icon="IMAGE_DATA")
-        row = layout.row(align=True)
+        column = layout.column(align=True)  # one per line: a row cuts the labels in a narrow sidebar
         for op, icon in (("UNION", "SELECT_EXTEND"), ("INTERSECTION", "SELECT_INTERSECT"), ("DIFFERENCE", "SELECT_SUBTRACT")):
-            row.operator("livecanvas.region_boolean", text=op.title(), icon=icon).operation = op
+            column.operator("livecanvas.region_boolean", text=op.title(), icon=icon).operation = op
         layout.operator("livecanvas.add_handle", icon="EMPTY_DATA")
         row = layout.row(align=True)
         row.operator("livecanvas.key_pose", icon="KEY_HLT", text="Key Pose")
