@@ -150,6 +150,14 @@ def test_a_render_keeps_freed_memory_warm_until_the_kept_frames_go_back():
         prefs.reuse_frame_memory = True
 
 
+def test_standard_view_is_one_click_away():
+    scene = bpy.context.scene
+    available = [i.identifier for i in scene.view_settings.bl_rna.properties["view_transform"].enum_items]
+    scene.view_settings.view_transform = "AgX" if "AgX" in available else "Filmic"  # 4.0+ / 3.x default
+    assert bpy.ops.livecanvas.use_standard_view() == {"FINISHED"}
+    assert scene.view_settings.view_transform == "Standard"
+
+
 def test_draw_order_depth_and_order_offset():
     ortho_camera(4.0)
     region("Far", location=(-0.3, 0, -1), color=(1, 0, 0, 1))

@@ -18,6 +18,11 @@ class LIVECANVAS_PT_render(bpy.types.Panel):
     def draw(self, context):
         settings = context.scene.livecanvas
         layout = self.layout
+        view = context.scene.view_settings.view_transform
+        if view != "Standard":
+            box = layout.box()
+            box.label(text=f"The {view} view transform greys the paper and washes colours out", icon="INFO")
+            box.operator("livecanvas.use_standard_view", icon="COLOR")
         layout.use_property_split = True
         layout.prop(settings, "paper_color")
         layout.prop(settings, "samples")
