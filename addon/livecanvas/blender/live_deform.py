@@ -49,7 +49,8 @@ def _cached_rest(obj, signature):
     return prepared.rest
 
 
-def _prepared(obj, signature, rest):
+def prepared_for(obj, signature, rest):
+    """The kept deformer of an original object (made again when its rest or signature changed)."""
     return deformation.prepared(obj.as_pointer(), signature, rest, obj.livecanvas,
                                 lambda: mesh_data.triangles(obj.data),
                                 lambda: mesh_data.handle_vertex_sets(obj, signature))
@@ -65,7 +66,7 @@ def deformed_f32(obj, depsgraph, trust_cached_rest=False):
         if obj.data.shape_keys is not None:
             _rest_changed.pop(obj.data.shape_keys.as_pointer())
     affines = mesh_data.frame_affines(obj, depsgraph)
-    return _prepared(obj, signature, rest).solve_f32(affines)
+    return prepared_for(obj, signature, rest).solve_f32(affines)
 
 
 def deformed_positions(obj, depsgraph):
@@ -73,7 +74,7 @@ def deformed_positions(obj, depsgraph):
     as a render solves them (baking uses these)."""
     signature = mesh_data.deformer_signature(obj)
     rest = mesh_data.rest_positions_f32(obj.data)
-    return _prepared(obj, signature, rest).solve_f64(mesh_data.frame_affines(obj, depsgraph))
+    return prepared_for(obj, signature, rest).solve_f64(mesh_data.frame_affines(obj, depsgraph))
 
 
 def ensure_shape_keys(obj):

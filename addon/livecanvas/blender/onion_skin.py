@@ -15,9 +15,8 @@ import numpy as np
 from ..core.errors import LiveCanvasError
 from ..core.onion import ghost_frames, ghost_opacity
 from ..core.timing import held_frame
-from ..frame import deformation
 from ..frame.cache import BoundedCache
-from . import handle_animation, mesh_data
+from . import handle_animation, live_deform, mesh_data
 from .compat import gpu_drawing
 from .compat.fcurves import animated_fcurves
 
@@ -80,16 +79,14 @@ def keyframes(region, selected_only=False):
     return sorted(frames)
 
 
-def ghost_positions(region, frame):
+def ghost_positions(region, frame, signature=None, rest=None):
     """(V, 3) float64 local positions of the region as deformed at frame: what a render of that
-    frame solves (on holds: of the frame whose drawing it shows)."""
+    frame solves (on holds: of the frame whose drawing it shows). signature, rest: the region's,
+    when the caller has read them already."""
     frame = held_frame(frame, bpy.context.scene.frame_start, region.livecanvas.hold)
-    signature = mesh_data.deformer_signature(region)
-    rest = mesh_data.rest_positions_f32(region.data)
-    prepared = deformation.prepared(region.as_pointer(), signature, rest, region.livecanvas,
-                                    lambda: mesh_data.triangles(region.data),
-                                    lambda: mesh_data.handle_vertex_sets(region, signature))
-    return prepared.solve_f64(handle_animation.handle_affines_at(region, frame))
+    signature = mesh_data.deformer_signature(region) if signature is None else signature
+    rest = mesh_data.rest_positions_f32(region.data) if rest is None else rest
+    return live_deform.prepared_for(region, signature, rest).solve_f64(handle_animation.handle_affines_at(region, frame))
 
 
 def ghosts(scene, region):
@@ -108,7 +105,7 @@ def ghosts(scene, region):
         key = base + (frame,)
         world = _ghosts.get(key)
         if world is None:
-            local = ghost_positions(region, frame)
+            local = ghost_positions(region, frame, signature, rest)
             matrix = handle_animation.matrix_world_at(region, held_frame(frame, scene.frame_start,
                                                                          region.livecanvas.hold))
             world = _ghosts.put(key, (local @ matrix[:3, :3].T + matrix[:3, 3]).astype(np.float32))
