@@ -11,6 +11,7 @@ add_library(livecanvas_core STATIC
   src/mesh_region.cpp
   src/triangle_quality.cpp
   src/region_boolean.cpp
+  src/filled_region.cpp
   src/trace_alpha_contours.cpp
   src/composite_faces.cpp
   src/handles.cpp
