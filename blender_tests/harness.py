@@ -129,6 +129,44 @@ def grease_pencil_object(name, strokes):
     return obj
 
 
+def add_grease_pencil_layer(obj, name, strokes):
+    """Adds a layer (made active) to a Grease Pencil object made by grease_pencil_object, its
+    current frame holding `strokes`."""
+    frame_number = bpy.context.scene.frame_current
+    gp = obj.data
+    if obj.type == "GPENCIL":
+        frame = gp.layers.new(name, set_active=True).frames.new(frame_number)
+        for points in strokes:
+            stroke = frame.strokes.new()
+            stroke.points.add(len(points))
+            stroke.points.foreach_set("co", np.asarray(points, np.float32).ravel())
+    else:
+        layer = gp.layers.new(name, set_active=True)
+        drawing = layer.frames.new(frame_number).drawing
+        drawing.add_strokes([len(points) for points in strokes])
+        co = np.concatenate([np.asarray(points, np.float32) for points in strokes])
+        drawing.attributes["position"].data.foreach_set("vector", co.ravel())
+
+
+def map_stroke_points(obj, layer_name, fn):
+    """Replaces every point p of a layer's current frame by fn(p) ((N, 3) arrays), keeping the
+    point count: how an animator edits a drawn outline."""
+    for layer in obj.data.layers:
+        if (layer.info if obj.type == "GPENCIL" else layer.name) != layer_name:
+            continue
+        if obj.type == "GPENCIL":
+            for stroke in layer.active_frame.strokes:
+                co = np.empty(len(stroke.points) * 3, dtype=np.float32)
+                stroke.points.foreach_get("co", co)
+                stroke.points.foreach_set("co", np.asarray(fn(co.reshape(-1, 3)), np.float32).ravel())
+        else:
+            position = layer.current_frame().drawing.attributes["position"]
+            co = np.empty(len(position.data) * 3, dtype=np.float32)
+            position.data.foreach_get("vector", co)
+            position.data.foreach_set("vector", np.asarray(fn(co.reshape(-1, 3)), np.float32).ravel())
+    obj.data.update_tag()
+
+
 def animated_fcurves(id_data):
     """The F-curves animating a data-block, through the add-on's compat helper (Blender 5.0 has
     no Action.fcurves)."""

@@ -88,16 +88,20 @@ def test_bad_regions_give_clear_errors_and_change_nothing():
     bpy.context.scene.collection.objects.link(bow)
     make_active(bow)
     before = set(bpy.data.objects.keys())
-    expect_error("crosses itself", bpy.ops.livecanvas.mesh_from_region)
+    # With Fill Crossings off, outlines are taken exactly as drawn, or refused.
+    strict = dict(fill_crossings=False)
+    expect_error("crosses itself", bpy.ops.livecanvas.mesh_from_region, **strict)
     # Duplicate consecutive points: refused, or dropped with repair.
     spline.points.foreach_set("co", [0, 0, 0, 1, 1, 0, 0, 1, 1, 0, 0, 1, 1, 1, 0, 1])
-    expect_error("duplicate consecutive points", bpy.ops.livecanvas.mesh_from_region)
-    assert bpy.ops.livecanvas.mesh_from_region(repair=True) == {"FINISHED"}
+    expect_error("duplicate consecutive points", bpy.ops.livecanvas.mesh_from_region, **strict)
+    assert bpy.ops.livecanvas.mesh_from_region(repair=True, **strict) == {"FINISHED"}
     make_active(bow)
     spline.points.foreach_set("co", [0, 0, 0, 1, 1, 0, 0, 1, float("nan"), 1, 0, 1, 0, 1, 0, 1])
-    expect_error("non-finite", bpy.ops.livecanvas.mesh_from_region)
+    expect_error("non-finite", bpy.ops.livecanvas.mesh_from_region, **strict)
+    expect_error("not finite", bpy.ops.livecanvas.mesh_from_region)
     spline.points.foreach_set("co", [0, 0, 0, 1, 1, 1, 0, 1, 2, 2, 0, 1, 3, 3, 0, 1])
-    expect_error("doubles back", bpy.ops.livecanvas.mesh_from_region)
+    expect_error("doubles back", bpy.ops.livecanvas.mesh_from_region, **strict)
+    expect_error("encloses no area", bpy.ops.livecanvas.mesh_from_region)
     spline.points.foreach_set("co", [0, 0, 0, 1, 1, 0, 0, 1, 1, 1, 0, 1, 0, 1, 0, 1])
     expect_error("vertex budget 0 is too small", bpy.ops.livecanvas.mesh_from_region, method="BUDGET", vertex_budget=0)
     expect_error("over the limit", bpy.ops.livecanvas.mesh_from_region, method="BUDGET", vertex_budget=10**9)

@@ -223,6 +223,30 @@ class LiveCanvasObjectSettings(bpy.types.PropertyGroup):
                            description="Vertices per unit area used when the mesh was generated")
     seed: IntProperty(name="Seed", default=0, min=0, options=set(),  # seeds are never animatable
                       description="Random seed used when the mesh was generated")
+    mesh_method: StringProperty(name="Method", default="DENSITY", options=set(),
+                                description="DENSITY or BUDGET: how the vertex count was chosen")
+    mesh_vertex_budget: IntProperty(name="Vertex Budget", default=1000, min=0, options=set(),
+                                    description="Vertices asked for, when the method was BUDGET")
+    mesh_lloyd_iterations: IntProperty(name="Lloyd Iterations", default=30, min=0, options=set(),
+                                       description="Relaxation steps used when the mesh was generated")
+    mesh_boundary: StringProperty(name="Boundary", default="EXACT", options=set(),
+                                  description="EXACT or UNIFORM: how the outline was resampled")
+    mesh_fill_crossings: BoolProperty(name="Fill Crossings", default=True, options=set(),
+                                      description="Whether a crossing outline was filled (else refused)")
+    # The outline the region was meshed from, so Re-mesh from Source can read it again.
+    source: PointerProperty(
+        name="Source", type=bpy.types.Object, options=set(),
+        description="The curve, Grease Pencil or mesh outline this region was meshed from; "
+                    "Re-mesh from Source reads it again after it was edited")
+    source_layer: StringProperty(
+        name="Source Layer", options=set(),
+        description="Grease Pencil: the layer whose strokes make the region (empty: every visible layer)")
+    source_stroke: IntProperty(
+        name="Source Stroke", default=-1, min=-1, options=set(),
+        description="Grease Pencil: which stroke of that layer, counted from 0 in drawing order (-1: all of them)")
+    source_frame: FloatVectorProperty(
+        name="Source Frame", size=16, options=set(), default=(1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1),
+        description="Row by row, the matrix from the region's local space to its source's (the plane it was drawn in)")
     # Deformation (thesis §3.3): handles move the mesh, the deformer fills in the rest.
     deformer: EnumProperty(
         name="Deformer", default="ARAP", update=_touch,

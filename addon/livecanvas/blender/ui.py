@@ -85,6 +85,10 @@ class LIVECANVAS_PT_object(bpy.types.Panel):
             layout.prop(settings, "line_width")
         layout.prop(settings, "order_offset")
         layout.prop(settings, "hold")
+        if settings.source is not None:
+            row = layout.row(align=True)
+            row.prop(settings, "source")
+            row.operator("livecanvas.remesh_from_source", text="", icon="FILE_REFRESH")
 
 
 # Which stroke settings each style uses (the panel shows only those).
@@ -289,8 +293,10 @@ class LIVECANVAS_PT_tools(bpy.types.Panel):
     def draw(self, context):
         layout = self.layout
         column = layout.column(align=True)
+        column.operator("livecanvas.draw_region", icon="GREASEPENCIL")
         column.operator("livecanvas.mesh_from_region", icon="MESH_DATA")
         column.operator("livecanvas.mesh_from_image", icon="IMAGE_DATA")
+        column.operator("livecanvas.remesh_from_source", icon="FILE_REFRESH")
         column = layout.column(align=True)  # one per line: a row cuts the labels in a narrow sidebar
         for op, icon in (("UNION", "SELECT_EXTEND"), ("INTERSECTION", "SELECT_INTERSECT"), ("DIFFERENCE", "SELECT_SUBTRACT")):
             column.operator("livecanvas.region_boolean", text=op.title(), icon=icon).operation = op

@@ -5,16 +5,27 @@ import numpy as np
 GPENCIL_TYPES = {"GPENCIL", "GREASEPENCIL"}
 
 
-def stroke_points(obj):
-    """Each stroke of the visible layers' current frames as an (N, 3) float64 array of local points."""
+def layer_name(layer):
+    return layer.info if hasattr(layer, "info") else layer.name  # v2 calls the name "info"
+
+
+def active_layer_name(obj):
+    """The name of the active layer of a Grease Pencil object, or "" when it has none."""
+    layer = obj.data.layers.active
+    return layer_name(layer) if layer is not None else ""
+
+
+def stroke_points(obj, layer=""):
+    """Each stroke of the current frame as an (N, 3) float64 array of local points, in drawing
+    order: of the visible layers, or of the layer named `layer` (shown or not)."""
     strokes = []
-    for layer in obj.data.layers:
-        if getattr(layer, "hide", False):
+    for each in obj.data.layers:
+        if layer:
+            if layer_name(each) != layer:
+                continue
+        elif getattr(each, "hide", False):
             continue
-        if obj.type == "GPENCIL":
-            strokes.extend(_v2_strokes(layer))
-        else:
-            strokes.extend(_v3_strokes(layer))
+        strokes.extend(_v2_strokes(each) if obj.type == "GPENCIL" else _v3_strokes(each))
     return strokes
 
 

@@ -6,7 +6,7 @@ from bpy.props import EnumProperty, FloatProperty, IntProperty, StringProperty
 from ...core.errors import LiveCanvasError
 from ...core.grid_mesh import grid_mesh, grid_rows_for
 from ... import native
-from .mesh_settings_props import MeshSettingsProperties, mesh_report
+from .mesh_settings_props import MeshSettingsProperties, mesh_report, remember_mesh_settings
 from .region_object import add_region_object, build_mesh
 
 
@@ -88,7 +88,7 @@ class LIVECANVAS_OT_mesh_from_image(MeshSettingsProperties, bpy.types.Operator):
         centred = np.asarray(vertices) - np.array([sx, sy]) / 2.0
         mesh = build_mesh(f"{image.name}_LiveCanvas", centred, triangles, uv=uv)
         matrix = context.scene.cursor.matrix.copy()
-        add_region_object(context, f"{image.name}_LiveCanvas", mesh, matrix, density=self.density, seed=self.seed)
+        remember_mesh_settings(add_region_object(context, f"{image.name}_LiveCanvas", mesh, matrix), self)
         self.report({"INFO"}, f"Meshed image '{image.name}' ({self.mode.lower()}): {summary}")
         return {"FINISHED"}
 

@@ -3,13 +3,13 @@ import bpy
 from mathutils import Matrix
 
 from ...core.errors import LiveCanvasError
-from ... import native
-from .mesh_settings_props import MeshSettingsProperties, mesh_report
+from .mesh_settings_props import MeshSettingsProperties, OutlineProperties, mesh_report, remember_mesh_settings
+from .outline_meshing import link_source, mesh_outline
 from .region_object import add_region_object, build_mesh, poll_reason
-from .region_sources import SOURCE_TYPES, region_loops
+from .region_sources import SOURCE_TYPES
 
 
-class LIVECANVAS_OT_mesh_from_region(MeshSettingsProperties, bpy.types.Operator):
+class LIVECANVAS_OT_mesh_from_region(MeshSettingsProperties, OutlineProperties, bpy.types.Operator):
     """Mesh the active curve, Grease Pencil or mesh outline as a new LiveCanvas region (thesis Algorithm 4)"""
 
     bl_idname = "livecanvas.mesh_from_region"
@@ -25,17 +25,15 @@ class LIVECANVAS_OT_mesh_from_region(MeshSettingsProperties, bpy.types.Operator)
 
     def draw(self, context):
         self.draw_mesh_settings(self.layout)
+        self.draw_outline_settings(self.layout)
 
     def execute(self, context):
         source = context.active_object
         wm = context.window_manager
-        wm.progress_begin(0, 3)
+        wm.progress_begin(0, 2)
         try:
-            arguments = self.mesh_arguments()
-            loops, frame = region_loops(source)
+            result, frame = mesh_outline(self, source)
             wm.progress_update(1)
-            result = native.module().mesh_region(loops, **arguments)
-            wm.progress_update(2)
         except (LiveCanvasError, ValueError) as error:
             self.report({"ERROR"}, f"'{source.name}': {error}" if source else str(error))
             return {"CANCELLED"}
@@ -43,8 +41,10 @@ class LIVECANVAS_OT_mesh_from_region(MeshSettingsProperties, bpy.types.Operator)
             wm.progress_end()
         mesh = build_mesh(f"{source.name}_LiveCanvas", result["vertices"], result["triangles"])
         # The region lies in the plane its outline was drawn in.
-        add_region_object(context, f"{source.name}_LiveCanvas", mesh, source.matrix_world @ Matrix(frame.tolist()),
-                          density=self.density, seed=self.seed)
+        region = add_region_object(context, f"{source.name}_LiveCanvas", mesh,
+                                   source.matrix_world @ Matrix(frame.tolist()))
+        remember_mesh_settings(region, self)
+        link_source(region, source, frame)
         self.report({"INFO"}, f"Meshed '{source.name}': {mesh_report(result)}")
         return {"FINISHED"}
 

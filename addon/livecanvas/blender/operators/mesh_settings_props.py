@@ -30,8 +30,7 @@ class MeshSettingsProperties:
         description="How the outline is resampled to the mesh's edge length")
     repair: BoolProperty(
         name="Repair", default=False,
-        description="Drop duplicate consecutive points and degenerate loops instead of refusing them "
-                    "(crossing boundaries are always refused)")
+        description="Drop duplicate consecutive points and degenerate loops instead of refusing them")
 
     def mesh_arguments(self):
         return dict(mesh_arguments(self.method, self.density, self.vertex_budget, self.lloyd_iterations, self.seed),
@@ -44,6 +43,38 @@ class MeshSettingsProperties:
         layout.prop(self, "seed")
         layout.prop(self, "boundary")
         layout.prop(self, "repair")
+
+
+class OutlineProperties:
+    """For meshing operators whose outlines are drawn by hand (curves, Grease Pencil)."""
+    fill_crossings: BoolProperty(
+        name="Fill Crossings", default=True,
+        description="A lasso that crosses itself becomes the area it encloses (each loop fills what it winds "
+                    "around; a loop inside another is a hole). Off: crossing, touching or doubled-back outlines "
+                    "are refused, with the place named")
+
+    def draw_outline_settings(self, layout):
+        layout.prop(self, "fill_crossings")
+
+
+_REMEMBERED = (("density", "density"), ("seed", "seed"), ("method", "mesh_method"),
+               ("vertex_budget", "mesh_vertex_budget"), ("lloyd_iterations", "mesh_lloyd_iterations"),
+               ("boundary", "mesh_boundary"), ("fill_crossings", "mesh_fill_crossings"))
+
+
+def remember_mesh_settings(obj, op):
+    """Keeps the meshing operator's settings on the region, for Re-mesh from Source."""
+    for prop, stored in _REMEMBERED:
+        if hasattr(op, prop):
+            setattr(obj.livecanvas, stored, getattr(op, prop))
+
+
+def recall_mesh_settings(op, obj):
+    """The reverse of remember_mesh_settings, for the settings the caller did not give: the
+    operator starts from the region's own settings."""
+    for prop, stored in _REMEMBERED:
+        if not op.properties.is_property_set(prop):
+            setattr(op, prop, getattr(obj.livecanvas, stored))
 
 
 def mesh_report(result):

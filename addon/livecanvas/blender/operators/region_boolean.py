@@ -8,7 +8,7 @@ from ...core.errors import LiveCanvasError
 from ...core.planar import transform_points
 from ... import native
 from ...core.planar import matrix_array
-from .mesh_settings_props import MeshSettingsProperties, mesh_report
+from .mesh_settings_props import MeshSettingsProperties, mesh_report, remember_mesh_settings
 from .region_object import add_region_object, build_mesh, poll_reason
 from .region_sources import SOURCE_TYPES, region_loops
 
@@ -84,8 +84,8 @@ class LIVECANVAS_OT_region_boolean(MeshSettingsProperties, bpy.types.Operator):
         name = f"{active.name}_{_LABELS[self.operation]}_{other.name}"
         mesh = build_mesh(name, result["vertices"], result["triangles"])
         color = tuple(active.livecanvas.color) if active.livecanvas.is_region else None
-        add_region_object(context, name, mesh, active.matrix_world @ Matrix(frame.tolist()), color=color,
-                          density=self.density, seed=self.seed)
+        region = add_region_object(context, name, mesh, active.matrix_world @ Matrix(frame.tolist()), color=color)
+        remember_mesh_settings(region, self)
         self.report({"INFO"}, f"{_LABELS[self.operation]} of '{active.name}' and '{other.name}': {mesh_report(result)}")
         return {"FINISHED"}
 

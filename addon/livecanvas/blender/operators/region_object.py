@@ -41,7 +41,7 @@ def default_particle_count(mesh):
     return int(min(max(round(400.0 * float(areas.sum())), 500), 20000))
 
 
-def add_region_object(context, name, mesh, matrix_world, color=None, density=None, seed=None):
+def add_region_object(context, name, mesh, matrix_world, color=None):
     """Links a new LiveCanvas region object into the active collection and selects it. It gets
     one blue-noise particle pass, so that every style draws something from the start."""
     obj = bpy.data.objects.new(name, mesh)
@@ -52,10 +52,6 @@ def add_region_object(context, name, mesh, matrix_world, color=None, density=Non
     first.distribution, first.count, first.seed, first.name = "BLUE_NOISE", default_particle_count(mesh), 0, "Blue Noise 1"
     if color is not None:
         settings.color = color
-    if density is not None:
-        settings.density = density
-    if seed is not None:
-        settings.seed = seed
     context.collection.objects.link(obj)
     for other in context.selected_objects:
         other.select_set(False)

@@ -9,6 +9,7 @@ from ...core.boundary_loops import boundary_edges, chain_loops
 from ...core.curves import flatten_bezier
 from ...core.errors import LiveCanvasError
 from ...core.planar import planar_loops
+from ... import native
 from ..compat.gpencil import GPENCIL_TYPES, stroke_points
 
 SOURCE_TYPES = {"CURVE", "MESH"} | GPENCIL_TYPES
@@ -57,19 +58,28 @@ def mesh_loops(obj, mesh=None):
     return [co[chain] for chain in chains]
 
 
-def gpencil_loops(obj):
-    strokes = [s for s in stroke_points(obj) if len(s) >= 3]
+def gpencil_loops(obj, layer="", stroke=-1):
+    """The strokes of the current frame (of `layer` only, when named; only its stroke number
+    `stroke` when that is not -1) with 3 or more points."""
+    strokes = stroke_points(obj, layer)
+    where = f"layer '{layer}' of Grease Pencil '{obj.name}'" if layer else f"Grease Pencil '{obj.name}'"
+    if stroke >= 0:
+        if stroke >= len(strokes):
+            raise LiveCanvasError(f"{where} has {len(strokes)} strokes on its current frame; stroke {stroke + 1} "
+                                  "is gone")
+        strokes = strokes[stroke:stroke + 1]
+    strokes = [s for s in strokes if len(s) >= 3]
     if not strokes:
-        raise LiveCanvasError(f"Grease Pencil '{obj.name}' has no strokes with 3 or more points on its current frame")
+        raise LiveCanvasError(f"{where} has no strokes with 3 or more points on its current frame")
     return strokes
 
 
 _KINDS = {"CURVE": "curve", "MESH": "mesh"}
 
 
-def region_loops(obj):
-    """(loops, frame) of a source object: its loops in their plane and the 4x4 matrix from that
-    plane to the object's local space; or LiveCanvasError saying why it is not a region."""
+def source_loops(obj, layer="", stroke=-1):
+    """The (N, 3) loops of a source object in its local space; or LiveCanvasError saying why it
+    is not a region. `layer` and `stroke` pick Grease Pencil strokes (see gpencil_loops)."""
     if obj is None:
         raise LiveCanvasError("no active object: select a curve, Grease Pencil or mesh")
     if obj.type == "CURVE":
@@ -77,10 +87,34 @@ def region_loops(obj):
     elif obj.type == "MESH":
         loops = mesh_loops(obj)
     elif obj.type in GPENCIL_TYPES:
-        loops = gpencil_loops(obj)
+        loops = gpencil_loops(obj, layer, stroke)
     else:
         raise LiveCanvasError(
             f"'{obj.name}' is a {obj.type.lower()}; a region comes from a curve, Grease Pencil or mesh")
     if not loops:
         raise LiveCanvasError(f"'{obj.name}' has no closed outline to mesh")
-    return planar_loops(loops, f"{_KINDS.get(obj.type, 'Grease Pencil')} '{obj.name}'")
+    return loops
+
+
+def source_name(obj):
+    return f"{_KINDS.get(obj.type, 'Grease Pencil')} '{obj.name}'"
+
+
+def region_loops(obj, layer="", stroke=-1):
+    """(loops, frame) of a source object: its loops in their plane and the 4x4 matrix from that
+    plane to the object's local space; or LiveCanvasError saying why it is not a region."""
+    return planar_loops(source_loops(obj, layer, stroke), source_name(obj))
+
+
+def filled_loops(loops, what):
+    """What a lasso means: each loop fills the area it winds around (nonzero, so a loop that
+    crosses itself or goes round twice still covers what it encloses), and where loops overlap
+    each other they alternate (even-odd, so a loop inside another is a hole). The result is a
+    valid region; LiveCanvasError when it encloses no area."""
+    lib = native.module()
+    filled = [piece for loop in loops for piece in lib.filled_region([loop], "NONZERO")]
+    if len(loops) > 1:
+        filled = lib.filled_region(filled, "EVEN_ODD")
+    if not filled:
+        raise LiveCanvasError(f"{what} encloses no area")
+    return filled
