@@ -213,6 +213,24 @@ def test_mesh_from_image_errors():
     empty = bpy.data.images.new("Clear", 8, 8, alpha=True)
     empty.pixels.foreach_set(np.zeros(8 * 8 * 4, np.float32))
     expect_error("image 'Clear': no pixels with alpha", bpy.ops.livecanvas.mesh_from_image, image="Clear", mode="SILHOUETTE")
+    expect_error("cannot open '/nonexistent/drawing.png'", bpy.ops.livecanvas.mesh_from_image,
+                 filepath="/nonexistent/drawing.png")
+
+
+def test_mesh_from_image_opens_a_file():
+    image = _disc_image("Disc")
+    path = os.path.join(harness.tmp_dir(), "disc.png")
+    image.filepath_raw, image.file_format = path, "PNG"
+    image.save()
+    bpy.data.images.remove(image)
+    assert bpy.ops.livecanvas.mesh_from_image(filepath=path, mode="SILHOUETTE", size=2.0, density=100) == {"FINISHED"}
+    region = bpy.context.active_object
+    assert region.name == "disc.png_LiveCanvas"
+    expected = math.pi * (20 / 32) ** 2
+    assert abs(mesh_area(region) - expected) < 0.03 * expected
+    # Opening the same file again reuses the loaded image.
+    assert bpy.ops.livecanvas.mesh_from_image(filepath=path) == {"FINISHED"}
+    assert len([i for i in bpy.data.images if i.filepath == path]) == 1
 
 
 harness.run(globals())

@@ -18,6 +18,15 @@ def image_alpha(image):
     return np.ascontiguousarray(rgba.reshape(height, width, 4)[:, :, 3])
 
 
+def open_image(filepath):
+    """The image at filepath (the one already loaded from it, if any), or why it cannot be opened."""
+    path = bpy.path.abspath(filepath)
+    try:
+        return bpy.data.images.load(path, check_existing=True)
+    except RuntimeError as error:
+        return f"cannot open '{path}': {str(error).strip().rsplit(': ', 1)[-1]}"
+
+
 class LIVECANVAS_OT_mesh_from_image(MeshSettingsProperties, bpy.types.Operator):
     """Create a LiveCanvas region from an image: a regular grid covering it, or a mesh of its
     opaque silhouette (alpha outline traced, simplified, then meshed)"""
@@ -27,6 +36,8 @@ class LIVECANVAS_OT_mesh_from_image(MeshSettingsProperties, bpy.types.Operator):
     bl_options = {"REGISTER", "UNDO"}
 
     image: StringProperty(name="Image", description="Name of the image datablock")
+    filepath: StringProperty(name="Open", subtype="FILE_PATH", options={"SKIP_SAVE"},
+                             description="An image file to open and mesh (instead of an image already loaded)")
     mode: EnumProperty(
         name="Mode", default="GRID",
         items=[("GRID", "Grid", "A regular grid of square cells covering the whole image"),
@@ -41,6 +52,7 @@ class LIVECANVAS_OT_mesh_from_image(MeshSettingsProperties, bpy.types.Operator):
     def draw(self, context):
         layout = self.layout
         layout.prop_search(self, "image", bpy.data, "images")
+        layout.prop(self, "filepath")
         layout.prop(self, "mode")
         layout.prop(self, "size")
         if self.mode == "GRID":
@@ -54,6 +66,12 @@ class LIVECANVAS_OT_mesh_from_image(MeshSettingsProperties, bpy.types.Operator):
         return context.window_manager.invoke_props_dialog(self)
 
     def execute(self, context):
+        if self.filepath:
+            image = open_image(self.filepath)
+            if isinstance(image, str):
+                self.report({"ERROR"}, image)
+                return {"CANCELLED"}
+            self.image, self.filepath = image.name, ""
         image = bpy.data.images.get(self.image)
         if image is None:
             self.report({"ERROR"}, f"no image named '{self.image}'" if self.image else "choose an image")
