@@ -88,6 +88,16 @@ def native_results(build, out):
     }
 
 
+def scissors_results(build, out):
+    """scissors_map_4k and scissors_live_1080p: ours and OpenCV's IntelligentScissorsMB on the same
+    images, in one Python process (scripts/bench_scissors.py)."""
+    path = os.path.join(out, "scissors.json")
+    module_dir = os.path.join(build, "blender_scripts", "addons", "livecanvas")
+    subprocess.run([sys.executable, os.path.join(ROOT, "scripts", "bench_scissors.py"), module_dir, path], check=True)
+    with open(path) as f:
+        return json.load(f)
+
+
 def blender_results(build, out, target):
     """The Blender-side benchmarks in one Blender of the matrix, each entry naming it."""
     path = os.path.join(out, "blender-" + target.label.replace(" ", "-") + ".json")
@@ -124,6 +134,7 @@ def main():
     os.makedirs(args.out, exist_ok=True)
     results = {}
     results.update(native_results(args.build, args.out))
+    results.update(scissors_results(args.build, args.out))
     debian = blender_matrix.debian_blender()
     if debian is None:
         sys.exit("no `blender` on PATH: run `make setup`")

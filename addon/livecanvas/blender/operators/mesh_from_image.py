@@ -12,10 +12,26 @@ from .region_object import add_region_object, build_mesh
 
 def image_alpha(image):
     """(H, W) float32 alpha, row 0 at the bottom (Blender's pixel order)."""
+    return np.ascontiguousarray(image_rgba(image)[:, :, 3])
+
+
+def add_image_region(context, image, extent, vertices, triangles):
+    """A new region over an image: vertices (V, 2) in image units, (0, 0) at its bottom-left
+    corner and `extent` (width, height) at its top-right, centred on the 3D cursor, with a UV
+    map "LiveCanvas" that lays the image over it (so the image lines up as a reference)."""
+    extent = np.asarray(extent, dtype=np.float64)
+    uv = np.asarray(vertices) / extent
+    centred = np.asarray(vertices) - extent / 2.0
+    mesh = build_mesh(f"{image.name}_LiveCanvas", centred, triangles, uv=uv)
+    return add_region_object(context, f"{image.name}_LiveCanvas", mesh, context.scene.cursor.matrix.copy())
+
+
+def image_rgba(image):
+    """(H, W, 4) float32 pixels, row 0 at the bottom (Blender's pixel order)."""
     width, height = image.size
     rgba = np.empty(width * height * 4, dtype=np.float32)
     image.pixels.foreach_get(rgba)
-    return np.ascontiguousarray(rgba.reshape(height, width, 4)[:, :, 3])
+    return rgba.reshape(height, width, 4)
 
 
 def open_image(filepath):
@@ -102,11 +118,7 @@ class LIVECANVAS_OT_mesh_from_image(MeshSettingsProperties, bpy.types.Operator):
             return {"CANCELLED"}
         finally:
             wm.progress_end()
-        uv = np.asarray(vertices) / np.array([sx, sy])
-        centred = np.asarray(vertices) - np.array([sx, sy]) / 2.0
-        mesh = build_mesh(f"{image.name}_LiveCanvas", centred, triangles, uv=uv)
-        matrix = context.scene.cursor.matrix.copy()
-        remember_mesh_settings(add_region_object(context, f"{image.name}_LiveCanvas", mesh, matrix), self)
+        remember_mesh_settings(add_image_region(context, image, (sx, sy), vertices, triangles), self)
         self.report({"INFO"}, f"Meshed image '{image.name}' ({self.mode.lower()}): {summary}")
         return {"FINISHED"}
 
