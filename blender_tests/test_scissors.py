@@ -53,15 +53,17 @@ def test_five_seeds_trace_the_circle_within_one_percent_of_its_area():
     assert "LiveCanvas" in region.data.uv_layers
 
 
-def test_four_seeds_are_enough_and_the_result_does_not_depend_on_the_first_seed():
+def test_four_to_six_seeds_along_dark_lines_give_the_area_whatever_the_first_seed():
+    # Following edges, the path keeps to one side of the 1.5 px line or the other (within 1 %);
+    # following dark lines it keeps to the line's middle.
     image = ring_image()
-    areas = []
-    for start in (0.3, 1.1):
-        assert bpy.ops.livecanvas.scissors_region(image=image.name, seeds=seeds_on_circle(4, start),
-                                                  density=2000) == {"FINISHED"}
-        areas.append(mesh_area(bpy.context.active_object))
     true_area = math.pi * RADIUS ** 2 * (2.0 / SIZE) ** 2
-    assert all(abs(a - true_area) / true_area < 0.01 for a in areas), (areas, true_area)
+    for count in (4, 5, 6):
+        for start in (0.3, 1.1):
+            assert bpy.ops.livecanvas.scissors_region(image=image.name, seeds=seeds_on_circle(count, start),
+                                                      follow="LINES", density=2000) == {"FINISHED"}
+            area = mesh_area(bpy.context.active_object)
+            assert abs(area - true_area) / true_area < 0.004, (count, start, area, true_area)
 
 
 def test_bad_input_says_what_is_wrong_and_creates_nothing():

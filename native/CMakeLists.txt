@@ -12,6 +12,7 @@ add_library(livecanvas_core STATIC
   src/triangle_quality.cpp
   src/region_boolean.cpp
   src/filled_region.cpp
+  src/intelligent_scissors.cpp
   src/trace_alpha_contours.cpp
   src/composite_faces.cpp
   src/handles.cpp

@@ -11,7 +11,7 @@ packages=(
   libopenimageio-dev libcairo2-dev
   libgtest-dev libbenchmark-dev
   libjemalloc2  # Blender's allocator (a dependency of blender anyway), preloaded by a native test
-  ffmpeg zip xvfb xauth
+  ffmpeg zip xvfb xauth xdotool  # xdotool: real clicks for the UI screenshots (scripts/make_ui_screenshots.sh)
   python3-opencv   # the intelligent-scissors benchmark's peer (IntelligentScissorsMB)
   python3-skimage  # its photographs (coins.png) test the intelligent scissors on a real image
   debootstrap  # the Debian 13 root of the Python 3.13 build (scripts/py313.sh)

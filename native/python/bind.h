@@ -10,5 +10,6 @@ void bind_particles(pybind11::module_& m);  // particles on a mesh and their map
 void bind_planning(pybind11::module_& m);   // stroke, tile and stipple planning on images
 void bind_raster(pybind11::module_& m);     // drawing into frames, compositing, textures
 void bind_host(pybind11::module_& m);       // the host process's memory
+void bind_scissors(pybind11::module_& m);   // intelligent scissors: features, live search, maps, loops
 
 }  // namespace livecanvas::python

@@ -9,6 +9,7 @@ PYBIND11_MODULE(livecanvas_native, m) {
   bind_particles(m);
   bind_planning(m);
   bind_raster(m);
+  bind_scissors(m);
   m.doc() = "LiveCanvas native library: region meshing, region booleans, tracing, rendering";
   m.attr("__version__") = LIVECANVAS_VERSION;
   bind_mesh(m);

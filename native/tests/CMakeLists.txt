@@ -3,6 +3,7 @@ add_executable(livecanvas_tests
   test_mesh_region.cpp
   test_region_boolean.cpp
   test_filled_region.cpp
+  test_intelligent_scissors.cpp
   test_trace_alpha_contours.cpp
   test_composite_faces.cpp
   test_deformers.cpp

@@ -6,7 +6,7 @@ From Python it takes the seeds in the image's pixel coordinates. Either way the 
 becomes a region through the usual meshing, placed as Mesh from Image places its grid."""
 import bpy
 import numpy as np
-from bpy.props import CollectionProperty, FloatProperty, FloatVectorProperty, StringProperty
+from bpy.props import CollectionProperty, EnumProperty, FloatProperty, FloatVectorProperty, StringProperty
 
 from ... import native
 from ...core.errors import LiveCanvasError
@@ -23,7 +23,12 @@ class LiveCanvasScissorsSeed(bpy.types.PropertyGroup):
     co: FloatVectorProperty(name="Position", size=2, description="(x, y) in the image's pixels, origin bottom-left")
 
 
-def scissors_image(image):
+FOLLOW_ITEMS = [("EDGES", "Edges", "Follow edges between light and dark (Mortensen & Barrett): photographs, "
+                                   "painted or filled shapes"),
+                ("LINES", "Dark Lines", "Follow the middle of dark lines: pencil or ink line art, scanned sketches")]
+
+
+def scissors_image(image, follow="EDGES"):
     """The native features of an image for the scissors, or LiveCanvasError saying why the image
     cannot be traced."""
     width, height = image.size
@@ -32,7 +37,9 @@ def scissors_image(image):
     rgba = image_rgba(image)
     if float(np.ptp(rgba[:, :, :3])) < 1e-6:
         raise LiveCanvasError(f"image '{image.name}' has no edges to follow: it is one flat colour")
-    return native.module().ScissorsImage(np.ascontiguousarray(rgba[:, :, :3]))
+    lib = native.module()
+    weights = lib.SCISSORS_LINE_WEIGHTS if follow == "LINES" else (0.43, 0.43, 0.14)
+    return lib.ScissorsImage(np.ascontiguousarray(rgba[:, :, :3]), weights=weights)
 
 
 def check_seeds(seeds, width, height):
@@ -64,9 +71,9 @@ def region_from_loop(op, context, image, loop_px):
 class _Tool:
     """The interactive state of one scissors session in the Image Editor."""
 
-    def __init__(self, image):
+    def __init__(self, image, follow):
         self.image = image
-        self.features = scissors_image(image)
+        self.features = scissors_image(image, follow)
         self.seeds = []     # (x, y) pixels
         self.segments = []  # fixed paths, seed i → seed i + 1, each (P, 2)
         self.live = None    # the path from the last seed to the mouse
@@ -108,6 +115,8 @@ class LIVECANVAS_OT_scissors_region(MeshSettingsProperties, bpy.types.Operator):
     image: StringProperty(name="Image", description="Name of the image datablock to trace")
     seeds: CollectionProperty(type=LiveCanvasScissorsSeed, name="Seeds",
                               description="Points on the outline, in order, in the image's pixels (origin bottom-left)")
+    follow: EnumProperty(name="Follow", items=FOLLOW_ITEMS, default="EDGES",
+                         description="What the path snaps to")
     size: FloatProperty(name="Size", default=2.0, min=1e-4,
                         description="Length of the image's longer side, in local units (as Mesh from Image)")
 
@@ -117,6 +126,7 @@ class LIVECANVAS_OT_scissors_region(MeshSettingsProperties, bpy.types.Operator):
 
     def draw(self, context):
         layout = self.layout
+        layout.prop(self, "follow")
         layout.prop(self, "size")
         self.draw_mesh_settings(layout)
 
@@ -127,7 +137,7 @@ class LIVECANVAS_OT_scissors_region(MeshSettingsProperties, bpy.types.Operator):
                 raise LiveCanvasError(f"no image named '{self.image}'" if self.image else "choose an image to trace")
             seeds = [tuple(seed.co) for seed in self.seeds]
             check_seeds(seeds, *image.size)
-            features = scissors_image(image)
+            features = scissors_image(image, self.follow)
             loop = native.module().scissors_loop(features, np.array(seeds, dtype=np.float64))
             region, result = region_from_loop(self, context, image, loop)
         except (LiveCanvasError, ValueError) as error:
@@ -146,7 +156,7 @@ class LIVECANVAS_OT_scissors_region(MeshSettingsProperties, bpy.types.Operator):
             self.report({"ERROR"}, "Intelligent Scissors: open an image in the Image Editor and start the tool there")
             return {"CANCELLED"}
         try:
-            self._tool = _Tool(space.image)
+            self._tool = _Tool(space.image, self.follow)
         except (LiveCanvasError, ValueError) as error:
             self.report({"ERROR"}, f"Intelligent Scissors: {error}")
             return {"CANCELLED"}
@@ -252,7 +262,8 @@ class LIVECANVAS_PT_scissors(bpy.types.Panel):
 
     def draw(self, context):
         layout = self.layout
-        layout.operator("livecanvas.scissors_region", icon="SCULPTMODE_HLT")
+        layout.operator("livecanvas.scissors_region", text="Scissors: Edges", icon="SCULPTMODE_HLT").follow = "EDGES"
+        layout.operator("livecanvas.scissors_region", text="Scissors: Dark Lines", icon="LINE_DATA").follow = "LINES"
         column = layout.column(align=True)
         column.scale_y = 0.8
         for line in ("Click seeds around a shape:", "the path follows its edges.",
