@@ -27,6 +27,22 @@ def test_a_lasso_that_crosses_itself_becomes_the_area_it_encloses():
     expect_error("crosses itself", bpy.ops.livecanvas.mesh_from_region, density=20, fill_crossings=False)
 
 
+def test_a_lasso_that_runs_past_its_start_meshes_as_one_lap():
+    n = 48
+    t = 2 * math.pi * 1.06 * np.arange(n) / (n - 1)
+    r = 1.0 + 0.08 * np.sin(3 * t) + 0.04 * np.cos(7 * t)
+    stroke = np.stack([1.3 * r * np.cos(t), r * np.sin(t), np.zeros(n)], axis=1)
+    gp = harness.grease_pencil_object("Overshoot", [stroke])
+    make_active(gp)
+    assert bpy.ops.livecanvas.mesh_from_region(density=60) == {"FINISHED"}
+    region = bpy.context.active_object
+    # A clean mesh: the boundary is the lap's, not split into hundreds of pieces where the
+    # overshoot nearly retraces the start (the hairline needles there made 690 boundary
+    # vertices and 0° triangles before the lasso was closed at its crossing).
+    assert len(region.data.vertices) < 300
+    assert abs(mesh_area(region) - 4.08) < 0.03
+
+
 def test_a_lasso_drawn_round_twice_and_a_figure_eight():
     twice = square(0, 0, 1, 1) + square(0, 0, 1, 1)
     eight = [(0, 0, 0), (1, 1, 0), (2, 0, 0), (3, 1, 0), (2, 2, 0), (1, 1, 0), (0, 2, 0), (-1, 1, 0)]

@@ -80,21 +80,22 @@ void bind_mesh(py::module_& m) {
         "UNION, INTERSECTION or DIFFERENCE of two regions, exactly; returns the result's loops.");
 
   m.def("filled_region",
-        [](const py::sequence& loops, const std::string& rule) {
+        [](const py::sequence& loops, const std::string& rule, double tolerance) {
           const Region r = to_region(loops);
           const FillRule fill = enum_from_name<FillRule>(rule, "rule",
                                                          {{"NONZERO", FillRule::NonZero}, {"EVEN_ODD", FillRule::EvenOdd}});
           Region out;
           {
             py::gil_scoped_release release;
-            out = filled_region(r, fill);
+            out = filled_region(r, fill, tolerance);
           }
           return to_list(out);
         },
-        py::arg("loops"), py::arg("rule") = "NONZERO",
+        py::arg("loops"), py::arg("rule") = "NONZERO", py::arg("tolerance") = 0.0,
         "The area any loops enclose (crossing themselves or each other, touching, doubling back) under the "
         "NONZERO or EVEN_ODD fill rule, as a valid region: simple loops, outer counter-clockwise, holes clockwise; "
-        "a point where the area pinches is split, each side moved into its own side by at most 1e-6 of the extent.");
+        "a point where the area pinches is split, each side moved into its own side by at most 1e-6 of the extent. "
+        "tolerance > 0 simplifies the result within that distance (unless that makes it invalid).");
 
   m.def("trace_alpha_contours",
         [](py::array_t<float, py::array::c_style | py::array::forcecast> alpha, float threshold, double tolerance,

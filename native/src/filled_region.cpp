@@ -1,5 +1,8 @@
 #include "livecanvas/filled_region.h"
 
+#include "livecanvas/trace_alpha_contours.h"
+#include "livecanvas/validate_region.h"
+
 #include <CGAL/Arr_curve_data_traits_2.h>
 #include <CGAL/Arr_segment_traits_2.h>
 #include <CGAL/Arrangement_2.h>
@@ -108,10 +111,42 @@ void separate_pinches(std::vector<std::vector<Point>>& loops, double extent) {
   }
 }
 
+Region to_region(const std::vector<std::vector<Point>>& loops) {
+  Region region;
+  for (const auto& loop : loops) {
+    Loop l(static_cast<Eigen::Index>(loop.size()), 2);
+    for (std::size_t i = 0; i < loop.size(); ++i) l.row(static_cast<Eigen::Index>(i)) << loop[i].first, loop[i].second;
+    region.push_back(std::move(l));
+  }
+  return region;
+}
+
+// Each loop simplified within tolerance, pieces smaller than tolerance² dropped, then pinches
+// separated (simplifying can move where loops meet).
+Region simplified(const std::vector<std::vector<Point>>& loops, double tolerance) {
+  std::vector<std::vector<Point>> kept;
+  double xmin = INFINITY, xmax = -INFINITY, ymin = INFINITY, ymax = -INFINITY;
+  for (const Loop& loop : to_region(loops)) {
+    const Loop simple = simplify_loop(loop, tolerance);
+    if (simple.rows() < 3 || std::abs(signed_area(simple)) < tolerance * tolerance) continue;
+    std::vector<Point> points;
+    for (Eigen::Index i = 0; i < simple.rows(); ++i) {
+      points.emplace_back(simple(i, 0), simple(i, 1));
+      xmin = std::min(xmin, simple(i, 0)), xmax = std::max(xmax, simple(i, 0));
+      ymin = std::min(ymin, simple(i, 1)), ymax = std::max(ymax, simple(i, 1));
+    }
+    kept.push_back(std::move(points));
+  }
+  separate_pinches(kept, std::max(xmax - xmin, ymax - ymin));
+  return to_region(kept);
+}
+
 }  // namespace
 
-Region filled_region(const Region& loops, FillRule rule) {
+Region filled_region(const Region& loops, FillRule rule, double tolerance) {
   check_finite(loops);
+  if (!(tolerance >= 0.0 && std::isfinite(tolerance)))
+    throw std::invalid_argument("tolerance must be finite and >= 0, got " + std::to_string(tolerance));
   const std::vector<Traits::Curve_2> curves = directed_edges(loops);
   if (curves.empty()) return {};
   Arrangement arr;
@@ -146,15 +181,18 @@ Region filled_region(const Region& loops, FillRule rule) {
     } while (h != start);
     if (loop.size() >= 3) out.push_back(std::move(loop));
   }
-  separate_pinches(out, std::max(xmax - xmin, ymax - ymin));
-
-  Region region;
-  for (const auto& loop : out) {
-    Loop l(static_cast<Eigen::Index>(loop.size()), 2);
-    for (std::size_t i = 0; i < loop.size(); ++i) l.row(static_cast<Eigen::Index>(i)) << loop[i].first, loop[i].second;
-    region.push_back(std::move(l));
+  const double extent = std::max(xmax - xmin, ymax - ymin);
+  if (tolerance > 0.0) {
+    Region simple = simplified(out, tolerance);
+    try {
+      validate_region(simple);
+      return simple;
+    } catch (const std::invalid_argument&) {
+      // Simplifying made two loops meet: the exact result below is valid.
+    }
   }
-  return region;
+  separate_pinches(out, extent);
+  return to_region(out);
 }
 
 }  // namespace livecanvas

@@ -140,3 +140,28 @@ TEST(FilledRegion, Deterministic) {
   ASSERT_EQ(a.size(), b.size());
   for (std::size_t i = 0; i < a.size(); ++i) EXPECT_TRUE(a[i] == b[i]);
 }
+
+TEST(FilledRegion, ToleranceRemovesTheHairlineEdgesOfAnOvershootingLasso) {
+  // A wobbly closed stroke that runs 6 % past its start: the overshoot nearly retraces the
+  // first part, crossing it at shallow angles a hair from the drawn points.
+  const int n = 48;
+  Loop lasso(n, 2);
+  for (int i = 0; i < n; ++i) {
+    const double t = 2.0 * M_PI * 1.06 * i / (n - 1);
+    const double r = 1.0 + 0.08 * std::sin(3 * t) + 0.04 * std::cos(7 * t);
+    lasso.row(i) << 1.3 * r * std::cos(t), r * std::sin(t);
+  }
+  const Region exact = filled_region({lasso}, FillRule::NonZero);
+  const Region clean = filled_region({lasso}, FillRule::NonZero, 1e-3);
+  ASSERT_EQ(clean.size(), 1u);
+  EXPECT_NO_THROW(validate_region(clean));
+  EXPECT_NEAR(area_of(clean), area_of(exact), 1e-3 * area_of(exact));
+  double shortest = INFINITY;
+  for (Eigen::Index i = 0; i < clean[0].rows(); ++i)
+    shortest = std::min(shortest, (clean[0].row((i + 1) % clean[0].rows()) - clean[0].row(i)).norm());
+  EXPECT_GT(shortest, 5e-3);  // exact: 1.1e-3, where the overshoot crosses next to a drawn point
+}
+
+TEST(FilledRegion, NegativeToleranceIsRefused) {
+  EXPECT_THROW(filled_region({rectangle(0, 0, 1, 1)}, FillRule::NonZero, -1.0), std::invalid_argument);
+}

@@ -1,7 +1,19 @@
 """Panels: render settings, per-object region settings, and the 3D View sidebar tools."""
+import textwrap
+
 import bpy
 
 from . import live_deform
+
+
+def wrapped_label(layout, context, text, icon="INFO"):
+    """A sentence over as many lines as the panel's width needs: a plain label is cut to
+    "The Filmic v… colours out" in the default layout's narrow Properties editor."""
+    scale = context.preferences.system.ui_scale
+    width = max(16, int((context.region.width if context.region else 300) / (7.0 * scale)) - 4)
+    column = layout.column(align=True)
+    for i, line in enumerate(textwrap.wrap(text, width)):
+        column.label(text=line, icon=icon if i == 0 else "BLANK1")
 
 
 class LIVECANVAS_PT_render(bpy.types.Panel):
@@ -21,7 +33,7 @@ class LIVECANVAS_PT_render(bpy.types.Panel):
         view = context.scene.view_settings.view_transform
         if view != "Standard":
             box = layout.box()
-            box.label(text=f"The {view} view transform greys the paper and washes colours out", icon="INFO")
+            wrapped_label(box, context, f"The {view} view transform greys the paper and washes colours out")
             box.operator("livecanvas.use_standard_view", icon="COLOR")
         layout.use_property_split = True
         layout.prop(settings, "paper_color")
@@ -74,7 +86,7 @@ class LIVECANVAS_PT_object(bpy.types.Panel):
         layout.active = settings.is_region
         layout.prop(settings, "style")
         if settings.is_region:
-            _what_is_missing(layout, settings)
+            _what_is_missing(layout, context, settings)
         layout.prop(settings, "color")
         if settings.style == "DOTS":
             layout.prop(settings, "dot_size")
@@ -111,17 +123,16 @@ _ON_PARTICLES = {"DOTS", "SKETCHY", "BRUSH", "HALFTONE", "SAND", "STIPPLE"}
 _PLANNED = {"MOSAIC": "tiles", "PAINTERLY": "strokes"}
 
 
-def _what_is_missing(layout, settings):
+def _what_is_missing(layout, context, settings):
     """One sentence, and the button that fixes it, where the style lacks what it draws from."""
     style = settings.style
     if style in _ON_PARTICLES and not any(p.enabled and p.count > 0 for p in settings.particle_passes):
         box = layout.box()
-        box.label(text=f"{style.title()} draws on particles, and this region has none enabled", icon="INFO")
+        wrapped_label(box, context, f"{style.title()} draws on particles, and this region has none enabled")
         box.operator("livecanvas.particle_pass_add", icon="ADD")
     elif style in _PLANNED and len(settings.references) == 0:
         box = layout.box()
-        box.label(text=f"{style.title()} {_PLANNED[style]} take the object's color until it has a reference",
-                  icon="INFO")
+        wrapped_label(box, context, f"{style.title()} {_PLANNED[style]} take the object's color until it has a reference")
         box.operator("livecanvas.reference_add", icon="ADD")
 
 

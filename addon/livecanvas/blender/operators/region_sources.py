@@ -8,6 +8,7 @@ import numpy as np
 from ...core.boundary_loops import boundary_edges, chain_loops
 from ...core.curves import flatten_bezier
 from ...core.errors import LiveCanvasError
+from ...core.lasso import close_lasso
 from ...core.planar import planar_loops
 from ... import native
 from ..compat.gpencil import GPENCIL_TYPES, stroke_points
@@ -107,14 +108,21 @@ def region_loops(obj, layer="", stroke=-1):
 
 
 def filled_loops(loops, what):
-    """What a lasso means: each loop fills the area it winds around (nonzero, so a loop that
-    crosses itself or goes round twice still covers what it encloses), and where loops overlap
-    each other they alternate (even-odd, so a loop inside another is a hole). The result is a
-    valid region; LiveCanvasError when it encloses no area."""
+    """What a lasso means: a stroke that runs past its start closes where it crosses it
+    (core/lasso.py); each loop fills the area it winds around (nonzero, so a loop that crosses
+    itself or goes round twice still covers what it encloses); and where loops overlap each
+    other they alternate (even-odd, so a loop inside another is a hole). The result is a valid
+    region; LiveCanvasError when it encloses no area."""
     lib = native.module()
-    filled = [piece for loop in loops for piece in lib.filled_region([loop], "NONZERO")]
+    loops = [close_lasso(loop) for loop in loops]
+    points = np.concatenate([np.asarray(loop, dtype=np.float64).reshape(-1, 2) for loop in loops])
+    finite = points[np.isfinite(points).all(axis=1)]
+    # A hand's jitter below a two-thousandth of the drawing is not meant: simplifying it away
+    # keeps the near-misses of an overshooting stroke from making slivers in the mesh.
+    tolerance = 5e-4 * float(np.ptp(finite, axis=0).max()) if len(finite) > 1 else 0.0
+    filled = [piece for loop in loops for piece in lib.filled_region([loop], "NONZERO", tolerance)]
     if len(loops) > 1:
-        filled = lib.filled_region(filled, "EVEN_ODD")
+        filled = lib.filled_region(filled, "EVEN_ODD", tolerance)
     if not filled:
         raise LiveCanvasError(f"{what} encloses no area")
     return filled
