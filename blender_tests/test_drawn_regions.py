@@ -81,7 +81,7 @@ def test_draw_region_makes_the_active_layer_a_region_and_hides_the_drawing():
     assert abs(mesh_area(region) - 3.0) < 1e-6, "both strokes of the active layer, not layer L"
     assert region.livecanvas.source == gp and region.livecanvas.source_layer == "Body"
     assert region.livecanvas.source_stroke == -1
-    assert gp.hide_get(), "the drawing is hidden"
+    assert gp.hide_get() and gp.hide_render, "the drawing is hidden, in renders too"
     assert len(region.livecanvas.particle_passes) == 1
     # Only the last stroke.
     gp.hide_set(False)

@@ -70,6 +70,7 @@ class LIVECANVAS_OT_draw_region(MeshSettingsProperties, OutlineProperties, bpy.t
         remember_mesh_settings(region, self)
         link_source(region, source, frame, layer, stroke)
         source.hide_set(True)
+        source.hide_render = True  # a hidden drawing must not show in renders either
         self.report({"INFO"}, f"Region '{region.name}' from layer '{layer}' of '{source.name}': {mesh_report(result)}")
         return {"FINISHED"}
 

@@ -31,6 +31,8 @@ FOLLOW_ITEMS = [("EDGES", "Edges", "Follow edges between light and dark (Mortens
 def scissors_image(image, follow="EDGES"):
     """The native features of an image for the scissors, or LiveCanvasError saying why the image
     cannot be traced."""
+    if image.type in {"RENDER_RESULT", "COMPOSITING"}:
+        raise LiveCanvasError(f"'{image.name}' cannot be traced: save it as an image, or open one")
     width, height = image.size
     if width == 0 or height == 0:
         raise LiveCanvasError(f"image '{image.name}' has no pixels (is its file missing?)")
