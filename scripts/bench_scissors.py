@@ -11,9 +11,10 @@ speedup (peer / ours) and notes; times are medians of RUNS runs, in milliseconds
   scissors_live_1080p  one mouse move of the live tool on a 1920 by 1080 image whose features
                        are ready, the cursor about 300 px from the seed along an edge. Ours: a
                        fresh ScissorsSearch extended to the cursor, and its path. OpenCV has no
-                       partial search: peer_ms is getContour once its whole map from the seed
-                       is built, and peer_fresh_seed_ms the map + getContour, what a new seed
-                       costs it (ours: the same fresh search, nothing more).
+                       partial search, so there is no like-for-like peer (peer_ms null, the
+                       target 16 ms): peer_contour_after_map_ms is its getContour once the whole
+                       map from the seed is built, peer_fresh_seed_ms the map + getContour,
+                       what a new seed costs it (ours: the same fresh search, nothing more).
 
 Both get the same synthetic picture: a light background with deterministic noise and dark
 antialiased discs and boxes (the shapes of native/bench/bench_scissors.cpp). Both use the paper's
@@ -124,22 +125,29 @@ def main():
         tool.getContour(icursor)
 
     peer_fresh_ms = median_ms(peer_fresh)
+    # The target is absolute (a mouse move within a 60 Hz frame). OpenCV's two figures bound what
+    # it would cost: getContour is a lookup once the whole map exists, and that map is what each
+    # new seed costs it before the first move can be drawn.
     results["scissors_live_1080p"] = {
         "ours_ms": round(ours, 3),
-        "peer_ms": round(peer_contour, 3),
-        "speedup": round(peer_contour / ours, 3),
+        "peer_ms": None,
+        "speedup": None,
+        "target_ms": 16.0,
+        "peer_contour_after_map_ms": round(peer_contour, 3),
         "peer_fresh_seed_ms": round(peer_fresh_ms, 3),
         "speedup_vs_fresh_seed": round(peer_fresh_ms / ours, 3),
         "notes": f"1920x1080, features ready, cursor 300 px from the seed along an edge; ours: fresh "
-                 f"ScissorsSearch + path_to ({len(path)} points), target <= 16 ms; peer_ms: OpenCV "
-                 f"getContour after its whole map ({len(contour)} points), peer_fresh_seed_ms: its "
-                 f"buildMap + getContour, what a new seed costs it; median of >= {RUNS}",
+                 f"ScissorsSearch + path_to ({len(path)} points), target <= 16 ms; OpenCV: getContour after its "
+                 f"whole map ({len(contour)} points) in peer_contour_after_map_ms, buildMap + getContour (what a "
+                 f"new seed costs it) in peer_fresh_seed_ms; median of >= {RUNS}",
     }
 
     with open(sys.argv[2], "w") as f:
         json.dump(results, f, indent=2)
     for name, r in results.items():
-        print(f"{name:22} ours {r['ours_ms']:9.2f} ms  peer {r['peer_ms']:9.2f} ms  speedup {r['speedup']:.2f}")
+        peer = f"peer {r['peer_ms']:9.2f} ms  speedup {r['speedup']:.2f}" if r["peer_ms"] is not None else \
+            f"target {r['target_ms']:.0f} ms (OpenCV: {r['peer_fresh_seed_ms']:.1f} ms per new seed)"
+        print(f"{name:22} ours {r['ours_ms']:9.2f} ms  {peer}")
 
 
 if __name__ == "__main__":
