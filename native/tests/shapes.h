@@ -20,6 +20,14 @@ inline Loop rectangle(double x0, double y0, double x1, double y1) {
   return loop;
 }
 
+// Sum of the loops' signed areas: the area of a region whose outer loops run counter-clockwise
+// and holes clockwise (as region_boolean and filled_region return them).
+inline double area_of(const Region& r) {
+  double a = 0.0;
+  for (const Loop& l : r) a += signed_area(l);
+  return a;
+}
+
 // Area of a regular n-gon inscribed in a circle of radius r.
 inline double polygon_area(double r, int n) { return 0.5 * n * r * r * std::sin(2.0 * M_PI / n); }
 

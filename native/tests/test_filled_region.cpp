@@ -12,12 +12,6 @@ using namespace livecanvas::test;
 
 namespace {
 
-double area_of(const Region& r) {
-  double a = 0.0;
-  for (const Loop& l : r) a += signed_area(l);  // outers CCW (+), holes CW (−)
-  return a;
-}
-
 Loop loop_of(std::initializer_list<std::pair<double, double>> points) {
   Loop loop(static_cast<Eigen::Index>(points.size()), 2);
   Eigen::Index i = 0;

@@ -7,14 +7,6 @@
 using namespace livecanvas;
 using namespace livecanvas::test;
 
-namespace {
-double area_of(const Region& r) {
-  double a = 0.0;
-  for (const Loop& l : r) a += signed_area(l);  // outers CCW (+), holes CW (−)
-  return a;
-}
-}  // namespace
-
 TEST(RegionBoolean, OverlappingSquares) {
   const Region a = {rectangle(0, 0, 2, 2)}, b = {rectangle(1, 1, 3, 3)};
   EXPECT_DOUBLE_EQ(area_of(region_boolean(a, b, BooleanOperation::Union)), 7.0);
