@@ -135,6 +135,9 @@ def test_remesh_from_source_keeps_handles_references_and_passes():
     region.livecanvas.style = "DOTS"
     material = bpy.data.materials.new("Paint")
     region.data.materials.append(material)
+    painted = region.vertex_groups.new(name="Painted")  # weights painted by the user, not a handle
+    rest = harness.positions(region, evaluated=False)
+    painted.add([int(i) for i in np.flatnonzero(rest[:, 1] > 0.05)], 0.5, "REPLACE")
 
     # The animator widens the outline to x = ±2.5.
     src.data.splines[0].points.foreach_set("co", [-2.5, -0.5, 0, 1, 2.5, -0.5, 0, 1, 2.5, 0.5, 0, 1,
@@ -154,12 +157,29 @@ def test_remesh_from_source_keeps_handles_references_and_passes():
     assert len(region.livecanvas.references) == 1 and region.livecanvas.references[0].image == image
     assert region.livecanvas.particle_passes[0].count == 1234 and region.livecanvas.style == "DOTS"
     assert list(region.data.materials) == [material]
+    painted = region.vertex_groups["Painted"]
+    weights = {v.index: g.weight for v in region.data.vertices for g in v.groups if g.group == painted.index}
+    rest_now = harness.positions(region, evaluated=False)
+    assert weights and all(rest_now[i, 1] > 0.0 for i in weights), "the painted top half, carried over"
+    assert abs(np.mean(list(weights.values())) - 0.5) < 1e-6
     # And it still deforms: moving the right handle moves the right end.
     right.location.x += 1.0
     bpy.context.view_layer.update()
     moved = harness.positions(region)
     assert np.allclose(moved[members[1], 0] - rest[members[1], 0], 1.0, atol=1e-4)
     assert np.abs(moved[members[0]] - rest[members[0]]).max() < 1e-4
+
+
+def test_remesh_refuses_a_region_with_baked_shape_keys():
+    make_active(circle_curve("C", 1.0))
+    assert bpy.ops.livecanvas.mesh_from_region(density=50) == {"FINISHED"}
+    region = bpy.context.active_object
+    region.shape_key_add(name="Basis", from_mix=False)
+    region.shape_key_add(name="LiveCanvas_0001", from_mix=False)
+    vertices = len(region.data.vertices)
+    expect_error("has baked shape keys (LiveCanvas_0001) that a new mesh would lose",
+                 bpy.ops.livecanvas.remesh_from_source)
+    assert len(region.data.vertices) == vertices
 
 
 def test_remesh_warns_about_handles_the_new_outline_left_behind():

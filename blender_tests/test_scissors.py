@@ -66,6 +66,28 @@ def test_four_to_six_seeds_along_dark_lines_give_the_area_whatever_the_first_see
             assert abs(area - true_area) / true_area < 0.004, (count, start, area, true_area)
 
 
+def test_line_art_on_a_transparent_background_is_traced_where_it_shows():
+    # Black lines in black RGB everywhere: only alpha says where the lines are.
+    source = ring_image("Ink")
+    rgba = np.empty(SIZE * SIZE * 4, dtype=np.float32)
+    source.pixels.foreach_get(rgba)
+    rgba = rgba.reshape(SIZE, SIZE, 4)
+    ink = np.clip((0.85 - rgba[:, :, 0]) / 0.7, 0.0, 1.0)
+    transparent = bpy.data.images.new("Transparent", SIZE, SIZE, alpha=True, float_buffer=True)
+    transparent.pixels.foreach_set(np.dstack([np.zeros((SIZE, SIZE, 3)), ink]).astype(np.float32).ravel())
+    assert bpy.ops.livecanvas.scissors_region(image="Transparent", seeds=seeds_on_circle(5), follow="LINES",
+                                              density=2000) == {"FINISHED"}
+    true_area = math.pi * RADIUS ** 2 * (2.0 / SIZE) ** 2
+    assert abs(mesh_area(bpy.context.active_object) - true_area) / true_area < 0.004
+
+
+def test_seeds_may_come_back_to_a_pixel_visited_before():
+    image = ring_image()
+    seeds = seeds_on_circle(5)
+    seeds.insert(3, {"name": "", "co": seeds[1]["co"]})  # back to seed 2's pixel, not next to it
+    assert bpy.ops.livecanvas.scissors_region(image=image.name, seeds=seeds, density=500) == {"FINISHED"}
+
+
 def test_bad_input_says_what_is_wrong_and_creates_nothing():
     image = ring_image()
     before = set(bpy.data.objects.keys())
@@ -76,8 +98,8 @@ def test_bad_input_says_what_is_wrong_and_creates_nothing():
     expect_error("seed 5 at (600, 10) is outside the image (0 <= x < 512, 0 <= y < 512 pixels)", run,
                  image=image.name, seeds=outside)
     repeated = seeds_on_circle(4)
-    repeated.insert(2, {"name": "", "co": tuple(c + 0.2 for c in repeated[0]["co"])})
-    expect_error("seeds 1 and 3 are the same pixel", run, image=image.name, seeds=repeated)
+    repeated.insert(2, {"name": "", "co": repeated[1]["co"]})
+    expect_error("seeds 2 and 3 follow each other in the same pixel", run, image=image.name, seeds=repeated)
     flat = bpy.data.images.new("Flat", 64, 64)
     flat.pixels.foreach_set(np.full(64 * 64 * 4, 0.5, dtype=np.float32))
     expect_error("image 'Flat' has no edges to follow", run, image="Flat",

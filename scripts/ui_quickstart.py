@@ -95,7 +95,9 @@ def engine_shot():
     show_livecanvas_tab()
 
 
-# 2. Draw a closed outline with Grease Pencil (here the stroke a user would draw in Draw mode).
+# 2. Draw a closed outline with Grease Pencil. The stroke is written through the API (a
+#    mouse-drawn stroke under Xvfb would be a different stroke on every run); what follows from
+#    it is clicked.
 @step()
 def draw():
     with override("VIEW_3D"):
@@ -284,8 +286,8 @@ def animation():
 
 
 # The magic wand, for docs/animating.md: coins.png (python3-skimage) in the Image Editor, the
-# Intelligent Scissors started from its sidebar, seeds clicked round a coin, the live path
-# following the mouse.
+# Intelligent Scissors started as its sidebar button starts it (the operator, invoked in the
+# editor), seeds clicked round a coin with xdotool, the live path following the mouse.
 COINS = "/usr/lib/python3/dist-packages/skimage/data/coins.png"
 COIN, COIN_RADIUS = (334.0, 259.0), 29.0  # pixels, origin bottom-left
 

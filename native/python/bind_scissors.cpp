@@ -124,7 +124,7 @@ void bind_scissors(py::module_& m) {
           py::gil_scoped_release release;
           return scissors_map(*image, s);
         },
-        py::arg("scissors_image"), py::arg("seed"),
+        py::arg("scissors_image").none(false), py::arg("seed"),
         "The whole-image ScissorsMap from seed (x, y), pixels, y up from the bottom row.");
 
   py::class_<LiveSearch>(m, "ScissorsSearch",
@@ -138,7 +138,7 @@ void bind_scissors(py::module_& m) {
              live->search = std::make_unique<ScissorsSearch>(*image, s);
              return live;
            }),
-           py::arg("scissors_image"), py::arg("seed"), "seed (x, y) in pixels, y up from the bottom row.")
+           py::arg("scissors_image").none(false), py::arg("seed"), "seed (x, y) in pixels, y up from the bottom row.")
       .def("path_to",
            [](LiveSearch& live, const py::object& target) {
              const Eigen::RowVector2d t = point_of(target, "target");
@@ -170,7 +170,7 @@ void bind_scissors(py::module_& m) {
           py::gil_scoped_release release;
           return scissors_loop(*image, s);
         },
-        py::arg("scissors_image"), py::arg("seeds"),
+        py::arg("scissors_image").none(false), py::arg("seeds"),
         "The closed boundary seed 0 → seed 1 → … → seed 0 along the cheapest paths: (P, 2) float64 pixel centres, "
         "the first point not repeated at the end. seeds (S, 2) (x, y) in pixels, y up from the bottom row; needs "
         "at least 2 seeds in different pixels (use 3 or more for an outline).");

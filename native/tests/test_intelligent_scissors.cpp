@@ -215,7 +215,7 @@ TEST(IntelligentScissors, ResumableSearchGivesTheMapsPaths) {
     EXPECT_GE(search.settled_count(), settled);
     settled = search.settled_count();
   }
-  EXPECT_TRUE(search.finished() || search.settled_count() < 170 * 150);
+  EXPECT_EQ(search.finished(), search.settled_count() == 170 * 150);
   // A close target settles far fewer pixels than the image.
   ScissorsSearch fresh(image, seed);
   fresh.extend_to(on_circle(cx, cy, r, 215));

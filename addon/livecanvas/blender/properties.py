@@ -12,6 +12,24 @@ def _touch(self, context):
     live_deform.refresh(self.id_data)
 
 
+_OUTLINE_TYPES = {"CURVE", "MESH", "GPENCIL", "GREASEPENCIL"}
+
+
+def _is_outline(self, obj):
+    """What a region can be re-meshed from: a curve, Grease Pencil or mesh, not the region itself."""
+    return obj.type in _OUTLINE_TYPES and obj != self.id_data
+
+
+def _source_changed(self, context):
+    """A source picked by hand: all its strokes, in the plane where the region now is (its local
+    space through the world into the source's)."""
+    if self.source is None:
+        return
+    self.source_layer, self.source_stroke = "", -1
+    to_source = self.source.matrix_world.inverted() @ self.id_data.matrix_world
+    self.source_frame = [value for row in to_source for value in row]
+
+
 def _redraw_views(_self, context):
     """Settings drawn by the 3D View overlay (onion skins): redraw it now."""
     for area in getattr(context.screen, "areas", ()):
@@ -235,7 +253,7 @@ class LiveCanvasObjectSettings(bpy.types.PropertyGroup):
                                       description="Whether a crossing outline was filled (else refused)")
     # The outline the region was meshed from, so Re-mesh from Source can read it again.
     source: PointerProperty(
-        name="Source", type=bpy.types.Object, options=set(),
+        name="Source", type=bpy.types.Object, options=set(), poll=_is_outline, update=_source_changed,
         description="The curve, Grease Pencil or mesh outline this region was meshed from; "
                     "Re-mesh from Source reads it again after it was edited")
     source_layer: StringProperty(

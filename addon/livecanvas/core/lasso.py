@@ -11,6 +11,15 @@ import numpy as np
 # How much of the stroke, at each end, is searched for the crossing: an overshoot is a short
 # run past the start, not a second lap.
 END_FRACTION = 0.25
+# What is cut off beyond the crossing is an overshoot only while it is a sliver next to the lap:
+# a figure eight drawn from inside its small lobe also crosses its beginning near its end, but
+# what lies beyond that crossing is the lobe.
+SLIVER_FRACTION = 0.01
+
+
+def _area(loop):
+    x, y = loop[:, 0], loop[:, 1]
+    return 0.5 * abs(float(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1))))
 
 
 def _crossings(a0, a1, b0, b1):
@@ -49,4 +58,8 @@ def close_lasso(points):
     i = np.flatnonzero(mask[:, j])[0]
     first, last = head[i], tail[j]
     crossing = points[first] + t[i, j] * (points[first + 1] - points[first])
-    return np.concatenate([crossing[None, :], points[first + 1:last + 1]])
+    lap = np.concatenate([crossing[None, :], points[first + 1:last + 1]])
+    beyond = np.concatenate([crossing[None, :], points[last + 1:], points[:first + 1]])
+    if _area(beyond) > SLIVER_FRACTION * _area(lap):
+        return points
+    return lap

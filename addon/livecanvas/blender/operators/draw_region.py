@@ -75,28 +75,61 @@ class LIVECANVAS_OT_draw_region(MeshSettingsProperties, OutlineProperties, bpy.t
         return {"FINISHED"}
 
 
-def _rebind_handles(region, old_rest, old_members, new_rest, spacing):
-    """Each new vertex joins the handle of its nearest old vertex, if that one was in a handle and
-    is within two vertex spacings. Returns the names of handles left with no vertices."""
+def _nearest_old(old_rest, new_rest):
+    """For each new vertex, the nearest old vertex at rest and its distance."""
     tree = KDTree(len(old_rest))
     for i, co in enumerate(old_rest):
         tree.insert(co, i)
     tree.balance()
-    owner = np.full(len(old_rest), -1, dtype=np.int64)
+    found = [tree.find(co) for co in new_rest]
+    return np.array([f[1] for f in found], dtype=np.int64), np.array([f[2] for f in found], dtype=np.float64)
+
+
+def _old_weights(region, handle_groups):
+    """{group name: (V,) weights, 0 where a vertex is not in it} of the groups that are not handles
+    (painted weights), read from the mesh before it is replaced."""
+    names = {g.index: g.name for g in region.vertex_groups if g.name not in handle_groups}
+    weights = {name: np.zeros(len(region.data.vertices)) for name in names.values()}
+    for v in region.data.vertices:
+        for g in v.groups:
+            if g.group in names:
+                weights[names[g.group]][v.index] = g.weight
+    return weights
+
+
+def _rebind_handles(region, old_members, old_count, nearest, distance, spacing):
+    """Each new vertex joins the handle of its nearest old vertex, if that one was in a handle and
+    is within two vertex spacings. Returns the names of handles left with no vertices."""
+    owner = np.full(old_count, -1, dtype=np.int64)
     for h, members in enumerate(old_members):
-        owner[members] = h
+        owner[members] = h  # add_handle keeps handles apart: a vertex is in one handle only
     joins = [[] for _ in old_members]
-    for v, co in enumerate(new_rest):
-        _, nearest, distance = tree.find(co)
-        if distance <= 2.0 * spacing and owner[nearest] >= 0:
-            joins[owner[nearest]].append(v)
+    for v, (old, d) in enumerate(zip(nearest, distance)):
+        if d <= 2.0 * spacing and owner[old] >= 0:
+            joins[owner[old]].append(v)
     empty = []
     for handle, indices in zip(region.livecanvas.handles, joins):
-        group = region.vertex_groups[handle.vertex_group]
-        group.add(indices, 1.0, "REPLACE")
+        region.vertex_groups[handle.vertex_group].add(indices, 1.0, "REPLACE")
         if not indices:
             empty.append(handle.vertex_group)
     return empty
+
+
+def _carry_weights(region, weights, nearest):
+    """Painted weights: each new vertex takes its nearest old vertex's weight."""
+    for name, old in weights.items():
+        new = old[nearest]
+        group = region.vertex_groups[name]
+        for value in np.unique(new[new > 0.0]):
+            group.add(np.flatnonzero(new == value).tolist(), float(value), "REPLACE")
+
+
+def _baked_keys(mesh):
+    """Shape keys that a re-mesh would lose: all but the rest pose and the live deformation."""
+    if mesh.shape_keys is None:
+        return []
+    return [k.name for k in mesh.shape_keys.key_blocks if k != mesh.shape_keys.reference_key
+            and k.name != live_deform.SHAPE_KEY]
 
 
 class LIVECANVAS_OT_remesh_from_source(MeshSettingsProperties, OutlineProperties, bpy.types.Operator):
@@ -126,12 +159,19 @@ class LIVECANVAS_OT_remesh_from_source(MeshSettingsProperties, OutlineProperties
         if not source.users_scene:
             self.report({"ERROR"}, f"'{region.name}': its source '{source.name}' was deleted")
             return {"CANCELLED"}
+        baked = _baked_keys(region.data)
+        if baked:
+            self.report({"ERROR"}, f"'{region.name}' has baked shape keys ({', '.join(baked[:3])}"
+                                   f"{', …' if len(baked) > 3 else ''}) that a new mesh would lose: delete them "
+                                   "(Object Data › Shape Keys), re-mesh, then bake again")
+            return {"CANCELLED"}
         try:
             old_members = mesh_data.scan_handle_vertex_sets(region)
             result = remesh_outline(self, region)
         except (LiveCanvasError, ValueError) as error:
             self.report({"ERROR"}, f"'{region.name}': {error}")
             return {"CANCELLED"}
+        weights = _old_weights(region, {h.vertex_group for h in region.livecanvas.handles})
         old_mesh = region.data
         old_rest = mesh_data.rest_positions(old_mesh)
         spacing = float(np.sqrt(max(_area(old_mesh), 1e-30) / max(len(old_rest), 1)))
@@ -145,8 +185,9 @@ class LIVECANVAS_OT_remesh_from_source(MeshSettingsProperties, OutlineProperties
                 region.vertex_groups.new(name=name)
         if old_mesh.users == 0:
             bpy.data.meshes.remove(old_mesh)
-        new_rest = mesh_data.rest_positions(mesh)
-        empty = _rebind_handles(region, old_rest, old_members, new_rest, spacing) if old_members else []
+        nearest, distance = _nearest_old(old_rest, mesh_data.rest_positions(mesh))
+        empty = _rebind_handles(region, old_members, len(old_rest), nearest, distance, spacing) if old_members else []
+        _carry_weights(region, weights, nearest)
         if region.livecanvas.handles:
             live_deform.ensure_shape_keys(region)
         live_deform.refresh(region)

@@ -87,7 +87,7 @@ class LIVECANVAS_OT_mesh_from_image(MeshSettingsProperties, bpy.types.Operator):
             if isinstance(image, str):
                 self.report({"ERROR"}, image)
                 return {"CANCELLED"}
-            self.image, self.filepath = image.name, ""
+            self.image = image.name  # filepath stays: a redo undoes the load first, then loads again
         image = bpy.data.images.get(self.image)
         if image is None:
             self.report({"ERROR"}, f"no image named '{self.image}'" if self.image else "choose an image")

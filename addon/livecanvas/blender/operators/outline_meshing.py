@@ -5,6 +5,7 @@ import numpy as np
 from ... import native
 from ...core.errors import LiveCanvasError
 from ...core.planar import planar_loops, transform_points
+from ..compat.gpencil import GPENCIL_TYPES
 from .region_sources import filled_loops, region_loops, source_loops, source_name
 
 
@@ -35,7 +36,7 @@ def remesh_outline(op, region):
 
 def _mesh(op, source, loops):
     if getattr(op, "fill_crossings", False):
-        loops = filled_loops(loops, f"the outline of {source_name(source)}")
+        loops = filled_loops(loops, f"the outline of {source_name(source)}", hand_drawn=source.type in GPENCIL_TYPES)
     return native.module().mesh_region(loops, **op.mesh_arguments())
 
 

@@ -107,19 +107,22 @@ def region_loops(obj, layer="", stroke=-1):
     return planar_loops(source_loops(obj, layer, stroke), source_name(obj))
 
 
-def filled_loops(loops, what):
-    """What a lasso means: a stroke that runs past its start closes where it crosses it
-    (core/lasso.py); each loop fills the area it winds around (nonzero, so a loop that crosses
-    itself or goes round twice still covers what it encloses); and where loops overlap each
-    other they alternate (even-odd, so a loop inside another is a hole). The result is a valid
-    region; LiveCanvasError when it encloses no area."""
+def filled_loops(loops, what, hand_drawn=False):
+    """What a lasso means: each loop fills the area it winds around (nonzero, so a loop that
+    crosses itself or goes round twice still covers what it encloses), and where loops overlap
+    each other they alternate (even-odd, so a loop inside another is a hole). hand_drawn (Grease
+    Pencil strokes): a stroke that runs past its start closes where it crosses it
+    (core/lasso.py), and jitter under 1/2000 of the drawing is smoothed away; curves and meshes
+    keep every point. The result is a valid region; LiveCanvasError when it encloses no area."""
     lib = native.module()
-    loops = [close_lasso(loop) for loop in loops]
-    points = np.concatenate([np.asarray(loop, dtype=np.float64).reshape(-1, 2) for loop in loops])
-    finite = points[np.isfinite(points).all(axis=1)]
-    # A hand's jitter below a two-thousandth of the drawing is not meant: simplifying it away
-    # keeps the near-misses of an overshooting stroke from making slivers in the mesh.
-    tolerance = 5e-4 * float(np.ptp(finite, axis=0).max()) if len(finite) > 1 else 0.0
+    tolerance = 0.0
+    if hand_drawn:
+        loops = [close_lasso(loop) for loop in loops]
+        points = np.concatenate([np.asarray(loop, dtype=np.float64).reshape(-1, 2) for loop in loops])
+        finite = points[np.isfinite(points).all(axis=1)]
+        # Jitter below a two-thousandth of the drawing is not meant: simplifying it away keeps
+        # the near-misses of an overshooting stroke from making slivers in the mesh.
+        tolerance = 5e-4 * float(np.ptp(finite, axis=0).max()) if len(finite) > 1 else 0.0
     filled = [piece for loop in loops for piece in lib.filled_region([loop], "NONZERO", tolerance)]
     if len(loops) > 1:
         filled = lib.filled_region(filled, "EVEN_ODD", tolerance)

@@ -37,26 +37,32 @@ def scissors_image(image, follow="EDGES"):
     if width == 0 or height == 0:
         raise LiveCanvasError(f"image '{image.name}' has no pixels (is its file missing?)")
     rgba = image_rgba(image)
-    if float(np.ptp(rgba[:, :, :3])) < 1e-6:
+    # As it shows on paper: line art exported on a transparent background is black lines in
+    # black (or any) RGB, and only alpha says where the lines are.
+    alpha = rgba[:, :, 3:4]
+    on_white = np.ascontiguousarray(rgba[:, :, :3] * alpha + (1.0 - alpha))
+    if float(np.ptp(on_white)) < 1e-6:
         raise LiveCanvasError(f"image '{image.name}' has no edges to follow: it is one flat colour")
     lib = native.module()
     weights = lib.SCISSORS_LINE_WEIGHTS if follow == "LINES" else (0.43, 0.43, 0.14)
-    return lib.ScissorsImage(np.ascontiguousarray(rgba[:, :, :3]), weights=weights)
+    return lib.ScissorsImage(on_white, weights=weights)
 
 
 def check_seeds(seeds, width, height):
-    """LiveCanvasError naming the first bad seed: outside the image, or the same pixel as another."""
+    """LiveCanvasError naming the first bad seed: outside the image, or in the same pixel as the
+    seed before it (the last one's is the first: the outline is closed). A seed may come back to
+    a pixel visited before, as the interactive tool allows."""
     if len(seeds) < 2:
         raise LiveCanvasError(f"intelligent scissors need at least 2 seeds, got {len(seeds)}")
-    seen = {}
     for i, (x, y) in enumerate(seeds):
         if not (np.isfinite(x) and np.isfinite(y) and 0 <= x < width and 0 <= y < height):
             raise LiveCanvasError(f"seed {i + 1} at ({x:g}, {y:g}) is outside the image "
                                   f"(0 <= x < {width}, 0 <= y < {height} pixels)")
-        pixel = (int(x), int(y))
-        if pixel in seen:
-            raise LiveCanvasError(f"seeds {seen[pixel] + 1} and {i + 1} are the same pixel {pixel}")
-        seen[pixel] = i
+    pixels = [(int(x), int(y)) for x, y in seeds]
+    for i, pixel in enumerate(pixels):
+        before = (i - 1) % len(pixels)
+        if pixel == pixels[before]:
+            raise LiveCanvasError(f"seeds {before + 1} and {i + 1} follow each other in the same pixel {pixel}")
 
 
 def region_from_loop(op, context, image, loop_px):
@@ -64,6 +70,7 @@ def region_from_loop(op, context, image, loop_px):
     width, height = image.size
     scale = op.size / max(width, height)
     loops = filled_loops([np.asarray(loop_px, dtype=np.float64) * scale], f"the outline traced on '{image.name}'")
+    # (not hand_drawn: the traced path is pixel-exact and closes on its first seed)
     result = native.module().mesh_region(loops, **op.mesh_arguments())
     region = add_image_region(context, image, (width * scale, height * scale), result["vertices"], result["triangles"])
     remember_mesh_settings(region, op)
@@ -188,7 +195,18 @@ class LIVECANVAS_OT_scissors_region(MeshSettingsProperties, bpy.types.Operator):
         context.area.header_text_set(None)
         context.area.tag_redraw()
 
+    def cancel(self, context):
+        self._end(context)  # Blender ended the tool (its window closed, a file loaded)
+
     def modal(self, context, event):
+        try:
+            return self._modal(context, event)
+        except Exception as error:  # never leave the draw handler and header text behind
+            self._end(context)
+            self.report({"ERROR"}, f"Intelligent Scissors: {error}")
+            return {"CANCELLED"}
+
+    def _modal(self, context, event):
         tool = self._tool
         context.area.tag_redraw()
         if event.type in {"MIDDLEMOUSE", "WHEELUPMOUSE", "WHEELDOWNMOUSE", "TRACKPADPAN", "TRACKPADZOOM"}:
@@ -231,7 +249,8 @@ class LIVECANVAS_OT_scissors_region(MeshSettingsProperties, bpy.types.Operator):
         self._end(context)
         self.seeds.clear()
         for x, y in tool.seeds:
-            self.seeds.add().co = (x, y)
+            # The pixel's centre: exact in the float32 property, so a redo finds the same pixels.
+            self.seeds.add().co = (int(x) + 0.5, int(y) + 0.5)
         try:
             region, result = region_from_loop(self, context, tool.image, tool.closed_loop())
         except (LiveCanvasError, ValueError) as error:

@@ -43,6 +43,17 @@ def test_a_figure_eight_is_not_an_overshoot():
     assert np.array_equal(close_lasso(eight), eight)
 
 
+def test_a_figure_eight_drawn_from_inside_its_small_lobe_keeps_the_lobe():
+    # The small lobe drawn quickly (few points) and the stroke started inside it: its end crosses
+    # its beginning at the waist, but what lies beyond that crossing is the lobe, not a sliver.
+    big = np.linspace(0.0, math.pi, 100, endpoint=False)
+    small = np.linspace(math.pi, 2 * math.pi, 12, endpoint=False)
+    t = np.concatenate([small[6:], big, small[:6]])
+    s = 1.0 + 0.7 * np.sin(t)
+    eight = np.stack([np.sin(t) * s, np.sin(2 * t) / 2 * s], axis=1)
+    assert np.array_equal(close_lasso(eight), eight)
+
+
 def test_short_or_broken_strokes_are_returned_unchanged():
     tiny = np.array([[0, 0], [1, 0], [1, 1]], dtype=float)
     assert np.array_equal(close_lasso(tiny), tiny)
