@@ -10,6 +10,7 @@ add_library(livecanvas_core STATIC
   src/lloyd_relax_in_region.cpp
   src/mesh_region.cpp
   src/triangle_quality.cpp
+  src/inverted_triangles.cpp
   src/region_boolean.cpp
   src/filled_region.cpp
   src/intelligent_scissors.cpp

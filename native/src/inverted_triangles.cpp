@@ -1,0 +1,73 @@
+#include "livecanvas/inverted_triangles.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace livecanvas {
+namespace {
+
+double twice_signed_area(const Points2& P, const Triangles3& F, Eigen::Index t) {
+  const double ax = P(F(t, 0), 0), ay = P(F(t, 0), 1);
+  return (P(F(t, 1), 0) - ax) * (P(F(t, 2), 1) - ay) - (P(F(t, 1), 1) - ay) * (P(F(t, 2), 0) - ax);
+}
+
+void check(const Points2& V, const Points2& U, const Triangles3& F) {
+  if (V.rows() != U.rows())
+    throw std::invalid_argument("inverted_triangles: " + std::to_string(V.rows()) + " rest vertices but " +
+                                std::to_string(U.rows()) + " deformed ones");
+  for (Eigen::Index i = 0; i < F.size(); ++i)
+    if (F.data()[i] < 0 || F.data()[i] >= V.rows())
+      throw std::invalid_argument("inverted_triangles: a triangle names a vertex out of range");
+}
+
+// Calls visit(t, ratio) for every triangle of non-zero rest area. Zero is judged relative to
+// the mesh's size so that a rest sliver of rounding noise is not given an orientation.
+template <typename Visit>
+void for_each_ratio(const Points2& V, const Points2& U, const Triangles3& F, Visit visit) {
+  check(V, U, F);
+  if (V.rows() == 0) return;
+  const double extent = (V.colwise().maxCoeff() - V.colwise().minCoeff()).maxCoeff();
+  const double zero = 1e-14 * extent * extent;  // as arap_precompute
+  for (Eigen::Index t = 0; t < F.rows(); ++t) {
+    const double rest = twice_signed_area(V, F, t);
+    if (std::abs(rest) > zero) visit(t, twice_signed_area(U, F, t) / rest);
+  }
+}
+
+void check_fraction(double min_fraction) {
+  if (!(min_fraction < 1.0))  // also refuses NaN
+    throw std::invalid_argument("inverted_triangles: min_fraction must be below 1 (the rest area ratio)");
+}
+
+}  // namespace
+
+std::vector<int> inverted_triangles(const Points2& V, const Points2& U, const Triangles3& F, double min_fraction) {
+  check_fraction(min_fraction);
+  std::vector<int> out;
+  for_each_ratio(V, U, F, [&](Eigen::Index t, double ratio) {
+    // !(ratio > ·) also counts a NaN position: a broken solve is not a good triangle.
+    if (!(ratio > min_fraction)) out.push_back(static_cast<int>(t));
+  });
+  return out;
+}
+
+int count_inverted_triangles(const Points2& V, const Points2& U, const Triangles3& F, double min_fraction) {
+  check_fraction(min_fraction);
+  int count = 0;
+  for_each_ratio(V, U, F, [&](Eigen::Index, double ratio) { count += !(ratio > min_fraction); });
+  return count;
+}
+
+double smallest_area_ratio(const Points2& V, const Points2& U, const Triangles3& F) {
+  double smallest = 1.0;
+  bool any = false;
+  for_each_ratio(V, U, F, [&](Eigen::Index, double ratio) {
+    smallest = any ? std::min(smallest, ratio) : ratio;
+    any = true;
+  });
+  return smallest;
+}
+
+}  // namespace livecanvas
