@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -78,12 +79,17 @@ Eigen::SparseMatrix<Scalar> to_sparse(const Pattern& p, const std::vector<Scalar
 
 }  // namespace
 
-void arap_precompute(const Points2& V, const Triangles3& F, const std::vector<int>& constrained, ArapData& data) {
+void arap_precompute(const Points2& V, const Triangles3& F, const std::vector<int>& constrained, ArapData& data,
+                     const ArapSettings& settings) {
   const int n = static_cast<int>(V.rows());
   if (!V.allFinite()) throw std::invalid_argument("ARAP: a rest vertex is not finite");
+  if (settings.max_iterations < 0) throw std::invalid_argument("ARAP: max_iterations must not be negative");
+  if (!(settings.min_area_ratio > 0.0 && settings.min_area_ratio < 1.0))
+    throw std::invalid_argument("ARAP: min_area_ratio must lie strictly between 0 and 1");
   for (Eigen::Index i = 0; i < F.size(); ++i)
     if (F.data()[i] < 0 || F.data()[i] >= n) throw std::invalid_argument("ARAP: a triangle names a vertex out of range");
   data = ArapData();
+  data.settings = settings;
   data.vertex_count = n;
   data.constrained = constrained;
   data.constrained_of.assign(n, -1);
@@ -161,6 +167,49 @@ void arap_precompute(const Points2& V, const Triangles3& F, const std::vector<in
   }
   factor(to_sparse(ff, h_ff, m, m), data.step2, "step 2");
   data.step2_d = Eigen::SparseMatrix<double>(to_sparse(fc, h_fc, m, c).transpose());
+
+  if (!settings.fold_free) return;
+  data.rest_gradient.resize(t_count, 6);
+  data.rest_area.resize(t_count);
+  std::vector<double> k_ff(ff.column.size());
+  for (int t = 0; t < t_count; ++t) {
+    const Eigen::Vector2d p[3] = {V.row(T(t, 0)), V.row(T(t, 1)), V.row(T(t, 2))};
+    // ∇λ_k = (p_{k+2} − p_{k+1})⊥ / 2A with A signed, whichever way the triangle is wound.
+    const double twice = (p[1] - p[0])(0) * (p[2] - p[0])(1) - (p[1] - p[0])(1) * (p[2] - p[0])(0);
+    for (int k = 0; k < 3; ++k) {
+      const Eigen::Vector2d e = p[(k + 2) % 3] - p[(k + 1) % 3];
+      data.rest_gradient(t, 2 * k) = -e(1) / twice;
+      data.rest_gradient(t, 2 * k + 1) = e(0) / twice;
+    }
+    data.rest_area(t) = 0.5 * std::abs(twice);
+    bool movable = false;
+    for (int a = 0; a < 3; ++a) {
+      const int r = data.free_of[T(t, a)];
+      if (r < 0) continue;
+      movable = true;
+      for (int b = 0; b < 3; ++b) {
+        const int col = data.free_of[T(t, b)];
+        if (col < 0) continue;
+        const double ga = data.rest_gradient(t, 2 * a) * data.rest_gradient(t, 2 * b) +
+                          data.rest_gradient(t, 2 * a + 1) * data.rest_gradient(t, 2 * b + 1);
+        k_ff[ff.find(r, col)] += data.rest_area(t) * ga;
+      }
+    }
+    if (movable) data.repair_triangles.push_back(t);
+  }
+  data.repair_matrix = to_sparse(ff, k_ff, m, m);  // symmetric: its own transpose
+  factor(data.repair_matrix, data.repair, "fold-free repair");
+  const Eigen::SparseMatrix<double>& K = data.repair_matrix;
+  data.repair_slot.setConstant(t_count, 9, -1);
+  for (int t = 0; t < t_count; ++t)
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b) {
+        const int r = data.free_of[T(t, a)], col = data.free_of[T(t, b)];
+        if (r < 0 || col < 0) continue;
+        const int* first = K.innerIndexPtr() + K.outerIndexPtr()[col];
+        const int* last = K.innerIndexPtr() + K.outerIndexPtr()[col + 1];
+        data.repair_slot(t, 3 * a + b) = static_cast<int>(std::lower_bound(first, last, r) - K.innerIndexPtr());
+      }
 }
 
 namespace {
@@ -302,6 +351,189 @@ void scale_adjust(const ArapData& data, SolveScratch& s, Points2& U) {
   }
 }
 
+
+// The fold-free repair (ArapSettings::fold_free), on the free vertices, the handles fixed:
+//   E(u) = Σ_t area_t · ( |J_t(u) − J_t(u⁰)|² + B(χ(det J_t(u))) )
+// u⁰ the two-step result. B(c) = (δ/c − 1)² below δ = min_area_ratio and 0 above: C¹, zero on
+// every sound triangle, unbounded as c → 0. χ(D) = (D + √(ε² + D²))/2 is positive for every D
+// while ε > 0 (an inverted triangle has a finite, steep energy: untangling), and is D itself
+// once ε = 0 (the barrier proper, only allowed when no triangle is inverted).
+// Each step is u ← u − s·K⁻¹∇E/2 with K the least-squares part's Hessian/2, prefactored: a
+// full step undoes the least-squares part exactly, and the barrier's push on a few triangles
+// is spread smoothly over their neighbourhood by K⁻¹.
+struct Repair {
+  const ArapData& data;
+  const Points2& start;  // u⁰, #V by 2
+  double delta;
+  double eps = 0.0;
+
+  static double chi(double D, double eps) { return eps > 0.0 ? 0.5 * (D + std::sqrt(eps * eps + D * D)) : D; }
+
+  // J = Σ_k p_k g_kᵀ for the triangle t at positions P.
+  Eigen::Matrix2d jacobian(const Points2& P, int t) const {
+    Eigen::Matrix2d J = Eigen::Matrix2d::Zero();
+    for (int k = 0; k < 3; ++k) {
+      const int v = data.triangles(t, k);
+      const Eigen::Vector2d g(data.rest_gradient(t, 2 * k), data.rest_gradient(t, 2 * k + 1));
+      J += P.row(v).transpose() * g.transpose();
+    }
+    return J;
+  }
+
+  // E(P); with grad, also ∇E on the free vertices packed as x + iy (#free). Infinite where
+  // the barrier is hard (ε = 0) and some triangle has lost its area.
+  // With weight (#repair_triangles), also each triangle's barrier curvature as an isotropic
+  // weight w (0 when not pushed): the step's metric adds area·w·G Gᵀ, w = β''(D)·|J|²/2 for
+  // β(D) = B(χ(D)), an isotropic stand-in for the rank-one β''·cof cofᵀ that keeps x and y
+  // apart (one real matrix, both coordinates in one solve).
+  double energy(const Points2& P, Eigen::VectorXcd* grad, std::vector<double>* weight = nullptr) const {
+    if (grad) grad->setZero(data.repair->rows());
+    if (weight) weight->assign(data.repair_triangles.size(), 0.0);
+    std::size_t index = 0;
+    double total = 0.0;
+    for (const int t : data.repair_triangles) {
+      const std::size_t me = index++;
+      const Eigen::Matrix2d J = jacobian(P, t);
+      const Eigen::Matrix2d dJ = J - jacobian(start, t);
+      const double D = J.determinant(), c = chi(D, eps);
+      if (!(c > 0.0)) return std::numeric_limits<double>::infinity();
+      const double a = data.rest_area(t), q = delta / c - 1.0;
+      const bool pushed = c < delta;
+      total += a * (dJ.squaredNorm() + (pushed ? q * q : 0.0));
+      if (!grad) continue;
+      Eigen::Matrix2d dE = 2.0 * dJ;  // ∂E_t/∂J, per unit area
+      if (pushed) {
+        const double dc = eps > 0.0 ? 0.5 * (1.0 + D / std::sqrt(eps * eps + D * D)) : 1.0;
+        Eigen::Matrix2d cofactor;  // ∂det J/∂J
+        cofactor << J(1, 1), -J(1, 0), -J(0, 1), J(0, 0);
+        dE += (2.0 * q * (-delta / (c * c)) * dc) * cofactor;
+        if (weight) (*weight)[me] = 0.5 * (2.0 * delta / (c * c * c)) * (3.0 * delta / c - 2.0) * dc * dc * J.squaredNorm();
+      }
+      dE *= a;
+      for (int k = 0; k < 3; ++k) {
+        const int f = data.free_of[data.triangles(t, k)];
+        if (f < 0) continue;
+        const Eigen::Vector2d g(data.rest_gradient(t, 2 * k), data.rest_gradient(t, 2 * k + 1));
+        const Eigen::Vector2d dp = dE * g;
+        (*grad)[f] += Complex(dp(0), dp(1));
+      }
+    }
+    return total;
+  }
+
+  // The smallest area ratio over the repaired triangles.
+  double smallest_det(const Points2& P) const {
+    double smallest = std::numeric_limits<double>::infinity();
+    for (const int t : data.repair_triangles) smallest = std::min(smallest, jacobian(P, t).determinant());
+    return smallest;
+  }
+
+  // The largest s in (0, 1] for which no triangle's area reaches zero along P + s·dP (all now
+  // positive): det(J + s dJ) = det J + s·b + s²·det dJ, b = J00 dJ11 + dJ00 J11 − J01 dJ10 − dJ01 J10.
+  double step_bound(const Points2& P, const Points2& dP) const {
+    double bound = std::numeric_limits<double>::infinity();
+    for (const int t : data.repair_triangles) {
+      const Eigen::Matrix2d J = jacobian(P, t), dJ = jacobian(dP, t);
+      const double c = J.determinant(), a = dJ.determinant();
+      const double b = J(0, 0) * dJ(1, 1) + dJ(0, 0) * J(1, 1) - J(0, 1) * dJ(1, 0) - dJ(0, 1) * J(1, 0);
+      // Smallest positive root of a s² + b s + c, c > 0; roots in the stable form 2c / (−b ∓ √disc).
+      double root = std::numeric_limits<double>::infinity();
+      const double disc = b * b - 4.0 * a * c;
+      if (std::abs(a) <= 1e-14 * (std::abs(b) + c)) {
+        if (b < 0.0) root = -c / b;
+      } else if (disc >= 0.0) {
+        const double r = std::sqrt(disc);
+        const double q = -0.5 * (b + (b >= 0.0 ? r : -r));
+        for (const double s : {q / a, c / q})
+          if (s > 0.0) root = std::min(root, s);
+      }
+      bound = std::min(bound, root);
+    }
+    return bound;
+  }
+};
+
+void set_free(const ArapData& data, const Eigen::VectorXcd& x, Points2& P) {
+  for (int i = 0; i < data.vertex_count; ++i) {
+    const int k = data.free_of[i];
+    if (k >= 0) P.row(i) << x(k).real(), x(k).imag();
+  }
+}
+
+void repair_folds(const ArapData& data, Points2& U) {
+  const Points2 start = U;
+  Repair r{data, start, data.settings.min_area_ratio};
+  const double delta = r.delta;
+  double smallest = r.smallest_det(U);
+  if (!(smallest < delta)) return;  // nothing to repair: E and ∇E are zero, U is the minimum
+  // Untangling while some triangle is inverted, the hard barrier as soon as none is.
+  // ε is set so that the most inverted triangle's χ is μ (χ(D, ε) = μ ⟺ ε = 2√(μ(μ − D))):
+  // its barrier stays moderate, the energy well conditioned, whatever the fold's depth; μ
+  // halves whenever the steps stall (this ε's minimum is near), so the pull to unfold grows.
+  double mu = 0.25 * delta;
+  auto soften = [&](double D) { return D > 0.0 ? 0.0 : 2.0 * std::sqrt(mu * (mu - D)); };
+  r.eps = soften(smallest);
+  const Eigen::Index m = data.repair->rows();
+  Eigen::VectorXcd grad(m), step(m), work(m);
+  Points2 dP = Points2::Zero(U.rows(), 2), trial(U.rows(), 2);
+  const double extent = (U.colwise().maxCoeff() - U.colwise().minCoeff()).maxCoeff();
+  std::vector<double> weight;
+  // The metric with the barrier's curvature: same pattern, so same ordering as data.repair.
+  Eigen::SparseMatrix<double> metric = data.repair_matrix;
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver;
+  solver.analyzePattern(metric);
+  double E = r.energy(U, &grad, &weight);
+  for (int it = 0; it < data.settings.max_iterations; ++it) {
+    std::copy_n(data.repair_matrix.valuePtr(), data.repair_matrix.nonZeros(), metric.valuePtr());
+    bool pushed = false;
+    for (std::size_t k = 0; k < weight.size(); ++k) {
+      if (weight[k] <= 0.0) continue;
+      pushed = true;
+      const int t = data.repair_triangles[k];
+      for (int a = 0; a < 3; ++a)
+        for (int b = 0; b < 3; ++b) {
+          const int slot = data.repair_slot(t, 3 * a + b);
+          if (slot < 0) continue;
+          metric.valuePtr()[slot] += data.rest_area(t) * weight[k] *
+                                     (data.rest_gradient(t, 2 * a) * data.rest_gradient(t, 2 * b) +
+                                      data.rest_gradient(t, 2 * a + 1) * data.rest_gradient(t, 2 * b + 1));
+        }
+    }
+    if (pushed) solver.factorize(metric);  // K plus positive semi-definite terms: still definite
+    step = -0.5 * grad;
+    ldlt_solve_in_place(pushed ? solver : *data.repair, step, work);
+    set_free(data, step, dP);
+    double s = r.eps > 0.0 ? 1.0 : std::min(1.0, 0.9 * r.step_bound(U, dP));
+    const double slope = std::real(grad.dot(step));  // ∇E · step < 0: K is positive definite
+    double E_trial = E;
+    bool moved = false;
+    for (int halving = 0; halving < 40; ++halving, s *= 0.5) {
+      trial = U + s * dP;
+      E_trial = r.energy(trial, nullptr);
+      if (E_trial <= E + 1e-4 * s * slope) {
+        moved = true;
+        break;
+      }
+    }
+    if (!moved) break;  // no descent left at rounding level
+    U = trial;
+    const double moved_by = s * dP.cwiseAbs().maxCoeff();
+    if (r.eps > 0.0) {
+      smallest = r.smallest_det(U);
+      // Nothing inverted any more: ε = 0, the barrier proper from here on, never crossed again.
+      if (moved_by < 1e-3 * extent) mu *= 0.5;
+      r.eps = soften(smallest);
+      E = r.energy(U, &grad, &weight);
+      continue;
+    }
+    // Converged when a step no longer moves anything visibly or gains nothing: the rest of
+    // the descent would polish what no one can see.
+    const double gained = E - E_trial;
+    E = r.energy(U, &grad, &weight);
+    if (moved_by < 1e-7 * extent || gained < 1e-6 * E) break;
+  }
+}
+
 }  // namespace
 
 void arap_solve_scale_free(const ArapData& data, const Points2& targets, Points2& U) {
@@ -317,6 +549,7 @@ void arap_solve(const ArapData& data, const Points2& targets, Points2& U) {
   pack_targets(targets, s);
   step1(data, targets, s, U);  // U holds the step-1 result until the free rows are overwritten
   scale_adjust(data, s, U);
+  if (data.settings.fold_free) repair_folds(data, U);
 }
 
 void arap_precompute_affine_response(const Points2& V, const std::vector<int>& first, ArapData& data) {
@@ -360,6 +593,7 @@ void arap_solve_affine(const ArapData& data, const HandleTransforms& transforms,
   pack_targets(targets, s);
   step1_affine(data, transforms, targets, U);
   scale_adjust(data, s, U);
+  if (data.settings.fold_free) repair_folds(data, U);
 }
 
 }  // namespace livecanvas

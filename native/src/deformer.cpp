@@ -42,7 +42,7 @@ void deformer_precompute(DeformerKind kind, const Points2& V, const Triangles3& 
   for (std::size_t k = 0; k < data.layout.constrained.size(); ++k) controls.row(k) = V.row(data.layout.constrained[k]);
   switch (kind) {
     case DeformerKind::Arap:
-      arap_precompute(V, F, data.layout.constrained, data.arap);
+      arap_precompute(V, F, data.layout.constrained, data.arap, settings.arap);
       // Handles move their vertices by affine maps: step 1 from its response to the maps.
       arap_precompute_affine_response(V, data.layout.first, data.arap);
       break;

@@ -26,6 +26,7 @@ add_executable(livecanvas_tests
   test_feature_warp.cpp
   test_arap.cpp
   test_inverted_triangles.cpp
+  test_arap_fold_free.cpp
   test_deterministic_random.cpp
   test_composite_over.cpp
   test_load_texture.cpp

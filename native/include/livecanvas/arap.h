@@ -22,7 +22,30 @@ namespace livecanvas {
 // #free by #free complex matrix on the mesh's edge pattern, assembled directly (no A, no AᵀA).
 using Complex = std::complex<double>;
 
+// Igarashi's two steps fold the mesh where handles bend it hard (a joint turned far, two
+// handles pushed together): some triangles come out inside out. With fold_free set, arap_solve
+// keeps the two-step result wherever it is sound and repairs it where it is not: it moves the
+// free vertices as little as possible (least squares on every triangle's Jacobian against the
+// two-step one) subject to a barrier that grows without bound as a triangle's area ratio to
+// rest falls to zero. Handles stay exactly at their targets.
+//   - A result whose triangles all keep at least min_area_ratio of their rest area (every
+//     rigid motion, most poses) is returned as the two steps made it, bit for bit: the barrier
+//     is zero there and so is the repair's gradient. The repair also grows from zero as a
+//     triangle nears min_area_ratio, so an animation does not jump when it starts.
+//   - Otherwise: untangling first (the barrier softened by ε, finite for inverted triangles,
+//     ε shrinking until none is inverted), then descent that never lets a triangle's area cross
+//     zero (each step bounded by the roots of the quadratic det J(t) = 0 per triangle).
+//   - A pose the handles make impossible to hold without folding (two handles pressed into
+//     each other) ends after max_iterations with what was reached: check with
+//     inverted_triangles.
+struct ArapSettings {
+  bool fold_free = false;
+  int max_iterations = 200;      // repair iterations, each one solve with a prefactored matrix
+  double min_area_ratio = 0.25;  // deformed / rest area below which the barrier pushes back (0 to 1)
+};
+
 struct ArapData {
+  ArapSettings settings;
   int vertex_count = 0;
   std::vector<int> free_of;       // #V: index among free vertices, or -1 for constrained
   std::vector<int> constrained;   // #C constrained vertex indices
@@ -44,6 +67,20 @@ struct ArapData {
   // constrained groups' affine maps. Empty when not precomputed.
   std::vector<int> group_first;  // #G+1 offsets into constrained
   Eigen::Matrix<Complex, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> step1_response;  // #free by 3#G
+  // Fold-free repair (settings.fold_free only). Per triangle of `triangles`, the rest
+  // gradients of its three barycentric coordinates (g0x, g0y, g1x, g1y, g2x, g2y), so that its
+  // Jacobian is J = Σ_k u_k g_kᵀ, det J its area ratio; and its rest area.
+  Eigen::Matrix<double, Eigen::Dynamic, 6, Eigen::RowMajor> rest_gradient;  // #F by 6
+  Eigen::VectorXd rest_area;                                                // #F
+  std::vector<int> repair_triangles;  // those with a free vertex (the others cannot change)
+  // K = Σ_t area_t · G_t G_tᵀ on the free vertices (the cotangent Laplacian): the Hessian of
+  // the repair's least-squares part, used as the metric of every repair step.
+  std::shared_ptr<Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>> repair;
+  // K itself, and per triangle where its 3 by 3 block lives in K's values (-1 for a pair with
+  // a constrained vertex), so that a step can add the barrier's curvature and refactor
+  // numerically on the same ordering.
+  Eigen::SparseMatrix<double> repair_matrix;
+  Eigen::Matrix<int, Eigen::Dynamic, 9, Eigen::RowMajor> repair_slot;  // #F by 9
 };
 
 // The fit of eq. 3.21: the v0, v1 (4 values) whose triangle, completed by the rest relative
@@ -62,14 +99,16 @@ inline Eigen::Vector4d arap_fit_triangle(double x, double y, double shrink, cons
 //   V            #V by 2 rest positions
 //   F            #F by 3 triangles
 //   constrained  #C vertex indices (distinct, at least 2 not coincident)
+//   settings     see ArapSettings; fold_free adds one more sparse factorization
 // Throws std::invalid_argument when part of the mesh is not reached by any constrained vertex
-// (the system would be singular) or inputs are malformed.
-void arap_precompute(const Points2& V, const Triangles3& F, const std::vector<int>& constrained, ArapData& data);
+// (the system would be singular), inputs are malformed, or settings are out of range.
+void arap_precompute(const Points2& V, const Triangles3& F, const std::vector<int>& constrained, ArapData& data,
+                     const ArapSettings& settings = {});
 
 // Inputs:
 //   targets  #C by 2 positions of the constrained vertices
 // Output:
-//   U        #V by 2
+//   U        #V by 2 (with settings.fold_free, repaired where the two steps fold it)
 void arap_solve(const ArapData& data, const Points2& targets, Points2& U);
 
 // Optional, for constrained vertices that move in groups (handles), each group by an affine map

@@ -18,6 +18,7 @@ enum class DeformerKind { Arap, Tps, Feature };
 
 struct DeformerSettings {
   double tps_regularization = 0.0;
+  ArapSettings arap;  // fold_free: repair the triangles ARAP would turn inside out
   FeatureWarpParameters feature;
   // Feature lines as pairs of handle indices; empty = consecutive handles (0-1, 1-2, ...).
   std::vector<std::pair<int, int>> feature_lines;
