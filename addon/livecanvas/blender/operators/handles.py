@@ -53,32 +53,38 @@ class LIVECANVAS_OT_add_handle(bpy.types.Operator):
                         self.report({"ERROR"}, f"vertex {i} already belongs to handle '{handle_groups[membership.group]}'; "
                                                "a vertex can be in one handle only")
                         return {"CANCELLED"}
-            rest = mesh_data.rest_positions(mesh)
-            centre = rest[indices].mean(axis=0)
-            number = len(obj.livecanvas.handles) + 1
-            name = f"{obj.name}_Handle{number}"
-            group = obj.vertex_groups.new(name=name)
-            group.add([int(i) for i in indices], 1.0, "REPLACE")
-            empty = bpy.data.objects.new(name, None)
-            empty.empty_display_type = "CIRCLE"
-            empty.show_in_front = True  # not hidden under the mesh in Solid view
-            empty.empty_display_size = self.size
-            for collection in obj.users_collection:
-                collection.objects.link(empty)
-            # Parented to the region so the whole character moves with its object.
-            empty.parent = obj
-            empty.matrix_world = obj.matrix_world @ _translation(centre)
-            handle = obj.livecanvas.handles.add()
-            handle.object = empty
-            handle.vertex_group = group.name
-            bind_handle(obj, handle)
-            obj.livecanvas.active_handle = len(obj.livecanvas.handles) - 1
-            live_deform.ensure_shape_keys(obj)
-            live_deform.refresh(obj)
+            name = new_handle(obj, indices, self.size).vertex_group
         finally:
             bpy.ops.object.mode_set(mode="EDIT")
         self.report({"INFO"}, f"Handle '{name}': {len(indices)} vertices")
         return {"FINISHED"}
+
+
+def new_handle(obj, indices, size=0.25):
+    """A new handle of the region obj: a vertex group of `indices` and an Empty at their rest
+    centroid, parented to obj, bound there. Returns the LiveCanvasHandle."""
+    rest = mesh_data.rest_positions(obj.data)
+    centre = rest[np.asarray(indices)].mean(axis=0)
+    name = f"{obj.name}_Handle{len(obj.livecanvas.handles) + 1}"
+    group = obj.vertex_groups.new(name=name)
+    group.add([int(i) for i in indices], 1.0, "REPLACE")
+    empty = bpy.data.objects.new(name, None)
+    empty.empty_display_type = "CIRCLE"
+    empty.show_in_front = True  # not hidden under the mesh in Solid view
+    empty.empty_display_size = size
+    for collection in obj.users_collection:
+        collection.objects.link(empty)
+    # Parented to the region so the whole character moves with its object.
+    empty.parent = obj
+    empty.matrix_world = obj.matrix_world @ _translation(centre)
+    handle = obj.livecanvas.handles.add()
+    handle.object = empty
+    handle.vertex_group = group.name
+    bind_handle(obj, handle)
+    obj.livecanvas.active_handle = len(obj.livecanvas.handles) - 1
+    live_deform.ensure_shape_keys(obj)
+    live_deform.refresh(obj)
+    return handle
 
 
 def _translation(xyz):

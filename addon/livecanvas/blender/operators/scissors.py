@@ -6,21 +6,18 @@ From Python it takes the seeds in the image's pixel coordinates. Either way the 
 becomes a region through the usual meshing, placed as Mesh from Image places its grid."""
 import bpy
 import numpy as np
-from bpy.props import CollectionProperty, EnumProperty, FloatProperty, FloatVectorProperty, StringProperty
+from bpy.props import CollectionProperty, EnumProperty, FloatProperty, StringProperty
 
 from ... import native
 from ...core.errors import LiveCanvasError
 from ..compat import gpu_drawing
 from .mesh_from_image import add_image_region, image_rgba
 from .mesh_settings_props import MeshSettingsProperties, mesh_report, remember_mesh_settings
+from .pixel_points import LiveCanvasPixelPoint, point_list
 from .region_sources import filled_loops
 
 # How close (in screen pixels) a click must be to the first seed to close the outline.
 CLOSE_DISTANCE_PX = 10.0
-
-
-class LiveCanvasScissorsSeed(bpy.types.PropertyGroup):
-    co: FloatVectorProperty(name="Position", size=2, description="(x, y) in the image's pixels, origin bottom-left")
 
 
 FOLLOW_ITEMS = [("EDGES", "Edges", "Follow edges between light and dark (Mortensen & Barrett): photographs, "
@@ -122,7 +119,7 @@ class LIVECANVAS_OT_scissors_region(MeshSettingsProperties, bpy.types.Operator):
     bl_options = {"REGISTER", "UNDO"}
 
     image: StringProperty(name="Image", description="Name of the image datablock to trace")
-    seeds: CollectionProperty(type=LiveCanvasScissorsSeed, name="Seeds",
+    seeds: CollectionProperty(type=LiveCanvasPixelPoint, name="Seeds",
                               description="Points on the outline, in order, in the image's pixels (origin bottom-left)")
     follow: EnumProperty(name="Follow", items=FOLLOW_ITEMS, default="EDGES",
                          description="What the path snaps to")
@@ -144,7 +141,7 @@ class LIVECANVAS_OT_scissors_region(MeshSettingsProperties, bpy.types.Operator):
         try:
             if image is None:
                 raise LiveCanvasError(f"no image named '{self.image}'" if self.image else "choose an image to trace")
-            seeds = [tuple(seed.co) for seed in self.seeds]
+            seeds = point_list(self.seeds)
             check_seeds(seeds, *image.size)
             features = scissors_image(image, self.follow)
             loop = native.module().scissors_loop(features, np.array(seeds, dtype=np.float64))
@@ -292,5 +289,5 @@ class LIVECANVAS_PT_scissors(bpy.types.Panel):
             column.label(text=line)
 
 
-register, unregister = bpy.utils.register_classes_factory((LiveCanvasScissorsSeed, LIVECANVAS_OT_scissors_region,
+register, unregister = bpy.utils.register_classes_factory((LIVECANVAS_OT_scissors_region,
                                                            LIVECANVAS_PT_scissors))

@@ -59,23 +59,29 @@ class LIVECANVAS_OT_timing_preset(bpy.types.Operator):
         return {"FINISHED"}
 
     def _apply(self, fcurve):
-        keys = sorted((k for k in fcurve.keyframe_points if k.select_control_point), key=lambda k: k.co[0])
+        keys = [k for k in fcurve.keyframe_points if k.select_control_point]
+        return set_timing(fcurve, keys, self.preset, (self.x1, self.y1, self.x2, self.y2))
+
+
+def set_timing(fcurve, keys, preset, bezier=(0.42, 0.0, 0.58, 1.0)):
+    """Gives each segment between consecutive `keys` of `fcurve` the preset's timing (bezier:
+    the BEZIER preset's x1, y1, x2, y2). Returns the number of segments."""
+    keys = sorted(keys, key=lambda k: k.co[0])
+    if preset in ("LINEAR", "CONSTANT"):
         for key in keys:
-            if self.preset in ("LINEAR", "CONSTANT"):
-                key.interpolation = self.preset
-        if self.preset in ("LINEAR", "CONSTANT"):
-            fcurve.update()
-            return max(0, len(keys) - 1)
-        x1, y1, x2, y2 = (self.x1, self.y1, self.x2, self.y2) if self.preset == "BEZIER" else PRESETS[self.preset]
-        for a, b in zip(keys, keys[1:]):
-            right, left = bezier_handles(a.co[0], a.co[1], b.co[0], b.co[1], x1, y1, x2, y2)
-            a.interpolation = "BEZIER"
-            a.handle_right_type = "FREE"
-            b.handle_left_type = "FREE"
-            a.handle_right = right
-            b.handle_left = left
+            key.interpolation = preset
         fcurve.update()
         return max(0, len(keys) - 1)
+    x1, y1, x2, y2 = bezier if preset == "BEZIER" else PRESETS[preset]
+    for a, b in zip(keys, keys[1:]):
+        right, left = bezier_handles(a.co[0], a.co[1], b.co[0], b.co[1], x1, y1, x2, y2)
+        a.interpolation = "BEZIER"
+        a.handle_right_type = "FREE"
+        b.handle_left_type = "FREE"
+        a.handle_right = right
+        b.handle_left = left
+    fcurve.update()
+    return max(0, len(keys) - 1)
 
 
 register, unregister = bpy.utils.register_classes_factory((LIVECANVAS_OT_timing_preset,))
