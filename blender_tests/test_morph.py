@@ -99,5 +99,34 @@ def test_bad_input_says_what_is_wrong_and_creates_nothing():
     assert set(bpy.data.objects.keys()) == before
 
 
+def test_every_style_morphs_without_a_jump():
+    # The drawing holds still (B's points are A's) while its colours turn from A's into B's at a
+    # constant rate (linear timing): every frame changes as much, and a style that swaps its plan
+    # halfway shows as one frame-to-frame change far above the others. (With the drawing moving,
+    # every stroke's motion would change more pixels than a swap.)
+    square_image("A", 12, 16)
+    square_image("B", 36, 16)
+    assert morph(timing="LINEAR", frame_end=13, points_b=corners(12, 16)) == {"FINISHED"}
+    region = bpy.context.active_object
+    s = region.livecanvas
+    s.particle_passes[0].count = 3000
+    s.stroke.tile_size, s.stroke.plan_resolution = 0.08, 128
+    harness.ortho_camera(2.0, size=(W * 2, H * 2))
+    scene = bpy.context.scene
+    scene.livecanvas.samples = "1"
+    styles = [item.identifier for item in s.bl_rna.properties["style"].enum_items]
+    jumps = {}
+    for style in styles:
+        s.style = style
+        frames = []
+        for frame in range(1, 14):
+            scene.frame_set(frame)
+            frames.append(harness.render_exr(os.path.join(harness.tmp_dir(), f"jump_{style}_{frame}.exr")))
+        changes = np.array([np.abs(b[:, :, :3] - a[:, :, :3]).mean() for a, b in zip(frames, frames[1:])])
+        jumps[style] = (float(changes.max()), float(np.median(changes)))
+    worst = {style: m / max(med, 1e-9) for style, (m, med) in jumps.items()}
+    assert all(ratio <= 2.0 for ratio in worst.values()), worst
+
+
 if __name__ == "__main__":
     harness.run(globals())

@@ -46,8 +46,18 @@ class Strokes:
     colors: np.ndarray  # (S, 4) float32
 
 
+@dataclass
+class Blend:
+    """Several lists of draw calls, each drawn into a layer of its own, the layers mixed by their
+    weights (weights summing to 1) and the mix composited over the frame once: an exact
+    cross-fade between two pictures of one object, e.g. its plans for two references."""
+    layers: list  # [(list of draw calls, weight)]
+
+
 def count(call):
     """How many primitives a draw call holds (for statistics and the scaling benchmark)."""
+    if isinstance(call, Blend):
+        return sum(count(c) for calls, _ in call.layers for c in calls)
     if isinstance(call, Faces):
         return len(call.triangles)
     if isinstance(call, Strokes):

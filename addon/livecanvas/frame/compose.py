@@ -3,7 +3,7 @@ object index where objects cover a pixel; then the strokes over the paper."""
 import numpy as np
 
 from .. import native
-from ..core.draw_calls import Dots, Faces, Lines, Stamps, Strokes
+from ..core.draw_calls import Blend, Dots, Faces, Lines, Stamps, Strokes
 from ..core.errors import LiveCanvasError
 from . import textures
 
@@ -30,8 +30,19 @@ class Layers:
 
 
 def _draw_item(lc, frame, item, samples, threads, images):
-    for call in item.calls:
-        if isinstance(call, Faces):
+    _draw_calls(lc, frame, item.calls, samples, threads, images)
+
+
+def _draw_calls(lc, frame, calls, samples, threads, images):
+    for call in calls:
+        if isinstance(call, Blend):
+            mix = np.zeros_like(frame)
+            for layer_calls, weight in call.layers:
+                layer = np.zeros_like(frame)
+                _draw_calls(lc, layer, layer_calls, samples, threads, images)
+                mix += np.float32(weight) * layer
+            lc.composite_over(frame, mix, threads)
+        elif isinstance(call, Faces):
             if len(call.triangles):
                 lc.composite_faces(frame, call.pixels, call.triangles, call.colors, samples)
         elif isinstance(call, Dots):

@@ -12,6 +12,22 @@ from . import references
 from .snapshot import Settings
 
 
+def plans_by_index(settings):
+    """[(reference number, weight)] of the plans a planned style draws at the object's reference
+    index: one at a whole index, else the two around it weighted by the fraction, for a Blend
+    draw call (core/draw_calls.py), so that a morph between references changes the picture
+    continuously instead of swapping plans halfway. (Fading the plans' strokes one over the other
+    instead changes the picture most at the first step, where a layer's translucent strokes
+    overlap; a plain Blend of the two finished layers changes it equally at every step.)"""
+    last = max(len(settings.references) - 1, 0)
+    index = min(max(float(settings.reference_index), 0.0), float(last))
+    low = int(index)
+    fraction = index - low
+    if fraction == 0.0 or low == last:
+        return [(low, 1.0)]
+    return [(low, 1.0 - fraction), (low + 1, fraction)]
+
+
 def _reference(obj, reference_number, what):
     """The reference a plan is made on; without any, the object's own colour (as every style
     colours with it until there are references)."""

@@ -6,15 +6,14 @@ import numpy as np
 from .. import planning
 from ..cache import BoundedCache
 from ...core import strokes
-from ...core.draw_calls import Faces, Stamps
+from ...core.draw_calls import Blend, Faces, Stamps
 from ...core.render_plan import face_colors
 
 _plans = BoundedCache("mosaic plans", max_bytes=256 << 20, max_entries=16)  # plan key → located tiles
 
 
-def _plan(f):
+def _plan(f, reference):
     s = f.stroke
-    reference = int(min(max(round(float(f.settings.reference_index)), 0), max(len(f.settings.references) - 1, 0)))
     signature = planning.reference_key(f.object, reference, f.images, "MOSAIC")
     seed = s.stroke_seed + f.seed_offset()
     key = ("MOSAIC", f.rest.digest, signature, s.tile_size, s.mosaic_iterations, round(s.edge_threshold, 6),
@@ -35,12 +34,19 @@ def _plan(f):
 def draw(f):
     s = f.stroke
     calls = [Faces(f.pixels, f.visible_triangles, face_colors(tuple(s.grout_color), len(f.visible_triangles)))]
-    key, tiles = _plan(f)
+    plans = planning.plans_by_index(f.settings)
+    layers = [(_tiles(f, reference), weight) for reference, weight in plans]
+    return calls + (layers[0][0] if len(layers) == 1 else [Blend(layers)])
+
+
+def _tiles(f, reference):
+    """The draw calls of one plan's tiles."""
+    s = f.stroke
+    key, tiles = _plan(f, reference)
     keep = f.visible_in_order(tiles)
     if len(keep) == 0:
-        return calls
+        return []
     side = np.full(len(keep), s.tile_size * (1.0 - s.grout))
     axes = strokes.oriented_axes(f.jacobians[tiles["triangle"][keep]], tiles["rest_angle"][keep], side, side)
-    calls.append(Stamps(f.positions(tiles, keep), axes, strokes.premultiplied(f.stroke_colors(key, tiles, keep)),
-                        np.zeros(len(keep), np.int32), ("tile_square",)))
-    return calls
+    return [Stamps(f.positions(tiles, keep), axes, strokes.premultiplied(f.stroke_colors(key, tiles, keep)),
+                   np.zeros(len(keep), np.int32), ("tile_square",))]

@@ -7,14 +7,13 @@ import numpy as np
 from .. import planning
 from ..cache import BoundedCache
 from ...core import strokes
-from ...core.draw_calls import Strokes
+from ...core.draw_calls import Blend, Strokes
 
 _plans = BoundedCache("painterly plans", max_bytes=256 << 20, max_entries=16)
 
 
-def _plan(f):
+def _plan(f, reference):
     s = f.stroke
-    reference = int(min(max(round(float(f.settings.reference_index)), 0), max(len(f.settings.references) - 1, 0)))
     signature = planning.reference_key(f.object, reference, f.images, "PAINTERLY")
     seed = s.stroke_seed + f.seed_offset()
     radii = [r for r in s.brush_radii if r > 0]
@@ -49,8 +48,14 @@ def _plan(f):
 
 
 def draw(f):
-    s = f.stroke
-    key, plan = _plan(f)
+    plans = planning.plans_by_index(f.settings)
+    if len(plans) == 1:
+        return _draw_plan(f, plans[0][0])
+    return [Blend([(_draw_plan(f, reference), weight) for reference, weight in plans])]
+
+
+def _draw_plan(f, reference):
+    key, plan = _plan(f, reference)
     p, first, idx = plan["particles"], plan["first"], plan["point_index"]
     count = len(first) - 1
     if count == 0:
