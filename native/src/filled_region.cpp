@@ -86,10 +86,17 @@ using Point = std::pair<double, double>;
 // Moves each copy of a point that several loops (or one loop twice) pass through into the
 // filled wedge of that copy: counter-clockwise from the direction to the next point up to the
 // direction to the previous one, since the filled side of every loop is on its left.
-void separate_pinches(std::vector<std::vector<Point>>& loops, double extent) {
+// The step is bounded by the loops' extent (the larger side of their bounding box).
+void separate_pinches(std::vector<std::vector<Point>>& loops) {
   std::map<Point, int> uses;
+  double xmin = INFINITY, xmax = -INFINITY, ymin = INFINITY, ymax = -INFINITY;
   for (const auto& loop : loops)
-    for (const Point& p : loop) ++uses[p];
+    for (const Point& p : loop) {
+      ++uses[p];
+      xmin = std::min(xmin, p.first), xmax = std::max(xmax, p.first);
+      ymin = std::min(ymin, p.second), ymax = std::max(ymax, p.second);
+    }
+  const double extent = std::max(xmax - xmin, ymax - ymin);
   const double pi = std::acos(-1.0);
   for (auto& loop : loops) {
     const std::vector<Point> original = loop;
@@ -125,19 +132,14 @@ Region to_region(const std::vector<std::vector<Point>>& loops) {
 // separated (simplifying can move where loops meet).
 Region simplified(const std::vector<std::vector<Point>>& loops, double tolerance) {
   std::vector<std::vector<Point>> kept;
-  double xmin = INFINITY, xmax = -INFINITY, ymin = INFINITY, ymax = -INFINITY;
   for (const Loop& loop : to_region(loops)) {
     const Loop simple = simplify_loop(loop, tolerance);
     if (simple.rows() < 3 || std::abs(signed_area(simple)) < tolerance * tolerance) continue;
     std::vector<Point> points;
-    for (Eigen::Index i = 0; i < simple.rows(); ++i) {
-      points.emplace_back(simple(i, 0), simple(i, 1));
-      xmin = std::min(xmin, simple(i, 0)), xmax = std::max(xmax, simple(i, 0));
-      ymin = std::min(ymin, simple(i, 1)), ymax = std::max(ymax, simple(i, 1));
-    }
+    for (Eigen::Index i = 0; i < simple.rows(); ++i) points.emplace_back(simple(i, 0), simple(i, 1));
     kept.push_back(std::move(points));
   }
-  separate_pinches(kept, std::max(xmax - xmin, ymax - ymin));
+  separate_pinches(kept);
   return to_region(kept);
 }
 
@@ -164,7 +166,6 @@ Region filled_region(const Region& loops, FillRule rule, double tolerance) {
   // where the filled area pinches to a point each side keeps its own loop.
   std::vector<std::vector<Point>> out;
   std::unordered_set<const void*> walked;
-  double xmin = INFINITY, xmax = -INFINITY, ymin = INFINITY, ymax = -INFINITY;
   for (auto e = arr.halfedges_begin(); e != arr.halfedges_end(); ++e) {
     const Halfedge start = e;
     if (!boundary(start) || walked.count(&*start)) continue;
@@ -172,16 +173,13 @@ Region filled_region(const Region& loops, FillRule rule, double tolerance) {
     Halfedge h = start;
     do {
       walked.insert(&*h);
-      const double x = CGAL::to_double(h->source()->point().x()), y = CGAL::to_double(h->source()->point().y());
-      loop.emplace_back(x, y);
-      xmin = std::min(xmin, x), xmax = std::max(xmax, x), ymin = std::min(ymin, y), ymax = std::max(ymax, y);
+      loop.emplace_back(CGAL::to_double(h->source()->point().x()), CGAL::to_double(h->source()->point().y()));
       Halfedge next = h->next();
       while (!boundary(next)) next = next->twin()->next();
       h = next;
     } while (h != start);
     if (loop.size() >= 3) out.push_back(std::move(loop));
   }
-  const double extent = std::max(xmax - xmin, ymax - ymin);
   if (tolerance > 0.0) {
     Region simple = simplified(out, tolerance);
     try {
@@ -191,7 +189,7 @@ Region filled_region(const Region& loops, FillRule rule, double tolerance) {
       // Simplifying made two loops meet: the exact result below is valid.
     }
   }
-  separate_pinches(out, extent);
+  separate_pinches(out);
   return to_region(out);
 }
 
