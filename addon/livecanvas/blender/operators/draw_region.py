@@ -9,7 +9,6 @@ livecanvas.remesh_from_source   the region's mesh made again from its edited sou
 import bpy
 import numpy as np
 from bpy.props import EnumProperty
-from mathutils import Matrix
 from mathutils.kdtree import KDTree
 
 from .. import live_deform, mesh_data
@@ -17,8 +16,8 @@ from ...core.errors import LiveCanvasError
 from ..compat.gpencil import GPENCIL_TYPES, active_layer_name, stroke_points
 from .mesh_settings_props import (MeshSettingsProperties, OutlineProperties, mesh_report, recall_mesh_settings,
                                   remember_mesh_settings)
-from .outline_meshing import link_source, mesh_outline, remesh_outline
-from .region_object import active_region, add_region_object, build_mesh, poll_reason
+from .outline_meshing import add_outline_region, mesh_outline, remesh_outline
+from .region_object import active_region, build_mesh, poll_reason
 
 
 class LIVECANVAS_OT_draw_region(MeshSettingsProperties, OutlineProperties, bpy.types.Operator):
@@ -65,10 +64,7 @@ class LIVECANVAS_OT_draw_region(MeshSettingsProperties, OutlineProperties, bpy.t
             self.report({"ERROR"}, f"'{source.name}': {error}")
             return {"CANCELLED"}
         name = f"{source.name}_{layer}" if self.strokes == "LAYER" else f"{source.name}_{layer}_Stroke{stroke + 1}"
-        mesh = build_mesh(name, result["vertices"], result["triangles"])
-        region = add_region_object(context, name, mesh, source.matrix_world @ Matrix(frame.tolist()))
-        remember_mesh_settings(region, self)
-        link_source(region, source, frame, layer, stroke)
+        region = add_outline_region(context, self, name, source, result, frame, layer, stroke)
         source.hide_set(True)
         source.hide_render = True  # a hidden drawing must not show in renders either
         self.report({"INFO"}, f"Region '{region.name}' from layer '{layer}' of '{source.name}': {mesh_report(result)}")

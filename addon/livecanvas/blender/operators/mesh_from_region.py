@@ -1,11 +1,10 @@
 """livecanvas.mesh_from_region: a curve, Grease Pencil or mesh outline → a LiveCanvas mesh."""
 import bpy
-from mathutils import Matrix
 
 from ...core.errors import LiveCanvasError
-from .mesh_settings_props import MeshSettingsProperties, OutlineProperties, mesh_report, remember_mesh_settings
-from .outline_meshing import link_source, mesh_outline
-from .region_object import add_region_object, build_mesh, poll_reason
+from .mesh_settings_props import MeshSettingsProperties, OutlineProperties, mesh_report
+from .outline_meshing import add_outline_region, mesh_outline
+from .region_object import poll_reason
 from .region_sources import SOURCE_TYPES
 
 
@@ -39,12 +38,7 @@ class LIVECANVAS_OT_mesh_from_region(MeshSettingsProperties, OutlineProperties, 
             return {"CANCELLED"}
         finally:
             wm.progress_end()
-        mesh = build_mesh(f"{source.name}_LiveCanvas", result["vertices"], result["triangles"])
-        # The region lies in the plane its outline was drawn in.
-        region = add_region_object(context, f"{source.name}_LiveCanvas", mesh,
-                                   source.matrix_world @ Matrix(frame.tolist()))
-        remember_mesh_settings(region, self)
-        link_source(region, source, frame)
+        add_outline_region(context, self, f"{source.name}_LiveCanvas", source, result, frame)
         self.report({"INFO"}, f"Meshed '{source.name}': {mesh_report(result)}")
         return {"FINISHED"}
 

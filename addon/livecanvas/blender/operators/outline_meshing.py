@@ -1,11 +1,14 @@
 """From a source object's outline to a region mesh: the steps Mesh from Region, Draw Region and
 Re-mesh from Source share (read the loops, put them in their plane, fill a lasso, mesh)."""
 import numpy as np
+from mathutils import Matrix
 
 from ... import native
 from ...core.errors import LiveCanvasError
 from ...core.planar import planar_loops, transform_points
 from ..compat.gpencil import GPENCIL_TYPES
+from .mesh_settings_props import remember_mesh_settings
+from .region_object import add_region_object, build_mesh
 from .region_sources import filled_loops, region_loops, source_loops, source_name
 
 
@@ -38,6 +41,16 @@ def _mesh(op, source, loops):
     if getattr(op, "fill_crossings", False):
         loops = filled_loops(loops, f"the outline of {source_name(source)}", hand_drawn=source.type in GPENCIL_TYPES)
     return native.module().mesh_region(loops, **op.mesh_arguments())
+
+
+def add_outline_region(context, op, name, source, result, frame, layer="", stroke=-1):
+    """The new region object of a meshed outline: in the plane the outline was drawn in, with
+    the operator's meshing settings and its link to the source kept for Re-mesh from Source."""
+    mesh = build_mesh(name, result["vertices"], result["triangles"])
+    region = add_region_object(context, name, mesh, source.matrix_world @ Matrix(frame.tolist()))
+    remember_mesh_settings(region, op)
+    link_source(region, source, frame, layer, stroke)
+    return region
 
 
 def link_source(region, source, frame, layer="", stroke=-1):
