@@ -287,6 +287,40 @@ def test_bake_deformation_into_keyed_shape_keys():
     assert np.allclose(positions(obj), live, atol=1e-5)
 
 
+def test_fold_free_unfolds_a_hard_bend_and_the_panel_counts_inverted_triangles():
+    from livecanvas.blender import live_deform
+    obj = bar_region()
+    left, _ = add_handle(obj, lambda p: p[:, 0] < -1.8)
+    right, _ = add_handle(obj, lambda p: p[:, 0] > 1.8)
+    triangles = np.array([list(t.vertices) for t in obj.data.loop_triangles])
+
+    def smallest_ratio():
+        rest, now = positions(obj, evaluated=False), positions(obj)
+        def area(p):
+            a, b, c = p[triangles[:, 0], :2], p[triangles[:, 1], :2], p[triangles[:, 2], :2]
+            return (b[:, 0] - a[:, 0]) * (c[:, 1] - a[:, 1]) - (b[:, 1] - a[:, 1]) * (c[:, 0] - a[:, 0])
+        return (area(now) / area(rest)).min()
+
+    # The bar's end swung round over its own middle: a joint bent past what the two steps hold.
+    for x, y, turn in ((2.0, 1.0, 120), (1.0, 0.5, 90), (-1.0, 0.3, 180)):
+        right.location.x, right.location.y, right.rotation_euler.z = x, y, math.radians(turn)
+        obj.livecanvas.fold_free = False
+        update()
+        folded = live_deform.inverted_triangles(obj)
+        assert folded > 0 and smallest_ratio() < 0, (x, y, turn, folded)
+        obj.livecanvas.fold_free = True
+        update()
+        assert live_deform.inverted_triangles(obj) == 0 and smallest_ratio() > 0, (x, y, turn, smallest_ratio())
+    # A rigid move of both handles is still exact with fold-free on.
+    right.location.x, right.location.y, right.rotation_euler.z = 2.0, 0.0, 0.0
+    update()
+    rest = positions(obj)
+    for h in (left, right):
+        h.location.x += 0.25
+    update()
+    assert np.allclose(positions(obj) - rest, [0.25, 0.0, 0.0], atol=1e-5)
+
+
 def test_render_computes_deformation_from_the_frame_alone():
     directory = harness.tmp_dir()
     ortho_camera(8.0)

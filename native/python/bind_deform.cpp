@@ -2,6 +2,7 @@
 #include "converters.h"
 
 #include "livecanvas/deformer.h"
+#include "livecanvas/inverted_triangles.h"
 
 #include <memory>
 
@@ -26,7 +27,8 @@ void bind_deform(py::module_& m) {
       "One of the thesis's mesh deformers (ARAP, TPS, FEATURE), precomputed for a rest mesh and a set of handles.")
       .def(py::init([](const std::string& kind, const Points2& vertices, const Tris& triangles, const py::sequence& handles,
                        double tps_regularization, double feature_a, double feature_b, double feature_p,
-                       bool feature_uniform_scale, const std::vector<std::pair<int, int>>& feature_lines) {
+                       bool feature_uniform_scale, const std::vector<std::pair<int, int>>& feature_lines,
+                       bool fold_free, int fold_free_iterations, double fold_free_min_area) {
              const DeformerKind k = enum_from_name<DeformerKind>(
                  kind, "deformer", {{"ARAP", DeformerKind::Arap}, {"TPS", DeformerKind::Tps}, {"FEATURE", DeformerKind::Feature}});
              const HandleSets h = to_handles(handles);
@@ -37,6 +39,9 @@ void bind_deform(py::module_& m) {
              s.feature.p = feature_p;
              s.feature.uniform_scale = feature_uniform_scale;
              s.feature_lines = feature_lines;
+             s.arap.fold_free = fold_free;
+             s.arap.max_iterations = fold_free_iterations;
+             s.arap.min_area_ratio = fold_free_min_area;
              auto data = std::make_shared<DeformerData>();
              py::gil_scoped_release release;
              deformer_precompute(k, vertices, triangles, h, s, *data);
@@ -45,7 +50,8 @@ void bind_deform(py::module_& m) {
            py::arg("kind"), py::arg("vertices"), py::arg("triangles"), py::arg("handles"),
            py::arg("tps_regularization") = 0.0, py::arg("feature_a") = 0.05, py::arg("feature_b") = 2.0,
            py::arg("feature_p") = 0.5, py::arg("feature_uniform_scale") = false,
-           py::arg("feature_lines") = std::vector<std::pair<int, int>>{})
+           py::arg("feature_lines") = std::vector<std::pair<int, int>>{}, py::arg("fold_free") = false,
+           py::arg("fold_free_iterations") = 200, py::arg("fold_free_min_area") = 0.25)
       .def("solve", [](const DeformerData& d, const Points2& targets) {
              Points2 U;
              {
@@ -91,7 +97,20 @@ void bind_deform(py::module_& m) {
       .def_property_readonly("handle_count", [](const DeformerData& d) { return d.layout.first.size() - 1; })
       .def_property_readonly("constrained", [](const DeformerData& d) { return d.layout.constrained; })
       .def_property_readonly("skipped_degenerate", [](const DeformerData& d) { return d.arap.skipped_degenerate; })
-      .def_property_readonly("feature_lines", [](const DeformerData& d) { return d.feature_pairs; });
+      .def_property_readonly("feature_lines", [](const DeformerData& d) { return d.feature_pairs; })
+      .def_property_readonly("fold_free", [](const DeformerData& d) { return d.arap.settings.fold_free; });
+
+  m.def("count_inverted_triangles", [](const Points2& rest, const Points2& deformed, const Tris& triangles, double min_fraction) {
+          py::gil_scoped_release release;
+          return count_inverted_triangles(rest, deformed, triangles, min_fraction);
+        }, py::arg("rest"), py::arg("deformed"), py::arg("triangles"), py::arg("min_fraction") = 0.0,
+        "How many triangles (F, 3) have a deformed signed area at most min_fraction of their rest one: with 0, "
+        "those turned inside out or collapsed (rest and deformed are (V, 2)).");
+  m.def("smallest_area_ratio", [](const Points2& rest, const Points2& deformed, const Tris& triangles) {
+          py::gil_scoped_release release;
+          return smallest_area_ratio(rest, deformed, triangles);
+        }, py::arg("rest"), py::arg("deformed"), py::arg("triangles"),
+        "The smallest deformed / rest signed-area ratio over the triangles: negative when one is inside out.");
 }
 
 }  // namespace livecanvas::python

@@ -35,6 +35,12 @@ def last_error(obj):
     return _errors.get(obj.name)
 
 
+def inverted_triangles(obj):
+    """How many triangles the last live solve of obj turned inside out (0 when none was made)."""
+    prepared = deformation.cached(obj.as_pointer())
+    return prepared.inverted if prepared is not None else 0
+
+
 def _cached_rest(obj, signature):
     """The rest pose the kept deformer was made from, while nothing can have changed it: the
     Basis is read back only when a depsgraph update says someone else changed the mesh's or its

@@ -61,7 +61,7 @@ def deformer_signature(obj):
                      h.object.name if h.object else None) for h in s.handles)
     lines = tuple((l.start, l.end) for l in s.feature_lines)
     return (mesh.as_pointer(), len(mesh.vertices), len(mesh.polygons), len(mesh.loops), handles, s.deformer,
-            s.tps_regularization, s.feature_a, s.feature_b, s.feature_p, s.feature_uniform_scale, lines)
+            s.fold_free, s.tps_regularization, s.feature_a, s.feature_b, s.feature_p, s.feature_uniform_scale, lines)
 
 
 def handle_object(handle, index):

@@ -263,6 +263,13 @@ class LIVECANVAS_PT_deform(bpy.types.Panel):
         settings = obj.livecanvas
         layout = self.layout
         layout.prop(settings, "deformer")
+        if settings.deformer == "ARAP":
+            layout.prop(settings, "fold_free")
+        inverted = live_deform.inverted_triangles(obj)
+        if inverted:
+            hint = "" if settings.deformer == "ARAP" and settings.fold_free else (
+                "; try ARAP with Fold-Free" if settings.deformer != "ARAP" else "; turn on Fold-Free")
+            layout.label(text=f"{inverted} triangles turned inside out at this frame{hint}", icon="ERROR")
         if settings.deformer == "TPS":
             layout.prop(settings, "tps_regularization")
         elif settings.deformer == "FEATURE":

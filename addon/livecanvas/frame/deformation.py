@@ -12,8 +12,13 @@ from .cache import BoundedCache
 class Prepared:
     """A precomputed deformer and what it was built from."""
 
-    def __init__(self, signature, rest, deformer):
+    def __init__(self, signature, rest, deformer, triangles):
         self.signature, self.rest, self.deformer = signature, rest, deformer
+        self.triangles = triangles
+        self.rest_xy = np.ascontiguousarray(rest[:, :2], dtype=np.float64)
+        # Triangles the last solve turned inside out: the panel shows them, so that a user
+        # sees why an outline hooks and knows that Fold-Free exists.
+        self.inverted = 0
         # float32 (V, 3) like Blender's: the live solve writes x and y in place and z stays the
         # rest's, so a live frame allocates nothing mesh-sized.
         self.positions = rest.copy()
@@ -26,6 +31,7 @@ class Prepared:
         if self.last_affines != key:
             self.deformer.solve_transforms(affines, out=self.positions)
             self.last_affines = key
+            self.inverted = self._count_inverted(self.positions[:, :2])
         return self.positions
 
     def solve_f64(self, affines):
@@ -33,7 +39,12 @@ class Prepared:
         shape key, so that a whole-pixel move of every handle moves the picture by whole pixels."""
         out = self.rest.astype(np.float64)
         out[:, :2] = self.deformer.solve_transforms(affines)
+        self.inverted = self._count_inverted(out[:, :2])
         return out
+
+    def _count_inverted(self, xy):
+        return native.module().count_inverted_triangles(
+            self.rest_xy, np.ascontiguousarray(xy, dtype=np.float64), self.triangles)
 
 
 # object identity → Prepared. The native factorisations are not visible from Python: a deformer
@@ -59,8 +70,9 @@ def prepared(identity, signature, rest, settings, triangles, handle_sets):
         settings.deformer, np.ascontiguousarray(rest[:, :2], dtype=np.float64), tris, sets,
         tps_regularization=settings.tps_regularization, feature_a=settings.feature_a, feature_b=settings.feature_b,
         feature_p=settings.feature_p, feature_uniform_scale=settings.feature_uniform_scale,
-        feature_lines=[(l.start, l.end) for l in settings.feature_lines])
-    return _prepared.put(identity, Prepared(signature, rest, deformer))
+        feature_lines=[(l.start, l.end) for l in settings.feature_lines],
+        fold_free=getattr(settings, "fold_free", False))  # snapshots saved before it existed lack it
+    return _prepared.put(identity, Prepared(signature, rest, deformer, tris))
 
 
 def deformed_positions(obj):
