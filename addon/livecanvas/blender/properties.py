@@ -101,8 +101,13 @@ class LiveCanvasReference(bpy.types.PropertyGroup):
     projection: EnumProperty(
         name="Projection", default="BOUNDS",
         items=[("BOUNDS", "Object Bounds", "The mesh's bounding box onto the image"),
-               ("CAMERA", "Camera Frame", "The image fills the scene camera's frame")],
+               ("CAMERA", "Camera Frame", "The image fills the scene camera's frame"),
+               ("SHARED", "Shared Bounds", "One box around several regions (in world space) onto the image, "
+                "so that one picture spans a character made of parts")],
         description="How the UV map is projected")
+    shared_bounds: FloatVectorProperty(
+        name="Shared Bounds", size=4, default=(0.0, 0.0, 1.0, 1.0),
+        description="Shared Bounds projection: the world-space box (x min, y min, x max, y max) placed on the image")
     alignment: EnumProperty(
         name="Alignment", default="FIT",
         items=[("STRETCH", "Stretch", "Bounds fill the image, aspect ignored"),

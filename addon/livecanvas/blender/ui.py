@@ -240,6 +240,8 @@ class LIVECANVAS_PT_references(bpy.types.Panel):
         if reference.kind != "COLOR":
             layout.prop_search(reference, "uv_map", context.object.data, "uv_layers")
             layout.prop(reference, "projection")
+            if reference.projection == "SHARED":
+                layout.prop(reference, "shared_bounds")
             layout.prop(reference, "alignment")
 
 

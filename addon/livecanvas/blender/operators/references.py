@@ -13,7 +13,9 @@ from ...core.references import fit_uv
 _KINDS = [("IMAGE", "Image", "A Blender image"), ("COLOR", "Color", "One solid color"),
           ("LINEAR", "Linear Gradient", ""), ("RADIAL", "Radial Gradient", "")]
 _PROJECTIONS = [("BOUNDS", "Object Bounds", "The mesh's bounding box onto the image"),
-                ("CAMERA", "Camera Frame", "The image fills the scene camera's frame")]
+                ("CAMERA", "Camera Frame", "The image fills the scene camera's frame"),
+                ("SHARED", "Shared Bounds", "One box around all the selected regions onto the image: one picture "
+                 "spans a character made of parts")]
 _ALIGNMENTS = [("STRETCH", "Stretch", "Aspect ignored"), ("FIT", "Fit", "Inside the image, aspect kept"),
                ("FILL", "Fill", "Covering the image, aspect kept")]
 _SOURCES = [("REST", "Rest Pose", "Project the rest pose (the default placement)"),
@@ -23,6 +25,26 @@ _SOURCES = [("REST", "Rest Pose", "Project the rest pose (the default placement)
 def _region(context):
     obj = context.object
     return obj if obj is not None and obj.type == "MESH" and obj.livecanvas.is_region else None
+
+
+def _targets(context):
+    """The active region and the other selected regions, active first: a reference added to a
+    character made of parts goes on every part at once."""
+    active = _region(context)
+    others = [o for o in context.selected_objects
+              if o is not active and o.type == "MESH" and o.livecanvas.is_region]
+    return [active] + sorted(others, key=lambda o: o.name)
+
+
+def _world_xy(obj, points):
+    m = matrix_array(obj.matrix_world)
+    return points @ m[:3, :3].T[:, :2] + m[:3, 3][:2]
+
+
+def shared_bounds(objects):
+    """(x min, y min, x max, y max) of the objects' rest poses in world space."""
+    xy = np.concatenate([_world_xy(o, mesh_data.rest_positions(o.data)) for o in objects])
+    return (*xy.min(axis=0), *xy.max(axis=0))
 
 
 def _image_aspect(reference):
@@ -46,6 +68,9 @@ def projected_uvs(context, obj, reference, source):
     if reference.projection == "BOUNDS":
         xy = points[:, :2]
         return fit_uv(xy, xy.min(axis=0), xy.max(axis=0), reference.alignment, _image_aspect(reference))
+    if reference.projection == "SHARED":
+        box = tuple(reference.shared_bounds)
+        return fit_uv(_world_xy(obj, points), box[:2], box[2:], reference.alignment, _image_aspect(reference))
     scene = context.scene
     if scene.camera is None:
         raise LiveCanvasError(f"scene '{scene.name}' has no camera to project from")
@@ -82,7 +107,8 @@ def _fresh_uv_name(mesh, stem):
 
 
 class LIVECANVAS_OT_reference_add(bpy.types.Operator):
-    """Add a background reference to the active region, placed by a new UV map projected from the rest pose"""
+    """Add a background reference to the active region and every other selected region, placed by a new UV map
+    projected from the rest pose"""
 
     bl_idname = "livecanvas.reference_add"
     bl_label = "Add Reference"
@@ -98,29 +124,51 @@ class LIVECANVAS_OT_reference_add(bpy.types.Operator):
         return _region(context) is not None and context.mode == "OBJECT"
 
     def execute(self, context):
-        obj = _region(context)
-        settings = obj.livecanvas
         if self.kind == "IMAGE" and self.image and self.image not in bpy.data.images:
             self.report({"ERROR"}, f"there is no image named '{self.image}'")
             return {"CANCELLED"}
+        targets = _targets(context)
+        added = []
+        try:
+            box = shared_bounds(targets) if self.projection == "SHARED" else None
+            for obj in targets:
+                added.append(self._add(context, obj, box))
+        except LiveCanvasError as error:
+            for obj, reference, made_uv in reversed(added):  # all or nothing
+                if made_uv and reference.uv_map in obj.data.uv_layers:
+                    obj.data.uv_layers.remove(obj.data.uv_layers[reference.uv_map])
+                obj.livecanvas.references.remove(len(obj.livecanvas.references) - 1)
+            self.report({"ERROR"}, str(error))
+            return {"CANCELLED"}
+        reference = added[0][1]
+        where = f", placed by UV map '{reference.uv_map}'" if reference.uv_map else ""
+        if len(added) > 1:
+            where += f", on {len(added)} regions"
+        self.report({"INFO"}, f"Added reference '{reference.name}'{where}")
+        return {"FINISHED"}
+
+    def _add(self, context, obj, box):
+        """Adds the reference to obj; returns (obj, reference, whether a UV map was made)."""
+        settings = obj.livecanvas
         reference = settings.references.add()
         reference.kind, reference.projection, reference.alignment = self.kind, self.projection, self.alignment
+        if box is not None:
+            reference.shared_bounds = box
         if self.kind == "IMAGE" and self.image:
             reference.image = bpy.data.images[self.image]
         reference.name = reference.image.name if reference.image else self.kind.title()
-        try:
-            if self.kind != "COLOR":
+        made_uv = False
+        if self.kind != "COLOR":
+            try:
                 reference.uv_map = _fresh_uv_name(obj.data, "LiveCanvas Reference")
                 write_uv_map(obj.data, reference.uv_map, projected_uvs(context, obj, reference, "REST"))
-        except LiveCanvasError as error:
-            settings.references.remove(len(settings.references) - 1)
-            self.report({"ERROR"}, str(error))
-            return {"CANCELLED"}
+                made_uv = True
+            except LiveCanvasError as error:
+                settings.references.remove(len(settings.references) - 1)
+                raise LiveCanvasError(f"'{obj.name}': {error}" if obj is not _region(context) else str(error)) from None
         settings.active_reference = len(settings.references) - 1
         obj.data.update()
-        self.report({"INFO"}, f"Added reference '{reference.name}'"
-                    + (f", placed by UV map '{reference.uv_map}'" if reference.uv_map else ""))
-        return {"FINISHED"}
+        return obj, reference, made_uv
 
 
 class LIVECANVAS_OT_reference_remove(bpy.types.Operator):
