@@ -8,7 +8,8 @@ it. One coat picture colours every part (a Shared Bounds reference over the whol
 
 The far legs draw behind the body (Order Offset −1), the near legs and the head in front of it
 (+1), the ear over the head (+2). Each leg's top reaches well into the body, and its hip
-handle holds that part rigid, so the joint never opens however the paw swings.
+handle holds all of the leg under the body rigid, so the leg bends only below the belly and
+the joint never opens however the paw swings.
 """
 import math
 import os
@@ -81,15 +82,23 @@ def tail_outline():
     return np.vstack([right, cap, left[::-1]])
 
 
+BODY = (0.0, 0.0, 2.3, 0.95)  # the body's ellipse: centre, radii
+
+
+def inside_body(p, shrink=0.97):
+    cx, cy, rx, ry = BODY
+    return ((p[:, 0] - cx) / (rx * shrink)) ** 2 + ((p[:, 1] - cy) / (ry * shrink)) ** 2 < 1.0
+
+
 def build(style="BRUSH"):
     """The whole scene; returns {part name: object} (the test reads the rig from it)."""
     scene = kit.new_scene(frame_end=CYCLE * CYCLES)
     sand = style == "SAND"
     parts = {}
-    parts["Body"] = kit.region("Body", kit.ellipse(0.0, 0.0, 2.3, 0.95, n=80), vertex_budget=700, seed=1)
-    parts["Head"] = kit.boolean_region("Head", kit.ellipse(2.45, 1.15, 0.85, 0.8), kit.ellipse(3.3, 0.9, 0.7, 0.4),
+    parts["Body"] = kit.region("Body", kit.ellipse(*BODY, n=80), vertex_budget=700, seed=1)
+    parts["Head"] = kit.boolean_region("Head", kit.ellipse(2.3, 1.0, 0.85, 0.8), kit.ellipse(3.15, 0.75, 0.7, 0.4),
                                        "UNION", vertex_budget=400, seed=2)
-    parts["Ear"] = kit.region("Ear", kit.ellipse(2.2, 1.6, 0.24, 0.55, turn=-0.45), vertex_budget=120, seed=3)
+    parts["Ear"] = kit.region("Ear", kit.ellipse(2.05, 1.45, 0.24, 0.55, turn=-0.45), vertex_budget=120, seed=3)
     parts["Tail"] = kit.region("Tail", tail_outline(), vertex_budget=200, seed=4)
     for name, (x, _, near) in LEGS.items():
         parts[name] = kit.region(name, kit.capsule(x, 0.1, GROUND, 0.55), vertex_budget=300, seed=5)
@@ -108,11 +117,11 @@ def build(style="BRUSH"):
     paws = {}
     for name, (x, phase, _) in LEGS.items():
         leg = parts[name]
-        kit.add_handle(leg, lambda p: p[:, 1] > -0.25)              # hip: held inside the body
+        kit.add_handle(leg, inside_body)  # hip: all of the leg under the body, held rigid
         paws[name] = kit.add_handle(leg, lambda p: p[:, 1] < GROUND + 0.45)
     head = parts["Head"]
-    kit.add_handle(head, lambda p: np.hypot(p[:, 0] - 2.2, p[:, 1] - 0.85) < 0.35)  # the neck
-    nose = kit.add_handle(head, lambda p: p[:, 0] > 3.6)
+    kit.add_handle(head, lambda p: np.hypot(p[:, 0] - 2.05, p[:, 1] - 0.75) < 0.35)  # the neck, inside the body
+    nose = kit.add_handle(head, lambda p: p[:, 0] > 3.45)
     tail = parts["Tail"]
     kit.add_handle(tail, lambda p: np.hypot(p[:, 0] + 1.9, p[:, 1] - 0.35) < 0.3)
     tail_tip = kit.add_handle(tail, lambda p: np.hypot(p[:, 0] + 3.3, p[:, 1] - 1.5) < 0.3)
