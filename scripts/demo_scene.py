@@ -38,10 +38,12 @@ def add_handle(obj, select):
     """Makes the vertices where select(x, y) holds a handle, through the real operator."""
     mesh = obj.data
     co = [v.co for v in mesh.vertices]
-    mesh.vertices.foreach_set("select", [bool(select(c.x, c.y)) for c in co])
-    mesh.edges.foreach_set("select", [False] * len(mesh.edges))
-    mesh.polygons.foreach_set("select", [False] * len(mesh.polygons))
     bpy.context.view_layer.objects.active = obj
+    # Edge and face selection cleared through Edit Mode (foreach_set on edges crashes Blender 5.0).
+    bpy.ops.object.mode_set(mode="EDIT")
+    bpy.ops.mesh.select_all(action="DESELECT")
+    bpy.ops.object.mode_set(mode="OBJECT")
+    mesh.vertices.foreach_set("select", [bool(select(c.x, c.y)) for c in co])
     bpy.ops.object.mode_set(mode="EDIT")
     assert bpy.ops.livecanvas.add_handle() == {"FINISHED"}
     bpy.ops.object.mode_set(mode="OBJECT")
@@ -76,7 +78,8 @@ def beach_ball_image(size=256):
     return image
 
 
-def main(out_dir):
+def build():
+    """The demo scene; returns its objects by name (the bouncing-ball example reuses it)."""
     bpy.ops.wm.read_factory_settings(use_empty=True)
     addon_utils.enable("livecanvas", default_set=True)
     scene = bpy.context.scene
@@ -165,7 +168,12 @@ def main(out_dir):
         shadow.keyframe_insert("location", frame=frame)
     scene.livecanvas.paper_texture = "GRAIN"
     scene.livecanvas.paper_strength = 0.25
+    return {"Ball": ball, "Floor": floor, "Grass": grass, "Shadow": shadow}
 
+
+def main(out_dir):
+    build()
+    scene = bpy.context.scene
     os.makedirs(out_dir, exist_ok=True)
     scene.render.image_settings.file_format = "PNG"
     scene.render.filepath = os.path.join(out_dir, "frame_")
@@ -173,4 +181,5 @@ def main(out_dir):
     bpy.ops.render.render(animation=True)
 
 
-main(sys.argv[sys.argv.index("--") + 1])
+if __name__ == "__main__":
+    main(sys.argv[sys.argv.index("--") + 1])

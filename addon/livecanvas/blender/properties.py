@@ -238,6 +238,10 @@ class LiveCanvasObjectSettings(bpy.types.PropertyGroup):
         name="Hold", default=1, min=1, max=24, options=set(),
         description=("Animate on ones, twos, threes…: the deformation, the strokes' motion and boil change only "
                      "every Hold frames, counted from the scene's start frame, as in limited animation"))
+    show_mesh_overlay: BoolProperty(
+        name="Mesh Overlay", default=False,
+        description="Draw the deformed mesh and the handles' vertices over the style, in renders too "
+                    "(as the thesis shows a region's mesh and control points)")
     order_offset: IntProperty(
         name="Order Offset", default=0,
         description="Draw order: higher offsets draw on top, whatever their depth")

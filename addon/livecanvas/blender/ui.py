@@ -95,6 +95,7 @@ class LIVECANVAS_PT_object(bpy.types.Panel):
             layout.prop(settings, "color_jitter")
         elif settings.style == "MESH":
             layout.prop(settings, "line_width")
+        layout.prop(settings, "show_mesh_overlay")
         layout.prop(settings, "order_offset")
         layout.prop(settings, "hold")
         if settings.source is not None:

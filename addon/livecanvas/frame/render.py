@@ -15,6 +15,7 @@ from .compose import draw_layers
 from .paper import paper_image
 from .references import ReferenceProblem
 from .styles.context import FlatFrame, ObjectFrame
+from .styles.overlay import overlay_calls
 
 
 @dataclass
@@ -68,6 +69,9 @@ def _draw_item(snapshot, obj, problems):
             context = FlatFrame(obj, pixels, item.triangles)
         context.visible_triangles = item.triangles
         item.calls = styles.draw_calls(style, context)
+        if getattr(obj.settings, "show_mesh_overlay", False):  # snapshots saved before it existed lack it
+            handle_sets = obj.deformation.handle_sets if obj.deformation is not None else []
+            item.calls += overlay_calls(pixels, item.triangles, handle_sets, height)
     except ValueError as error:
         raise LiveCanvasError(f"object '{obj.name}': {error}") from None
     return item
