@@ -105,6 +105,22 @@ def test_brush_can_stamp_any_blender_image_and_says_when_none_is_chosen():
     assert np.allclose(img[covered][:, [0, 2]], 0.0, atol=1e-6), "the image brush is not tinted by the pencil colour"
 
 
+def test_stroke_opacity_fades_every_stroke_style_away():
+    # Keyed to zero, a region vanishes whatever its style (the Cheshire cat example fades so):
+    # its strokes, and the MOSAIC's grout under its tiles too.
+    for style in SETUP:
+        harness.fresh_scene()
+        obj, _ = styled(style)
+        full = render_exr(os.path.join(harness.tmp_dir(), f"opaque_{style}.exr"))[:, :, 3]
+        obj.livecanvas.stroke.opacity = 0.25
+        faded = render_exr(os.path.join(harness.tmp_dir(), f"faded_{style}.exr"))[:, :, 3]
+        obj.livecanvas.stroke.opacity = 0.0
+        gone = render_exr(os.path.join(harness.tmp_dir(), f"gone_{style}.exr"))[:, :, 3]
+        assert full.max() > 0.5 and gone.max() < 1e-3, (style, full.max(), gone.max())
+        # Partly faded covers less (overlapping strokes add up, so not in proportion).
+        assert faded.mean() < 0.9 * full.mean(), (style, faded.mean(), full.mean())
+
+
 def test_paper_texture_grains_the_paper_only():
     obj, _ = styled("DOTS")
     scene = bpy.context.scene

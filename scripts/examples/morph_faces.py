@@ -33,7 +33,9 @@ ASTRONAUT = [(202.5, 101), (246, 104), (224, 127.5), (224, 145), (184, 125), (27
 # the border pins Morph Images adds (points 7 … 14, around the picture) are joined in a ring.
 FEATURE_LINES = [(0, 1), (2, 3), (4, 5), (6, 2)] + [(7 + i, 7 + (i + 1) % 8) for i in range(8)]
 
-FRAMES, MORPH_START, MORPH_END = 48, 9, 40  # the cat held, the morph, the astronaut held
+# The cat held, the morph, the astronaut held. Linear timing: the thesis's Ease In-Out
+# ({(1,0),(0,1)}) is so steep in the middle that the morph would read as a quick switch.
+FRAMES, MORPH_START, MORPH_END = 48, 9, 40
 
 
 def astronaut_face():
@@ -62,7 +64,7 @@ def build(deformer="TPS", style="SKETCHY"):
     result = bpy.ops.livecanvas.morph_images(
         image_a=cat.name, image_b=face.name, points_a=bottom_left(CAT, cat.size[1]),
         points_b=bottom_left([(x - FACE_BOX[0], y - FACE_BOX[1]) for x, y in ASTRONAUT], face.size[1]),
-        frame_start=MORPH_START, frame_end=MORPH_END, deformer=deformer, timing="EASE_IN_OUT", columns=48, size=13.0)
+        frame_start=MORPH_START, frame_end=MORPH_END, deformer=deformer, timing="LINEAR", columns=48, size=13.0)
     assert result == {"FINISHED"}, result
     region = bpy.context.active_object
     s = region.livecanvas

@@ -33,7 +33,8 @@ def _plan(f, reference):
 
 def draw(f):
     s = f.stroke
-    calls = [Faces(f.pixels, f.visible_triangles, face_colors(tuple(s.grout_color), len(f.visible_triangles)))]
+    grout = tuple(s.grout_color[:3]) + (s.grout_color[3] * s.opacity,)  # the grout fades with the tiles
+    calls = [Faces(f.pixels, f.visible_triangles, face_colors(grout, len(f.visible_triangles)))]
     plans = planning.plans_by_index(f.settings)
     layers = [(_tiles(f, reference), weight) for reference, weight in plans]
     return calls + (layers[0][0] if len(layers) == 1 else [Blend(layers)])
