@@ -170,6 +170,25 @@ def test_draw_order_depth_and_order_offset():
     assert np.allclose(px[100, 100, :3], [1, 0, 0], atol=1e-6), "a lower order offset draws underneath"
 
 
+def test_hide_behind_keeps_an_overlapped_part_from_showing_through():
+    # A see-through front part (half transparent) over a red part: by default the red shows
+    # through where they overlap; with Hide Behind only the front part's own colour is there,
+    # over the paper, and where it does not cover the red part is untouched.
+    ortho_camera(4.0)
+    bpy.context.scene.render.film_transparent = True
+    region("Back", 0.8, (-0.5, 0.0, 0.0), (1.0, 0.0, 0.0, 1.0))
+    front = region("Front", 0.8, (0.5, 0.0, 0.0), (0.0, 0.0, 1.0, 0.5))
+    front.livecanvas.order_offset = 1
+    overlap, back_only = (100, 100), (100, 60)  # (row, column): x = 0 and x = -0.8
+    seen = render_exr(os.path.join(harness.tmp_dir(), "through.exr"))
+    assert seen[overlap][0] > 0.4, seen[overlap]  # red under half-transparent blue
+    front.livecanvas.hide_behind = True
+    hidden = render_exr(os.path.join(harness.tmp_dir(), "hidden.exr"))
+    assert np.allclose(hidden[overlap], [0.0, 0.0, 0.5, 0.5], atol=1e-4), hidden[overlap]
+    assert np.allclose(hidden[back_only], seen[back_only], atol=1e-6)
+    assert np.allclose(hidden[back_only], [1.0, 0.0, 0.0, 1.0], atol=1e-4)
+
+
 def test_perspective_camera_centres_the_disc():
     cam = ortho_camera(4.0)
     cam.data.type = "PERSP"

@@ -87,6 +87,7 @@ def build(style="SKETCHY"):
     head = cat["Head"]
     for name, part in cat.items():
         part.livecanvas.order_offset = order[name]
+        part.livecanvas.hide_behind = name not in ("Tail", "EarLeft", "EarRight")  # cut-outs: no coat through the eyes
         if name not in ("Head", "Body", "Tail"):
             kit.parent(part, head)
 

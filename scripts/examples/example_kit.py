@@ -131,6 +131,24 @@ def particles(obj, count, seed, distribution="BLUE_NOISE"):
     assert bpy.ops.livecanvas.particle_pass_add(distribution=distribution, count=count, seed=seed) == {"FINISHED"}
 
 
+def area(obj):
+    """The region's mesh area in its own units."""
+    co = np.empty(len(obj.data.vertices) * 3)
+    obj.data.vertices.foreach_get("co", co)
+    p = co.reshape(-1, 3)[:, :2]
+    obj.data.calc_loop_triangles()
+    tris = np.empty(len(obj.data.loop_triangles) * 3, np.int32)
+    obj.data.loop_triangles.foreach_get("vertices", tris)
+    a, b, c = (p[tris.reshape(-1, 3)[:, k]] for k in range(3))
+    return float(np.abs(np.cross(b - a, c - a)).sum() / 2)
+
+
+def particles_by_density(obj, per_unit_area, seed, distribution="BLUE_NOISE"):
+    """A particle pass as dense as per_unit_area: parts of one character at one density, so
+    that no part looks lighter or darker than its neighbour where they meet."""
+    particles(obj, max(1, round(area(obj) * per_unit_area)), seed, distribution)
+
+
 def parent(child, parent_obj):
     """Parents child to parent_obj, keeping where it is (as Ctrl P › Object, Keep Transform)."""
     world = child.matrix_world.copy()

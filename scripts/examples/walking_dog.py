@@ -7,7 +7,7 @@ it. One coat picture colours every part (a Shared Bounds reference over the whol
     blender -b --factory-startup --python scripts/examples/walking_dog.py -- --out DIR [--style BRUSH|SAND]
 
 The far legs draw behind the body (Order Offset −1), the near legs and the head in front of it
-(+1), the ear over the head (+2). Each leg's top reaches well into the body, and its hip
+(+1), the ear over the head (+2), each part hiding what lies behind it. Each leg's top reaches well into the body, and its hip
 handle holds all of the leg under the body rigid, so the leg bends only below the belly and
 the joint never opens however the paw swings.
 """
@@ -47,7 +47,7 @@ def coat_image(name="Coat", shade=1.0, size=256):
     return kit.image_from_array(name, np.concatenate([rgb * shade, np.ones((size, size, 1))], axis=2))
 
 
-def landscape_image(width=1200, height=360):
+def landscape_image(width=1100, height=360):
     """The background: sky, two rows of hills, a meadow and a path, as wide as the shot scrolls."""
     y, x = (np.mgrid[0:height, 0:width] + 0.5)
     u, v = x / width, 1.0 - y / height  # v = 0 at the bottom
@@ -107,6 +107,10 @@ def build(style="BRUSH"):
     for name, part in parts.items():
         near = LEGS[name][2] if name in LEGS else True
         part.livecanvas.order_offset = order.get(name, 1 if near else -1)
+        # Cut-out parts: a part in front hides what it overlaps (the far legs' and the tail's
+        # tops under the body, the body under the near legs' tops), so that see-through
+        # strokes (sand, brush) do not pile up darker where two parts overlap.
+        part.livecanvas.hide_behind = True
         if part is not body:
             kit.parent(part, body)
     # Each part deforms by its own handles, ARAP with the fold-free repair: a swinging leg bends
@@ -144,7 +148,9 @@ def build(style="BRUSH"):
 
     # The background: a mesh grid over the landscape, translated by a linear tween at the
     # ground's speed (the paws' stance), so that the dog walks in place on a moving world.
-    ground = kit.region("Background", np.array([[-17.0, -4.6], [17.0, -4.6], [17.0, 4.6], [-17.0, 4.6]]),
+    # The frame shows x from -8 to 8, and the grid moves left by the shot's whole walk.
+    travel = STRIDE / 12.0 * CYCLE * CYCLES
+    ground = kit.region("Background", np.array([[-8.5, -4.6], [8.5 + travel, -4.6], [8.5 + travel, 4.6], [-8.5, 4.6]]),
                         z=-1.0, vertex_budget=2500, seed=6)
     ground.livecanvas.order_offset = -5
     speed = STRIDE / 12.0
@@ -170,16 +176,15 @@ def build(style="BRUSH"):
         parts[name].livecanvas.references[-1].image = shade
     ear = parts["Ear"].livecanvas.references[-1]
     ear.kind, ear.color = "COLOR", (0.28, 0.15, 0.07, 1.0)
-    counts = {"Body": 1400, "Head": 700, "Ear": 90, "Tail": 140}
-    for i, (name, part) in enumerate(parts.items()):
+    for i, part in enumerate(parts.values()):
         part.livecanvas.style = style
-        kit.particles(part, counts.get(name, 260), seed=10 + i)
+        kit.particles_by_density(part, 420 if sand else 220, seed=10 + i)
     ground.livecanvas.style = style
     kit.particles(ground, 9000 if sand else 5000, seed=3)
     for part in list(parts.values()) + [ground]:
         s = part.livecanvas.stroke
         if sand:
-            s.size, s.threshold = 0.16 if part is ground else 0.1, 0.45
+            s.size, s.threshold = 0.2 if part is ground else 0.13, 0.4
         else:
             s.brush, s.size, s.aspect = "ROUND", 0.22 if part is ground else 0.14, 1.8
             s.follow_reference, s.angle_jitter, s.size_jitter, s.color_jitter = True, 0.3, 0.3, 0.08

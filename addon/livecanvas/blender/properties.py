@@ -242,6 +242,10 @@ class LiveCanvasObjectSettings(bpy.types.PropertyGroup):
         name="Mesh Overlay", default=False,
         description="Draw the deformed mesh and the handles' vertices over the style, in renders too "
                     "(as the thesis shows a region's mesh and control points)")
+    hide_behind: BoolProperty(
+        name="Hide Behind", default=False,
+        description="What is drawn before this region does not show through its strokes, as if it were cut out of "
+                    "paper: for overlapping parts of a character in see-through styles (Sand, Sketchy, Stipple)")
     order_offset: IntProperty(
         name="Order Offset", default=0,
         description="Draw order: higher offsets draw on top, whatever their depth")

@@ -97,6 +97,7 @@ class LIVECANVAS_PT_object(bpy.types.Panel):
             layout.prop(settings, "line_width")
         layout.prop(settings, "show_mesh_overlay")
         layout.prop(settings, "order_offset")
+        layout.prop(settings, "hide_behind")
         layout.prop(settings, "hold")
         if settings.source is not None:
             row = layout.row(align=True)

@@ -20,6 +20,7 @@ class DrawItem:
     style: str = "FACES"  # see styles.STYLES
     pass_index: int = 0   # Blender's object pass index, for the IndexOB pass
     calls: list = None    # what to draw, in order (core/draw_calls.py)
+    hides_behind: bool = False  # what is drawn before it does not show through it (Hide Behind)
 
 
 def check_render_size(width, height):

@@ -33,6 +33,15 @@ def _draw_item(lc, frame, item, samples, threads, images):
     _draw_calls(lc, frame, item.calls, samples, threads, images)
 
 
+def _hide_behind(lc, strokes, item, samples, coverage):
+    """Clears what is drawn so far where the item's mesh covers (Hide Behind): an overlapping
+    part drawn before it no longer shows through its strokes. coverage: a zeroed scratch frame."""
+    if len(item.triangles) == 0:
+        return
+    lc.composite_faces(coverage, item.pixels, item.triangles, np.ones((len(item.triangles), 4), np.float32), samples)
+    strokes *= 1.0 - coverage[:, :, 3:4]
+
+
 def _draw_calls(lc, frame, calls, samples, threads, images):
     for call in calls:
         if isinstance(call, Blend):
@@ -76,6 +85,8 @@ def draw_layers(lc, items, width, height, samples, threads, images, want_index=F
         if progress is not None:
             progress(number, len(items), item.name)
         try:
+            if item.hides_behind:
+                _hide_behind(lc, strokes, item, samples, frame("coverage", strokes.shape))
             if index is None:
                 _draw_item(lc, strokes, item, samples, threads, images)
             else:

@@ -60,7 +60,7 @@ def _draw_item(snapshot, obj, problems):
                                            width, height)
     item = DrawItem(name=obj.item_name, order_offset=obj.settings.order_offset, depth=float(origin_depth[0]),
                     pixels=pixels, triangles=visible_triangles(obj.triangles, in_front), style=style,
-                    pass_index=obj.pass_index)
+                    pass_index=obj.pass_index, hides_behind=getattr(obj.settings, "hide_behind", False))
     try:
         if needs_rest:
             frame = snapshot.frame if obj.frame is None else obj.frame
