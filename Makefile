@@ -3,6 +3,8 @@
 #   make test   set up, build, and run every test (native, pure Python, inside Blender)
 # and for performance work:
 #   make bench  run the benchmarks, writing out/bench/results.json
+# and for the thesis's results (docs/examples.md):
+#   make examples  build and render every example into out/examples/ (frames, .blend, .mp4)
 
 BLENDER ?= blender
 # Debian's Python: the one Blender runs, with python3-numpy and python3-pytest.
@@ -10,7 +12,7 @@ PYTHON  ?= /usr/bin/python3
 BUILD   ?= build
 JOBS    ?= $(shell nproc)
 
-.PHONY: all setup setup-bpy build build-py313 test test-py313 compat-table test-native test-sanitize test-python test-blender demo bench docs-images snapshot-fixtures clean
+.PHONY: all setup setup-bpy build build-py313 test test-py313 compat-table test-native test-sanitize test-python test-blender test-examples demo examples bench docs-images snapshot-fixtures clean
 
 all: build
 
@@ -34,7 +36,7 @@ build: setup $(BUILD)/CMakeCache.txt
 	cmake --build $(BUILD) -j $(JOBS)
 
 test: build setup-bpy
-	$(MAKE) --no-print-directory test-native test-sanitize test-python test-blender test-py313 compat-table
+	$(MAKE) --no-print-directory test-native test-sanitize test-python test-blender test-examples test-py313 compat-table
 
 test-native:
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
@@ -60,6 +62,11 @@ test-python:
 test-blender:
 	BLENDER=$(BLENDER) $(PYTHON) blender_tests/run.py --build $(BUILD)
 
+# Each example's scene built and three frames rendered small, so that none of them can rot
+# (`make examples` renders them whole).
+test-examples:
+	BLENDER=$(BLENDER) $(PYTHON) scripts/run_examples.py --build $(BUILD) --out $(BUILD)/examples-smoke --smoke
+
 # The module for Python 3.13 (Blender 5.1+), built and tested in a Debian 13 root (scripts/py313.sh).
 build-py313: setup
 	bash scripts/py313.sh build $(BUILD)
@@ -73,6 +80,12 @@ compat-table:
 
 demo: build
 	BLENDER=$(BLENDER) $(PYTHON) scripts/render_demo.py --build $(BUILD) --out out/demo
+
+# The thesis's results (docs/examples.md): 1280 x 720 frames, the .blend and an MP4 per example,
+# then the pictures of docs/examples.md from them.
+examples: build
+	BLENDER=$(BLENDER) $(PYTHON) scripts/run_examples.py --build $(BUILD) --out out/examples
+	$(PYTHON) scripts/make_example_images.py --examples out/examples --out docs/images/examples
 
 bench: build setup-bpy
 	BLENDER=$(BLENDER) $(PYTHON) scripts/run_bench.py --build $(BUILD) --out out/bench
