@@ -214,8 +214,9 @@ def key_cycle(obj, path, values, frames, index=-1, timing="EASE_IN_OUT"):
     assert bpy.ops.livecanvas.timing_preset(preset=timing) == {"FINISHED"}
 
 
-def finish(name, args, frames=None):
-    """Saves OUT/<name>.blend and renders the frames asked for into OUT/frame_####.png."""
+def finish(name, args):
+    """Saves OUT/<OUT's own name>.blend (e.g. walking_dog_sand.blend; `name` when OUT has none)
+    and renders the frames asked for into OUT/frame_####.png."""
     scene = bpy.context.scene
     scene.render.resolution_x, scene.render.resolution_y = args.width, args.height
     scene.render.image_settings.file_format = "PNG"
@@ -224,7 +225,8 @@ def finish(name, args, frames=None):
     os.makedirs(out, exist_ok=True)
     scene.render.filepath = os.path.join(out, "frame_")
     scene.frame_set(scene.frame_start)
-    bpy.ops.wm.save_as_mainfile(filepath=os.path.join(out, name + ".blend"))
+    bpy.context.preferences.filepaths.save_version = 0  # no .blend1 beside it on a rerun
+    bpy.ops.wm.save_as_mainfile(filepath=os.path.join(out, (os.path.basename(out) or name) + ".blend"))
     if args.no_render:
         return
     first, last = scene.frame_start, scene.frame_end

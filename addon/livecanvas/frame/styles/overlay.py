@@ -19,10 +19,10 @@ def overlay_calls(pixels, triangles, handle_sets, height):
     if len(edges):
         wire = strokes.premultiplied(np.asarray([WIRE], np.float32))
         calls.append(Lines(np.ascontiguousarray(pixels[edges[:, 0], :2]), np.ascontiguousarray(pixels[edges[:, 1], :2]),
-                           np.full(len(edges), 1.0 * scale), np.repeat(wire, len(edges), axis=0)))
+                           np.full(len(edges), 1.2 * scale), np.repeat(wire, len(edges), axis=0)))
     vertices = np.unique(np.concatenate([np.asarray(h, np.int64) for h in handle_sets])) if handle_sets else []
     if len(vertices):
         dot = strokes.premultiplied(np.asarray([HANDLE], np.float32))
-        calls.append(Dots(np.ascontiguousarray(pixels[vertices, :2]), np.full(len(vertices), 2.5 * scale),
+        calls.append(Dots(np.ascontiguousarray(pixels[vertices, :2]), np.full(len(vertices), 4.0 * scale),
                           np.repeat(dot, len(vertices), axis=0)))
     return calls
