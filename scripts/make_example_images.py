@@ -13,6 +13,9 @@ from PIL import Image
 TILE = (400, 225)
 # Which frames each strip shows (the morphs: image A, a third, two thirds, image B).
 STRIPS = {
+    "morph_tps_particles": (1, 19, 29, 48),
+    "morph_feature_particles": (1, 19, 29, 48),
+    "walking_dog_mesh": (1, 7, 13, 19),
     "morph_tps_sketchy": (1, 19, 29, 48),
     "morph_tps_mosaic": (1, 19, 29, 48),
     "morph_tps_halftone": (1, 19, 29, 48),

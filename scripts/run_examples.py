@@ -20,10 +20,13 @@ EXAMPLES_DIR = os.path.join(ROOT, "scripts", "examples")
 # name → (script, its options): the thesis's results (docs/examples.md says which figure each is).
 CHESHIRE_STYLES = ("MESH", "SKETCHY", "BRUSH", "MOSAIC", "SAND", "PAINTERLY")
 EXAMPLES = {
+    "morph_tps_particles": ("morph_faces.py", ["--deformer", "TPS", "--style", "DOTS", "--overlay", "yes"]),
     "morph_tps_sketchy": ("morph_faces.py", ["--deformer", "TPS", "--style", "SKETCHY"]),
     "morph_tps_mosaic": ("morph_faces.py", ["--deformer", "TPS", "--style", "MOSAIC"]),
     "morph_tps_halftone": ("morph_faces.py", ["--deformer", "TPS", "--style", "HALFTONE"]),
+    "morph_feature_particles": ("morph_faces.py", ["--deformer", "FEATURE", "--style", "DOTS", "--overlay", "yes"]),
     "morph_feature_brush": ("morph_faces.py", ["--deformer", "FEATURE", "--style", "BRUSH"]),
+    "walking_dog_mesh": ("walking_dog.py", ["--style", "MESH"]),
     "walking_dog": ("walking_dog.py", ["--style", "BRUSH"]),
     "walking_dog_sand": ("walking_dog.py", ["--style", "SAND"]),
     **{f"cheshire_cat_{style.lower()}": ("cheshire_cat.py", ["--style", style]) for style in CHESHIRE_STYLES},

@@ -5,7 +5,7 @@ lines (FEATURE) carry the mesh grid from the cat's features to the astronaut's w
 pictures cross-fade, drawn in the style asked for.
 
     blender -b --factory-startup --python scripts/examples/morph_faces.py -- --out DIR \\
-        [--deformer TPS|FEATURE] [--style SKETCHY|MOSAIC|HALFTONE|BRUSH|...]
+        [--deformer TPS|FEATURE] [--style SKETCHY|MOSAIC|HALFTONE|BRUSH|DOTS|...] [--overlay yes|no]
 
 The photographs are scikit-image's sample data as Debian's python3-skimage ships it:
 chelsea.png (CC0, Stefan van der Walt) and astronaut.png (NASA, public domain), the latter
@@ -56,7 +56,7 @@ def bottom_left(points, height):
     return [{"name": "", "co": (x, height - y)} for x, y in points]
 
 
-def build(deformer="TPS", style="SKETCHY"):
+def build(deformer="TPS", style="SKETCHY", overlay=False):
     scene = kit.new_scene(frame_end=FRAMES)
     cat = kit.load_image(os.path.join(DATA, "chelsea.png"))
     face = astronaut_face()
@@ -74,6 +74,7 @@ def build(deformer="TPS", style="SKETCHY"):
             line = s.feature_lines.add()
             line.start, line.end = start, end
     s.style = style
+    s.show_mesh_overlay = overlay  # figs. 5.1a and 5.3a: the deformed grid, the handles in red
     stroke = s.stroke
     counts = {"SKETCHY": 9000, "BRUSH": 7000, "HALFTONE": 6000, "SAND": 12000, "DOTS": 8000, "STIPPLE": 6000}
     if style in counts:
@@ -82,6 +83,8 @@ def build(deformer="TPS", style="SKETCHY"):
         stroke.length, stroke.width, stroke.follow_reference = 0.35, 0.03, True
     elif style == "BRUSH":
         stroke.brush, stroke.size, stroke.aspect, stroke.follow_reference = "FLAT", 0.3, 2.2, True
+    elif style == "DOTS":
+        s.dot_size, s.dot_size_jitter = 0.05, 0.2
     elif style == "HALFTONE":
         stroke.dot_size, stroke.threshold = 0.16, 0.0
     elif style == "MOSAIC":
@@ -90,6 +93,6 @@ def build(deformer="TPS", style="SKETCHY"):
 
 
 if __name__ == "__main__":
-    args = kit.options(extra={"--deformer": "TPS", "--style": "SKETCHY"})
-    build(args.deformer, args.style)
+    args = kit.options(extra={"--deformer": "TPS", "--style": "SKETCHY", "--overlay": "no"})
+    build(args.deformer, args.style, args.overlay == "yes")
     kit.finish("morph_faces", args)

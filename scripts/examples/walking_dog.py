@@ -4,7 +4,10 @@ handles, walking in place on a four-beat cycle (keys eased by the timing presets
 Blender's Cycles F-curve modifier) while a tween translates the background's mesh grid under
 it. One coat picture colours every part (a Shared Bounds reference over the whole dog).
 
-    blender -b --factory-startup --python scripts/examples/walking_dog.py -- --out DIR [--style BRUSH|SAND]
+    blender -b --factory-startup --python scripts/examples/walking_dog.py -- --out DIR [--style BRUSH|SAND|MESH]
+
+MESH draws every part's mesh with its handles' vertices in red over a flat background grid,
+as figure 5.4 shows the key frames.
 
 The far legs draw behind the body (Order Offset −1), the near legs and the head in front of it
 (+1), the ear over the head (+2), each part hiding what lies behind it. Each leg's top reaches well into the body, and its hip
@@ -178,8 +181,11 @@ def build(style="BRUSH"):
     ear.kind, ear.color = "COLOR", (0.28, 0.15, 0.07, 1.0)
     for i, part in enumerate(parts.values()):
         part.livecanvas.style = style
+        part.livecanvas.show_mesh_overlay = style == "MESH"  # fig. 5.4: the meshes and their control points
         kit.particles_by_density(part, 420 if sand else 220, seed=10 + i)
-    ground.livecanvas.style = style
+    ground.livecanvas.style = "FACES" if style == "MESH" else style
+    ground.livecanvas.show_mesh_overlay = style == "MESH"
+    ground.livecanvas.color = (0.86, 0.88, 0.80, 1.0)  # the flat grid under the MESH drawing
     kit.particles(ground, 9000 if sand else 5000, seed=3)
     for part in list(parts.values()) + [ground]:
         s = part.livecanvas.stroke
