@@ -45,7 +45,7 @@ def min_angles(v, f):
     return np.min(angles, axis=0)
 
 
-def draw_mesh(lc, mesh_v, mesh_f, size, bounds, shrink=0.8):
+def draw_mesh(lc, mesh_v, mesh_f, size, bounds, shrink=0.8, flat=False):
     (x0, y0), (x1, y1) = bounds
     scale = min(size[0] / (x1 - x0), size[1] / (y1 - y0))
     px = (np.asarray(mesh_v) - [x0, y0]) * scale
@@ -55,6 +55,9 @@ def draw_mesh(lc, mesh_v, mesh_f, size, bounds, shrink=0.8):
     tris = np.arange(len(shrunk), dtype=np.int32).reshape(-1, 3)
     t = np.clip(min_angles(np.asarray(mesh_v), f) / 60.0, 0, 1)[:, None]
     bad, good = linear([0.85, 0.2, 0.15]), linear([0.2, 0.55, 0.35])
+    if flat:
+        t[:] = 1.0
+        good = linear([0.72, 0.75, 0.78])
     colors = np.hstack([(1 - t) * bad + t * good, np.ones((len(f), 1))]).astype(np.float32)
     frame = np.zeros((size[1], size[0], 4), np.float32)
     frame[:, :, :3] = PAPER
@@ -81,9 +84,10 @@ def edge_distortion(rest, now, tris):
     return total / (3 * len(tris))
 
 
-def draw_deformed(lc, v, f, handles, size, bounds):
-    """The mesh as in draw_mesh, with handle vertices drawn as dark squares."""
-    frame = draw_mesh(lc, v, f, size, bounds)
+def draw_deformed(lc, v, f, handles, size, bounds, flat=False):
+    """The mesh as in draw_mesh (flat: every triangle light grey), with handle vertices drawn as
+    dark squares."""
+    frame = draw_mesh(lc, v, f, size, bounds, flat=flat)
     (x0, y0), (x1, y1) = bounds
     scale = min(size[0] / (x1 - x0), size[1] / (y1 - y0))
     marks = []
@@ -115,6 +119,48 @@ def deformer_images(lc, out):
         u = d.solve_transforms(swing)
         write_png(os.path.join(out, f"deform_{kind.lower()}.png"), draw_deformed(lc, u, f, handles, size, bounds))
         report.append(f"{kind}: mean edge-length distortion {edge_distortion(v, u, f):.4f}")
+    return report
+
+
+def fold_images(lc, out):
+    """The bent blob of issue 14 (a wobbly ellipse held by three patches; the right one lifted
+    by 0.5 and turned 29°, the top one pushed 0.3 towards it): two-step ARAP, fold-free ARAP
+    and TPS, inside-out triangles in red over the others in grey."""
+    t = np.arange(64) * 2 * np.pi / 64
+    r = 1.0 + 0.08 * np.sin(3 * t) + 0.04 * np.cos(7 * t)
+    m = lc.mesh_region([np.stack([1.3 * r * np.cos(t), r * np.sin(t)], 1)], vertex_budget=306, seed=1)
+    v, f = m["vertices"], m["triangles"]
+    centres = np.array([[-0.8, 0.0], [0.8, 0.0], [0.0, 0.5]])
+    handles = [np.flatnonzero(np.hypot(*(v - c).T) < 0.25).astype(np.int32) for c in centres]
+    a = np.radians(29.0)
+    c, s_ = np.cos(a), np.sin(a)
+    lifted = centres[1] + [0.0, 0.5]
+    toward = 0.3 * (lifted - centres[2]) / np.linalg.norm(lifted - centres[2])
+    pose = np.array([[[1, 0, 0], [0, 1, 0]],
+                     [[c, -s_, lifted[0] - (c * centres[1, 0] - s_ * centres[1, 1])],
+                      [s_, c, lifted[1] - (s_ * centres[1, 0] + c * centres[1, 1])]],
+                     [[1, 0, toward[0]], [0, 1, toward[1]]]], float)
+    bounds, size = ((-1.6, -1.2), (1.7, 1.7)), (330, 290)
+    report = []
+    for name, kind, fold_free in (("fold_arap", "ARAP", False), ("fold_free_arap", "ARAP", True), ("fold_tps", "TPS", False)):
+        u = lc.Deformer(kind, v, f, handles, fold_free=fold_free).solve_transforms(pose)
+        inverted = lc.count_inverted_triangles(v, u, f)
+        frame = draw_deformed(lc, u, f, handles, size, bounds, flat=True)
+        def signed_area(p):
+            a, b, c = p[f[:, 0]], p[f[:, 1]], p[f[:, 2]]
+            return (b[:, 0] - a[:, 0]) * (c[:, 1] - a[:, 1]) - (b[:, 1] - a[:, 1]) * (c[:, 0] - a[:, 0])
+        bad = np.flatnonzero(signed_area(u) * signed_area(v) <= 0)
+        if len(bad):
+            (x0, y0), (x1, y1) = bounds
+            scale = min(size[0] / (x1 - x0), size[1] / (y1 - y0))
+            px = (u - [x0, y0]) * scale
+            tris = np.arange(3 * len(bad), dtype=np.int32).reshape(-1, 3)
+            # Wound either way: draw each inverted triangle as it lies, in red.
+            lc.composite_faces(frame, np.ascontiguousarray(px[f[bad]].reshape(-1, 2)), tris,
+                               np.tile(np.float32([0.9, 0.1, 0.08, 1.0]), (len(bad), 1)), 4)
+        write_png(os.path.join(out, name + ".png"), frame)
+        report.append(f"{name}: {inverted} inverted triangles of {len(f)}, smallest area ratio "
+                      f"{lc.smallest_area_ratio(v, u, f):.2f}")
     return report
 
 
@@ -214,6 +260,7 @@ def main():
     write_png(os.path.join(args.out, "silhouette_star.png"), draw_mesh(lc, m["vertices"], m["triangles"], (300, 300), ((10, 10), (190, 190))))
     report.append(f"silhouette: {len(loops)} loop(s), {len(m['vertices'])} vertices")
     report += deformer_images(lc, args.out)
+    report += fold_images(lc, args.out)
     report += particle_images(lc, args.out)
     print("\n".join(report))
 
