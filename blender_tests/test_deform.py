@@ -311,6 +311,16 @@ def test_fold_free_unfolds_a_hard_bend_and_the_panel_counts_inverted_triangles()
         obj.livecanvas.fold_free = True
         update()
         assert live_deform.inverted_triangles(obj) == 0 and smallest_ratio() > 0, (x, y, turn, smallest_ratio())
+    # A render of the folded pose says so, once per object, with the fix.
+    from livecanvas.frame import render as frame_render
+    ortho_camera(8.0)
+    obj.livecanvas.fold_free = False
+    update()
+    warnings = frame_render.render_layers(harness.frame_snapshot(64, 64)).warnings
+    assert any("triangles turned inside out at frame 1; ARAP's Fold-Free" in w for w in warnings), warnings
+    obj.livecanvas.fold_free = True
+    update()
+    assert not frame_render.render_layers(harness.frame_snapshot(64, 64)).warnings
     # A rigid move of both handles is still exact with fold-free on.
     right.location.x, right.location.y, right.rotation_euler.z = 2.0, 0.0, 0.0
     update()

@@ -77,6 +77,11 @@ def prepared(identity, signature, rest, settings, triangles, handle_sets):
 
 def deformed_positions(obj):
     """(V, 3) float64 deformed positions of a frame.snapshot.ObjectSnapshot with a deformation."""
+    return deformed_and_inverted(obj)[0]
+
+
+def deformed_and_inverted(obj):
+    """deformed_positions, and how many triangles that solve turned inside out."""
     d = obj.deformation
-    return prepared(d.identity, d.signature, obj.rest.positions, obj.settings, obj.triangles,
-                    d.handle_sets).solve_f64(d.affines)
+    kept = prepared(d.identity, d.signature, obj.rest.positions, obj.settings, obj.triangles, d.handle_sets)
+    return kept.solve_f64(d.affines), kept.inverted

@@ -51,9 +51,13 @@ def _draw_item(snapshot, obj, problems):
     if obj.deformation is not None:
         # From this frame's handle maps, so a frame never depends on what the live handlers wrote.
         try:
-            points = deformation.deformed_positions(obj)
+            points, inverted = deformation.deformed_and_inverted(obj)
         except (LiveCanvasError, ValueError) as error:
             raise LiveCanvasError(f"object '{obj.name}': {error}") from None
+        if inverted:
+            fix = "" if getattr(obj.settings, "fold_free", False) else "; ARAP's Fold-Free setting repairs that"
+            problems.messages.append(f"object '{obj.name}': {inverted} triangles turned inside out at frame "
+                                     f"{snapshot.frame}{fix}")
     width, height = snapshot.width, snapshot.height
     pixels, _, in_front = project_to_pixels(points, obj.model, snapshot.view, snapshot.projection, width, height)
     _, origin_depth, _ = project_to_pixels(np.zeros((1, 3)), obj.model, snapshot.view, snapshot.projection,
