@@ -32,6 +32,41 @@ def morph(**kwargs):
     return bpy.ops.livecanvas.morph_images(**arguments)
 
 
+def test_points_picked_on_the_scene_make_the_same_morph():
+    # The interactive path: the Image Editor's Pick Points stores the clicks on the scene's morph
+    # setup; Morph Images there runs morph_images with them and the panel's settings.
+    square_image("A", 12, 16)
+    square_image("B", 36, 16)
+    setup = bpy.context.scene.livecanvas.morph
+    setup.image_a, setup.image_b = bpy.data.images["A"], bpy.data.images["B"]
+    setup.frame_start, setup.frame_end, setup.deformer = 1, 11, "TPS"
+    for p in corners(12, 16):
+        setup.points_a.add().co = p["co"]
+    for p in corners(36, 16)[:3]:
+        setup.points_b.add().co = p["co"]
+    before = set(bpy.data.objects)
+    expect_error("image A has 4 points and image B 3", bpy.ops.livecanvas.morph_points_run)
+    assert set(bpy.data.objects) == before  # nothing made
+    setup.points_b.add().co = corners(36, 16)[3]["co"]
+    assert bpy.ops.livecanvas.morph_points_run() == {"FINISHED"}
+    picked = bpy.context.active_object
+    assert len(picked.livecanvas.handles) == 4 + 8 and picked.livecanvas.deformer == "TPS"
+    poses = {}
+    for frame in (1, 6, 11):
+        bpy.context.scene.frame_set(frame)
+        poses[frame] = harness.positions(picked)
+    assert not np.allclose(poses[1], poses[11])  # it morphs
+    # The same as calling morph_images with those points.
+    harness.fresh_scene()
+    square_image("A", 12, 16)
+    square_image("B", 36, 16)
+    assert morph() == {"FINISHED"}
+    called = bpy.context.active_object
+    for frame, pose in poses.items():
+        bpy.context.scene.frame_set(frame)
+        assert np.allclose(harness.positions(called), pose, atol=1e-6), frame
+
+
 def correlation(a, b):
     a, b = a[:, :, :3].ravel() - a[:, :, :3].mean(), b[:, :, :3].ravel() - b[:, :, :3].mean()
     return float(a @ b / np.sqrt((a @ a) * (b @ b)))
@@ -43,7 +78,8 @@ def test_a_morph_starts_on_image_a_and_ends_on_image_b():
     assert morph() == {"FINISHED"}
     region = bpy.context.active_object
     s = region.livecanvas
-    assert len(s.handles) == 4 + 8 and s.deformer == "TPS"  # the four points and the pinned border and [r.image.name for r in s.references] == ["A", "B"]
+    assert len(s.handles) == 4 + 8 and s.deformer == "TPS"  # the four points and the pinned border
+    assert [r.image.name for r in s.references] == ["A", "B"]
     # Drawn in dots coloured by the references, dense enough to cover the paper.
     s.style, s.dot_size, s.dot_size_jitter = "DOTS", 0.04, 0.0
     s.particle_passes[0].count = 6000

@@ -15,6 +15,8 @@ timeout 300 xvfb-run -a -s "-screen 0 1400x1000x24" "$blender" "$tmp/ui.blend" -
 # does them (real clicks with xdotool where a tool needs the mouse).
 "$blender" -b --factory-startup --python-expr "import bpy; bpy.ops.wm.save_as_mainfile(filepath='$tmp/start.blend')" >/dev/null
 timeout 300 xvfb-run -a -s "-screen 0 1400x1000x24" "$blender" "$tmp/start.blend" --python "$root/scripts/ui_quickstart.py" -- "$out" >/dev/null 2>&1
+# Picking a morph's corresponding points on two images, clicked.
+timeout 300 xvfb-run -a -s "-screen 0 1400x1000x24" "$blender" "$tmp/start.blend" --python "$root/scripts/ui_morph_points.py" -- "$out" >/dev/null 2>&1
 ls "$out"/ui_*.png "$out"/quickstart_*.png
 # Screenshots are mostly flat UI colours: 256 of them keep every label legible at a third of the bytes.
 /usr/bin/python3 - "$out" <<'PY'

@@ -359,4 +359,5 @@ def run(index=0):
     return None
 
 
-bpy.app.timers.register(run, first_interval=2.0)
+if __name__ == "__main__":
+    bpy.app.timers.register(run, first_interval=2.0)

@@ -343,8 +343,37 @@ class LiveCanvasOnionSkin(bpy.types.PropertyGroup):
         description="How a ghost is drawn")
 
 
+class LiveCanvasPixelPoint(bpy.types.PropertyGroup):
+    """A point in an image's pixels (operators take a collection of them as a list of dicts:
+    points=[{"name": "", "co": (x, y)}, ...])."""
+    co: FloatVectorProperty(name="Position", size=2, description="(x, y) in the image's pixels, origin bottom-left")
+
+
+_MORPH_DEFORMERS = [("TPS", "Thin-Plate Spline", "A smooth warp through every point"),
+                    ("FEATURE", "Feature Lines", "Beier–Neely lines between consecutive points"),
+                    ("ARAP", "As Rigid As Possible", "Keeps the grid's cells' shapes")]
+_MORPH_TIMINGS = [("LINEAR", "Linear", ""), ("EASE_IN", "Ease In", ""), ("EASE_OUT", "Ease Out", ""),
+                  ("EASE_IN_OUT", "Ease In-Out", "")]
+
+
+class LiveCanvasMorphSetup(bpy.types.PropertyGroup):
+    """The corresponding points a user picks on two images in the Image Editor (Pick Points),
+    and the settings Morph Images is run with."""
+    image_a: PointerProperty(name="Image A", type=bpy.types.Image, description="The image the morph starts from")
+    image_b: PointerProperty(name="Image B", type=bpy.types.Image, description="The image the morph ends on")
+    points_a: CollectionProperty(type=LiveCanvasPixelPoint, description="Points on image A, in pick order")
+    points_b: CollectionProperty(type=LiveCanvasPixelPoint, description="Their partners on image B, same order")
+    deformer: EnumProperty(name="Deformer", items=_MORPH_DEFORMERS, default="TPS")
+    timing: EnumProperty(name="Timing", items=_MORPH_TIMINGS, default="LINEAR")
+    frame_start: IntProperty(name="Start", default=1, description="Frame where the drawing is image A")
+    frame_end: IntProperty(name="End", default=24, description="Frame where it is image B")
+    columns: IntProperty(name="Columns", default=32, min=2, soft_max=256, description="Grid cells across image A")
+    size: FloatProperty(name="Size", default=2.0, min=1e-4, description="Length of image A's longer side, in units")
+
+
 class LiveCanvasSceneSettings(bpy.types.PropertyGroup):
     onion: PointerProperty(type=LiveCanvasOnionSkin)
+    morph: PointerProperty(type=LiveCanvasMorphSetup)
     paper_color: FloatVectorProperty(
         name="Paper", subtype="COLOR", size=3, min=0.0, soft_max=1.0, default=(0.94, 0.92, 0.87),
         description="Canvas color behind all strokes (ignored with a transparent film)")
@@ -374,7 +403,8 @@ class LiveCanvasViewLayerSettings(bpy.types.PropertyGroup):
 
 
 _classes = (LiveCanvasHandle, LiveCanvasFeatureLine, LiveCanvasParticlePass, LiveCanvasReference, LiveCanvasStrokeSettings,
-            LiveCanvasObjectSettings, LiveCanvasOnionSkin, LiveCanvasSceneSettings, LiveCanvasViewLayerSettings)
+            LiveCanvasObjectSettings, LiveCanvasOnionSkin, LiveCanvasPixelPoint, LiveCanvasMorphSetup,
+            LiveCanvasSceneSettings, LiveCanvasViewLayerSettings)
 
 
 def register():
