@@ -331,6 +331,38 @@ def test_fold_free_unfolds_a_hard_bend_and_the_panel_counts_inverted_triangles()
     assert np.allclose(positions(obj) - rest, [0.25, 0.0, 0.0], atol=1e-5)
 
 
+def test_a_handle_carried_by_another_object_drives_the_region_live_and_in_renders():
+    # A character's parts: the handle of one region parented to another object (a paw's handle
+    # carried by a body, an arm), keeping where it is.
+    from livecanvas.frame import deformation
+    obj = bar_region()
+    add_handle(obj, lambda p: p[:, 0] < -1.8)
+    right, _ = add_handle(obj, lambda p: p[:, 0] > 1.8)
+    carrier = bpy.data.objects.new("Carrier", None)
+    bpy.context.scene.collection.objects.link(carrier)
+    carrier.location = (1.0, 0.0, 0.0)
+    update()
+    world = right.matrix_world.copy()
+    right.parent, right.matrix_parent_inverse = carrier, carrier.matrix_world.inverted()
+    right.matrix_world = world
+    update()
+    rest = positions(obj)
+    tip = rest[:, 0] > 1.8
+    carrier.location.y += 0.5
+    update()
+    moved = positions(obj)
+    assert np.allclose(moved[tip] - rest[tip], [0.0, 0.5, 0.0], atol=1e-5)
+    # The region moved on its own: the carried handle stays where its carrier holds it.
+    obj.location.x += 1.0
+    update()
+    live = positions(obj)
+    assert np.allclose(live[tip] - rest[tip], [-1.0, 0.5, 0.0], atol=1e-5)
+    # A render solves the same from its own snapshot.
+    ortho_camera(8.0)
+    snap = next(o for o in harness.frame_snapshot(64, 64).objects if o.name == obj.name)
+    assert np.allclose(deformation.deformed_positions(snap), live, atol=1e-5)
+
+
 def test_render_computes_deformation_from_the_frame_alone():
     directory = harness.tmp_dir()
     ortho_camera(8.0)

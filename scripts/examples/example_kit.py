@@ -17,6 +17,13 @@ import bpy
 import numpy as np
 
 
+def animated_fcurves(obj):
+    """An object's F-curves on every Blender (5.0 keeps them in the action's slotted layers)."""
+    from livecanvas.blender.compat.fcurves import animated_fcurves as fcurves_of  # the add-on is enabled by now
+
+    return fcurves_of(obj)
+
+
 def options(extra=None):
     """The command line after `--`; extra: {"--name": default} options of one example."""
     argv = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else []
@@ -200,14 +207,14 @@ def key_cycle(obj, path, values, frames, index=-1, timing="EASE_IN_OUT"):
             setattr(obj, path, value)
         obj.keyframe_insert(path, index=index, frame=frame)
     select_only(obj)
-    fcurves = [fc for fc in obj.animation_data.action.fcurves
-               if fc.data_path == path and (index < 0 or fc.array_index == index)]
+    every = animated_fcurves(obj)
+    fcurves = [fc for fc in every if fc.data_path == path and (index < 0 or fc.array_index == index)]
     for fc in fcurves:
         for k in fc.keyframe_points:
             k.select_control_point = True
         if not any(m.type == "CYCLES" for m in fc.modifiers):
             fc.modifiers.new("CYCLES")
-    for fc in obj.animation_data.action.fcurves:
+    for fc in every:
         if fc not in fcurves:
             for k in fc.keyframe_points:
                 k.select_control_point = False

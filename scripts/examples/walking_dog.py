@@ -162,7 +162,7 @@ def build(style="BRUSH"):
     ground.location.x = -speed * CYCLE * CYCLES
     ground.keyframe_insert("location", index=0, frame=1 + CYCLE * CYCLES)
     ground.location.x = 0.0
-    for fc in ground.animation_data.action.fcurves:
+    for fc in kit.animated_fcurves(ground):
         for k in fc.keyframe_points:
             k.interpolation = "LINEAR"
     kit.select_only(ground)
