@@ -1,6 +1,7 @@
 #include "livecanvas/arap.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -171,7 +172,7 @@ void arap_precompute(const Points2& V, const Triangles3& F, const std::vector<in
   if (!settings.fold_free) return;
   data.rest_gradient.resize(t_count, 6);
   data.rest_area.resize(t_count);
-  std::vector<double> k_ff(ff.column.size());
+  std::vector<int> count(n + 1, 0);
   for (int t = 0; t < t_count; ++t) {
     const Eigen::Vector2d p[3] = {V.row(T(t, 0)), V.row(T(t, 1)), V.row(T(t, 2))};
     // ∇λ_k = (p_{k+2} − p_{k+1})⊥ / 2A with A signed, whichever way the triangle is wound.
@@ -180,36 +181,17 @@ void arap_precompute(const Points2& V, const Triangles3& F, const std::vector<in
       const Eigen::Vector2d e = p[(k + 2) % 3] - p[(k + 1) % 3];
       data.rest_gradient(t, 2 * k) = -e(1) / twice;
       data.rest_gradient(t, 2 * k + 1) = e(0) / twice;
+      ++count[T(t, k) + 1];
     }
     data.rest_area(t) = 0.5 * std::abs(twice);
-    bool movable = false;
-    for (int a = 0; a < 3; ++a) {
-      const int r = data.free_of[T(t, a)];
-      if (r < 0) continue;
-      movable = true;
-      for (int b = 0; b < 3; ++b) {
-        const int col = data.free_of[T(t, b)];
-        if (col < 0) continue;
-        const double ga = data.rest_gradient(t, 2 * a) * data.rest_gradient(t, 2 * b) +
-                          data.rest_gradient(t, 2 * a + 1) * data.rest_gradient(t, 2 * b + 1);
-        k_ff[ff.find(r, col)] += data.rest_area(t) * ga;
-      }
-    }
-    if (movable) data.repair_triangles.push_back(t);
+    if (data.free_of[T(t, 0)] >= 0 || data.free_of[T(t, 1)] >= 0 || data.free_of[T(t, 2)] >= 0)
+      data.repair_triangles.push_back(t);
   }
-  data.repair_matrix = to_sparse(ff, k_ff, m, m);  // symmetric: its own transpose
-  factor(data.repair_matrix, data.repair, "fold-free repair");
-  const Eigen::SparseMatrix<double>& K = data.repair_matrix;
-  data.repair_slot.setConstant(t_count, 9, -1);
+  for (int v = 0; v < n; ++v) count[v + 1] += count[v];
+  data.vertex_triangle_first = count;
+  data.vertex_triangles.assign(count[n], 0);
   for (int t = 0; t < t_count; ++t)
-    for (int a = 0; a < 3; ++a)
-      for (int b = 0; b < 3; ++b) {
-        const int r = data.free_of[T(t, a)], col = data.free_of[T(t, b)];
-        if (r < 0 || col < 0) continue;
-        const int* first = K.innerIndexPtr() + K.outerIndexPtr()[col];
-        const int* last = K.innerIndexPtr() + K.outerIndexPtr()[col + 1];
-        data.repair_slot(t, 3 * a + b) = static_cast<int>(std::lower_bound(first, last, r) - K.innerIndexPtr());
-      }
+    for (int k = 0; k < 3; ++k) data.vertex_triangles[count[T(t, k)]++] = t;
 }
 
 namespace {
@@ -352,17 +334,90 @@ void scale_adjust(const ArapData& data, SolveScratch& s, Points2& U) {
 }
 
 
-// The fold-free repair (ArapSettings::fold_free), on the free vertices, the handles fixed:
+// The part of the mesh one repair moves: the free vertices within `rings` triangle rings of
+// the triangles that need repair, every triangle they touch, and K on them. The rest of the
+// mesh keeps the two-step result, so a fold at a joint costs a factorization of its
+// neighbourhood instead of the whole mesh's.
+struct Neighbourhood {
+  std::vector<int> free_of;     // #V: index among the moved vertices, or -1 (held here)
+  std::vector<int> vertices;    // moved vertex → mesh vertex
+  std::vector<int> triangles;   // the triangles with a moved vertex
+  Eigen::SparseMatrix<double> K;  // Σ_t area_t · G_t G_tᵀ on the moved vertices
+  std::vector<std::array<int, 9>> slot;  // per triangle, where its 3 by 3 block lives in K (-1: held pair)
+  std::shared_ptr<Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>> factor;
+  bool whole = false;           // every free vertex of the mesh is moved
+};
+
+Neighbourhood neighbourhood(const ArapData& data, const std::vector<int>& seeds, int rings) {
+  const Triangles3& T = data.triangles;
+  std::vector<int> depth(data.vertex_count, -1), frontier;
+  for (const int t : seeds)
+    for (int k = 0; k < 3; ++k)
+      if (depth[T(t, k)] < 0) depth[T(t, k)] = 0, frontier.push_back(T(t, k));
+  for (int ring = 1; ring <= rings && !frontier.empty(); ++ring) {
+    std::vector<int> next;
+    for (const int v : frontier)
+      for (int k = data.vertex_triangle_first[v]; k < data.vertex_triangle_first[v + 1]; ++k) {
+        const int t = data.vertex_triangles[k];
+        for (int c = 0; c < 3; ++c)
+          if (depth[T(t, c)] < 0) depth[T(t, c)] = ring, next.push_back(T(t, c));
+      }
+    frontier.swap(next);
+  }
+  Neighbourhood nb;
+  nb.free_of.assign(data.vertex_count, -1);
+  int free_total = 0;
+  for (int v = 0; v < data.vertex_count; ++v) {
+    if (data.free_of[v] < 0) continue;
+    ++free_total;
+    if (depth[v] >= 0) nb.free_of[v] = static_cast<int>(nb.vertices.size()), nb.vertices.push_back(v);
+  }
+  nb.whole = static_cast<int>(nb.vertices.size()) == free_total;
+  for (const int t : data.repair_triangles)
+    if (nb.free_of[T(t, 0)] >= 0 || nb.free_of[T(t, 1)] >= 0 || nb.free_of[T(t, 2)] >= 0) nb.triangles.push_back(t);
+  Triangles3 local(static_cast<Eigen::Index>(nb.triangles.size()), 3);
+  for (std::size_t i = 0; i < nb.triangles.size(); ++i) local.row(static_cast<Eigen::Index>(i)) = T.row(nb.triangles[i]);
+  const int m = static_cast<int>(nb.vertices.size());
+  const Pattern p = pattern(local, nb.free_of, nb.free_of, m, true);
+  std::vector<double> values(p.column.size(), 0.0);
+  for (const int t : nb.triangles)
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b) {
+        const int r = nb.free_of[T(t, a)], c = nb.free_of[T(t, b)];
+        if (r < 0 || c < 0) continue;
+        values[p.find(r, c)] += data.rest_area(t) * (data.rest_gradient(t, 2 * a) * data.rest_gradient(t, 2 * b) +
+                                                     data.rest_gradient(t, 2 * a + 1) * data.rest_gradient(t, 2 * b + 1));
+      }
+  nb.K = to_sparse(p, values, m, m);  // symmetric: its own transpose
+  factor(nb.K, nb.factor, "fold-free repair");
+  nb.slot.resize(nb.triangles.size());
+  for (std::size_t i = 0; i < nb.triangles.size(); ++i)
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b) {
+        const int r = nb.free_of[T(nb.triangles[i], a)], c = nb.free_of[T(nb.triangles[i], b)];
+        int slot = -1;
+        if (r >= 0 && c >= 0) {
+          const int* first = nb.K.innerIndexPtr() + nb.K.outerIndexPtr()[c];
+          const int* last = nb.K.innerIndexPtr() + nb.K.outerIndexPtr()[c + 1];
+          slot = static_cast<int>(std::lower_bound(first, last, r) - nb.K.innerIndexPtr());
+        }
+        nb.slot[i][3 * a + b] = slot;
+      }
+  return nb;
+}
+
+// The fold-free repair (ArapSettings::fold_free), on a neighbourhood's vertices, the rest held:
 //   E(u) = Σ_t area_t · ( |J_t(u) − J_t(u⁰)|² + B(χ(det J_t(u))) )
 // u⁰ the two-step result. B(c) = (δ/c − 1)² below δ = min_area_ratio and 0 above: C¹, zero on
 // every sound triangle, unbounded as c → 0. χ(D) = (D + √(ε² + D²))/2 is positive for every D
 // while ε > 0 (an inverted triangle has a finite, steep energy: untangling), and is D itself
 // once ε = 0 (the barrier proper, only allowed when no triangle is inverted).
-// Each step is u ← u − s·K⁻¹∇E/2 with K the least-squares part's Hessian/2, prefactored: a
-// full step undoes the least-squares part exactly, and the barrier's push on a few triangles
-// is spread smoothly over their neighbourhood by K⁻¹.
+// Each step is u ← u − s·K⁻¹∇E/2 with K the least-squares part's Hessian/2 plus the barrier's
+// curvature: a full step undoes the least-squares part exactly, and the barrier's push on a
+// few triangles is spread smoothly over their neighbourhood by K⁻¹.
 struct Repair {
   const ArapData& data;
+  const Neighbourhood& nb;
   const Points2& start;  // u⁰, #V by 2
   double delta;
   double eps = 0.0;
@@ -380,19 +435,18 @@ struct Repair {
     return J;
   }
 
-  // E(P); with grad, also ∇E on the free vertices packed as x + iy (#free). Infinite where
-  // the barrier is hard (ε = 0) and some triangle has lost its area.
-  // With weight (#repair_triangles), also each triangle's barrier curvature as an isotropic
-  // weight w (0 when not pushed): the step's metric adds area·w·G Gᵀ, w = β''(D)·|J|²/2 for
-  // β(D) = B(χ(D)), an isotropic stand-in for the rank-one β''·cof cofᵀ that keeps x and y
-  // apart (one real matrix, both coordinates in one solve).
+  // E(P); with grad, also ∇E on the moved vertices packed as x + iy. Infinite where the barrier
+  // is hard (ε = 0) and some triangle has lost its area.
+  // With weight (per neighbourhood triangle), also each triangle's barrier curvature as an
+  // isotropic weight w (0 when not pushed): the step's metric adds area·w·G Gᵀ,
+  // w = β''(D)·|J|²/2 for β(D) = B(χ(D)), an isotropic stand-in for the rank-one β''·cof cofᵀ
+  // that keeps x and y apart (one real matrix, both coordinates in one solve).
   double energy(const Points2& P, Eigen::VectorXcd* grad, std::vector<double>* weight = nullptr) const {
-    if (grad) grad->setZero(data.repair->rows());
-    if (weight) weight->assign(data.repair_triangles.size(), 0.0);
-    std::size_t index = 0;
+    if (grad) grad->setZero(static_cast<Eigen::Index>(nb.vertices.size()));
+    if (weight) weight->assign(nb.triangles.size(), 0.0);
     double total = 0.0;
-    for (const int t : data.repair_triangles) {
-      const std::size_t me = index++;
+    for (std::size_t me = 0; me < nb.triangles.size(); ++me) {
+      const int t = nb.triangles[me];
       const Eigen::Matrix2d J = jacobian(P, t);
       const Eigen::Matrix2d dJ = J - jacobian(start, t);
       const double D = J.determinant(), c = chi(D, eps);
@@ -411,7 +465,7 @@ struct Repair {
       }
       dE *= a;
       for (int k = 0; k < 3; ++k) {
-        const int f = data.free_of[data.triangles(t, k)];
+        const int f = nb.free_of[data.triangles(t, k)];
         if (f < 0) continue;
         const Eigen::Vector2d g(data.rest_gradient(t, 2 * k), data.rest_gradient(t, 2 * k + 1));
         const Eigen::Vector2d dp = dE * g;
@@ -421,10 +475,10 @@ struct Repair {
     return total;
   }
 
-  // The smallest area ratio over the repaired triangles.
+  // The smallest area ratio over the neighbourhood's triangles.
   double smallest_det(const Points2& P) const {
     double smallest = std::numeric_limits<double>::infinity();
-    for (const int t : data.repair_triangles) smallest = std::min(smallest, jacobian(P, t).determinant());
+    for (const int t : nb.triangles) smallest = std::min(smallest, jacobian(P, t).determinant());
     return smallest;
   }
 
@@ -432,7 +486,7 @@ struct Repair {
   // positive): det(J + s dJ) = det J + s·b + s²·det dJ, b = J00 dJ11 + dJ00 J11 − J01 dJ10 − dJ01 J10.
   double step_bound(const Points2& P, const Points2& dP) const {
     double bound = std::numeric_limits<double>::infinity();
-    for (const int t : data.repair_triangles) {
+    for (const int t : nb.triangles) {
       const Eigen::Matrix2d J = jacobian(P, t), dJ = jacobian(dP, t);
       const double c = J.determinant(), a = dJ.determinant();
       const double b = J(0, 0) * dJ(1, 1) + dJ(0, 0) * J(1, 1) - J(0, 1) * dJ(1, 0) - dJ(0, 1) * J(1, 0);
@@ -453,46 +507,38 @@ struct Repair {
   }
 };
 
-void set_free(const ArapData& data, const Eigen::VectorXcd& x, Points2& P) {
-  for (int i = 0; i < data.vertex_count; ++i) {
-    const int k = data.free_of[i];
-    if (k >= 0) P.row(i) << x(k).real(), x(k).imag();
-  }
-}
-
-void repair_folds(const ArapData& data, Points2& U) {
-  const Points2 start = U;
-  Repair r{data, start, data.settings.min_area_ratio};
-  const double delta = r.delta;
+// Repairs start within nb into U; returns the smallest area ratio reached there.
+double repair_in(const ArapData& data, const Neighbourhood& nb, const Points2& start, Points2& U) {
+  U = start;
+  Repair r{data, nb, start, data.settings.min_area_ratio};
   double smallest = r.smallest_det(U);
-  if (!(smallest < delta)) return;  // nothing to repair: E and ∇E are zero, U is the minimum
   // Untangling while some triangle is inverted, the hard barrier as soon as none is.
   // ε is set so that the most inverted triangle's χ is μ (χ(D, ε) = μ ⟺ ε = 2√(μ(μ − D))):
   // its barrier stays moderate, the energy well conditioned, whatever the fold's depth; μ
   // halves whenever the steps stall (this ε's minimum is near), so the pull to unfold grows.
-  double mu = 0.25 * delta;
+  double mu = 0.25 * r.delta;
   auto soften = [&](double D) { return D > 0.0 ? 0.0 : 2.0 * std::sqrt(mu * (mu - D)); };
   r.eps = soften(smallest);
-  const Eigen::Index m = data.repair->rows();
+  const Eigen::Index m = static_cast<Eigen::Index>(nb.vertices.size());
   Eigen::VectorXcd grad(m), step(m), work(m);
   Points2 dP = Points2::Zero(U.rows(), 2), trial(U.rows(), 2);
   const double extent = (U.colwise().maxCoeff() - U.colwise().minCoeff()).maxCoeff();
   std::vector<double> weight;
-  // The metric with the barrier's curvature: same pattern, so same ordering as data.repair.
-  Eigen::SparseMatrix<double> metric = data.repair_matrix;
+  // The metric with the barrier's curvature: same pattern, so the same ordering as nb.factor.
+  Eigen::SparseMatrix<double> metric = nb.K;
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver;
   solver.analyzePattern(metric);
   double E = r.energy(U, &grad, &weight);
   for (int it = 0; it < data.settings.max_iterations; ++it) {
-    std::copy_n(data.repair_matrix.valuePtr(), data.repair_matrix.nonZeros(), metric.valuePtr());
+    std::copy_n(nb.K.valuePtr(), nb.K.nonZeros(), metric.valuePtr());
     bool pushed = false;
     for (std::size_t k = 0; k < weight.size(); ++k) {
       if (weight[k] <= 0.0) continue;
       pushed = true;
-      const int t = data.repair_triangles[k];
+      const int t = nb.triangles[k];
       for (int a = 0; a < 3; ++a)
         for (int b = 0; b < 3; ++b) {
-          const int slot = data.repair_slot(t, 3 * a + b);
+          const int slot = nb.slot[k][3 * a + b];
           if (slot < 0) continue;
           metric.valuePtr()[slot] += data.rest_area(t) * weight[k] *
                                      (data.rest_gradient(t, 2 * a) * data.rest_gradient(t, 2 * b) +
@@ -501,10 +547,10 @@ void repair_folds(const ArapData& data, Points2& U) {
     }
     if (pushed) solver.factorize(metric);  // K plus positive semi-definite terms: still definite
     step = -0.5 * grad;
-    ldlt_solve_in_place(pushed ? solver : *data.repair, step, work);
-    set_free(data, step, dP);
+    ldlt_solve_in_place(pushed ? solver : *nb.factor, step, work);
+    for (std::size_t k = 0; k < nb.vertices.size(); ++k) dP.row(nb.vertices[k]) << step(k).real(), step(k).imag();
     double s = r.eps > 0.0 ? 1.0 : std::min(1.0, 0.9 * r.step_bound(U, dP));
-    const double slope = std::real(grad.dot(step));  // ∇E · step < 0: K is positive definite
+    const double slope = std::real(grad.dot(step));  // ∇E · step < 0: the metric is positive definite
     double E_trial = E;
     bool moved = false;
     for (int halving = 0; halving < 40; ++halving, s *= 0.5) {
@@ -526,11 +572,36 @@ void repair_folds(const ArapData& data, Points2& U) {
       E = r.energy(U, &grad, &weight);
       continue;
     }
-    // Converged when a step no longer moves anything visibly or gains nothing: the rest of
-    // the descent would polish what no one can see.
+    // Done when a step moves nothing by more than 1e-5 of the mesh's size (a hundredth of a
+    // pixel across a 1000-pixel drawing) or gains less than 0.1 % of the energy: nothing is
+    // inverted by then, and the rest of the descent creeps along the barrier.
     const double gained = E - E_trial;
     E = r.energy(U, &grad, &weight);
-    if (moved_by < 1e-7 * extent || gained < 1e-6 * E) break;
+    if (moved_by < 1e-5 * extent || gained < 1e-3 * E) break;
+  }
+  return r.smallest_det(U);
+}
+
+// Rings of triangles around a fold that the first repair may move; a repair that cannot
+// unfold within them (a squash that needs room) tries again with twice as many, up to the
+// whole mesh.
+constexpr int kFirstRings = 6;
+
+void repair_folds(const ArapData& data, Points2& U) {
+  const double delta = data.settings.min_area_ratio;
+  std::vector<int> seeds;
+  for (const int t : data.repair_triangles) {
+    Eigen::Matrix2d J = Eigen::Matrix2d::Zero();
+    for (int k = 0; k < 3; ++k)
+      J += U.row(data.triangles(t, k)).transpose() *
+           Eigen::RowVector2d(data.rest_gradient(t, 2 * k), data.rest_gradient(t, 2 * k + 1));
+    if (!(J.determinant() >= delta)) seeds.push_back(t);
+  }
+  if (seeds.empty()) return;  // nothing to repair: E and ∇E are zero, U is the minimum
+  const Points2 start = U;
+  for (int rings = kFirstRings;; rings *= 2) {
+    const Neighbourhood nb = neighbourhood(data, seeds, rings);
+    if (repair_in(data, nb, start, U) > 0.0 || nb.whole) return;
   }
 }
 

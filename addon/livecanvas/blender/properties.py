@@ -289,9 +289,9 @@ class LiveCanvasObjectSettings(bpy.types.PropertyGroup):
     handles: CollectionProperty(type=LiveCanvasHandle)
     active_handle: IntProperty(name="Active Handle", default=0, min=0)
     fold_free: BoolProperty(
-        name="Fold-Free", default=False, update=_touch,
+        name="Fold-Free", default=True, update=_touch,
         description="ARAP: where the handles bend the mesh so hard that triangles would turn inside out, "
-                    "repair them (slower on those frames; the others are unchanged)")
+                    "repair them (slower on those frames; the others are unchanged, bit for bit)")
     tps_regularization: FloatProperty(
         name="Regularization", default=0.0, min=0.0, soft_max=1.0, update=_touch,
         description="TPS smoothing λ: 0 passes exactly through the handles, larger values relax them")

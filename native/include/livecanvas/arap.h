@@ -73,14 +73,10 @@ struct ArapData {
   Eigen::Matrix<double, Eigen::Dynamic, 6, Eigen::RowMajor> rest_gradient;  // #F by 6
   Eigen::VectorXd rest_area;                                                // #F
   std::vector<int> repair_triangles;  // those with a free vertex (the others cannot change)
-  // K = Σ_t area_t · G_t G_tᵀ on the free vertices (the cotangent Laplacian): the Hessian of
-  // the repair's least-squares part, used as the metric of every repair step.
-  std::shared_ptr<Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>> repair;
-  // K itself, and per triangle where its 3 by 3 block lives in K's values (-1 for a pair with
-  // a constrained vertex), so that a step can add the barrier's curvature and refactor
-  // numerically on the same ordering.
-  Eigen::SparseMatrix<double> repair_matrix;
-  Eigen::Matrix<int, Eigen::Dynamic, 9, Eigen::RowMajor> repair_slot;  // #F by 9
+  // Which triangles touch each vertex (#V+1 offsets into vertex_triangles): a repair moves
+  // only the neighbourhood of the folded triangles, grown ring by ring.
+  std::vector<int> vertex_triangle_first;
+  std::vector<int> vertex_triangles;
 };
 
 // The fit of eq. 3.21: the v0, v1 (4 values) whose triangle, completed by the rest relative
@@ -99,7 +95,7 @@ inline Eigen::Vector4d arap_fit_triangle(double x, double y, double shrink, cons
 //   V            #V by 2 rest positions
 //   F            #F by 3 triangles
 //   constrained  #C vertex indices (distinct, at least 2 not coincident)
-//   settings     see ArapSettings; fold_free adds one more sparse factorization
+//   settings     see ArapSettings; fold_free adds per-triangle rest gradients and adjacency
 // Throws std::invalid_argument when part of the mesh is not reached by any constrained vertex
 // (the system would be singular), inputs are malformed, or settings are out of range.
 void arap_precompute(const Points2& V, const Triangles3& F, const std::vector<int>& constrained, ArapData& data,
