@@ -144,15 +144,4 @@ def result_shot():
     ui.shot("ui_morph_result.png")
 
 
-def run(index=0):
-    if index == len(STEPS):
-        bpy.ops.wm.quit_blender()
-        return None
-    fn, delay = STEPS[index]
-    print(f"morph points: {fn.__name__}", flush=True)
-    fn()
-    bpy.app.timers.register(lambda: run(index + 1), first_interval=delay)
-    return None
-
-
-bpy.app.timers.register(run, first_interval=2.0)
+bpy.app.timers.register(lambda: ui.run_steps(STEPS, "morph points"), first_interval=2.0)

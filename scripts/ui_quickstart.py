@@ -348,16 +348,18 @@ def scissors_shot():
     xdotool("key", "Return")
 
 
-def run(index=0):
-    if index == len(STEPS):
+def run_steps(steps, label, index=0):
+    """Runs steps [(fn, delay)] one per timer step, each `delay` seconds after the last, then
+    quits Blender."""
+    if index == len(steps):
         bpy.ops.wm.quit_blender()
         return None
-    fn, delay = STEPS[index]
-    print(f"quickstart: {fn.__name__}", flush=True)
+    fn, delay = steps[index]
+    print(f"{label}: {fn.__name__}", flush=True)
     fn()
-    bpy.app.timers.register(lambda: run(index + 1), first_interval=delay)
+    bpy.app.timers.register(lambda: run_steps(steps, label, index + 1), first_interval=delay)
     return None
 
 
 if __name__ == "__main__":
-    bpy.app.timers.register(run, first_interval=2.0)
+    bpy.app.timers.register(lambda: run_steps(STEPS, "quickstart"), first_interval=2.0)
