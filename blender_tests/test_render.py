@@ -272,4 +272,59 @@ def test_fatal_error_fails_blender_b_and_saves_no_frame():
     assert not glob.glob(os.path.join(directory, "frame_*")), "a failed frame must not be saved"
 
 
+def test_a_region_left_in_edit_mode_says_so_in_renders_and_is_left_out_of_the_viewport():
+    directory = harness.tmp_dir()
+    ortho_camera(4.0)
+    scene = bpy.context.scene
+    region("Other", 0.5, (-1.0, 0.0, 0.0))
+    disc = region("Disc", 0.6, (0.8, 0.0, 0.0))
+    disc.livecanvas.style = "DOTS"
+    make_active(disc)
+    assert bpy.ops.livecanvas.particle_pass_add(count=300) == {"FINISHED"}
+    image = bpy.data.images.new("Ref", 4, 4)
+    image.pack()
+    assert bpy.ops.livecanvas.reference_add(kind="IMAGE", image="Ref") == {"FINISHED"}
+    bpy.ops.object.mode_set(mode="EDIT")
+    scene.render.image_settings.file_format = "PNG"
+    scene.render.filepath = os.path.join(directory, "edit_")
+    blend = os.path.join(directory, "edit.blend")
+    bpy.ops.wm.save_as_mainfile(filepath=blend)
+    # The viewport draws the rest and says why the region is missing.
+    from livecanvas.blender import viewport
+    depsgraph = bpy.context.evaluated_depsgraph_get()
+    from livecanvas.blender.snapshot import camera_matrices
+    view, projection = camera_matrices(depsgraph, scene.camera.evaluated_get(depsgraph), 64, 64)
+    pixels, warnings = viewport.preview_frame(depsgraph, view, projection, 64, 64)
+    assert any("'Disc' is in Edit Mode" in w and "leave Edit Mode (Tab)" in w for w in warnings), warnings
+    assert pixels[:, :, 3].max() > 0.5  # 'Other' is drawn
+    bpy.ops.object.mode_set(mode="OBJECT")
+    # A farm render of the file saved in Edit Mode fails with the sentence, and saves no frame.
+    proc = subprocess.run(harness.blender_command() + ["-b", blend, "-f", "1"], env=harness.farm_env(),
+                          capture_output=True, text=True)
+    assert proc.returncode == 1, (proc.returncode, proc.stdout[-1500:])
+    assert "object 'Disc' is in Edit Mode, where its mesh cannot be read: leave Edit Mode (Tab)" in proc.stdout + proc.stderr
+    assert "Traceback" not in proc.stdout + proc.stderr
+    assert not glob.glob(os.path.join(directory, "edit_*"))
+
+
+def test_a_region_scaled_to_zero_renders_nothing_and_raises_nothing():
+    # Animators pop things on and off by scaling them to zero.
+    ortho_camera(4.0)
+    bpy.context.scene.render.film_transparent = True
+    disc = region("Disc")
+    make_active(disc)
+    bpy.ops.object.mode_set(mode="EDIT")
+    bpy.ops.mesh.select_all(action="SELECT")
+    assert bpy.ops.livecanvas.add_handle() == {"FINISHED"}
+    bpy.ops.object.mode_set(mode="OBJECT")
+    for scale in ((0.0, 0.0, 0.0), (1.0, 0.0, 1.0)):
+        disc.scale = scale
+        bpy.context.view_layer.update()  # the live handler: no traceback, the shape key kept
+        px = render_exr(os.path.join(harness.tmp_dir(), "zero.exr"))
+        assert px[:, :, 3].max() == 0.0, scale
+    disc.scale = (1.0, 1.0, 0.0)  # flat in Z is still drawn: a 2D region needs no depth
+    px = render_exr(os.path.join(harness.tmp_dir(), "flat.exr"))
+    assert px[:, :, 3].max() > 0.5
+
+
 harness.run(globals())

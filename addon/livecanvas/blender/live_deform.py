@@ -12,6 +12,7 @@ reassigning group members, press Re-bind.
 import bpy
 
 from ..core.errors import LiveCanvasError
+from ..core.handle_math import plane_is_collapsed
 from ..frame import deformation
 from ..frame.cache import BoundedCache
 from . import app_handlers, invalidation, mesh_data, render_state
@@ -135,7 +136,8 @@ def update_scene(scene, depsgraph):
     for obj in scene.objects:
         # In Edit Mode the mesh lives in a BMesh and the user is editing the rest pose:
         # leave its data alone until they are back in Object Mode.
-        if mesh_data.has_deformation(obj) and obj.mode != "EDIT":
+        # Scaled to zero, a region shows nothing: leave its shape key as it is.
+        if mesh_data.has_deformation(obj) and obj.mode != "EDIT" and not plane_is_collapsed(obj.matrix_world):
             update_object(obj, depsgraph, trust_cached_rest=True)
 
 

@@ -6,6 +6,7 @@ import bpy
 import numpy as np
 
 from ..core.errors import LiveCanvasError
+from ..core.handle_math import plane_is_collapsed
 from ..core.planar import matrix_array
 from ..frame import styles
 from ..frame.snapshot import Deformation, FrameSnapshot, ObjectSnapshot, RestMesh, Settings
@@ -83,8 +84,11 @@ def camera_matrices(depsgraph, camera, width, height):
     return matrix_array(camera.matrix_world.inverted()), matrix_array(projection)
 
 
-def frame_snapshot(depsgraph, view, projection, width, height, samples, threads, strict_references):
-    """The FrameSnapshot of the depsgraph's frame seen through view and projection (4x4)."""
+def frame_snapshot(depsgraph, view, projection, width, height, samples, threads, strict_references,
+                   skip_failed=False):
+    """The FrameSnapshot of the depsgraph's frame seen through view and projection (4x4). With
+    skip_failed (the viewport preview), an object that cannot be read is left out and its
+    message kept in the snapshot's left_out, instead of stopping the frame."""
     scene = depsgraph.scene
     # A render's depsgraph is made for it: its evaluated copies carry the render frame's animated
     # values. The interactive depsgraph writes its animated values back to the original data,
@@ -94,16 +98,23 @@ def frame_snapshot(depsgraph, view, projection, width, height, samples, threads,
     found_images = {}
     paper_settings = (scene if rendering else scene.original).livecanvas
     paper = None if scene.render.film_transparent else read_settings(paper_settings, found_images)
-    objects = []
+    objects, left_out = [], []
     for instance in depsgraph.object_instances:
         obj = instance.object
         if obj.type != "MESH" or not obj.livecanvas.is_region:
             continue
+        if plane_is_collapsed(instance.matrix_world):
+            continue  # scaled to zero (animators pop things on and off so): it covers no pixel
         settings = read_settings((obj if rendering else obj.original).livecanvas, found_images)
-        objects.append(_object_snapshot(depsgraph, instance, obj, settings))
+        try:
+            objects.append(_object_snapshot(depsgraph, instance, obj, settings))
+        except LiveCanvasError as error:
+            if not skip_failed:
+                raise
+            left_out.append(str(error))
     return FrameSnapshot(frame=scene.frame_current, width=width, height=height, view=view, projection=projection,
                          samples=samples, threads=threads, strict_references=strict_references, paper=paper,
-                         objects=objects, images=images.read_images(found_images))
+                         objects=objects, images=images.read_images(found_images), left_out=left_out)
 
 
 def _object_snapshot(depsgraph, instance, obj, settings):
@@ -116,6 +127,11 @@ def _object_snapshot(depsgraph, instance, obj, settings):
     deformed = mesh_data.has_deformation(original)
     rest = deformation = None
     if deformed or settings.style in styles.NEEDS_REST:
+        if original.mode == "EDIT" or original.data.is_editmode:
+            # The mesh lives in Edit Mode's own copy, which scripts cannot read whole (its UV maps
+            # read as empty): say so instead of failing on the arrays.
+            raise LiveCanvasError(f"object '{obj.name}' is in Edit Mode, where its mesh cannot be read: leave "
+                                  "Edit Mode (Tab) to draw it (a file saved in Edit Mode: open it, press Tab, save)")
         uv_names = {r.uv_map for r in settings.references if r.kind != "COLOR" and r.uv_map}
         rest = rest_mesh(original.data, uv_names)
     if deformed:

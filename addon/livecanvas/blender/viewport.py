@@ -35,7 +35,7 @@ def preview_snapshot(depsgraph, view, projection, width, height):
     references warn instead of refusing."""
     scene = depsgraph.scene
     return frame_snapshot(depsgraph, view, projection, width, height, min(int(scene.livecanvas.samples), 2),
-                          render_threads(scene.render), strict_references=False)
+                          render_threads(scene.render), strict_references=False, skip_failed=True)
 
 
 def preview_frame(depsgraph, view, projection, width, height):

@@ -92,7 +92,7 @@ def render_layers(snapshot, want_index=False, should_stop=None, progress=None, b
                          progress=progress, buffers=buffers)
     if layers is None:
         return None
-    return Frame(layers, problems.messages, len(items))
+    return Frame(layers, list(snapshot.left_out) + problems.messages, len(items))
 
 
 def paper_of(snapshot):

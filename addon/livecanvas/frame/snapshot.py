@@ -113,3 +113,4 @@ class FrameSnapshot:
     paper: Optional[Settings]  # the scene's paper settings, None for a transparent film
     objects: list = field(default_factory=list)
     images: dict = field(default_factory=dict)  # image name → ImageData, or None (no pixels)
+    left_out: list = field(default_factory=list)  # why objects were not read (the viewport's skip_failed)

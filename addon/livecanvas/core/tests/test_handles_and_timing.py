@@ -35,6 +35,29 @@ def test_moving_object_and_handles_together_deforms_nothing():
     assert np.allclose(a, [[1, 0, 0], [0, 1, 0]])
 
 
+def test_a_region_flattened_in_z_still_maps_its_handles():
+    # Scaling a 2D region's Z to 0 (it is flat anyway) must not make its transform "singular".
+    obj = trs(0.4, (1, 2, 0))
+    flat = obj @ np.diag([1.0, 1.0, 0.0, 1.0])
+    rest_local = np.linalg.inv(obj) @ (obj @ trs(0, (1, 0, 0)))
+    moved = obj @ trs(0.7, (1.5, 0.2, 0))
+    assert np.allclose(local_affine(flat, moved, rest_local), local_affine(obj, moved, rest_local))
+
+
+def test_a_region_or_bind_pose_scaled_to_zero_is_said_in_words():
+    obj, handle = trs(0.2, (1, 2, 0)), trs(0.3, (2, 2, 0))
+    rest_local = np.linalg.inv(obj) @ handle
+    with pytest.raises(LiveCanvasError, match="the region is scaled to zero in its X or Y"):
+        local_affine(obj @ np.diag([0.0, 1.0, 1.0, 1.0]), handle, rest_local)
+    with pytest.raises(LiveCanvasError, match="bound while scaled to zero: scale it back and press Re-bind"):
+        local_affine(obj, handle, np.zeros((4, 4)))
+    with pytest.raises(LiveCanvasError, match="not finite"):
+        local_affine(obj * np.nan, handle, rest_local)
+    # A handle scaled to zero is a fine map: its patch collapses to its centre.
+    a = local_affine(obj, obj @ trs(0, (1, 0, 0)) @ np.diag([0.0, 0.0, 0.0, 1.0]), np.linalg.inv(obj) @ (obj @ trs(0, (1, 0, 0))))
+    assert np.allclose(a @ [5, 3, 1], [1, 0])
+
+
 def test_timing_presets_and_bezier_handles():
     assert evaluate(0, 0, 1, 1, 0.25) == pytest.approx(0.25, abs=1e-9)  # linear
     x1, y1, x2, y2 = PRESETS["EASE_IN"]
