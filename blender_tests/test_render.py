@@ -204,6 +204,22 @@ def test_perspective_camera_centres_the_disc():
     assert abs(alpha.sum() - math.pi * radius ** 2) < 0.01 * math.pi * radius ** 2
 
 
+def test_a_perspective_close_up_renders_its_huge_brush_stamps():
+    # A close-up: the camera 0.02 units from a drawing in brush strokes 0.4 units wide, so each
+    # stamp is some 5500 px across (0.4 / 0.02 · 50 mm / 36 mm · 200 px). It must render, not
+    # refuse the frame (it did beyond 4096 px).
+    cam = ortho_camera(4.0, location=(0.0, 0.0, 0.02))
+    cam.data.type, cam.data.clip_start = "PERSP", 0.001
+    bpy.context.scene.render.film_transparent = True
+    disc = region("Disc")
+    disc.livecanvas.style = "BRUSH"
+    disc.livecanvas.stroke.size, disc.livecanvas.stroke.size_jitter = 0.4, 0.0
+    make_active(disc)
+    assert bpy.ops.livecanvas.particle_pass_add(count=400, seed=1) == {"FINISHED"}
+    px = render_exr(os.path.join(harness.tmp_dir(), "closeup.exr"))
+    assert px[:, :, 3].min() > 0.5, px[:, :, 3].min()  # strokes cover the whole close-up
+
+
 def test_animated_colour_is_rendered_at_each_frame():
     ortho_camera(4.0)
     obj = region("Disc")

@@ -552,10 +552,15 @@ bool make_stamp(const Row2& center, const Row4& axes, const RowC& color, const M
   d.offx = 0.5 - fx;
   d.offy = 0.5 - fy;
   // Box of pixel centres within the half-extents, in the stamp's own frame, then placed.
-  d.x0 = std::max(0, d.ci + static_cast<int>(std::ceil(-hw - d.offx)));
-  d.x1 = std::min(w - 1, d.ci + static_cast<int>(std::floor(hw - d.offx)));
-  d.y0 = std::max(0, d.cj + static_cast<int>(std::ceil(-hh - d.offy)));
-  d.y1 = std::min(h - 1, d.cj + static_cast<int>(std::floor(hh - d.offy)));
+  // In double, clamped to the frame before the conversion: a close-up's stamp may be far
+  // larger than the frame.
+  const auto clamped = [](double v, int lo, int hi) {
+    return static_cast<int>(std::clamp(v, static_cast<double>(lo), static_cast<double>(hi)));
+  };
+  d.x0 = clamped(d.ci + std::ceil(-hw - d.offx), 0, w);
+  d.x1 = clamped(d.ci + std::floor(hw - d.offx), -1, w - 1);
+  d.y0 = clamped(d.cj + std::ceil(-hh - d.offy), 0, h);
+  d.y1 = clamped(d.cj + std::floor(hh - d.offy), -1, h - 1);
   if (d.x0 > d.x1 || d.y0 > d.y1) return false;
   // s = (vy·dx − vx·dy) / det, t = (−uy·dx + ux·dy) / det. The inside test is done on
   // s·D and t·D (det's sign folded in, D = |det|), unnormalised, so that stamps of round
@@ -654,7 +659,7 @@ void draw_stamps(const Points2& centers, const Eigen::Matrix<double, Eigen::Dyna
     const double ex = std::abs(axes(i, 0)) + std::abs(axes(i, 2)), ey = std::abs(axes(i, 1)) + std::abs(axes(i, 3));
     if (ex > kMaxStampExtent || ey > kMaxStampExtent)
       throw std::invalid_argument(name() + " is " + std::to_string(ex) + " by " + std::to_string(ey) +
-                                  " px across; at most 4096 px per side are supported");
+                                  " px across; at most 16777216 px per side are supported (is the camera inside the drawing?)");
     const int t = texture_index(i);
     if (t < 0 || static_cast<std::size_t>(t) >= textures.size())
       throw std::invalid_argument(name() + " has texture index " + std::to_string(t) + " but there are " +

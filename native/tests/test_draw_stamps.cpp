@@ -169,6 +169,26 @@ TEST(StampDraw, OpaqueTextureGivesExactColourInsideAndLeavesOutsideAlone) {
   EXPECT_GT(img.at(35, 50)[3], 0.4f);
 }
 
+TEST(StampDraw, AStampFarLargerThanTheFrameDrawsItsPartOfTheTexture) {
+  // A perspective close-up: brush stamps thousands of pixels across, centred off the frame.
+  // Only the frame's pixels are drawn, and they are the texture's where the stamp lies.
+  const std::vector<MipTexture> tex = {build_mipmaps(bordered_white(8))};
+  for (const double side : {7473.0, 250000.0}) {
+    Image img(64, 48, 0.0f);
+    // The stamp [c − side/2, c + side/2)² with c left of the frame: the frame lies in its
+    // right half, where the inner texels are opaque.
+    const double cx = -0.2 * side, cy = 24.0;
+    draw(One(cx, cy, side, 0, 0, side, 0, 1, 0, 1), tex, img);
+    for (int j = 0; j < 48; ++j)
+      for (int i = 0; i < 64; ++i) ASSERT_EQ(img.at(i, j)[1], 1.0f) << side << ": " << i << "," << j;
+  }
+  // Wholly beside the frame, however large: nothing.
+  Image img(64, 48, 0.0f);
+  draw(One(-6e6, 24, 1e7, 0, 0, 1e7, 0, 1, 0, 1), tex, img);
+  for (int j = 0; j < 48; ++j)
+    for (int i = 0; i < 64; ++i) ASSERT_EQ(img.at(i, j)[3], 0.0f);
+}
+
 TEST(StampDraw, AxesOrientTheTexture) {
   // Red on the texture's left half (small s), blue on its right.
   const std::vector<MipTexture> tex = {build_mipmaps(make_texture(8, 8, [](int x, int, float* p) {
@@ -352,7 +372,7 @@ TEST(StampInput, BadInputThrowsAndLeavesFrameUntouched) {
   expect_throw(two(One(nan, 30, 20, 0, 0, 20, 1, 1, 1, 1)), tex, "NaN centre");
   expect_throw(two(One(30, 30, 20, nan, 0, 20, 1, 1, 1, 1)), tex, "NaN axes");
   expect_throw(two(One(30, 30, 20, 0, 0, 20, 1, std::numeric_limits<float>::infinity(), 1, 1)), tex, "inf colour");
-  expect_throw(two(One(30, 30, 5000, 0, 0, 20, 1, 1, 1, 1)), tex, "stamp too large");
+  expect_throw(two(One(30, 30, 4e7, 0, 0, 20, 1, 1, 1, 1)), tex, "stamp too large");
   One bad_index = two(One(30, 30, 20, 0, 0, 20, 1, 1, 1, 1));
   bad_index.idx(1) = 1;
   expect_throw(bad_index, tex, "index past the end");

@@ -40,8 +40,10 @@
 
 namespace livecanvas {
 
-// Largest accepted stamp: its bounding box may be at most this many pixels wide and high.
-constexpr double kMaxStampExtent = 4096.0;
+// Largest accepted stamp: its bounding box may be at most this many pixels wide and high. A
+// stamp only costs the pixels of the frame it covers, so a close-up's huge strokes draw; past
+// 2^24 px the camera is inside the stroke (and centres stop fitting the int pixel grid).
+constexpr double kMaxStampExtent = 16777216.0;
 
 // Stamps whose parallelogram is smaller than this (in px²) are degenerate and draw nothing:
 // they would cover a pixel centre only by accident.
@@ -51,7 +53,7 @@ constexpr double kMinStampArea = 1e-6;
 //   centers        #N by 2 stamp centres in pixels
 //   axes           #N by 4 (ux, uy, vx, vy) in pixels: stamp i covers centre + s·u + t·v,
 //                  s, t in [−½, ½); finite, with |ux| + |vx| and |uy| + |vy| (the bounding
-//                  box) at most 4096; an area |ux·vy − vx·uy| below 1e-6 draws nothing
+//                  box) at most kMaxStampExtent (2^24); an area |ux·vy − vx·uy| below 1e-6 draws nothing
 //   colors         #N by 4 premultiplied linear RGBA tint: a pixel gets texel × colour per
 //                  channel; (0, 0, 0, 0) draws nothing
 //   texture_index  #N indices into textures
