@@ -130,7 +130,8 @@ def test_a_render_keeps_freed_memory_warm_until_the_kept_frames_go_back():
     assert state["active"], state
     sizes = (12288, 256)  # a 48 MB render result pass, a 1 MB numpy temporary
     for pages in sizes:
-        _faults_of_a_zeroed_frame(pages)
+        for _ in range(2):  # the first blocks of a size may come fresh (what earlier tests left varies)
+            _faults_of_a_zeroed_frame(pages)
         warm = [_faults_of_a_zeroed_frame(pages) for _ in range(3)]
         assert max(warm) < pages / 20, f"kept blocks of {pages} pages should come back without page faults: {warm}"
     # Given back with the kept frames, by the main thread's timer.
@@ -341,6 +342,34 @@ def test_a_region_scaled_to_zero_renders_nothing_and_raises_nothing():
     disc.scale = (1.0, 1.0, 0.0)  # flat in Z is still drawn: a 2D region needs no depth
     px = render_exr(os.path.join(harness.tmp_dir(), "flat.exr"))
     assert px[:, :, 3].max() > 0.5
+
+
+def test_work_too_large_for_memory_is_refused_at_once_with_the_limit():
+    # Estimated before anything is allocated: a refusal in words, not a killed process or a
+    # MemoryError after a minute and a half of work. The limit is set small for the test.
+    import time
+    ortho_camera(4.0)
+    disc = region("Disc")
+    os.environ["LIVECANVAS_MEMORY_LIMIT_GB"] = "4"
+    try:
+        scene = bpy.context.scene
+        scene.render.resolution_x = scene.render.resolution_y = 16384
+        harness.expect_error("a 16384 x 16384 render would need about 24.0 GiB of memory, more than LiveCanvas may "
+                             "take (4.0 GiB: LIVECANVAS_MEMORY_LIMIT_GB=4); render it smaller", render_exr,
+                             os.path.join(harness.tmp_dir(), "huge.exr"))
+        scene.render.resolution_x = scene.render.resolution_y = 200
+        disc.livecanvas.style = "BRUSH"
+        disc.livecanvas.particle_passes.clear()
+        make_active(disc)
+        assert bpy.ops.livecanvas.particle_pass_add(count=50_000_000) == {"FINISHED"}
+        started = time.monotonic()
+        harness.expect_error("object 'Disc': particle pass 1's 50,000,000 particles would need about 47.7 GiB",
+                             render_exr, os.path.join(harness.tmp_dir(), "many.exr"))
+        assert time.monotonic() - started < 10.0  # refused before the work, not after it
+        disc.livecanvas.particle_passes[0].count = 2000
+        assert render_exr(os.path.join(harness.tmp_dir(), "fine.exr"))[:, :, 3].max() > 0.5
+    finally:
+        del os.environ["LIVECANVAS_MEMORY_LIMIT_GB"]
 
 
 harness.run(globals())

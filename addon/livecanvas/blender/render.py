@@ -8,6 +8,7 @@ import os
 import time
 import traceback
 
+from ..core import memory_budget
 from ..core.camera import render_size
 from ..core.errors import LiveCanvasError
 from ..core.render_plan import check_render_size
@@ -48,6 +49,8 @@ def render_snapshot(depsgraph):
     width, height = render_size(scene.render.resolution_x, scene.render.resolution_y,
                                 scene.render.resolution_percentage)
     check_render_size(width, height)
+    memory_budget.check(width * height * memory_budget.BYTES_PER_PIXEL, f"a {width} x {height} render",
+                        "render it smaller, or in parts (Render Region)")
     camera = scene.camera
     if camera is None:
         raise LiveCanvasError(f"scene '{scene.name}' has no camera to render from")

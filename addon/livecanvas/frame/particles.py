@@ -5,6 +5,7 @@ never because the frame changed. A frame maps them onto the deformed mesh.
 import numpy as np
 
 from .. import native
+from ..core import memory_budget
 from ..core import references as ref_math
 from ..core.errors import LiveCanvasError
 from . import planning, references
@@ -50,6 +51,9 @@ def pass_particles(obj, index, images, problems, seed_offset=0):
     cached = _particles.get(key)
     if cached is not None:
         return key, cached
+    memory_budget.check(p.count * memory_budget.BYTES_PER_PARTICLE,
+                        f"object '{obj.name}': particle pass {index + 1}'s {p.count:,} particles",
+                        "use fewer particles, or split the region into parts")
     lc = native.module()
     try:
         if p.distribution in ("UNIFORM", "BLUE_NOISE"):
