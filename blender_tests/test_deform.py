@@ -308,6 +308,10 @@ def test_fold_free_unfolds_a_hard_bend_and_the_panel_counts_inverted_triangles()
         update()
         folded = live_deform.inverted_triangles(obj)
         assert folded > 0 and smallest_ratio() < 0, (x, y, turn, folded)
+        # The viewport tints exactly those triangles.
+        from livecanvas.blender import fold_overlay
+        from livecanvas.frame import deformation
+        assert len(fold_overlay.inverted_triangles(deformation.cached(obj.as_pointer()))) == folded
         obj.livecanvas.fold_free = True
         update()
         assert live_deform.inverted_triangles(obj) == 0 and smallest_ratio() > 0, (x, y, turn, smallest_ratio())

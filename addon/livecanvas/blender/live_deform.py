@@ -39,7 +39,7 @@ def last_error(obj):
 def inverted_triangles(obj):
     """How many triangles the last live solve of obj turned inside out (0 when none was made)."""
     prepared = deformation.cached(obj.as_pointer())
-    return prepared.inverted if prepared is not None else 0
+    return prepared.live_inverted if prepared is not None else 0
 
 
 def _cached_rest(obj, signature):

@@ -16,9 +16,9 @@ class Prepared:
         self.signature, self.rest, self.deformer = signature, rest, deformer
         self.triangles = triangles
         self.rest_xy = np.ascontiguousarray(rest[:, :2], dtype=np.float64)
-        # Triangles the last solve turned inside out: the panel shows them, so that a user
-        # sees why an outline hooks and knows that Fold-Free exists.
-        self.inverted = 0
+        # Triangles the last solve turned inside out (live_inverted: the last live one, which the
+        # panel and the viewport's tint show, so that a user sees why an outline hooks).
+        self.inverted = self.live_inverted = 0
         # float32 (V, 3) like Blender's: the live solve writes x and y in place and z stays the
         # rest's, so a live frame allocates nothing mesh-sized.
         self.positions = rest.copy()
@@ -31,7 +31,7 @@ class Prepared:
         if self.last_affines != key:
             self.deformer.solve_transforms(affines, out=self.positions)
             self.last_affines = key
-            self.inverted = self._count_inverted(self.positions[:, :2])
+            self.inverted = self.live_inverted = self._count_inverted(self.positions[:, :2])
         return self.positions
 
     def solve_f64(self, affines):
