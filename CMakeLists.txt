@@ -19,6 +19,7 @@ endif()
 option(LIVECANVAS_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(LIVECANVAS_BUILD_BENCH "Build the Google Benchmark suite" ON)
 option(LIVECANVAS_BUILD_PYTHON "Build the Python module and the add-on" ON)
+option(LIVECANVAS_BUILD_FUZZ "Build the libFuzzer harnesses (clang, with the sanitizers in CMAKE_CXX_FLAGS)" OFF)
 # The Python version of the Blender the add-on is for; the Makefile asks Blender itself.
 set(LIVECANVAS_PYTHON_VERSION "3.11" CACHE STRING "Python version of the target Blender")
 

@@ -12,7 +12,7 @@ PYTHON  ?= /usr/bin/python3
 BUILD   ?= build
 JOBS    ?= $(shell nproc)
 
-.PHONY: all setup setup-bpy build build-py313 test test-py313 compat-table test-native test-sanitize test-python test-blender test-examples demo examples bench docs-images snapshot-fixtures clean
+.PHONY: all setup setup-bpy build build-py313 test test-py313 compat-table test-native test-sanitize test-python test-blender test-examples test-fuzz fuzz fuzz-build demo examples bench docs-images snapshot-fixtures clean
 
 all: build
 
@@ -36,7 +36,7 @@ build: setup $(BUILD)/CMakeCache.txt
 	cmake --build $(BUILD) -j $(JOBS)
 
 test: build setup-bpy
-	$(MAKE) --no-print-directory test-native test-sanitize test-python test-blender test-examples test-py313 compat-table
+	$(MAKE) --no-print-directory test-native test-sanitize test-fuzz test-python test-blender test-examples test-py313 compat-table
 
 test-native:
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
@@ -50,6 +50,24 @@ test-sanitize:
 	      -DCMAKE_CXX_FLAGS="-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize=vptr -fno-sanitize-recover=undefined"
 	cmake --build $(BUILD)-sanitize -j $(JOBS)
 	cd $(BUILD)-sanitize && ctest --output-on-failure -j $(JOBS)
+
+# libFuzzer harnesses (native/fuzz/), built with clang and ASan + UBSan over the whole core
+# library. `make fuzz` runs each for FUZZ_SECONDS (60 by default) from its committed seed corpus,
+# writing out/fuzz/results.json and any crash under out/fuzz/<harness>/; `make test` runs each
+# for a few seconds so that none of them can rot.
+FUZZ_SECONDS ?= 60
+FUZZ_BUILD ?= $(BUILD)-fuzz
+fuzz-build: setup
+	cmake -S . -B $(FUZZ_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++-14 \
+	      -DLIVECANVAS_BUILD_PYTHON=OFF -DLIVECANVAS_BUILD_BENCH=OFF -DLIVECANVAS_BUILD_TESTS=OFF -DLIVECANVAS_BUILD_FUZZ=ON \
+	      -DCMAKE_CXX_FLAGS="-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize=vptr -fno-sanitize-recover=undefined -fno-omit-frame-pointer"
+	cmake --build $(FUZZ_BUILD) -j $(JOBS)
+
+fuzz: fuzz-build
+	$(PYTHON) scripts/run_fuzz.py --build $(FUZZ_BUILD) --seconds $(FUZZ_SECONDS) --out out/fuzz
+
+test-fuzz: fuzz-build
+	$(PYTHON) scripts/run_fuzz.py --build $(FUZZ_BUILD) --seconds 4 --out $(FUZZ_BUILD)/smoke
 
 # Plain pytest, no Blender: core/ on its own, and tests/ (the architecture checks, and frames
 # rendered by the pure pipeline from saved snapshots, with the built native module).

@@ -15,6 +15,7 @@ packages=(
   python3-opencv   # the intelligent-scissors benchmark's peer (IntelligentScissorsMB)
   python3-skimage  # its photographs (coins.png) test the intelligent scissors on a real image
   debootstrap  # the Debian 13 root of the Python 3.13 build (scripts/py313.sh)
+  clang-14 libclang-rt-14-dev  # libFuzzer and the sanitizers' runtime for the fuzz harnesses (make fuzz)
 )
 
 missing=()

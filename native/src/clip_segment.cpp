@@ -21,8 +21,10 @@ bool clip_segment(double& px, double& py, double& qx, double& qy, double x0, dou
       continue;
     }
     const double s = room[k] / dir[k];
-    if (dir[k] < 0.0 && s > s0) s0 = s, k0 = k;
-    if (dir[k] > 0.0 && s < s1) s1 = s, k1 = k;
+    // A tie with the starting bounds still cuts an end that lies outside: for a segment from
+    // 1e158 to −3e76 the far end's parameter rounds to exactly 2.
+    if (dir[k] < 0.0 && (s > s0 || (s == s0 && k0 < 0 && !inside(px, py)))) s0 = s, k0 = k;
+    if (dir[k] > 0.0 && (s < s1 || (s == s1 && k1 < 0 && !inside(qx, qy)))) s1 = s, k1 = k;
   }
   if (!(s0 <= s1)) return false;
   const double side[4] = {x0, x1, y0, y1};
@@ -40,6 +42,10 @@ bool clip_segment(double& px, double& py, double& qx, double& qy, double x0, dou
   const double sx = px, sy = py, ex = qx, ey = qy;
   if (k0 >= 0) put_on_side(k0, sx, sy, px, py);
   if (k1 >= 0) put_on_side(k1, ex, ey, qx, qy);
+  // An end no side cut lies inside, up to rounding: the box is a promise to the callers, who
+  // turn these into integers.
+  px = std::clamp(px, x0, x1), py = std::clamp(py, y0, y1);
+  qx = std::clamp(qx, x0, x1), qy = std::clamp(qy, y0, y1);
   return std::isfinite(px) && std::isfinite(py) && std::isfinite(qx) && std::isfinite(qy);
 }
 

@@ -125,10 +125,11 @@ void composite_faces(const Points2& V,
   // The layer spans the mesh's bounding box within the frame.
   const Eigen::RowVector2d lo = V.colwise().minCoeff(), hi = V.colwise().maxCoeff();
   Layer layer;
-  layer.x0 = static_cast<int>(std::max(0.0, std::floor(lo(0))));
-  layer.y0 = static_cast<int>(std::max(0.0, std::floor(lo(1))));
-  const int x1 = static_cast<int>(std::min<double>(frame.width - 1, std::floor(hi(0))));
-  const int y1 = static_cast<int>(std::min<double>(frame.height - 1, std::floor(hi(1))));
+  // Clamped to the frame as doubles, then converted: a mesh far off the frame must not overflow.
+  layer.x0 = static_cast<int>(std::clamp(std::floor(lo(0)), 0.0, double(frame.width)));
+  layer.y0 = static_cast<int>(std::clamp(std::floor(lo(1)), 0.0, double(frame.height)));
+  const int x1 = static_cast<int>(std::clamp(std::floor(hi(0)), -1.0, frame.width - 1.0));
+  const int y1 = static_cast<int>(std::clamp(std::floor(hi(1)), -1.0, frame.height - 1.0));
   if (x1 < layer.x0 || y1 < layer.y0) return;
   layer.w = x1 - layer.x0 + 1;
   layer.h = y1 - layer.y0 + 1;

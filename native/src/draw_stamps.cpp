@@ -182,8 +182,13 @@ inline int ceil_int(double x) {
 inline void clip_span(const SpanEdge& e, double dy, int& kmin, int& kmax) {
   // Clamped to the box first, so that the conversions to int cannot overflow.
   const double lo_box = static_cast<double>(kmin) - 1.0, hi_box = static_cast<double>(kmax) + 1.0;
-  const double klo = std::clamp(e.k0_lo + e.q * dy, lo_box, hi_box);
-  const double khi = std::clamp(e.k0_hi + e.q * dy, lo_box, hi_box);
+  const double lo = e.k0_lo + e.q * dy, hi = e.k0_hi + e.q * dy;
+  if (std::isnan(lo) || std::isnan(hi)) {  // an edge so nearly flat that inf·0 came out (fuzz_draw_calls)
+    kmin = 1, kmax = 0;
+    return;
+  }
+  const double klo = std::clamp(lo, lo_box, hi_box);
+  const double khi = std::clamp(hi, lo_box, hi_box);
   kmin = std::max(kmin, e.negative ? floor_int(klo) + 1 : ceil_int(klo));
   kmax = std::min(kmax, e.negative ? floor_int(khi) : ceil_int(khi) - 1);
 }
@@ -569,11 +574,14 @@ bool make_stamp(const Row2& center, const Row4& axes, const RowC& color, const M
   const double as = sign * vy, bs = -sign * vx, at = -sign * uy, bt = sign * ux;
   d.s = always(), d.t = always();
   int ry0 = d.y0 - d.cj, ry1 = d.y1 - d.cj;
-  if (as != 0.0)
+  // An edge whose slope is below 1e-12 of its rise is a row condition: dividing by a
+  // coefficient that small (a denormal axis component, found by fuzz_draw_calls) overflows.
+  const auto slanted = [](double a, double b) { return std::abs(a) > 1e-12 * std::abs(b); };
+  if (slanted(as, bs))
     d.s = span_edge(as, bs, -0.5 * D, 0.5 * D, d.offx);
   else
     row_range(bs, -0.5 * D, 0.5 * D, d.offy, ry0, ry1);
-  if (at != 0.0)
+  if (slanted(at, bt))
     d.t = span_edge(at, bt, -0.5 * D, 0.5 * D, d.offx);
   else
     row_range(bt, -0.5 * D, 0.5 * D, d.offy, ry0, ry1);

@@ -40,6 +40,9 @@ void check_finite(const Region& loops) {
       if (!std::isfinite(loops[l](i, 0)) || !std::isfinite(loops[l](i, 1)))
         throw std::invalid_argument("loop " + std::to_string(l) + " point " + std::to_string(i) +
                                     " has a coordinate that is not finite");
+      else if (std::abs(loops[l](i, 0)) > kMaxRegionCoordinate || std::abs(loops[l](i, 1)) > kMaxRegionCoordinate)
+        throw std::invalid_argument("loop " + std::to_string(l) + " point " + std::to_string(i) +
+                                    " lies farther than 1e12 from the origin (coordinates must be within ±1e12)");
 }
 
 std::vector<Traits::Curve_2> directed_edges(const Region& loops) {

@@ -170,6 +170,12 @@ ScissorsImage scissors_precompute(const ScissorsGrey& grey, const ScissorsSettin
       throw std::invalid_argument("the scissors image has a non-finite value at pixel (x, y) = (" +
                                   std::to_string(k % cols) + ", " + std::to_string(k / cols) + ")");
     }
+    // Far past any picture's range the gradients' squares overflow a float (then NaN costs).
+    if (std::abs(image[k]) > kMaxScissorsValue) {
+      throw std::invalid_argument("the scissors image has the value " + std::to_string(image[k]) + " at pixel (x, y) = (" +
+                                  std::to_string(k % cols) + ", " + std::to_string(k / cols) +
+                                  "); grey values must lie within ±1e6 (a picture's are 0 … 1)");
+    }
   }
   const std::size_t pw = static_cast<std::size_t>(w) + 2, n = static_cast<std::size_t>(w) * h;
 

@@ -82,6 +82,11 @@ Texture texture_from_pixels(const float* rgba, int width, int height, bool premu
 
 Texture load_texture(const std::string& path) {
   const std::string what = "texture \"" + path + "\"";
+  // Readers also leave messages in OpenImageIO's per-thread error, which keeps growing until
+  // someone takes it (LeakSanitizer found the string held at exit): always take it.
+  struct ClearGlobalError {
+    ~ClearGlobalError() { OIIO::geterror(); }
+  } clear_global_error;
   // Ask for alpha as stored: by default OpenImageIO premultiplies straight alpha itself, but
   // in the encoded (sRGB) values, which darkens soft edges; we premultiply in linear light.
   OIIO::ImageSpec config;

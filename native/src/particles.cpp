@@ -55,13 +55,18 @@ Eigen::RowVector2d position(const Points2& V, const Triangles3& F, const Particl
   return p.barycentric(k, 0) * V.row(F(t, 0)) + p.barycentric(k, 1) * V.row(F(t, 1)) + p.barycentric(k, 2) * V.row(F(t, 2));
 }
 
+constexpr int kMaxGridSide = 2048;
+
 // Uniform cells over a bounding box, each listing the items whose box touches it.
 struct Grid {
   double x0 = 0, y0 = 0, cell = 1;
   int nx = 1, ny = 1;
   std::vector<int> start, items;
-  int cx(double x) const { return std::clamp(static_cast<int>(std::floor((x - x0) / cell)), 0, nx - 1); }
-  int cy(double y) const { return std::clamp(static_cast<int>(std::floor((y - y0) / cell)), 0, ny - 1); }
+  // Clamped as doubles, then converted: far-off values (a mesh 1e150 across) must not overflow,
+  // and NaN (inf − inf on a mesh spanning ±1e308) goes to the first cell.
+  static int cell_index(double v, int n) { return v >= 0.0 ? static_cast<int>(std::min(std::floor(v), n - 1.0)) : 0; }
+  int cx(double x) const { return cell_index((x - x0) / cell, nx); }
+  int cy(double y) const { return cell_index((y - y0) / cell, ny); }
 };
 
 // Bins boxes [lo, hi] into a grid of about `cells` cells (a counting sort: items stay in index
@@ -71,8 +76,14 @@ Grid bin_boxes(const Eigen::Matrix<double, Eigen::Dynamic, 4, Eigen::RowMajor>& 
   g.x0 = bounds(0);
   g.y0 = bounds(1);
   g.cell = cell > 0 ? cell : 1.0;
-  g.nx = std::clamp(static_cast<int>(std::ceil((bounds(2) - bounds(0)) / g.cell)), 1, 1 << 14);
-  g.ny = std::clamp(static_cast<int>(std::ceil((bounds(3) - bounds(1)) / g.cell)), 1, 1 << 14);
+  // At most kMaxGridSide cells a side: a sliver of a mesh spanning a huge box asked for 16384²
+  // of them (1 GB of counts; found by fuzz_meshes). Larger cells only put more items in each:
+  // the searches look at the neighbouring cells, which still cover their reach.
+  const double width = bounds(2) - bounds(0), height = bounds(3) - bounds(1);
+  g.cell = std::max(g.cell, std::max(width, height) / kMaxGridSide);
+  if (!std::isfinite(g.cell)) g.cell = 1.0;  // a box too large for doubles: cell_index() keeps every item in range
+  g.nx = Grid::cell_index(std::ceil(width / g.cell), kMaxGridSide) + 1;
+  g.ny = Grid::cell_index(std::ceil(height / g.cell), kMaxGridSide) + 1;
   std::vector<int> count(static_cast<std::size_t>(g.nx) * g.ny + 1, 0);
   auto each_cell = [&](Eigen::Index i, auto&& fn) {
     for (int y = g.cy(boxes(i, 1)); y <= g.cy(boxes(i, 3)); ++y)

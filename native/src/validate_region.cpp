@@ -94,6 +94,10 @@ void validate_region(const Region& region) {
       if (!std::isfinite(loop(i, 0)) || !std::isfinite(loop(i, 1))) {
         fail(name + ": point " + std::to_string(i) + " has a non-finite coordinate (NaN or inf)");
       }
+      if (std::abs(loop(i, 0)) > kMaxRegionCoordinate || std::abs(loop(i, 1)) > kMaxRegionCoordinate) {
+        fail(name + ": point " + std::to_string(i) + " lies farther than 1e12 from the origin " + at(loop, i) +
+             " (coordinates must be within ±1e12)");
+      }
     }
     const Eigen::Index n = loop.rows();
     for (Eigen::Index i = 0; i < n; ++i) {

@@ -326,6 +326,20 @@ TEST(DrawLines, FarAwayEndPointsAreClippedNotLost) {
   EXPECT_GT(img2.total_alpha(), 10.0);  // both diagonals cross the frame
 }
 
+TEST(DrawLines, AFarEndWhoseClipParameterRoundsToTheEndIsStillClipped) {
+  // Found by fuzz_draw_calls: from (1.1e158, 17) to (−2.9e76, 4e−306) the far end's clip
+  // parameter rounds to exactly 2 (the segment's end), so it was left unclipped and its
+  // conversion to integer pixels overflowed (UBSan). The line crosses the frame near y = 0.
+  Image img(18, 25);
+  Frame f = img.frame();
+  Points2 a(1, 2), b(1, 2);
+  a << 1.0984135100221605e+158, 17;
+  b << -2.8777739826209645e+76, 4.2721432512910954e-306;
+  draw_lines(a, b, Eigen::VectorXd::Constant(1, 2.0), one_color(1, 1, 1, 1), DrawSettings{}, f);
+  for (float v : img.px) ASSERT_TRUE(std::isfinite(v));
+  EXPECT_GT(img.total_alpha(), 5.0);  // the band along the bottom rows
+}
+
 TEST(DrawLines, ZeroLengthOrWidthDrawsNothing) {
   Image img(16, 16, 0.5f);
   const std::vector<float> before = img.px;

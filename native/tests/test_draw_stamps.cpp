@@ -189,6 +189,18 @@ TEST(StampDraw, AStampFarLargerThanTheFrameDrawsItsPartOfTheTexture) {
     for (int i = 0; i < 64; ++i) ASSERT_EQ(img.at(i, j)[3], 0.0f);
 }
 
+TEST(StampDraw, ADenormalAxisComponentDrawsTheSquareItAlmostIs) {
+  // Found by fuzz_draw_calls: u = (5.9375, −4.2e−314) made an edge coefficient denormal, its
+  // inverse infinite, and a row's span NaN, converted to int (UBSan). The stamp is a square
+  // to within 1e−314 px: it draws exactly as the square does.
+  const std::vector<MipTexture> tex = {build_mipmaps(opaque_white(8))};
+  Image square(16, 16, 0.0f), almost(16, 16, 0.0f);
+  draw(One(4, 4, 5.9375, 0, 0, 5.9375, 1, 1, 1, 1), tex, square);
+  draw(One(4, 4, 5.9375, -4.243991581436479e-314, 0, 5.9375, 1, 1, 1, 1), tex, almost);
+  EXPECT_EQ(std::memcmp(square.px.data(), almost.px.data(), square.px.size() * sizeof(float)), 0);
+  EXPECT_GT(almost.total_alpha(), 30.0);
+}
+
 TEST(StampDraw, AxesOrientTheTexture) {
   // Red on the texture's left half (small s), blue on its right.
   const std::vector<MipTexture> tex = {build_mipmaps(make_texture(8, 8, [](int x, int, float* p) {

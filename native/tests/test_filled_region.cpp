@@ -156,6 +156,20 @@ TEST(FilledRegion, ToleranceRemovesTheHairlineEdgesOfAnOvershootingLasso) {
   EXPECT_GT(shortest, 5e-3);  // exact: 1.1e-3, where the overshoot crosses next to a drawn point
 }
 
+TEST(FilledRegion, CoordinatesBeyondTheLimitAreRefused) {
+  // The fuzz_regions input that reached undefined behaviour inside CGAL: a lasso with a point
+  // at 1e300 among ordinary ones.
+  Loop lasso(7, 2);
+  lasso << 10.875, 1e300, -16, -16, -16, -16, -16, -16, -16, -16, -16, -16, -16, -16;
+  try {
+    filled_region({lasso}, FillRule::NonZero);
+    FAIL() << "accepted a point at 1e300";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("loop 0 point 0 lies farther than 1e12 from the origin"), std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(FilledRegion, NegativeToleranceIsRefused) {
   EXPECT_THROW(filled_region({rectangle(0, 0, 1, 1)}, FillRule::NonZero, -1.0), std::invalid_argument);
 }

@@ -301,6 +301,10 @@ TEST(IntelligentScissors, RejectsBadInputWithClearMessages) {
             "the scissors image has a non-finite value at pixel (x, y) = (3, 7)");
   g(7, 3) = INFINITY;
   EXPECT_THROW(scissors_precompute(g), std::invalid_argument);
+  // Found by fuzz_images: values near the float limit overflow the gradients' squares and the
+  // costs became NaN, converted to integers (UBSan).
+  g(7, 3) = 3e38f;
+  EXPECT_NE(message_of([&] { scissors_precompute(g); }).find("grey values must lie within ±1e6"), std::string::npos);
   g(7, 3) = 0.5f;
 
   ScissorsSettings s;

@@ -59,6 +59,20 @@ TEST(Particles, UniformFollowsTriangleArea) {
   EXPECT_LT(p.random.maxCoeff(), 1.0f);
 }
 
+TEST(Particles, AMeshOfHugeExtentStillGetsItsParticles) {
+  // Found by fuzz_meshes: a mesh 1e153 across made the blue-noise grid's cell index overflow an
+  // int before it was clamped (UBSan). Now clamped first; every particle lies on the mesh.
+  Points2 V(4, 2);
+  V << 0, 0, 1e153, 0, 1e153, 1e153, 0, 1e153;
+  Triangles3 F(2, 3);
+  F << 0, 1, 2, 0, 2, 3;
+  for (const bool blue : {false, true}) {
+    const Particles p = blue ? blue_noise_particles(V, F, 50, 3) : uniform_particles(V, F, 50, 3);
+    ASSERT_EQ(p.size(), 50);
+    EXPECT_TRUE(p.barycentric.allFinite());
+  }
+}
+
 TEST(Particles, SameSeedSameBitsOtherSeedOtherParticles) {
   const RegionMesh m = square_mesh(500);
   EXPECT_TRUE(same_bits(uniform_particles(m.vertices, m.triangles, 2000, 5), uniform_particles(m.vertices, m.triangles, 2000, 5)));

@@ -35,6 +35,18 @@ TEST(ValidateRegion, RejectsNonFiniteCoordinates) {
   EXPECT_NE(error_of({l}).find("non-finite"), std::string::npos);
 }
 
+TEST(ValidateRegion, RejectsCoordinatesBeyondTheLimit) {
+  // Found by fuzz_regions: points near 1e300 sent CGAL's arrangement code into undefined
+  // behaviour (UBSan: unreachable code reached in its segment intersection).
+  Loop l = rectangle(0, 0, 1, 1);
+  l(1, 0) = 1e300;
+  EXPECT_NE(error_of({l}).find("point 1 lies farther than 1e12 from the origin"), std::string::npos) << error_of({l});
+  l(1, 0) = -2e12;
+  EXPECT_NE(error_of({l}).find("within ±1e12"), std::string::npos);
+  l(1, 0) = 1e11;  // large, but a drawing's
+  EXPECT_EQ(error_of({l}), "");
+}
+
 TEST(ValidateRegion, RejectsTooFewPoints) {
   Loop l(2, 2);
   l << 0, 0, 1, 0;

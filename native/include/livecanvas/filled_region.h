@@ -26,7 +26,8 @@ enum class FillRule {
 //   gets its own loop, and the shared point is moved into each side by a thousandth of the
 //   shorter adjacent edge (at most 1e-6 of the region's extent), so the result is a valid region
 //   whose area differs from the exact one by far less than a pixel.
-// Throws std::invalid_argument when a coordinate is not finite or tolerance is negative.
+// Throws std::invalid_argument when a coordinate is not finite or beyond ±kMaxRegionCoordinate
+// (1e12), or tolerance is negative.
 Region filled_region(const Region& loops, FillRule rule, double tolerance = 0.0);
 
 }  // namespace livecanvas

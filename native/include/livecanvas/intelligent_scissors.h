@@ -45,6 +45,9 @@ namespace livecanvas {
 // #H by #W grey values (any finite range; about 0 … 1 for Blender images), row 0 at the bottom.
 using ScissorsGrey = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
+// Largest grey value accepted (in magnitude): a picture's are 0 … 1.
+constexpr float kMaxScissorsValue = 1e6f;
+
 // The largest quantised link cost: a link's cost is an integer in [0, kScissorsMaxLinkCost],
 // l(p, q) × 255 rounded (the direction term and the rest are rounded separately, hence 256).
 constexpr int kScissorsMaxLinkCost = 256;
@@ -88,7 +91,7 @@ struct ScissorsImage {
 };
 
 // Inputs:
-//   grey      #H by #W finite grey values, row 0 at the bottom; at least 1 by 1
+//   grey      #H by #W finite grey values within ±kMaxScissorsValue, row 0 at the bottom; at least 1 by 1
 //   settings  weights and the zero-crossing threshold
 // Returns the features. Throws std::invalid_argument for an empty or too large image (more
 //   than 2^31 pixels), non-finite values (naming the first such pixel), or bad settings.

@@ -15,6 +15,11 @@ using Loop = Points2;
 // All loops of one region, in any orientation and any order.
 using Region = std::vector<Loop>;
 
+// Coordinates of region points must lie within ±kMaxRegionCoordinate: far beyond any drawing
+// (in pixels or scene units), and small enough that the exact predicates' floating-point
+// filters never overflow (CGAL's arrangements misbehave on coordinates near 1e300).
+constexpr double kMaxRegionCoordinate = 1e12;
+
 // Signed area of a loop by the shoelace formula: positive for counter-clockwise loops.
 double signed_area(const Loop& loop);
 

@@ -1,0 +1,97 @@
+#!/usr/bin/env python3
+"""Runs every libFuzzer harness of native/fuzz/ for a set time, from its committed seed corpus
+(native/fuzz/corpus/<harness>/, read only) and a working corpus of its own under OUT, and
+reports executions, coverage and any crash, leak, timeout or out-of-memory.
+
+    scripts/run_fuzz.py --build build-fuzz [--seconds 60] [--out out/fuzz] [--only NAME]
+
+Writes OUT/results.json (one entry per harness) and keeps each failing input under
+OUT/<harness>/ (libFuzzer's crash-…, leak-…, timeout-…, oom-… files). Exits 1 when any
+harness failed.
+"""
+import argparse
+import json
+import os
+import re
+import subprocess
+import sys
+import time
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+HARNESSES = ("fuzz_regions", "fuzz_draw_calls", "fuzz_images", "fuzz_meshes", "fuzz_textures")
+RSS_LIMIT_MB = 2048   # above this an input counts as an out-of-memory
+TIMEOUT_S = 20        # one input running longer counts as a hang
+
+
+def stats(output):
+    """libFuzzer's final figures: executions, coverage (edges), features, corpus size."""
+    found = {}
+    for key, pattern in (("executions", r"stat::number_of_executed_units:\s*(\d+)"),
+                         ("peak_rss_mb", r"stat::peak_rss_mb:\s*(\d+)")):
+        m = re.search(pattern, output)
+        if m:
+            found[key] = int(m.group(1))
+    cov = re.findall(r"cov: (\d+) ft: (\d+) corp: (\d+)", output)
+    if cov:
+        found["coverage_edges"], found["features"], found["corpus"] = (int(v) for v in cov[-1])
+    return found
+
+
+def run(build, name, seconds, out):
+    binary = os.path.join(build, "native", "fuzz", name)
+    if not os.path.exists(binary):
+        return {"name": name, "ok": False, "problem": f"{binary} is not built (make fuzz-build)"}
+    seeds = os.path.join(ROOT, "native", "fuzz", "corpus", name)
+    work = os.path.join(out, name, "corpus")
+    artifacts = os.path.join(out, name) + os.sep
+    os.makedirs(work, exist_ok=True)
+    command = [binary, f"-max_total_time={seconds}", f"-rss_limit_mb={RSS_LIMIT_MB}", f"-timeout={TIMEOUT_S}",
+               "-print_final_stats=1", f"-artifact_prefix={artifacts}", work]
+    if os.path.isdir(seeds):
+        command.append(seeds)
+    suppressions = os.path.join(ROOT, "native", "fuzz", "lsan_suppressions.txt")
+    # The textures' leak suppression names an OpenImageIO frame, which only the slow unwinder
+    # finds (the library has no frame pointers).
+    slow_unwind = ":fast_unwind_on_malloc=0" if name == "fuzz_textures" else ""
+    env = dict(os.environ, ASAN_OPTIONS="detect_leaks=1:abort_on_error=0" + slow_unwind,
+               LSAN_OPTIONS=f"suppressions={suppressions}:print_suppressions=0",
+               UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1")
+    started = time.monotonic()
+    proc = subprocess.run(command, capture_output=True, text=True, env=env)
+    output = proc.stdout + proc.stderr
+    result = {"name": name, "seconds": round(time.monotonic() - started, 1), **stats(output),
+              "ok": proc.returncode == 0}
+    if proc.returncode != 0:
+        kinds = re.findall(r"ERROR: (?:libFuzzer|AddressSanitizer|LeakSanitizer)[^\n]*|runtime error: [^\n]*", output)
+        result["problem"] = kinds[0] if kinds else f"exited with {proc.returncode}"
+        result["artifacts"] = sorted(f for f in os.listdir(os.path.join(out, name)) if f != "corpus")
+        with open(os.path.join(out, name, "log.txt"), "w") as log:
+            log.write(output)
+    return result
+
+
+def main():
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--build", default="build-fuzz")
+    parser.add_argument("--seconds", type=int, default=60)
+    parser.add_argument("--out", default="out/fuzz")
+    parser.add_argument("--only", action="append")
+    args = parser.parse_args()
+    out = os.path.abspath(args.out)
+    os.makedirs(out, exist_ok=True)
+    results = []
+    for name in args.only or HARNESSES:
+        result = run(args.build, name, args.seconds, out)
+        results.append(result)
+        figures = ", ".join(f"{k} {result[k]:,}" for k in ("executions", "coverage_edges", "corpus") if k in result)
+        print(f"{'ok  ' if result['ok'] else 'FAIL'} {name} ({result.get('seconds', 0)} s): {figures}"
+              + ("" if result["ok"] else f"\n     {result['problem']}; inputs kept in {out}/{name}/"), flush=True)
+    with open(os.path.join(out, "results.json"), "w") as f:
+        json.dump(results, f, indent=2)
+    failed = [r["name"] for r in results if not r["ok"]]
+    print(f"{len(results) - len(failed)} of {len(results)} harnesses ran clean; {out}/results.json")
+    sys.exit(1 if failed else 0)
+
+
+if __name__ == "__main__":
+    main()
