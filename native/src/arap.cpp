@@ -635,7 +635,9 @@ void arap_precompute_affine_response(const Points2& V, const std::vector<int>& f
   // Bytes step 1 reads per frame either way: the response rows, or L twice (value + row index).
   const double response_bytes = 3.0 * groups * free_count * sizeof(Complex);
   const double factor_bytes = 2.0 * data.step1->matrixL().nestedExpression().nonZeros() * (sizeof(Complex) + sizeof(int));
-  if (groups > kMaxResponseGroups || response_bytes > 0.5 * factor_bytes) return;
+  // No free vertex (every vertex in a handle): nothing to respond (and Eigen's blocks of an
+  // empty matrix offset a null pointer; found by fuzz_meshes).
+  if (free_count == 0 || groups > kMaxResponseGroups || response_bytes > 0.5 * factor_bytes) return;
   data.step1_response.resize(free_count, 3 * groups);
   SolveScratch s;
   for (int g = 0; g < groups; ++g)

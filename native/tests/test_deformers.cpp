@@ -79,6 +79,29 @@ TEST(Deformers, RigidMotionOfAllHandlesIsReproducedExactly) {
   }
 }
 
+TEST(Deformers, EveryVertexInAHandleIsJustTheHandlesMaps) {
+  // Found by fuzz_meshes: with no free vertex left, ARAP's affine-response precompute made
+  // blocks of an empty matrix (a null pointer offset, UBSan). Each vertex follows its handle.
+  Points2 V(3, 2);
+  V << 0, 0, 1, 0, 0, 1;
+  Triangles3 F(1, 3);
+  F << 0, 1, 2;
+  const HandleSets handles = {{0, 1}, {2}};
+  HandleTransforms T(4, 3);
+  T << 1, 0, 2, 0, 1, 3, 1, 0, -1, 0, 1, 0.5;
+  for (const bool fold_free : {false, true}) {
+    DeformerSettings s;
+    s.arap.fold_free = fold_free;
+    DeformerData d;
+    deformer_precompute(DeformerKind::Arap, V, F, handles, s, d);
+    Points2 U;
+    deformer_solve_transforms(d, T, U);
+    Points2 expected(3, 2);
+    expected << 2, 3, 3, 3, -1, 1.5;
+    EXPECT_LT((U - expected).cwiseAbs().maxCoeff(), 1e-12) << U;
+  }
+}
+
 TEST(Deformers, SingleHandleMovesTheMeshWithItsOwnMap) {
   Bar b = bar();
   b.handles = {b.handles[2]};
