@@ -25,6 +25,9 @@ void check_sides(int width, int height, const std::string& what) {
   if (width > kMaxTextureSide || height > kMaxTextureSide)
     throw std::invalid_argument(what + " is " + std::to_string(width) + " by " + std::to_string(height) +
                                 " texels; at most " + std::to_string(kMaxTextureSide) + " per side are supported");
+  if (static_cast<long long>(width) * height > kMaxTextureTexels)
+    throw std::invalid_argument(what + " is " + std::to_string(width) + " by " + std::to_string(height) +
+                                " texels; at most 67108864 texels (8192 by 8192, 1 GiB as float RGBA) are supported");
 }
 
 std::size_t texel_count(int width, int height) { return static_cast<std::size_t>(width) * static_cast<std::size_t>(height); }

@@ -81,6 +81,27 @@ TEST(LoadTexture, AMissingFileNamesItsPath) {
   }
 }
 
+TEST(LoadTexture, AHugeImageIsRefusedFromItsHeaderBeforeAnythingIsAllocated) {
+  // Found by fuzz_textures: a Targa header declaring some 165 million texels made the loader
+  // ask for 2.6 GB. An 18-byte header claiming 16000 by 16000 (and no pixels) is refused by
+  // its size, not by the missing data.
+  const std::string path = ::testing::TempDir() + "livecanvas_huge_" + std::to_string(::getpid()) + ".tga";
+  const unsigned char header[18] = {0, 0, 2, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0x80, 0x3e, 0x80, 0x3e, 32, 8};
+  FILE* f = std::fopen(path.c_str(), "wb");
+  ASSERT_NE(f, nullptr);
+  std::fwrite(header, 1, sizeof header, f);
+  std::fclose(f);
+  try {
+    load_texture(path);
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("is 16000 by 16000 texels; at most 67108864 texels"), std::string::npos) << e.what();
+  }
+  std::remove(path.c_str());
+  std::vector<float> px(4, 1.0f);
+  EXPECT_THROW(texture_from_pixels(px.data(), 16384, 8192, true), std::invalid_argument);  // 2^27 texels
+}
+
 TEST(LoadTexture, FromPixelsPremultipliesUnlessToldNotTo) {
   const float straight[] = {0.5f, 1.0f, 0.25f, 0.5f};
   const Texture t = texture_from_pixels(straight, 1, 1, false);

@@ -7,8 +7,11 @@
 
 namespace livecanvas {
 
-// Largest accepted texture side in texels.
+// Largest accepted texture side in texels, and texel count: 2^26 texels (8192 by 8192) are
+// 1 GiB as float RGBA, with as much again while a file is decoded; checked from the file's
+// header, before anything is allocated.
 constexpr int kMaxTextureSide = 16384;
+constexpr long long kMaxTextureTexels = 1LL << 26;
 
 // A texture: #height rows (row 0 at the bottom) of #width texels.
 struct Texture {
@@ -26,7 +29,7 @@ struct Texture {
 //         stores premultiplied (EXR) is kept. Alpha is clamped to [0, 1].
 // Returns the texture, rows flipped so that row 0 is the bottom of the picture.
 // Throws std::invalid_argument, naming the path, when the file is missing or unreadable,
-//   larger than 16384 px per side, or holds non-finite values.
+//   larger than 16384 px per side or 2^26 texels in all, or holds non-finite values.
 Texture load_texture(const std::string& path);
 
 // Inputs:
