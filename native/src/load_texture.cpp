@@ -83,8 +83,25 @@ Texture texture_from_pixels(const float* rgba, int width, int height, bool premu
   return t;
 }
 
+namespace {
+Texture read_texture(const std::string& path, const std::string& what);
+}
+
 Texture load_texture(const std::string& path) {
   const std::string what = "texture \"" + path + "\"";
+  try {
+    return read_texture(path, what);
+  } catch (const std::bad_alloc&) {
+    // A damaged file can make a reader ask for more memory than there is, whatever its header
+    // says (a 6 by 5 TIFF whose strips asked OpenImageIO for 31 GB; found by fuzz_textures).
+    throw std::invalid_argument("cannot read " + what + ": it asks for more memory than this machine can give "
+                                "(is the file damaged?)");
+  }
+}
+
+namespace {
+
+Texture read_texture(const std::string& path, const std::string& what) {
   // Readers also leave messages in OpenImageIO's per-thread error, which keeps growing until
   // someone takes it (LeakSanitizer found the string held at exit): always take it.
   struct ClearGlobalError {
@@ -99,6 +116,14 @@ Texture load_texture(const std::string& path) {
   const OIIO::ImageSpec spec = in->spec();
   check_sides(spec.width, spec.height, what);
   if (spec.nchannels < 1) throw std::invalid_argument(what + " has no channels");
+  // OpenImageIO decodes every channel the file has, however many we keep: a TIFF declaring
+  // thousands of channels asked it for 31 GB (found by fuzz_textures). Refused from the header.
+  const double file_bytes = static_cast<double>(spec.width) * spec.height * spec.nchannels * spec.format.size();
+  if (file_bytes > kMaxTextureFileBytes)
+    throw std::invalid_argument(what + " holds " + std::to_string(spec.nchannels) + " channels of " +
+                                std::to_string(spec.width) + " by " + std::to_string(spec.height) +
+                                " texels (about " + std::to_string(static_cast<long long>(file_bytes / (1 << 20))) +
+                                " MiB decoded); at most 1024 MiB are supported");
   const int channels = std::min(spec.nchannels, 4);
   const bool has_alpha = channels == 2 || channels == 4;
   const bool straight = spec.get_int_attribute("oiio:UnassociatedAlpha", 0) != 0;
@@ -147,6 +172,8 @@ Texture load_texture(const std::string& path) {
   }
   return t;
 }
+
+}  // namespace
 
 MipTexture build_mipmaps(const Texture& texture) {
   check_sides(texture.width, texture.height, "the texture");

@@ -12,6 +12,8 @@ namespace livecanvas {
 // header, before anything is allocated.
 constexpr int kMaxTextureSide = 16384;
 constexpr long long kMaxTextureTexels = 1LL << 26;
+// And at most this many bytes of the file's own decoded data (all its channels, as stored).
+constexpr double kMaxTextureFileBytes = 1073741824.0;
 
 // A texture: #height rows (row 0 at the bottom) of #width texels.
 struct Texture {
@@ -29,7 +31,8 @@ struct Texture {
 //         stores premultiplied (EXR) is kept. Alpha is clamped to [0, 1].
 // Returns the texture, rows flipped so that row 0 is the bottom of the picture.
 // Throws std::invalid_argument, naming the path, when the file is missing or unreadable,
-//   larger than 16384 px per side or 2^26 texels in all, or holds non-finite values.
+//   larger than 16384 px per side or 2^26 texels in all, holds more than 1 GiB of decoded
+//   channels (a file of thousands of channels), or holds non-finite values.
 Texture load_texture(const std::string& path);
 
 // Inputs:
