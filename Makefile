@@ -12,7 +12,7 @@ PYTHON  ?= /usr/bin/python3
 BUILD   ?= build
 JOBS    ?= $(shell nproc)
 
-.PHONY: all setup setup-bpy build build-py313 test test-py313 compat-table test-native test-sanitize test-python test-blender test-examples test-fuzz fuzz fuzz-build demo examples bench docs-images snapshot-fixtures clean
+.PHONY: all setup setup-bpy build build-py313 test test-py313 compat-table test-native test-sanitize test-python test-blender test-examples test-fuzz test-farm sweep-table fuzz fuzz-build demo examples bench docs-images snapshot-fixtures clean
 
 all: build
 
@@ -36,7 +36,7 @@ build: setup $(BUILD)/CMakeCache.txt
 	cmake --build $(BUILD) -j $(JOBS)
 
 test: build setup-bpy
-	$(MAKE) --no-print-directory test-native test-sanitize test-fuzz test-python test-blender test-examples test-py313 compat-table
+	$(MAKE) --no-print-directory test-native test-sanitize test-fuzz test-python test-blender test-examples test-py313 compat-table sweep-table
 
 test-native:
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
@@ -95,6 +95,18 @@ test-py313: setup
 # docs/compatibility.md from the matrices the last test-blender and test-py313 recorded.
 compat-table:
 	$(PYTHON) scripts/compat_table.py --build $(BUILD)
+
+# docs/reliability.md's bad-input sweep tables, from the results test-blender left in BUILD/sweep.
+sweep-table:
+	$(PYTHON) scripts/sweep_table.py --build $(BUILD)
+
+# Render-farm tests: several `blender -b -a` processes on one shot sharing a folder, one killed
+# mid-frame (also in make test), then whether Flamenco can be fetched to run the same through a
+# real Manager and Workers; it cannot on these machines, and this target says so and fails
+# (docs/farm.md).
+test-farm: build
+	BLENDER=$(BLENDER) $(PYTHON) blender_tests/run.py --build $(BUILD) -k test_farm
+	$(PYTHON) scripts/flamenco_probe.py
 
 demo: build
 	BLENDER=$(BLENDER) $(PYTHON) scripts/render_demo.py --build $(BUILD) --out out/demo

@@ -77,6 +77,12 @@ def test_extension_zip_installs_through_blender_and_renders_a_frame():
     alpha = px.reshape(100, 100, 4)[:, :, 3]
     # A disc of radius 1 in a 4-unit frame covers pi/16 of it.
     assert abs(alpha.mean() - np.pi / 16) < 0.01, alpha.mean()
+    # The frame names the release that drew it, read from the manifest (an extension has no bl_info).
+    with open(os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "VERSION")) as f:
+        version = f.read().strip()
+    with open(out, "rb") as f:
+        header = f.read(4096)
+    assert b"LiveCanvas Version\0string\0" + len(version).to_bytes(4, "little") + version.encode() in header, header[:600]
 
 
 def test_native_module_loads_and_bl_info_and_manifest_agree():

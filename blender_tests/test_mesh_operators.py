@@ -7,7 +7,7 @@ import bpy  # noqa: E402
 from mathutils import Vector  # noqa: E402
 import numpy as np  # noqa: E402
 import harness  # noqa: E402
-from harness import circle_curve, expect_error, make_active, mesh_area  # noqa: E402
+from harness import circle_curve, expect_error, make_active, mesh_area, ortho_camera  # noqa: E402
 
 
 def ngon_area(r, n):
@@ -232,5 +232,30 @@ def test_mesh_from_image_opens_a_file():
     assert bpy.ops.livecanvas.mesh_from_image(filepath=path) == {"FINISHED"}
     assert len([i for i in bpy.data.images if i.filepath == path]) == 1
 
+
+
+def test_a_mesh_or_an_image_that_would_not_fit_in_memory_is_refused_before_it_is_made():
+    os.environ["LIVECANVAS_MEMORY_LIMIT_GB"] = "0.5"  # a farm node's share
+    try:
+        curve = circle_curve("Big", 1.0)
+        make_active(curve)
+        objects = len(bpy.data.objects)
+        message = harness.expect_error("would need about", bpy.ops.livecanvas.mesh_from_region,
+                                       method="BUDGET", vertex_budget=1_000_000)
+        assert "a mesh of about 1,000,000 vertices" in message and "LIVECANVAS_MEMORY_LIMIT_GB=0.5" in message, message
+        assert len(bpy.data.objects) == objects, "a refused meshing must create nothing"
+        assert bpy.ops.livecanvas.mesh_from_region(method="BUDGET", vertex_budget=500) == {"FINISHED"}
+        region = bpy.context.active_object
+        image = bpy.data.images.new("Huge", 4096, 4096)
+        image.generated_type = "UV_GRID"
+        make_active(region)
+        assert bpy.ops.livecanvas.reference_add(kind="IMAGE", image="Huge") == {"FINISHED"}
+        region.livecanvas.style = "DOTS"
+        ortho_camera(4.0, size=(32, 32))
+        with_error = harness.expect_error("image 'Huge' (4096 x 4096 px) would need about",
+                                          bpy.ops.render.render)
+        assert "use a smaller copy of it" in with_error
+    finally:
+        del os.environ["LIVECANVAS_MEMORY_LIMIT_GB"]
 
 harness.run(globals())

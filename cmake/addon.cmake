@@ -16,7 +16,8 @@ pybind11_add_module(livecanvas_native MODULE
   native/python/bind_planning.cpp
   native/python/bind_raster.cpp
   native/python/bind_host.cpp
-  native/python/bind_scissors.cpp)
+  native/python/bind_scissors.cpp
+  native/python/bind_cancel.cpp)
 target_link_libraries(livecanvas_native PRIVATE livecanvas_core livecanvas_host)
 # livecanvas_native.__version__, from the VERSION file.
 target_compile_definitions(livecanvas_native PRIVATE LIVECANVAS_VERSION="${PROJECT_VERSION}")

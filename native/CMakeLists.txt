@@ -1,5 +1,6 @@
 # The native library: no Blender and no Python headers here (bindings live in python/).
 add_library(livecanvas_core STATIC
+  src/cancel.cpp
   src/region.cpp
   src/validate_region.cpp
   src/oriented_region.cpp
@@ -30,6 +31,7 @@ add_library(livecanvas_core STATIC
   src/composite_over.cpp
   src/load_texture.cpp
   src/draw_strokes.cpp
+  src/smooth_strokes.cpp
   src/painterly_strokes.cpp
   src/mosaic_tiles.cpp
 )

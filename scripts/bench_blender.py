@@ -33,7 +33,7 @@ import time
 import addon_utils
 import bpy  # noqa: F401 - Blender must be up for mathutils and the add-on
 import numpy as np
-from mathutils import Vector
+from mathutils import Matrix, Vector
 from mathutils.geometry import delaunay_2d_cdt
 
 REPEATS = 7
@@ -89,7 +89,8 @@ def deform_setup(lc, vertices, kind):
         empty = make_empty("H" + name, (*v[members].mean(axis=0), 0.0))
         h = ours.livecanvas.handles.add()
         h.object, h.vertex_group = empty, name
-        h.rest_matrix = ours.matrix_world.inverted() @ empty.matrix_world
+        # The Empty's matrix_world is only evaluated at the next update: bind to its location.
+        h.rest_matrix = ours.matrix_world.inverted() @ Matrix.Translation(empty.location)
         handles.append(empty)
     deform.ensure_shape_keys(ours)
 
@@ -177,6 +178,10 @@ def deform_benchmarks(lc):
         results[label] = {"ours_ms": round(ours_frame, 3), "peer_ms": round(peer_frame, 3),
                           "speedup": round(peer_frame / ours_frame, 3), "notes": f"{kind}: " + note}
         if name == "10k":
+            results["arap_drag_10k"] = {
+                "ours_ms": round(ours_frame, 3), "peer_ms": None, "speedup": None, "target_ms": 4.0,
+                "notes": f"arap_frame_10k's figure against the drag limit: from the handle's move to the evaluated "
+                         f"mesh holding the new positions, {count} vertices; target <= 4 ms"}
             results["arap_bind_10k"] = {
                 "ours_ms": round(ours_bind, 3), "peer_ms": round(peer_bind, 3), "speedup": round(peer_bind / ours_bind, 3),
                 "notes": f"ARAP precompute (groups, triangles, both factorisations, first solve and write) vs "
@@ -216,6 +221,104 @@ def onion_benchmarks(lc):
         "notes": ("the 6 ghosts (3 before, 3 after) of a 10k-vertex ARAP region as a redraw asks for them: ours_ms "
                   "kept (goal <= 4 ms), rebuild_ms after a key changed (goal <= 30 ms); CPU only, the GPU drawing "
                   "needs a window")}}
+
+
+def viewport_scene(lc):
+    """brush_scene at 1280 x 720 with 50k stamps, deformed by ARAP with a handle at each end;
+    returns (scene, region, right handle, view, projection) for the camera's view."""
+    from livecanvas.blender import live_deform
+    from livecanvas.core.planar import matrix_array
+
+    scene, obj = brush_scene(lc, 50000, 1280, 720)
+    obj.livecanvas.deformer = "ARAP"
+    co = np.empty(len(obj.data.vertices) * 3, np.float32)
+    obj.data.vertices.foreach_get("co", co)
+    co = co.reshape(-1, 3)
+    handles = []
+    for name, members in (("Left", co[:, 0] < -7.5), ("Right", co[:, 0] > 7.5)):
+        members = np.flatnonzero(members).tolist()
+        obj.vertex_groups.new(name=name).add(members, 1.0, "REPLACE")
+        empty = make_empty("H" + name, (*co[members, :2].mean(axis=0), 0.0))
+        h = obj.livecanvas.handles.add()
+        h.object, h.vertex_group = empty, name
+        h.rest_matrix = obj.matrix_world.inverted() @ Matrix.Translation(empty.location)
+        handles.append(empty)
+    live_deform.ensure_shape_keys(obj)
+    scene.render.engine = "LIVECANVAS"
+    bpy.context.view_layer.update()
+    depsgraph = bpy.context.evaluated_depsgraph_get()
+    camera = scene.camera.evaluated_get(depsgraph)
+    view = matrix_array(camera.matrix_world.inverted())
+    projection = matrix_array(camera.calc_matrix_camera(depsgraph, x=1280, y=720))
+    return scene, obj, handles[1], view, projection
+
+
+def viewport_benchmarks(lc):
+    """viewport_preview_720p_50k: one Rendered-viewport picture while a handle is dragged (the
+    handle moves, the depsgraph update solves ARAP and writes the shape key, then the preview:
+    snapshot, particles, stamps, paper), drawn as view_draw draws it: at full size, and coarse
+    at the divisor core/preview_schedule.py picks during a drag. viewport_scrub_720p_50k: the
+    same per frame of a keyed handle, stepping the timeline (frame_set, then the preview). The
+    texture upload is measured in Blender's window (scripts/run_bench.py)."""
+    from livecanvas.blender import viewport
+    from livecanvas.core.preview_schedule import PreviewSchedule, coarse_size
+
+    scene, obj, handle, view, projection = viewport_scene(lc)
+    x0 = handle.location.x
+
+    def picture(divisor):
+        w, h = coarse_size(1280, 720, divisor)
+        start = time.perf_counter()
+        pixels = viewport.preview_pixels(bpy.context.evaluated_depsgraph_get(), view, projection, w, h)
+        return (time.perf_counter() - start) * 1000.0, pixels
+
+    def drag_step(i, divisor):
+        start = time.perf_counter()
+        handle.location.x = x0 + 0.01 * i
+        bpy.context.view_layer.update()
+        _, pixels = picture(divisor)
+        assert pixels[..., 3].min() == 1.0, "the paper does not cover the view"
+        return (time.perf_counter() - start) * 1000.0
+
+    drag_step(0, 1)  # particles, textures and the deformer made: what a first picture costs
+    full = statistics.median(drag_step(i, 1) for i in range(1, 12))
+    schedule, coarse, divisors = PreviewSchedule(), [], []
+    for i in range(12, 36):  # a drag: a change every 20 ms of the schedule's clock
+        divisor = schedule.plan(i, 0.02 * i)
+        ms = drag_step(i, divisor)
+        schedule.drawn(divisor, ms)
+        if i >= 16:  # the divisor has settled
+            coarse.append(ms)
+            divisors.append(divisor)
+    drag_coarse = statistics.median(coarse)
+    results = {"viewport_preview_720p_50k": {
+        "ours_ms": round(drag_coarse, 2), "peer_ms": None, "speedup": None, "target_ms": 42.0,
+        "full_size_ms": round(full, 2), "coarse_divisor": max(set(divisors), key=divisors.count),
+        "notes": ("one Rendered-viewport picture while a handle of an ARAP region with 50k BRUSH stamps is "
+                  "dragged, 1280x720: the handle's move and depsgraph update (solve, shape key) and the preview; "
+                  "ours_ms is the coarse picture a drag shows (coarse_divisor), full_size_ms the full one "
+                  "(drawn when the drag stops); the upload is viewport_upload_720p; target <= 42 ms")}}
+
+    for frame, x in ((1, x0), (48, x0 + 3.0)):
+        handle.location.x = x
+        handle.keyframe_insert("location", frame=frame)
+
+    def scrub_step(frame, divisor):
+        start = time.perf_counter()
+        scene.frame_set(frame)
+        picture(divisor)
+        return (time.perf_counter() - start) * 1000.0
+
+    scrub_step(1, 1)
+    scrub_full = statistics.median(scrub_step(f, 1) for f in range(2, 14))
+    scrub_coarse = statistics.median(scrub_step(f, schedule.coarse_divisor) for f in range(14, 26))
+    results["viewport_scrub_720p_50k"] = {
+        "ours_ms": round(scrub_coarse, 2), "peer_ms": None, "speedup": None, "target_ms": 42.0,
+        "full_size_ms": round(scrub_full, 2), "coarse_divisor": schedule.coarse_divisor,
+        "notes": ("stepping the timeline one frame at a time (frame_set: the keyed handle, the live solve and "
+                  "shape key; then the Rendered-viewport picture) over the same 50k-stamp region at 1280x720: "
+                  "ours_ms coarse as while scrubbing, full_size_ms at full size; target <= 42 ms per frame")}
+    return results
 
 
 def harness_fcurves(obj):
@@ -439,6 +542,7 @@ def main(out_path):
         }
     }
     results.update(deform_benchmarks(lc))
+    results.update(viewport_benchmarks(lc))
     results.update(onion_benchmarks(lc))
     results.update(render_benchmarks(lc))
     with open(out_path, "w") as f:

@@ -42,7 +42,7 @@ def native_results(build, out):
             "speedup_avx2": round(ms("BM_stamps_1080p_100k_cairo") / ms("BM_stamps_1080p_100k_ours_avx2"), 3),
             "notes": (f"100k oriented, bilinear-textured (mipmapped) stamps 6-30 px into a 1920x1080 float frame on "
                       f"{int(stamps.get('threads', 0))} threads, against Cairo (ARGB32, bilinear, one thread) drawing "
-                      "the same stamps with the brush as a mask; target >= 5"),
+                      "the same stamps with the brush as a mask; target >= 12 (AVX2 loop >= 8)"),
         },
         "composite_4k": {
             "ours_ms": round(ms("BM_composite_4k_ours"), 3),
@@ -65,7 +65,7 @@ def native_results(build, out):
             "speedup": None,
             "iterations_per_second": round(1000.0 / stipple_ms, 1),
             "notes": ("one weighted Voronoi stippling Lloyd iteration (Voronoi cells, exact row-integrated centroids) "
-                      "on a 1000 x 1000 density with 20k stipples; target >= 40 iterations per second"),
+                      "on a 1000 x 1000 density with 20k stipples, cells integrated on all threads; target >= 100 iterations per second"),
         },
         "painterly_strokes_1080p": {
             "ours_ms": round(ms("BM_painterly_strokes_1080p"), 3),
@@ -114,6 +114,28 @@ def blender_results(build, out, target):
     return results
 
 
+def viewport_upload_results(build, out, target):
+    """viewport_upload_720p: view_draw's texture upload of a 1280 x 720 picture, in Debian's
+    Blender's window under Xvfb (software OpenGL: Mesa's llvmpipe), as RGBA32F (what view_draw
+    uploads) against RGBA16F (what it uploaded before). None without xvfb-run."""
+    import shutil
+
+    if shutil.which("xvfb-run") is None:
+        return {}
+    path = os.path.join(out, "viewport.json")
+    env = dict(os.environ, BLENDER_USER_SCRIPTS=os.path.abspath(os.path.join(build, "blender_scripts")))
+    subprocess.run(["xvfb-run", "-a", "-s", "-screen 0 1280x900x24"] + target.command +
+                   ["--factory-startup", "--python", os.path.join(ROOT, "blender_tests", "viewport_case.py"), "--", path],
+                   env=env, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, timeout=600)
+    with open(path) as f:
+        log = json.load(f)
+    ours, peer = min(log["upload_32f_ms"]), min(log["upload_16f_ms"])
+    return {"viewport_upload_720p": {
+        "ours_ms": round(ours, 2), "peer_ms": round(peer, 2), "speedup": round(peer / ours, 2), "blender": target.label,
+        "notes": "GPUTexture upload of a 1280x720 float picture in Blender's window under Xvfb (software OpenGL, "
+                 "Mesa llvmpipe): RGBA32F as view_draw uploads it, against RGBA16F; best of 5"}}
+
+
 def print_table(title, results):
     print(title)
     print(f"{'benchmark':28} {'ours ms':>10} {'peer ms':>10} {'speedup':>8}")
@@ -139,6 +161,7 @@ def main():
     if debian is None:
         sys.exit("no `blender` on PATH: run `make setup`")
     results.update(blender_results(args.build, args.out, debian))
+    results.update(viewport_upload_results(args.build, args.out, debian))
     newest = max(blender_matrix.bpy_targets(args.build), key=lambda t: t.version, default=None)
     if newest is not None:
         results[f"in {newest.label}"] = blender_results(args.build, args.out, newest)

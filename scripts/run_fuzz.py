@@ -3,7 +3,7 @@
 (native/fuzz/corpus/<harness>/, read only) and a working corpus of its own under OUT, and
 reports executions, coverage and any crash, leak, timeout or out-of-memory.
 
-    scripts/run_fuzz.py --build build-fuzz [--seconds 60] [--out out/fuzz] [--only NAME]
+    scripts/run_fuzz.py --build build-fuzz [--seconds 60] [--out out/fuzz] [--only NAME] [--timeout 20]
 
 Writes OUT/results.json (one entry per harness) and keeps each failing input under
 OUT/<harness>/ (libFuzzer's crash-…, leak-…, timeout-…, oom-… files). Exits 1 when any
@@ -37,7 +37,7 @@ def stats(output):
     return found
 
 
-def run(build, name, seconds, out):
+def run(build, name, seconds, out, timeout=TIMEOUT_S):
     binary = os.path.join(build, "native", "fuzz", name)
     if not os.path.exists(binary):
         return {"name": name, "ok": False, "problem": f"{binary} is not built (make fuzz-build)"}
@@ -45,7 +45,12 @@ def run(build, name, seconds, out):
     work = os.path.join(out, name, "corpus")
     artifacts = os.path.join(out, name) + os.sep
     os.makedirs(work, exist_ok=True)
-    command = [binary, f"-max_total_time={seconds}", f"-rss_limit_mb={RSS_LIMIT_MB}", f"-timeout={TIMEOUT_S}",
+    # A damaged file may make a reader ask for tens of gigabytes at once. The product's answer
+    # (a failed allocation becomes a message) is what is under test, so such a request fails
+    # the way it does outside ASan instead of ending the run: malloc returns null above the
+    # RSS limit, and libFuzzer's own malloc limit sits above that.
+    command = [binary, f"-max_total_time={seconds}", f"-rss_limit_mb={RSS_LIMIT_MB}", f"-timeout={timeout}",
+               f"-malloc_limit_mb={4 * RSS_LIMIT_MB}",
                "-print_final_stats=1", f"-artifact_prefix={artifacts}", work]
     if os.path.isdir(seeds):
         command.append(seeds)
@@ -53,7 +58,8 @@ def run(build, name, seconds, out):
     # The textures' leak suppression names an OpenImageIO frame, which only the slow unwinder
     # finds (the library has no frame pointers).
     slow_unwind = ":fast_unwind_on_malloc=0" if name == "fuzz_textures" else ""
-    env = dict(os.environ, ASAN_OPTIONS="detect_leaks=1:abort_on_error=0" + slow_unwind,
+    env = dict(os.environ, ASAN_OPTIONS="detect_leaks=1:abort_on_error=0:allocator_may_return_null=1"
+               f":max_allocation_size_mb={RSS_LIMIT_MB}" + slow_unwind,
                LSAN_OPTIONS=f"suppressions={suppressions}:print_suppressions=0",
                UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1")
     started = time.monotonic()
@@ -76,12 +82,13 @@ def main():
     parser.add_argument("--seconds", type=int, default=60)
     parser.add_argument("--out", default="out/fuzz")
     parser.add_argument("--only", action="append")
+    parser.add_argument("--timeout", type=int, default=TIMEOUT_S, help="seconds one input may run (20)")
     args = parser.parse_args()
     out = os.path.abspath(args.out)
     os.makedirs(out, exist_ok=True)
     results = []
     for name in args.only or HARNESSES:
-        result = run(args.build, name, args.seconds, out)
+        result = run(args.build, name, args.seconds, out, args.timeout)
         results.append(result)
         figures = ", ".join(f"{k} {result[k]:,}" for k in ("executions", "coverage_edges", "corpus") if k in result)
         print(f"{'ok  ' if result['ok'] else 'FAIL'} {name} ({result.get('seconds', 0)} s): {figures}"

@@ -3,6 +3,7 @@
 
 #include "livecanvas/mosaic_tiles.h"
 #include "livecanvas/painterly_strokes.h"
+#include "livecanvas/smooth_strokes.h"
 #include "livecanvas/weighted_voronoi_stipples.h"
 
 namespace livecanvas::python {
@@ -87,6 +88,19 @@ void bind_planning(py::module_& m) {
         "{'points', 'first', 'radius', 'colors', 'layer'}, px.");
   m.def("smooth_stroke", [](const Points2& controls, int samples) { return smooth_stroke(controls, samples); },
         py::arg("controls"), py::arg("samples_per_segment"), "Catmull–Rom resampling through a stroke's control points.");
+  m.def("smooth_strokes",
+        [](const Points2& points, const Eigen::VectorXd& widths, const std::vector<int>& first, int samples) {
+          SmoothedStrokes r;
+          {
+            py::gil_scoped_release release;
+            r = smooth_strokes(points, widths, first, samples);
+          }
+          return py::make_tuple(std::move(r.points), std::move(r.widths),
+                                py::array_t<int>(static_cast<py::ssize_t>(r.first.size()), r.first.data()));
+        },
+        py::arg("points"), py::arg("widths"), py::arg("first"), py::arg("samples_per_segment"),
+        "Catmull-Rom curves through many strokes' control points, ends clamped, widths linear: "
+        "(points (Q, 2), widths (Q,), first (S + 1,) int32), as core/strokes.py smooth_strokes.");
   m.def("mosaic_tiles",
         [](const Image& reference, const py::object& mask, double tile_size, int iterations, double edge_threshold,
            std::uint64_t seed) {

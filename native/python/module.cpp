@@ -4,6 +4,7 @@
 
 PYBIND11_MODULE(livecanvas_native, m) {
   using namespace livecanvas::python;
+  bind_cancel(m);
   bind_deform(m);
   bind_host(m);
   bind_particles(m);

@@ -422,7 +422,19 @@ struct Repair {
   double delta;
   double eps = 0.0;
 
-  static double chi(double D, double eps) { return eps > 0.0 ? 0.5 * (D + std::sqrt(eps * eps + D * D)) : D; }
+  // For D < 0 in the form without cancellation: D + √(ε² + D²) rounds to 0 once ε² is below
+  // D²'s rounding, the barrier is then infinite and the line search accepts any step.
+  static double chi(double D, double eps) {
+    if (!(eps > 0.0)) return D;
+    const double r = std::hypot(eps, D);
+    return D >= 0.0 ? 0.5 * (D + r) : 0.5 * eps * eps / (r - D);
+  }
+  // dχ/dD = (1 + D/r)/2, likewise.
+  static double chi_slope(double D, double eps) {
+    if (!(eps > 0.0)) return 1.0;
+    const double r = std::hypot(eps, D);
+    return D >= 0.0 ? 0.5 * (1.0 + D / r) : 0.5 * eps * eps / (r * (r - D));
+  }
 
   // J = Σ_k p_k g_kᵀ for the triangle t at positions P.
   Eigen::Matrix2d jacobian(const Points2& P, int t) const {
@@ -457,7 +469,7 @@ struct Repair {
       if (!grad) continue;
       Eigen::Matrix2d dE = 2.0 * dJ;  // ∂E_t/∂J, per unit area
       if (pushed) {
-        const double dc = eps > 0.0 ? 0.5 * (1.0 + D / std::sqrt(eps * eps + D * D)) : 1.0;
+        const double dc = chi_slope(D, eps);
         Eigen::Matrix2d cofactor;  // ∂det J/∂J
         cofactor << J(1, 1), -J(1, 0), -J(0, 1), J(0, 0);
         dE += (2.0 * q * (-delta / (c * c)) * dc) * cofactor;
@@ -529,7 +541,7 @@ double repair_in(const ArapData& data, const Neighbourhood& nb, const Points2& s
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver;
   solver.analyzePattern(metric);
   double E = r.energy(U, &grad, &weight);
-  for (int it = 0; it < data.settings.max_iterations; ++it) {
+  for (int it = 0; it < data.settings.max_iterations && std::isfinite(E); ++it) {
     std::copy_n(nb.K.valuePtr(), nb.K.nonZeros(), metric.valuePtr());
     bool pushed = false;
     for (std::size_t k = 0; k < weight.size(); ++k) {
@@ -556,7 +568,10 @@ double repair_in(const ArapData& data, const Neighbourhood& nb, const Points2& s
     for (int halving = 0; halving < 40; ++halving, s *= 0.5) {
       trial = U + s * dP;
       E_trial = r.energy(trial, nullptr);
-      if (E_trial <= E + 1e-4 * s * slope) {
+      // A repair moves vertices by less than the drawing's size: a longer step is the metric's
+      // rounding at an enormous barrier, not a way out of the fold.
+      if (std::isfinite(E_trial) && E_trial <= E + 1e-4 * s * slope &&
+          (trial - start).cwiseAbs().maxCoeff() <= extent) {
         moved = true;
         break;
       }
@@ -568,6 +583,9 @@ double repair_in(const ArapData& data, const Neighbourhood& nb, const Points2& s
       smallest = r.smallest_det(U);
       // Nothing inverted any more: ε = 0, the barrier proper from here on, never crossed again.
       if (moved_by < 1e-3 * extent) mu *= 0.5;
+      // Softer than this, the barrier dwarfs the rest of the energy by twelve orders and the
+      // steps are rounding: the fold cannot be undone within this neighbourhood.
+      if (mu < 1e-6 * r.delta) break;
       r.eps = soften(smallest);
       E = r.energy(U, &grad, &weight);
       continue;
@@ -587,6 +605,19 @@ double repair_in(const ArapData& data, const Neighbourhood& nb, const Points2& s
 // whole mesh.
 constexpr int kFirstRings = 6;
 
+// How many of the repairable triangles have lost their area (det J ≤ 0) at U.
+int inverted_count(const ArapData& data, const Points2& U) {
+  int count = 0;
+  for (const int t : data.repair_triangles) {
+    Eigen::Matrix2d J = Eigen::Matrix2d::Zero();
+    for (int k = 0; k < 3; ++k)
+      J += U.row(data.triangles(t, k)).transpose() *
+           Eigen::RowVector2d(data.rest_gradient(t, 2 * k), data.rest_gradient(t, 2 * k + 1));
+    if (!(J.determinant() > 0.0)) ++count;
+  }
+  return count;
+}
+
 void repair_folds(const ArapData& data, Points2& U) {
   const double delta = data.settings.min_area_ratio;
   std::vector<int> seeds;
@@ -599,10 +630,21 @@ void repair_folds(const ArapData& data, Points2& U) {
   }
   if (seeds.empty()) return;  // nothing to repair: E and ∇E are zero, U is the minimum
   const Points2 start = U;
+  // Where no neighbourhood unfolds everything, the attempt leaving the fewest triangles
+  // inverted stands; the two-step result when none improves on it.
+  Points2 best = start;
+  int best_inverted = inverted_count(data, start);
   for (int rings = kFirstRings;; rings *= 2) {
     const Neighbourhood nb = neighbourhood(data, seeds, rings);
-    if (repair_in(data, nb, start, U) > 0.0 || nb.whole) return;
+    const double reached = repair_in(data, nb, start, U);
+    if (reached > 0.0 && U.allFinite()) return;
+    if (U.allFinite()) {
+      const int inverted = inverted_count(data, U);
+      if (inverted < best_inverted) best = U, best_inverted = inverted;
+    }
+    if (nb.whole) break;
   }
+  U = best;
 }
 
 }  // namespace

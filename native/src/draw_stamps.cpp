@@ -148,10 +148,15 @@ struct Stamp {
   const float* texels[2];  // the two levels, padded; the second is sampled only when blend > 0
   int w[2];
   float blend;        // weight of the second level, in [0, 1)
+  bool grey;          // texels are MipTexture::padded_grey's, for stamp_avx2_grey
   int ci, cj;
   double offx, offy;  // ½ − fx, ½ − fy: pixel centre i is at dx = (i − ci) + offx
   SpanEdge s, t;      // the inside test, −½ <= s < ½ and −½ <= t < ½
   int x0, x1, y0, y1; // pixels its bounding box touches, clipped to the frame
+};
+// A stamp's pixel box (as in Stamp), for binning.
+struct StampBox {
+  int x0, x1, y0, y1;
 };
 // Read in tiles in no particular order: prefetched whole (see draw_stamps).
 constexpr std::size_t kStampLines = (sizeof(Stamp) + 63) / 64;
@@ -282,58 +287,219 @@ LIVECANVAS_AVX2_INLINE __m256 bilinear2(const float* t, int a, int b, int up, __
   return _mm256_add_ps(bottom, _mm256_mul_ps(_mm256_sub_ps(top, bottom), fy));
 }
 
+// The stamp's constants for pixels2, in 256-bit registers (each 128-bit half holds one
+// pixel's, as in Consts).
+struct Consts256 {
+  __m256 A, M, B, C, color, zero, one, blend;
+  __m256i stride;
+  int up0, up1;
+  const float* t0;
+  const float* t1;
+};
+
+// Two pixels of one row at offsets dx (the low half pixel k, the high half k + 1), composited
+// at px where `keep` (all bits of a half) says and their src is not all zero; the others are
+// written back unchanged (this tile's pixels are this thread's). Plain loads, stores and a
+// blend rather than masked ones (microcoded on AMD), and no branch on an empty pair: at a
+// brush's soft edge it goes either way at random. Alone: only pixel k is touched (k + 1 may
+// be another tile's), in 128 bits.
+template <bool Two, bool Alone>
+LIVECANVAS_AVX2_INLINE void pixels2(const Consts256& c, __m256 dx, __m256 row, float* px, __m256 keep) {
+  const __m256 xy = _mm256_min_ps(_mm256_max_ps(_mm256_add_ps(_mm256_mul_ps(c.A, dx), row), c.zero), c.M);
+  const __m256i whole = _mm256_cvttps_epi32(xy);
+  const __m256 frac = _mm256_sub_ps(xy, _mm256_cvtepi32_ps(whole));
+  // Offsets (x + y·(w + 1))·4 in floats per level.
+  const __m256i at = _mm256_slli_epi32(_mm256_hadd_epi32(_mm256_mullo_epi32(whole, c.stride), _mm256_setzero_si256()), 2);
+  alignas(32) int o[8];
+  _mm256_store_si256(reinterpret_cast<__m256i*>(o), at);
+  // o = (level 0, level 1, 0, 0) for pixel k, then for k + 1.
+  __m256 texel = bilinear2(c.t0, o[0], o[4], c.up0, _mm256_permute_ps(frac, 0x00), _mm256_permute_ps(frac, 0x55));
+  if (Two) {
+    const __m256 other = bilinear2(c.t1, o[1], o[5], c.up1, _mm256_permute_ps(frac, 0xAA), _mm256_permute_ps(frac, 0xFF));
+    texel = _mm256_add_ps(texel, _mm256_mul_ps(_mm256_sub_ps(other, texel), c.blend));
+  }
+  const __m256 src = _mm256_mul_ps(texel, c.color);
+  // "Any channel non-zero", spread over each pixel's four lanes.
+  const __m256 nonzero = _mm256_cmp_ps(src, c.zero, _CMP_NEQ_UQ);
+  const __m256 any2 = _mm256_or_ps(nonzero, _mm256_permute_ps(nonzero, _MM_SHUFFLE(2, 3, 0, 1)));
+  const __m256 write = _mm256_and_ps(_mm256_or_ps(any2, _mm256_permute_ps(any2, _MM_SHUFFLE(1, 0, 3, 2))), keep);
+  if (Alone) {
+    const __m128 s = _mm256_castps256_ps128(src), dst = _mm_loadu_ps(px);
+    const __m128 a = _mm_shuffle_ps(s, s, _MM_SHUFFLE(3, 3, 3, 3));
+    const __m128 out = _mm_add_ps(s, _mm_mul_ps(dst, _mm_sub_ps(_mm256_castps256_ps128(c.one), a)));
+    _mm_storeu_ps(px, _mm_blendv_ps(dst, out, _mm256_castps256_ps128(write)));
+  } else {
+    const __m256 dst = _mm256_loadu_ps(px);
+    const __m256 out = _mm256_add_ps(src, _mm256_mul_ps(dst, _mm256_sub_ps(c.one, _mm256_permute_ps(src, 0xFF))));
+    _mm256_storeu_ps(px, _mm256_blendv_ps(dst, out, write));
+  }
+}
+
+// The halves of a pair at offsets dx whose pixel lies in [lo, hi] (dx values of a row's first
+// and last pixel: exact, as dx is).
+LIVECANVAS_AVX2_INLINE __m256 in_span2(__m256 dx, __m256 lo, __m256 hi) {
+  return _mm256_and_ps(_mm256_cmp_ps(dx, lo, _CMP_GE_OQ), _mm256_cmp_ps(dx, hi, _CMP_LE_OQ));
+}
+
+// Two rows per pass, over the union of their spans, each kept to its own (as in
+// stamp_avx512): the rows' chains of dependent steps overlap. The union lies inside
+// [x0, x1] and both rows inside [y0, y1], so every pixel written is this tile's.
 template <bool Two>
 __attribute__((target("avx2"))) void stamp_avx2(const Stamp& d, int x0, int x1, int y0, int y1, const Frame& frame) {
-  const __m256 A = _mm256_broadcast_ps(reinterpret_cast<const __m128*>(d.A));
-  const __m256 M = _mm256_broadcast_ps(reinterpret_cast<const __m128*>(d.M));
-  const __m256 B = _mm256_broadcast_ps(reinterpret_cast<const __m128*>(d.B));
-  const __m256 C = _mm256_broadcast_ps(reinterpret_cast<const __m128*>(d.C));
-  const __m256 color = _mm256_broadcast_ps(reinterpret_cast<const __m128*>(d.color));
-  const __m256 zero = _mm256_setzero_ps(), one = _mm256_set1_ps(1.0f), two = _mm256_set1_ps(2.0f);
-  const __m256 blend = _mm256_set1_ps(d.blend);
+  Consts256 c;
+  c.A = _mm256_broadcast_ps(reinterpret_cast<const __m128*>(d.A));
+  c.M = _mm256_broadcast_ps(reinterpret_cast<const __m128*>(d.M));
+  c.B = _mm256_broadcast_ps(reinterpret_cast<const __m128*>(d.B));
+  c.C = _mm256_broadcast_ps(reinterpret_cast<const __m128*>(d.C));
+  c.color = _mm256_broadcast_ps(reinterpret_cast<const __m128*>(d.color));
+  c.zero = _mm256_setzero_ps(), c.one = _mm256_set1_ps(1.0f);
+  c.blend = _mm256_set1_ps(d.blend);
   // Per half, like (x, y, x', y') of the two levels: the padded levels' row strides.
-  const __m256i stride = _mm256_setr_epi32(1, d.w[0] + 1, 1, d.w[1] + 1, 1, d.w[0] + 1, 1, d.w[1] + 1);
-  const int up0 = 4 * (d.w[0] + 1), up1 = 4 * (d.w[1] + 1);
-  const __m256 keep_lo = _mm256_castsi256_ps(_mm256_setr_epi32(-1, -1, -1, -1, 0, 0, 0, 0));
-  const __m256 keep_hi = _mm256_castsi256_ps(_mm256_setr_epi32(0, 0, 0, 0, -1, -1, -1, -1));
-  const __m256 keep_all = _mm256_or_ps(keep_lo, keep_hi);
-  const float* t0 = d.texels[0];
-  const float* t1 = d.texels[1];
+  c.stride = _mm256_setr_epi32(1, d.w[0] + 1, 1, d.w[1] + 1, 1, d.w[0] + 1, 1, d.w[1] + 1);
+  c.up0 = 4 * (d.w[0] + 1), c.up1 = 4 * (d.w[1] + 1);
+  c.t0 = d.texels[0];
+  c.t1 = d.texels[1];
+  const __m256 two = _mm256_set1_ps(2.0f);
+  const __m256 halves = _mm256_setr_ps(0, 0, 0, 0, 1, 1, 1, 1);
+  const float offx = static_cast<float>(d.offx), offy = static_cast<float>(d.offy);
+  for (int j = y0; j <= y1; j += 2) {
+    int kmin0, kmax0, kmin1 = 1, kmax1 = 0;
+    const bool first = row_span(d, j, x0, x1, kmin0, kmax0);
+    const bool second = j + 1 <= y1 && row_span(d, j + 1, x0, x1, kmin1, kmax1);
+    if (!first && !second) continue;
+    if (!first) kmin0 = kmin1, kmax0 = kmin1 - 1;  // empty, inside the other's range
+    if (!second) kmin1 = kmin0, kmax1 = kmin0 - 1;
+    const int kmin = std::min(kmin0, kmin1), kmax = std::max(kmax0, kmax1);
+    const __m256 row0 = _mm256_add_ps(_mm256_mul_ps(c.B, _mm256_set1_ps(static_cast<float>(j - d.cj) + offy)), c.C);
+    const __m256 row1 = _mm256_add_ps(_mm256_mul_ps(c.B, _mm256_set1_ps(static_cast<float>(j + 1 - d.cj) + offy)), c.C);
+    // dx of pixel k, exact. (No lambdas in these loops: Clang does not build them for AVX2.)
+    const __m256 lo0 = _mm256_set1_ps(static_cast<float>(kmin0) + offx), hi0 = _mm256_set1_ps(static_cast<float>(kmax0) + offx);
+    const __m256 lo1 = _mm256_set1_ps(static_cast<float>(kmin1) + offx), hi1 = _mm256_set1_ps(static_cast<float>(kmax1) + offx);
+    float* px0 = pixel_at(frame, d.ci + kmin, j);
+    // The second row's pointer is not made when that row is past y1 (it may be past the frame).
+    float* px1 = second ? pixel_at(frame, d.ci + kmin, j + 1) : px0;
+    __m256 dx = _mm256_add_ps(_mm256_set1_ps(static_cast<float>(kmin) + offx), halves);
+    int k = kmin;
+    for (; k < kmax; k += 2, px0 += 8, px1 += 8, dx = _mm256_add_ps(dx, two)) {
+      pixels2<Two, false>(c, dx, row0, px0, in_span2(dx, lo0, hi0));
+      if (second) pixels2<Two, false>(c, dx, row1, px1, in_span2(dx, lo1, hi1));
+    }
+    if (k == kmax) {  // an odd union's last pixel
+      pixels2<Two, true>(c, dx, row0, px0, in_span2(dx, lo0, hi0));
+      if (second) pixels2<Two, true>(c, dx, row1, px1, in_span2(dx, lo1, hi1));
+    }
+  }
+}
+
+// stamp_avx2 for a grey texture (MipTexture::padded_grey: d.texels point to one float per
+// texel): eight pixels at a time for the texel lookups, one channel instead of four, then
+// two at a time for the compositing. Every channel of an RGBA texel would go through the
+// same operations as this one value, so the bits are those of stamp_portable on the RGBA
+// levels.
+struct ConstsGrey {
+  __m256 A[4], C[4], M[4];  // per coordinate (x, y, x', y'), as Stamp's lanes
+  __m256 zero, one, blend, color, r, g, b, a;
+  int stride0, stride1;  // the padded levels' row lengths, w + 1
+  const float* t0;
+  const float* t1;
+};
+
+// Eight lanes' texel coordinate (lane: pixel k + lane) for coordinate q of the row whose
+// B·dy + C is `row`: clamped, split into whole and fraction.
+LIVECANVAS_AVX2_INLINE __m256 coordinate8(const ConstsGrey& c, int q, __m256 dx, float row, __m256i& whole) {
+  const __m256 v = _mm256_min_ps(_mm256_max_ps(_mm256_add_ps(_mm256_mul_ps(c.A[q], dx), _mm256_set1_ps(row)), c.zero), c.M[q]);
+  whole = _mm256_cvttps_epi32(v);
+  return _mm256_sub_ps(v, _mm256_cvtepi32_ps(whole));
+}
+
+// Four pixels' texel pairs (x, x + 1) at offsets a, b, c, d of t: 64-bit loads (gathers are
+// slower), as integers (the pairs are only float-aligned, which _mm_load_sd's double may not be).
+LIVECANVAS_AVX2_INLINE __m128 texel_pairs2(const float* t, int a, int b) {
+  const __m128i lo = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(t + a));
+  const __m128i hi = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(t + b));
+  return _mm_castsi128_ps(_mm_unpacklo_epi64(lo, hi));
+}
+LIVECANVAS_AVX2_INLINE __m256 texel_pairs4(const float* t, int a, int b, int c, int d) {
+  return _mm256_insertf128_ps(_mm256_castps128_ps256(texel_pairs2(t, a, b)), texel_pairs2(t, c, d), 1);
+}
+
+// Bilinear samples of a padded grey level at texels `at` (lane: pixel) + fractions. Texel x
+// and x + 1 of a row are adjacent: one 64-bit load holds both.
+LIVECANVAS_AVX2_INLINE __m256 bilinear8(const float* t, __m256i at, int stride, __m256 fx, __m256 fy) {
+  alignas(32) int o[8];
+  _mm256_store_si256(reinterpret_cast<__m256i*>(o), at);
+  // Pixels (0, 1, 4, 5) and (2, 3, 6, 7): the shuffles below then give lanes 0 … 7 in order.
+  const __m256 ba = texel_pairs4(t, o[0], o[1], o[4], o[5]), bb = texel_pairs4(t, o[2], o[3], o[6], o[7]);
+  const __m256 ta = texel_pairs4(t, o[0] + stride, o[1] + stride, o[4] + stride, o[5] + stride);
+  const __m256 tb = texel_pairs4(t, o[2] + stride, o[3] + stride, o[6] + stride, o[7] + stride);
+  const __m256 p00 = _mm256_shuffle_ps(ba, bb, _MM_SHUFFLE(2, 0, 2, 0)), p10 = _mm256_shuffle_ps(ba, bb, _MM_SHUFFLE(3, 1, 3, 1));
+  const __m256 p01 = _mm256_shuffle_ps(ta, tb, _MM_SHUFFLE(2, 0, 2, 0)), p11 = _mm256_shuffle_ps(ta, tb, _MM_SHUFFLE(3, 1, 3, 1));
+  const __m256 bottom = _mm256_add_ps(p00, _mm256_mul_ps(_mm256_sub_ps(p10, p00), fx));
+  const __m256 top = _mm256_add_ps(p01, _mm256_mul_ps(_mm256_sub_ps(p11, p01), fx));
+  return _mm256_add_ps(bottom, _mm256_mul_ps(_mm256_sub_ps(top, bottom), fy));
+}
+
+// Pixels k + 2p and k + 2p + 1 (Alone: k + 2p only, in 128 bits) of a group whose texel
+// values, write mask and 1 − src.a are t, write, keep (lane: pixel).
+template <bool Alone>
+LIVECANVAS_AVX2_INLINE void composite_pair(const ConstsGrey& c, __m256i pick, __m256 t, __m256 write, __m256 keep, float* px) {
+  const __m256 src = _mm256_mul_ps(_mm256_permutevar8x32_ps(t, pick), c.color);
+  const __m256 w = _mm256_permutevar8x32_ps(write, pick), k = _mm256_permutevar8x32_ps(keep, pick);
+  if (Alone) {
+    const __m128 dst = _mm_loadu_ps(px);
+    const __m128 out = _mm_add_ps(_mm256_castps256_ps128(src), _mm_mul_ps(dst, _mm256_castps256_ps128(k)));
+    _mm_storeu_ps(px, _mm_blendv_ps(dst, out, _mm256_castps256_ps128(w)));
+  } else {
+    const __m256 dst = _mm256_loadu_ps(px);
+    const __m256 out = _mm256_add_ps(src, _mm256_mul_ps(dst, k));
+    _mm256_storeu_ps(px, _mm256_blendv_ps(dst, out, w));
+  }
+}
+
+template <bool Two>
+__attribute__((target("avx2"))) void stamp_avx2_grey(const Stamp& d, int x0, int x1, int y0, int y1, const Frame& frame) {
+  ConstsGrey c;
+  for (int q = 0; q < 4; ++q) c.A[q] = _mm256_set1_ps(d.A[q]), c.C[q] = _mm256_set1_ps(d.C[q]), c.M[q] = _mm256_set1_ps(d.M[q]);
+  c.zero = _mm256_setzero_ps(), c.one = _mm256_set1_ps(1.0f), c.blend = _mm256_set1_ps(d.blend);
+  c.color = _mm256_broadcast_ps(reinterpret_cast<const __m128*>(d.color));
+  c.r = _mm256_set1_ps(d.color[0]), c.g = _mm256_set1_ps(d.color[1]), c.b = _mm256_set1_ps(d.color[2]), c.a = _mm256_set1_ps(d.color[3]);
+  c.stride0 = d.w[0] + 1, c.stride1 = d.w[1] + 1;
+  c.t0 = d.texels[0];
+  c.t1 = d.texels[1];
+  const __m256i pick[4] = {_mm256_setr_epi32(0, 0, 0, 0, 1, 1, 1, 1), _mm256_setr_epi32(2, 2, 2, 2, 3, 3, 3, 3),
+                           _mm256_setr_epi32(4, 4, 4, 4, 5, 5, 5, 5), _mm256_setr_epi32(6, 6, 6, 6, 7, 7, 7, 7)};
+  const __m256 lanes = _mm256_setr_ps(0, 1, 2, 3, 4, 5, 6, 7), eight = _mm256_set1_ps(8.0f);
   const float offx = static_cast<float>(d.offx), offy = static_cast<float>(d.offy);
   for (int j = y0; j <= y1; ++j) {
     int kmin, kmax;
     if (!row_span(d, j, x0, x1, kmin, kmax)) continue;
+    // B·dy + C per coordinate, in the same float operations as the RGBA loops' lanes.
     const float dyf = static_cast<float>(j - d.cj) + offy;
-    const __m256 row = _mm256_add_ps(_mm256_mul_ps(B, _mm256_set1_ps(dyf)), C);
+    float row[4];
+    for (int q = 0; q < 4; ++q) row[q] = d.B[q] * dyf + d.C[q];
     float* px = pixel_at(frame, d.ci + kmin, j);
-    const float dx0 = static_cast<float>(kmin) + offx;
-    __m256 dx = _mm256_setr_ps(dx0, dx0, dx0, dx0, dx0 + 1.0f, dx0 + 1.0f, dx0 + 1.0f, dx0 + 1.0f);
-    // An odd row's last pixel rides in a half-masked pair rather than alone: the high half
-    // reads clamped texels and touches no pixel.
-    for (int k = kmin; k <= kmax; k += 2, px += 8, dx = _mm256_add_ps(dx, two)) {
-      const __m256 in_span = k < kmax ? keep_all : keep_lo;
-      const __m256 xy = _mm256_min_ps(_mm256_max_ps(_mm256_add_ps(_mm256_mul_ps(A, dx), row), zero), M);
-      const __m256i whole = _mm256_cvttps_epi32(xy);
-      const __m256 frac = _mm256_sub_ps(xy, _mm256_cvtepi32_ps(whole));
-      // Offsets (x + y·(w + 1))·4 in floats per level.
-      const __m256i at = _mm256_slli_epi32(_mm256_hadd_epi32(_mm256_mullo_epi32(whole, stride), _mm256_setzero_si256()), 2);
-      alignas(32) int o[8];
-      _mm256_store_si256(reinterpret_cast<__m256i*>(o), at);
-      // o = (level 0, level 1, 0, 0) for pixel k, then for k + 1.
-      __m256 texel = bilinear2(t0, o[0], o[4], up0, _mm256_permute_ps(frac, 0x00), _mm256_permute_ps(frac, 0x55));
+    __m256 dx = _mm256_add_ps(_mm256_set1_ps(static_cast<float>(kmin) + offx), lanes);  // exact
+    for (int k = kmin; k <= kmax; k += 8, px += 32, dx = _mm256_add_ps(dx, eight)) {
+      __m256i wx, wy;
+      const __m256 fx = coordinate8(c, 0, dx, row[0], wx), fy = coordinate8(c, 1, dx, row[1], wy);
+      __m256 t = bilinear8(c.t0, _mm256_add_epi32(wx, _mm256_mullo_epi32(wy, _mm256_set1_epi32(c.stride0))), c.stride0, fx, fy);
       if (Two) {
-        const __m256 other = bilinear2(t1, o[1], o[5], up1, _mm256_permute_ps(frac, 0xAA), _mm256_permute_ps(frac, 0xFF));
-        texel = _mm256_add_ps(texel, _mm256_mul_ps(_mm256_sub_ps(other, texel), blend));
+        const __m256 gx = coordinate8(c, 2, dx, row[2], wx), gy = coordinate8(c, 3, dx, row[3], wy);
+        const __m256 other = bilinear8(c.t1, _mm256_add_epi32(wx, _mm256_mullo_epi32(wy, _mm256_set1_epi32(c.stride1))), c.stride1, gx, gy);
+        t = _mm256_add_ps(t, _mm256_mul_ps(_mm256_sub_ps(other, t), c.blend));
       }
-      const __m256 src = _mm256_mul_ps(texel, color);
-      const int bits = _mm256_movemask_ps(_mm256_and_ps(_mm256_cmp_ps(src, zero, _CMP_NEQ_UQ), in_span));
-      if (bits == 0) continue;
-      // A pixel whose src is all zero keeps its bits, as stamp_portable leaves it.
-      const __m256i write =
-          _mm256_castps_si256(_mm256_or_ps((bits & 0x0F) ? keep_lo : zero, (bits & 0xF0) ? keep_hi : zero));
-      const __m256 dst = _mm256_maskload_ps(px, write);
-      const __m256 out = _mm256_add_ps(src, _mm256_mul_ps(dst, _mm256_sub_ps(one, _mm256_permute_ps(src, 0xFF))));
-      _mm256_maskstore_ps(px, write, out);
+      // src = t·colour: a pixel is written where any of its four channels is not zero.
+      const __m256 sa = _mm256_mul_ps(t, c.a);
+      const __m256 write = _mm256_or_ps(
+          _mm256_or_ps(_mm256_cmp_ps(_mm256_mul_ps(t, c.r), c.zero, _CMP_NEQ_UQ), _mm256_cmp_ps(_mm256_mul_ps(t, c.g), c.zero, _CMP_NEQ_UQ)),
+          _mm256_or_ps(_mm256_cmp_ps(_mm256_mul_ps(t, c.b), c.zero, _CMP_NEQ_UQ), _mm256_cmp_ps(sa, c.zero, _CMP_NEQ_UQ)));
+      const __m256 keep = _mm256_sub_ps(c.one, sa);
+      // The group's pixels in the row: pairs, then an odd last one alone (the pixel after
+      // the span may be another tile's).
+      const int n = std::min(8, kmax - k + 1);
+      int p = 0;
+      for (; 2 * p + 1 < n; ++p) composite_pair<false>(c, pick[p], t, write, keep, px + 8 * p);
+      if (2 * p < n) composite_pair<true>(c, pick[p], t, write, keep, px + 8 * p);
     }
   }
 }
@@ -381,57 +547,98 @@ LIVECANVAS_AVX512_INLINE __m512 bilinear4(const float* t, int o0, int o1, int o2
   return _mm512_add_ps(bottom, _mm512_mul_ps(_mm512_sub_ps(top, bottom), fy));
 }
 
+// Lane q of a 4-bit mask → bit 4q (the first float of pixel q's RGBA).
+constexpr unsigned spread4(unsigned m) { return (m & 1u) | (m & 2u) << 3 | (m & 4u) << 6 | (m & 8u) << 9; }
+
+// The lanes q in 0..3 whose pixel k + q lies in [kmin, kmax], as spread4 bits.
+LIVECANVAS_AVX512_INLINE unsigned span_lanes(int k, int kmin, int kmax) {
+  const int lo = std::max(kmin - k, 0), hi = std::min(kmax - k, 3);
+  if (lo > hi) return 0u;
+  return spread4(((2u << hi) - 1u) & ~((1u << lo) - 1u));
+}
+
+// The stamp's constants for pixels4, in 512-bit registers.
+struct Consts512 {
+  __m512 A, M, B, C, color, zero, one, blend;
+  __m512i stride;
+  int up0, up1;
+  const float* t0;
+  const float* t1;
+};
+
+// Four pixels of one row at offsets dx (lane q: pixel k + q), composited at px where
+// in_span (spread4 bits) says, the others untouched.
+template <bool Two>
+LIVECANVAS_AVX512_INLINE void pixels4(const Consts512& c, __m512 dx, __m512 row, float* px, unsigned in_span) {
+  const __m512 xy = _mm512_min_ps(_mm512_max_ps(_mm512_add_ps(_mm512_mul_ps(c.A, dx), row), c.zero), c.M);
+  const __m512i whole = _mm512_cvttps_epi32(xy);
+  const __m512 frac = _mm512_sub_ps(xy, _mm512_cvtepi32_ps(whole));
+  // Per pixel: offsets (o, o, o', o') in floats, steps (sx, sy, sx', sy').
+  const __m512i prod = _mm512_mullo_epi32(whole, c.stride);
+  const __m512i at = _mm512_slli_epi32(_mm512_add_epi32(prod, _mm512_shuffle_epi32(prod, static_cast<_MM_PERM_ENUM>(0xB1))), 2);
+  alignas(64) int o[16];
+  _mm512_store_si512(o, at);
+  __m512 texel = bilinear4(c.t0, o[0], o[4], o[8], o[12], c.up0, _mm512_permute_ps(frac, 0x00), _mm512_permute_ps(frac, 0x55));
+  if (Two) {
+    const __m512 other =
+        bilinear4(c.t1, o[2], o[6], o[10], o[14], c.up1, _mm512_permute_ps(frac, 0xAA), _mm512_permute_ps(frac, 0xFF));
+    texel = _mm512_add_ps(texel, _mm512_mul_ps(_mm512_sub_ps(other, texel), c.blend));
+  }
+  const __m512 src = _mm512_mul_ps(texel, c.color);
+  // Write only the pixels whose src is not all zero (the others keep their bits). No branch
+  // on an empty mask: at a brush's soft edge it would be taken at random, and a mispredicted
+  // branch costs more than a masked load and store that touch nothing.
+  unsigned m = _mm512_cmp_ps_mask(src, c.zero, _CMP_NEQ_UQ);
+  m = (m | (m >> 1) | (m >> 2) | (m >> 3)) & in_span;
+  const __mmask16 write = static_cast<__mmask16>(m * 0xFu);
+  const __m512 dst = _mm512_maskz_loadu_ps(write, px);
+  const __m512 out = _mm512_add_ps(src, _mm512_mul_ps(dst, _mm512_sub_ps(c.one, _mm512_permute_ps(src, 0xFF))));
+  _mm512_mask_storeu_ps(px, write, out);
+}
+
+// Two rows per pass, over the union of their spans, each masked to its own: the rows'
+// pixels are independent, so the CPU overlaps their long chains of dependent steps, and a
+// stamp's rows end (a branch the CPU cannot predict) half as often. Every pixel's value
+// depends on its dx and dy alone, so the pairing changes no bit.
 template <bool Two>
 __attribute__((target("avx512f"))) void stamp_avx512(const Stamp& d, int x0, int x1, int y0, int y1, const Frame& frame) {
-  const __m512 A = _mm512_broadcast_f32x4(_mm_load_ps(d.A));
-  const __m512 M = _mm512_broadcast_f32x4(_mm_load_ps(d.M));
-  const __m512 B = _mm512_broadcast_f32x4(_mm_load_ps(d.B));
-  const __m512 C = _mm512_broadcast_f32x4(_mm_load_ps(d.C));
-  const __m512 color = _mm512_broadcast_f32x4(_mm_load_ps(d.color));
-  const __m512 zero = _mm512_setzero_ps(), one = _mm512_set1_ps(1.0f), four = _mm512_set1_ps(4.0f);
-  const __m512 blend = _mm512_set1_ps(d.blend);
-  const __m512 lanes = _mm512_setr_ps(0, 0, 0, 0, 1, 1, 1, 1, 2, 2, 2, 2, 3, 3, 3, 3);
+  Consts512 c;
+  c.A = _mm512_broadcast_f32x4(_mm_load_ps(d.A));
+  c.M = _mm512_broadcast_f32x4(_mm_load_ps(d.M));
+  c.B = _mm512_broadcast_f32x4(_mm_load_ps(d.B));
+  c.C = _mm512_broadcast_f32x4(_mm_load_ps(d.C));
+  c.color = _mm512_broadcast_f32x4(_mm_load_ps(d.color));
+  c.zero = _mm512_setzero_ps(), c.one = _mm512_set1_ps(1.0f);
+  c.blend = _mm512_set1_ps(d.blend);
   // Per lane, like (x, y, x', y'): the padded levels' row strides.
-  const __m512i stride = _mm512_broadcast_i32x4(_mm_setr_epi32(1, d.w[0] + 1, 1, d.w[1] + 1));
-  const int up0 = 4 * (d.w[0] + 1), up1 = 4 * (d.w[1] + 1);
-  const float* t0 = d.texels[0];
-  const float* t1 = d.texels[1];
+  c.stride = _mm512_broadcast_i32x4(_mm_setr_epi32(1, d.w[0] + 1, 1, d.w[1] + 1));
+  c.up0 = 4 * (d.w[0] + 1), c.up1 = 4 * (d.w[1] + 1);
+  c.t0 = d.texels[0];
+  c.t1 = d.texels[1];
+  const __m512 four = _mm512_set1_ps(4.0f);
+  const __m512 lanes = _mm512_setr_ps(0, 0, 0, 0, 1, 1, 1, 1, 2, 2, 2, 2, 3, 3, 3, 3);
   const float offx = static_cast<float>(d.offx), offy = static_cast<float>(d.offy);
-  for (int j = y0; j <= y1; ++j) {
-    int kmin, kmax;
-    if (!row_span(d, j, x0, x1, kmin, kmax)) continue;
-    const float dyf = static_cast<float>(j - d.cj) + offy;
-    const __m512 row = _mm512_add_ps(_mm512_mul_ps(B, _mm512_set1_ps(dyf)), C);
-    float* px = pixel_at(frame, d.ci + kmin, j);
+  for (int j = y0; j <= y1; j += 2) {
+    int kmin0, kmax0, kmin1 = 1, kmax1 = 0;
+    const bool first = row_span(d, j, x0, x1, kmin0, kmax0);
+    const bool second = j + 1 <= y1 && row_span(d, j + 1, x0, x1, kmin1, kmax1);
+    if (!first && !second) continue;
+    if (!first) kmin0 = kmin1, kmax0 = kmin1 - 1;  // empty, inside the other's range
+    if (!second) kmin1 = kmin0, kmax1 = kmin0 - 1;
+    const int kmin = std::min(kmin0, kmin1), kmax = std::max(kmax0, kmax1);
+    const __m512 row0 = _mm512_add_ps(_mm512_mul_ps(c.B, _mm512_set1_ps(static_cast<float>(j - d.cj) + offy)), c.C);
+    const __m512 row1 = _mm512_add_ps(_mm512_mul_ps(c.B, _mm512_set1_ps(static_cast<float>(j + 1 - d.cj) + offy)), c.C);
+    // Columns kmin … kmax are inside [x0, x1], so in the frame on both rows; the second
+    // row's pointer is not made when that row is past y1 (it may be past the frame).
+    float* px0 = pixel_at(frame, d.ci + kmin, j);
+    float* px1 = second ? pixel_at(frame, d.ci + kmin, j + 1) : px0;
     __m512 dx = _mm512_add_ps(_mm512_set1_ps(static_cast<float>(kmin) + offx), lanes);  // exact
-    // The row's last one to three pixels ride in a partial group, masked, rather than one
-    // by one: rows are short (a 20 px stamp's are), and the lanes beyond the span read
-    // clamped texels and touch no pixel.
-    for (int k = kmin; k <= kmax; k += 4, px += 16, dx = _mm512_add_ps(dx, four)) {
-      const unsigned in_span = kmax - k >= 3 ? 0x1111u : (0x1111u >> (4 * (3 - (kmax - k)))) & 0x1111u;
-      const __m512 xy = _mm512_min_ps(_mm512_max_ps(_mm512_add_ps(_mm512_mul_ps(A, dx), row), zero), M);
-      const __m512i whole = _mm512_cvttps_epi32(xy);
-      const __m512 frac = _mm512_sub_ps(xy, _mm512_cvtepi32_ps(whole));
-      // Per pixel: offsets (o, o, o', o') in floats, steps (sx, sy, sx', sy').
-      const __m512i prod = _mm512_mullo_epi32(whole, stride);
-      const __m512i at = _mm512_slli_epi32(_mm512_add_epi32(prod, _mm512_shuffle_epi32(prod, static_cast<_MM_PERM_ENUM>(0xB1))), 2);
-      alignas(64) int o[16];
-      _mm512_store_si512(o, at);
-      __m512 texel = bilinear4(t0, o[0], o[4], o[8], o[12], up0, _mm512_permute_ps(frac, 0x00), _mm512_permute_ps(frac, 0x55));
-      if (Two) {
-        const __m512 other =
-            bilinear4(t1, o[2], o[6], o[10], o[14], up1, _mm512_permute_ps(frac, 0xAA), _mm512_permute_ps(frac, 0xFF));
-        texel = _mm512_add_ps(texel, _mm512_mul_ps(_mm512_sub_ps(other, texel), blend));
-      }
-      const __m512 src = _mm512_mul_ps(texel, color);
-      // Write only the pixels whose src is not all zero (the others keep their bits).
-      unsigned m = _mm512_cmp_ps_mask(src, zero, _CMP_NEQ_UQ);
-      m = (m | (m >> 1) | (m >> 2) | (m >> 3)) & in_span;
-      if (m == 0) continue;
-      const __mmask16 write = static_cast<__mmask16>(m * 0xFu);
-      const __m512 dst = _mm512_maskz_loadu_ps(write, px);
-      const __m512 out = _mm512_add_ps(src, _mm512_mul_ps(dst, _mm512_sub_ps(one, _mm512_permute_ps(src, 0xFF))));
-      _mm512_mask_storeu_ps(px, write, out);
+    // The rows' last one to three pixels ride in a partial group, masked, rather than one by
+    // one: rows are short (a 20 px stamp's are), and the lanes beyond a span read clamped
+    // texels and touch no pixel.
+    for (int k = kmin; k <= kmax; k += 4, px0 += 16, px1 += 16, dx = _mm512_add_ps(dx, four)) {
+      pixels4<Two>(c, dx, row0, px0, span_lanes(k, kmin0, kmax0));
+      pixels4<Two>(c, dx, row1, px1, span_lanes(k, kmin1, kmax1));
     }
   }
 }
@@ -460,6 +667,7 @@ void draw_stamp_in_tile(const Stamp& d, int tx0, int tx1, int ty0, int ty1, cons
 #if defined(LIVECANVAS_STAMPS_AVX2)
   using draw_detail::StampLoop;
   if (limit == StampLoop::Best && have_avx512()) return two ? stamp_avx512<true>(d, x0, x1, y0, y1, frame) : stamp_avx512<false>(d, x0, x1, y0, y1, frame);
+  if (d.grey) return two ? stamp_avx2_grey<true>(d, x0, x1, y0, y1, frame) : stamp_avx2_grey<false>(d, x0, x1, y0, y1, frame);
   if (limit != StampLoop::Portable && have_avx2()) return two ? stamp_avx2<true>(d, x0, x1, y0, y1, frame) : stamp_avx2<false>(d, x0, x1, y0, y1, frame);
 #endif
   (void)limit;
@@ -489,8 +697,24 @@ void check_texture(const MipTexture& tex, std::size_t t) {
 }
 
 // Each level of a texture, padded (MipTexture::padded): the texture's own, or made here for
-// a MipTexture that lacks them.
-using PaddedLevels = std::vector<const float*>;
+// a MipTexture that lacks them; and its grey planes where the stamps sample those.
+struct PaddedLevels {
+  std::vector<const float*> rgba;
+  std::vector<const float*> grey;  // empty unless stamp_avx2_grey draws this texture's stamps
+};
+
+// Whether stamps of a texture with grey planes are drawn by stamp_avx2_grey: where the AVX2
+// loop is the one that runs (AVX-512 and portable loops read RGBA).
+bool grey_loop_runs(draw_detail::StampLoop limit) {
+#if defined(LIVECANVAS_STAMPS_AVX2)
+  using draw_detail::StampLoop;
+  if (limit == StampLoop::Best && have_avx512()) return false;
+  return limit != StampLoop::Portable && have_avx2();
+#else
+  (void)limit;
+  return false;
+#endif
+}
 
 // Fills lane pair `slot` (0 or 1) of d's texel-coordinate constants for level t:
 // X = (s + ½)·w − ½ with s = sa·dx + sb·dy (texel centres at integers), Y likewise.
@@ -517,6 +741,7 @@ constexpr std::size_t kKeptStampBytes = std::size_t{128} << 20;
 struct KeptStamps {
   std::unique_ptr<Stamp[]> block;
   std::size_t count = 0;
+  std::vector<StampBox> boxes;
 };
 
 KeptStamps& kept_stamps() {
@@ -613,8 +838,10 @@ bool make_stamp(const Row2& center, const Row4& axes, const RowC& color, const M
     }
   }
   const auto second = static_cast<std::size_t>(std::min(level + 1, last));
-  set_level(d, 0, tex.levels[static_cast<std::size_t>(level)], padded[static_cast<std::size_t>(level)], sa, sb, ta, tb);
-  set_level(d, 1, tex.levels[second], padded[second], sa, sb, ta, tb);
+  d.grey = !padded.grey.empty();
+  const std::vector<const float*>& planes = d.grey ? padded.grey : padded.rgba;
+  set_level(d, 0, tex.levels[static_cast<std::size_t>(level)], planes[static_cast<std::size_t>(level)], sa, sb, ta, tb);
+  set_level(d, 1, tex.levels[second], planes[second], sa, sb, ta, tb);
   for (int k = 0; k < 4; ++k) d.color[k] = color(k);
   return true;
 }
@@ -641,20 +868,26 @@ void draw_stamps(const Points2& centers, const Eigen::Matrix<double, Eigen::Dyna
   draw_detail::check_frame(frame);
   const int threads = draw_detail::thread_count(settings);
   for (std::size_t t = 0; t < textures.size(); ++t) check_texture(textures[t], t);
+  const auto limit = static_cast<draw_detail::StampLoop>(loop_limit.load(std::memory_order_relaxed));
+  const bool grey_loop = grey_loop_runs(limit);
   std::vector<PaddedLevels> padded(textures.size());
   std::vector<std::vector<float>> padded_here;  // for textures without their own
   for (std::size_t t = 0; t < textures.size(); ++t) {
     const MipTexture& tex = textures[t];
+    bool grey = grey_loop && tex.padded_grey.size() == tex.levels.size();
     for (std::size_t k = 0; k < tex.levels.size(); ++k) {
       const Texture& level = tex.levels[k];
-      const std::size_t want = 4 * (static_cast<std::size_t>(level.width) + 1) * (static_cast<std::size_t>(level.height) + 1);
-      if (tex.padded.size() == tex.levels.size() && tex.padded[k].size() == want) {
-        padded[t].push_back(tex.padded[k].data());
+      const std::size_t texels = (static_cast<std::size_t>(level.width) + 1) * (static_cast<std::size_t>(level.height) + 1);
+      if (tex.padded.size() == tex.levels.size() && tex.padded[k].size() == 4 * texels) {
+        padded[t].rgba.push_back(tex.padded[k].data());
       } else {
         padded_here.push_back(pad_texture(level));
-        padded[t].push_back(padded_here.back().data());  // the vector's buffer stays put when it moves
+        padded[t].rgba.push_back(padded_here.back().data());  // the vector's buffer stays put when it moves
       }
+      grey = grey && tex.padded_grey[k].size() == texels;
     }
+    if (grey)
+      for (const std::vector<float>& plane : tex.padded_grey) padded[t].grey.push_back(plane.data());
   }
   for (Eigen::Index i = 0; i < n; ++i) {
     // The name only when it is needed: this loop is serial, and a string per stamp adds up.
@@ -699,6 +932,12 @@ void draw_stamps(const Points2& centers, const Eigen::Matrix<double, Eigen::Dyna
   if (count == 0) return;
   StampBuffer buffer(count);
   Stamp* const stamps = buffer.stamps;
+  // The stamps' boxes again, side by side: binning reads 16 bytes a stamp instead of a line of
+  // each of them (kept like the stamps, so that no call pays fresh pages for them).
+  std::vector<StampBox> once_boxes;  // for a call too large to keep its stamps
+  std::vector<StampBox>& kept_boxes = buffer.once ? once_boxes : kept_stamps().boxes;
+  if (kept_boxes.size() < count) kept_boxes.resize(count);
+  StampBox* const boxes = kept_boxes.data();
   draw_detail::parallel_chunks(chunks, threads, [&](int c) {
     std::size_t k = offset[static_cast<std::size_t>(c)];
     for (Eigen::Index i = c * kChunk, e = std::min(n, i + kChunk); i < e; ++i)
@@ -707,15 +946,15 @@ void draw_stamps(const Points2& centers, const Eigen::Matrix<double, Eigen::Dyna
         if (!make_stamp(centers.row(i), axes.row(i), colors.row(i), textures[static_cast<std::size_t>(t)],
                         padded[static_cast<std::size_t>(t)], w, h, stamps[k]))
           stamps[k].x0 = 1, stamps[k].x1 = 0;  // empty: in no tile
+        boxes[k] = StampBox{stamps[k].x0, stamps[k].x1, stamps[k].y0, stamps[k].y1};
         ++k;
       }
   });
 
   // Bins in stamp order: each tile composites its stamps bottom to top.
   const draw_detail::TileGrid grid(w, h);
-  const draw_detail::TileBins bins = draw_detail::bin_by_box(grid, stamps, count);
+  const draw_detail::TileBins bins = draw_detail::bin_by_box(grid, boxes, count);
 
-  const auto limit = static_cast<draw_detail::StampLoop>(loop_limit.load(std::memory_order_relaxed));
   draw_detail::run_tiles(bins, threads, [&](int t) {
     int tx0, tx1, ty0, ty1;
     grid.bounds(t, tx0, tx1, ty0, ty1);
@@ -738,6 +977,7 @@ void release_kept_stamps() {
   KeptStamps& kept = kept_stamps();
   kept.block.reset();
   kept.count = 0;
+  std::vector<StampBox>().swap(kept.boxes);
 }
 
 draw_detail::StampLoop draw_detail::limit_stamp_loop(StampLoop loop) {

@@ -26,6 +26,9 @@ static_assert(kGuard > kMaxStrokeWidth, "the guard band must hide clipped segmen
 // tile or span visits a pixel, it gets the same value.
 constexpr double kMargin = 1e-6;
 constexpr int T = draw_detail::kTile;
+// How far a channel may differ from the exact picture because pixels whose transmittance is
+// nearly gone are closed (TileLayers::cutoff): half of one 8-bit step.
+constexpr float kUnseen = 0.5f / 255.0f;
 
 // A visible segment in its own pixel frame: local coordinates are relative to pixel (ox, oy)
 // and exact (multiples of 1/kSub), so everything computed from them is the same for the
@@ -424,6 +427,12 @@ struct TileLayers {
     for (int j = y0; j <= y1; ++j) std::fill_n(coverage_row(j) + x0, x1 - x0 + 1, 0.0f);
   }
 
+  // Transmittance below this is taken as none (set to exactly 0: the pixel is closed). What
+  // a closed pixel leaves out, everything beneath it, is at most transmittance × the
+  // brightest value beneath (a straight stroke colour or the frame's), so a cutoff of
+  // kUnseen / brightest keeps every channel within kUnseen of the exact picture.
+  float cutoff = 0.0f;
+
   // The stroke of this colour, at the coverage in cov over the box, goes under what is there.
   void gather(const float* color, int x0, int x1, int y0, int y1) {
     for (int j = y0; j <= y1; ++j) {
@@ -438,6 +447,7 @@ struct TileLayers {
         const float weight = l[i] * c[i];
         for (int ch = 0; ch < 4; ++ch) acc[4 * i + ch] += color[ch] * weight;
         l[i] *= 1.0f - color[3] * c[i];
+        if (l[i] < cutoff) l[i] = 0.0f;
         if (l[i] == 0.0f) --open, --row.count;
       }
       if (row.count != before) {  // pixels closed: the open ones may lie in fewer columns
@@ -570,12 +580,25 @@ void draw_strokes(const Strokes& strokes, const DrawSettings& settings, Frame& f
     for (int t : stroke_tiles[k]) add(t);
   });
 
+  // The brightest straight colour of any visible stroke (premultiplied over alpha): with the
+  // frame's, it bounds what a closed pixel leaves out (TileLayers::cutoff).
+  float brightest_stroke = 0.0f;
+  for (const Stroke& v : visible)
+    if (v.color[3] > 0.0f)
+      for (int ch = 0; ch < 3; ++ch) brightest_stroke = std::max(brightest_stroke, v.color[ch] / v.color[3]);
+
   // Each tile composites its strokes front to back (the last one first): see TileLayers.
   draw_detail::run_tiles(bins, threads, [&](int t) {
     const int tx0 = (t % tiles_x) * T, ty0 = (t / tiles_x) * T;
     const int tx1 = std::min(tx0 + T, w) - 1, ty1 = std::min(ty0 + T, h) - 1;
     draw_detail::prefetch_tile(frame, tx0, tx1, ty0, ty1);
     TileLayers tile(tx0, tx1, ty0, ty1);
+    float brightest = std::max(1.0f, brightest_stroke);
+    for (int j = ty0; j <= ty1; ++j) {
+      const float* row = frame.rgba + (static_cast<std::size_t>(j) * frame.width + tx0) * 4;
+      for (int k = 0; k < 4 * (tx1 - tx0 + 1); ++k) brightest = std::max(brightest, row[k]);
+    }
+    tile.cutoff = kUnseen / brightest;
     const std::size_t begin = bins.first[t];
     for (std::size_t k = bins.first[t + 1]; k > begin && tile.open > 0; --k) {
       const Stroke& s = visible[bins.items[k - 1]];

@@ -3,6 +3,7 @@
 #include <OpenImageIO/imageio.h>
 
 #include <algorithm>
+#include <cstring>
 #include <cmath>
 #include <cstddef>
 #include <memory>
@@ -200,6 +201,19 @@ MipTexture build_mipmaps(const Texture& texture) {
     mip.levels.push_back(std::move(b));  // `a` is not used after this (it may move)
   }
   for (const Texture& level : mip.levels) mip.padded.push_back(pad_texture(level));
+  const auto grey = [](const std::vector<float>& rgba) {
+    for (std::size_t k = 0; k < rgba.size(); k += 4)
+      if (std::memcmp(&rgba[k], &rgba[k + 1], sizeof(float)) != 0 || std::memcmp(&rgba[k], &rgba[k + 2], sizeof(float)) != 0 ||
+          std::memcmp(&rgba[k], &rgba[k + 3], sizeof(float)) != 0)
+        return false;
+    return true;
+  };
+  if (std::all_of(mip.padded.begin(), mip.padded.end(), grey))
+    for (const std::vector<float>& level : mip.padded) {
+      std::vector<float> one(level.size() / 4);
+      for (std::size_t k = 0; k < one.size(); ++k) one[k] = level[4 * k];
+      mip.padded_grey.push_back(std::move(one));
+    }
   return mip;
 }
 

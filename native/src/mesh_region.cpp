@@ -63,7 +63,11 @@ RegionMesh mesh_region(const Region& input, const MeshRegionSettings& settings) 
   const std::int64_t wanted = wanted_vertices(settings, area);
 
   // Hexagonal packing: each vertex owns (√3/2)·h² of area.
-  const double h = settings.edge_length > 0.0 ? settings.edge_length : std::sqrt(2.0 * area / (std::sqrt(3.0) * static_cast<double>(wanted)));
+  // The automatic spacing also keeps the outline to at most max(4 × wanted, 1000) points: a long
+  // sliver would otherwise put far more vertices on its boundary than the whole budget asks for.
+  const double from_area = std::sqrt(2.0 * area / (std::sqrt(3.0) * static_cast<double>(wanted)));
+  const double outline_points = std::max(4.0 * static_cast<double>(wanted), 1000.0);
+  const double h = settings.edge_length > 0.0 ? settings.edge_length : std::max(from_area, perimeter / outline_points);
   if (!(perimeter / h <= static_cast<double>(settings.max_vertices))) {
     fail("edge length " + std::to_string(h) + " would put more than " + std::to_string(settings.max_vertices) +
          " vertices on the boundary");

@@ -1,5 +1,7 @@
 #include "livecanvas/mosaic_tiles.h"
 
+#include "livecanvas/cancel.h"
+
 #include "livecanvas/deterministic_random.h"
 
 #include <algorithm>
@@ -647,6 +649,7 @@ MosaicTiles mosaic_tiles(const float* reference_rgba, int width, int height, con
   out.energy.reserve(static_cast<std::size_t>(settings.iterations) + 1);
   CellSums sums;
   for (int it = 0;; ++it) {
+    throw_if_cancelled();
     out.energy.push_back(assigner.assign(tiles));
     const bool last = it == settings.iterations;
     sums = sum_cells(assigner, r, tiles.size(), last ? reference_rgba : nullptr);

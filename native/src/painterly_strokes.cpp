@@ -1,5 +1,7 @@
 #include "livecanvas/painterly_strokes.h"
 
+#include "livecanvas/cancel.h"
+
 #include "livecanvas/deterministic_random.h"
 #include "livecanvas/draw_dots.h"  // kMaxDrawPrimitives
 
@@ -359,6 +361,7 @@ PainterlyStrokes painterly_strokes(const float* reference_rgba, int width, int h
     const int g = static_cast<int>(std::clamp(std::round(s.grid_factor * r), 1.0, static_cast<double>(std::max(w, h))));
     std::vector<PlannedStroke> planned;
     for (int j0 = 0; j0 < h; j0 += g) {
+      throw_if_cancelled();
       const int j1 = std::min(j0 + g, h);
       for (int i0 = 0; i0 < w; i0 += g) {
         const int i1 = std::min(i0 + g, w);
@@ -388,7 +391,9 @@ PainterlyStrokes painterly_strokes(const float* reference_rgba, int width, int h
       const auto k = static_cast<std::size_t>(rng.uniform() * static_cast<double>(i));
       std::swap(planned[i - 1], planned[std::min(k, i - 1)]);
     }
-    for (const PlannedStroke& k : planned) {
+    for (std::size_t done = 0; done < planned.size(); ++done) {
+      const PlannedStroke& k = planned[done];
+      if (done % 256 == 0) throw_if_cancelled();
       // Offsets are ints, and draw_strokes takes at most kMaxDrawPrimitives points.
       if (xy.size() / 2 + k.xy.size() / 2 > static_cast<std::size_t>(kMaxDrawPrimitives))
         throw std::invalid_argument("painterly_strokes: the plan would exceed " + std::to_string(kMaxDrawPrimitives) +

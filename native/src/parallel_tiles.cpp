@@ -1,5 +1,7 @@
 #include "parallel_tiles.h"
 
+#include "livecanvas/cancel.h"
+
 #include <algorithm>
 #include <atomic>
 #include <stdexcept>
@@ -26,8 +28,10 @@ int thread_count(const DrawSettings& settings) {
 
 void parallel_chunks(int chunks, int threads, const std::function<void(int)>& work) {
   std::atomic<int> next{0};
+  // The caller's flag: the worker threads have none of their own.
+  const CancelFlag* flag = current_cancel_flag();
   auto worker = [&]() {
-    for (int c; (c = next.fetch_add(1, std::memory_order_relaxed)) < chunks;) work(c);
+    for (int c; !cancelled(flag) && (c = next.fetch_add(1, std::memory_order_relaxed)) < chunks;) work(c);
   };
   std::vector<std::thread> pool;
   for (int t = 1; t < std::min(threads, chunks); ++t) {
@@ -39,6 +43,7 @@ void parallel_chunks(int chunks, int threads, const std::function<void(int)>& wo
   }
   worker();
   for (std::thread& t : pool) t.join();
+  if (cancelled(flag)) throw Cancelled();
 }
 
 void run_tiles(const TileBins& bins, int threads, const std::function<void(int)>& work) {

@@ -71,7 +71,8 @@ TileBins bin_by_box(const TileGrid& grid, const Primitive* primitives, std::size
 
 // Runs work(c) for c = 0 … chunks−1 on up to `threads` threads (this one included; fewer if
 // threads cannot be started: running out of them is no error, the others take the chunks).
-// work must not throw. Which thread does a chunk must not change what it computes.
+// work must not throw. Which thread does a chunk must not change what it computes. Once the
+// calling thread's cancel flag is set (cancel.h) no chunk starts, and Cancelled is thrown.
 void parallel_chunks(int chunks, int threads, const std::function<void(int)>& work);
 
 // Runs work(t) once for every tile t whose bin is not empty, on up to `threads` threads

@@ -177,6 +177,11 @@ Particles blue_noise_particles(const Points2& V, const Triangles3& F, std::int64
         }
       }
   };
+  if (!std::isfinite(reach) || !std::isfinite(r_min) || !xy.allFinite()) {
+    // A mesh whose size overflows the spacing (found by fuzz_meshes: NaN weights are never equal
+    // to themselves, so the elimination below would skip every entry for ever).
+    throw std::invalid_argument("blue-noise particles: the mesh is too large for its spacing to be a finite number");
+  }
   std::vector<double> weight(m, 0.0);
   for (Eigen::Index i = 0; i < m; ++i) neighbours(i, [&](int, double w) { weight[i] += w; });
   // A max-heap with lazy deletion; ties go to the higher index, so the result is one fixed
@@ -184,7 +189,7 @@ Particles blue_noise_particles(const Points2& V, const Triangles3& F, std::int64
   std::priority_queue<std::pair<double, int>> heap;
   for (Eigen::Index i = 0; i < m; ++i) heap.emplace(weight[i], static_cast<int>(i));
   std::vector<char> alive(m, 1);
-  for (Eigen::Index left = m; left > count;) {
+  for (Eigen::Index left = m; left > count && !heap.empty();) {
     const auto [w, i] = heap.top();
     heap.pop();
     if (!alive[i] || w != weight[i]) continue;

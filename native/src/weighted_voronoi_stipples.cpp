@@ -1,6 +1,10 @@
 #include "livecanvas/weighted_voronoi_stipples.h"
 
+#include "livecanvas/cancel.h"
+
 #include "livecanvas/deterministic_random.h"
+#include "livecanvas/draw_dots.h"
+#include "parallel_tiles.h"
 
 #include <CGAL/Delaunay_triangulation_2.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
@@ -84,6 +88,10 @@ void check_settings(const StippleSettings& s) {
   }
   if (!(s.stop_when_moved_below >= 0.0) || !std::isfinite(s.stop_when_moved_below)) {
     throw std::invalid_argument("weighted Voronoi stipples: stop_when_moved_below must be finite and >= 0");
+  }
+  if (s.threads < 0) {
+    throw std::invalid_argument("weighted Voronoi stipples: thread count must be >= 0 (0 = hardware concurrency), got " +
+                                std::to_string(s.threads));
   }
 }
 
@@ -175,14 +183,25 @@ class CellBuilder {
  public:
   // Computes the cells of pts (nudging near-coincident ones apart, in place) into out. Fastest
   // when pts is in Hilbert order.
-  void build(const Image& im, Points2& pts, DeterministicRandom& rng, StippleCells& out) {
+  void build(const Image& im, Points2& pts, DeterministicRandom& rng, StippleCells& out, int threads) {
     triangulate(im, pts, rng);
     circumcentres();
     const Eigen::Index n = pts.rows();
     out.centroids.resize(n, 2);
     out.mass.resize(n);
-    double energy = 0.0;  // summed in index order: the bits depend on nothing else
-    for (Eigen::Index i = 0; i < n; ++i) energy += integrate_cell(im, pts, i, out);
+    // The cells are independent once the triangulation is made: integrated in parallel
+    // chunks (each cell writes its own rows), their energies summed afterwards in index
+    // order, so the bits depend on no thread count.
+    cell_energy_.resize(static_cast<std::size_t>(n));
+    constexpr Eigen::Index kCellsPerChunk = 512;
+    const int chunks = static_cast<int>((n + kCellsPerChunk - 1) / kCellsPerChunk);
+    draw_detail::parallel_chunks(chunks, threads, [&](int c) {
+      Polygon polygon;
+      for (Eigen::Index i = c * kCellsPerChunk, e = std::min(n, i + kCellsPerChunk); i < e; ++i)
+        cell_energy_[static_cast<std::size_t>(i)] = integrate_cell(im, pts, i, out, polygon);
+    });
+    double energy = 0.0;
+    for (const double e : cell_energy_) energy += e;
     out.energy = energy;
     out.points = pts;
   }
@@ -324,7 +343,14 @@ class CellBuilder {
   }
 
   // The cell of stipple s: its mass and centroid into out, its energy returned.
-  double integrate_cell(const Image& im, const Points2& pts, Eigen::Index s, StippleCells& out) {
+  // A cell's polygon (circumcentres, counter-clockwise): one per thread.
+  struct Polygon {
+    std::vector<double> x, y;
+  };
+
+  double integrate_cell(const Image& im, const Points2& pts, Eigen::Index s, StippleCells& out, Polygon& polygon) const {
+    std::vector<double>& polx_ = polygon.x;
+    std::vector<double>& poly_ = polygon.y;
     const double px = pts(s, 0), py = pts(s, 1);
     out.centroids(s, 0) = px;
     out.centroids(s, 1) = py;
@@ -463,7 +489,7 @@ class CellBuilder {
   std::vector<Dt::Edge> flips_;
   std::vector<Dt::Vertex_handle> vertex_of_;
   std::vector<double> ccx_, ccy_;
-  std::vector<double> polx_, poly_;  // the current cell's polygon
+  std::vector<double> cell_energy_;  // per stipple, of the last build
 };
 
 // Seeds the nudge stream apart from the sampling stream, so that the two never repeat.
@@ -473,14 +499,14 @@ DeterministicRandom nudge_random(std::uint64_t seed) { return DeterministicRando
 // reports them in the caller's order.
 class Relaxation {
  public:
-  Relaxation(const Image& im, const Points2& start, std::uint64_t seed)
-      : im_(im), order_(hilbert_order(start)), rng_(nudge_random(seed)) {
+  Relaxation(const Image& im, const Points2& start, std::uint64_t seed, int threads)
+      : im_(im), order_(hilbert_order(start)), rng_(nudge_random(seed)), threads_(threads) {
     pts_.resize(start.rows(), 2);
     for (Eigen::Index i = 0; i < start.rows(); ++i) pts_.row(i) = start.row(order_[static_cast<std::size_t>(i)]);
   }
 
   double step() {
-    if (!cells_current_) builder_.build(im_, pts_, rng_, cells_);
+    if (!cells_current_) builder_.build(im_, pts_, rng_, cells_, threads_);
     energy_.push_back(cells_.energy);
     const double moved2 = (cells_.centroids - pts_).rowwise().squaredNorm().maxCoeff();
     pts_.swap(cells_.centroids);
@@ -490,7 +516,7 @@ class Relaxation {
   }
 
   StippleResult result() {
-    if (!cells_current_) builder_.build(im_, pts_, rng_, cells_);
+    if (!cells_current_) builder_.build(im_, pts_, rng_, cells_, threads_);
     cells_current_ = true;  // the next step starts from these cells
     StippleResult r;
     r.energy = energy_;
@@ -511,6 +537,7 @@ class Relaxation {
   Image im_;
   std::vector<int> order_;
   DeterministicRandom rng_;
+  int threads_;  // resolved (>= 1)
   Points2 pts_;
   CellBuilder builder_;
   StippleCells cells_;         // of pts_ when cells_current_
@@ -520,8 +547,9 @@ class Relaxation {
 };
 
 StippleResult relax(const Image& im, const Points2& start, const StippleSettings& s) {
-  Relaxation r(im, start, s.seed);
+  Relaxation r(im, start, s.seed, draw_detail::thread_count(DrawSettings{s.threads}));
   for (int it = 0; it < s.iterations; ++it) {
+    throw_if_cancelled();
     const double moved = r.step();
     if (s.stop_when_moved_below > 0.0 && moved < s.stop_when_moved_below) break;
   }
@@ -532,19 +560,20 @@ StippleResult relax(const Image& im, const Points2& start, const StippleSettings
 }  // namespace
 
 struct StippleRelaxation::Impl {
-  Impl(const float* density, int width, int height, const Points2& start, std::uint64_t seed)
+  Impl(const float* density, int width, int height, const Points2& start, std::uint64_t seed, int threads)
       : checked(checked_image(density, width, height)),  // before reading width · height floats
         owned(density, density + static_cast<std::size_t>(width) * height),
-        relaxation(Image{owned.data(), width, height, checked.total}, start, seed) {}
+        relaxation(Image{owned.data(), width, height, checked.total}, start, seed, threads) {}
   Image checked;
   std::vector<float> owned;
   Relaxation relaxation;
 };
 
 StippleRelaxation::StippleRelaxation(const float* density, int width, int height, const Points2& start,
-                                     std::uint64_t seed) {
+                                     std::uint64_t seed, int threads) {
   check_points(start);
-  impl_ = std::make_unique<Impl>(density, width, height, start, seed);
+  const int resolved = draw_detail::thread_count(DrawSettings{threads});
+  impl_ = std::make_unique<Impl>(density, width, height, start, seed, resolved);
 }
 StippleRelaxation::~StippleRelaxation() = default;
 StippleRelaxation::StippleRelaxation(StippleRelaxation&&) noexcept = default;
@@ -573,9 +602,10 @@ StippleResult relax_weighted_voronoi(const float* density, int width, int height
 }
 
 StippleCells weighted_voronoi_cells(const float* density, int width, int height, const Points2& points,
-                                    std::uint64_t seed) {
+                                    std::uint64_t seed, int threads) {
   const Image im = checked_image(density, width, height);
   check_points(points);
+  const int resolved = draw_detail::thread_count(DrawSettings{threads});
   const std::vector<int> order = hilbert_order(points);
   const Eigen::Index n = points.rows();
   Points2 pts(n, 2);
@@ -583,7 +613,7 @@ StippleCells weighted_voronoi_cells(const float* density, int width, int height,
   DeterministicRandom rng = nudge_random(seed);
   StippleCells sorted;
   CellBuilder builder;
-  builder.build(im, pts, rng, sorted);
+  builder.build(im, pts, rng, sorted, resolved);
   StippleCells cells;
   cells.points.resize(n, 2);
   cells.centroids.resize(n, 2);

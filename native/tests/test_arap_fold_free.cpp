@@ -168,3 +168,48 @@ TEST(ArapFoldFree, RefusesBadSettings) {
   s.max_iterations = -1;
   EXPECT_THROW(arap_precompute(b.V, b.F, layout.constrained, d, s), std::invalid_argument);
 }
+
+// A 16 × 9 card held by its two short ends, pulled to twice its length and further, frame by
+// frame: the two-step solve folds a few triangles at the corners of the patches; the repair
+// once diverged on some of these frames (positions ~1e20, thousands of triangles inverted)
+// when its softened barrier rounded to zero.
+TEST(ArapFoldFree, StretchingACardToTwiceItsLengthStaysFiniteOnEveryFrame) {
+  Loop rect(4, 2);
+  rect << -8, -4.5, 8, -4.5, 8, 4.5, -8, 4.5;
+  MeshRegionSettings ms;
+  ms.vertex_budget = 2000;
+  ms.seed = 1;
+  const RegionMesh m = mesh_region({rect}, ms);
+  HandleSets handles(2);
+  Eigen::Vector2d mean[2] = {Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()};
+  for (Eigen::Index i = 0; i < m.vertices.rows(); ++i) {
+    const double x = m.vertices(i, 0);
+    const int h = x < -7.5 ? 0 : x > 7.5 ? 1 : -1;
+    if (h < 0) continue;
+    handles[h].push_back(static_cast<int>(i));
+    mean[h] += m.vertices.row(i).transpose();
+  }
+  for (int h = 0; h < 2; ++h) mean[h] /= static_cast<double>(handles[h].size());
+  DeformerSettings s;
+  s.arap.fold_free = true;
+  DeformerData d;
+  deformer_precompute(DeformerKind::Arap, m.vertices, m.triangles, handles, s, d);
+  DeformerSettings plain_settings;
+  DeformerData plain;
+  deformer_precompute(DeformerKind::Arap, m.vertices, m.triangles, handles, plain_settings, plain);
+  for (int frame = 0; frame < 25; ++frame) {
+    HandleTransforms T(4, 3);
+    T.row(0) << 1, 0, mean[0](0);
+    T.row(1) << 0, 1, mean[0](1);
+    T.row(2) << 1, 0, mean[1](0) + 0.02 * (frame + 1);
+    T.row(3) << 0, 1, mean[1](1);
+    Points2 U, two_step;
+    deformer_solve_transforms(d, T, U);
+    deformer_solve_transforms(plain, T, two_step);
+    ASSERT_TRUE(U.allFinite()) << "frame " << frame;
+    EXPECT_LT(U.cwiseAbs().maxCoeff(), 17.0) << "frame " << frame;
+    EXPECT_LE(count_inverted_triangles(m.vertices, U, m.triangles),
+              count_inverted_triangles(m.vertices, two_step, m.triangles))
+        << "frame " << frame;
+  }
+}

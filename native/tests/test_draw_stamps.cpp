@@ -313,6 +313,64 @@ TEST(StampLoops, EveryInnerLoopGivesTheSameBits) {
   EXPECT_EQ(std::memcmp(avx2.px.data(), portable.px.data(), avx2.px.size() * sizeof(float)), 0);
 }
 
+// Grey textures (r = g = b = a: white brushes, premultiplied) of the sides scene_textures has.
+std::vector<MipTexture> grey_textures() {
+  std::vector<MipTexture> out;
+  const int sides[3][2] = {{64, 64}, {37, 23}, {8, 8}};
+  Rng rng(7);
+  for (const auto& sd : sides) {
+    const int w = sd[0], h = sd[1];
+    out.push_back(build_mipmaps(make_texture(w, h, [&](int x, int y, float* p) {
+      const double dx = (x + 0.5) / w - 0.5, dy = (y + 0.5) / h - 0.5, r = 2.0 * std::sqrt(dx * dx + dy * dy);
+      const float a = static_cast<float>(std::max(0.0, 1.0 - r) * rng.uniform(0.6, 1.0));
+      set(p, a, a, a, a);
+    })));
+  }
+  return out;
+}
+
+TEST(StampLoops, GreyBrushesGiveTheBitsOfTheirRgbaTexels) {
+  // A grey texture's stamps are drawn from one channel where the AVX2 loop runs: the same
+  // bits as every loop reading all four, over a frame that already holds a picture (pixels
+  // a transparent texel must leave as they are, negative zeros included).
+  std::vector<MipTexture> grey = grey_textures();
+  for (const MipTexture& t : grey) ASSERT_EQ(t.padded_grey.size(), t.levels.size());
+  std::vector<MipTexture> rgba = grey;
+  for (MipTexture& t : rgba) t.padded_grey.clear();  // the same texels, read as RGBA
+  const Scene s = random_scene(300, 517, 389, 3, 29);
+  Image under(517, 389);
+  Rng rng(31);
+  for (std::size_t k = 0; k < under.px.size(); ++k) under.px[k] = rng.uniform() < 0.1 ? -0.0f : static_cast<float>(rng.uniform());
+  Image best = under, avx2 = under, portable = under, as_rgba = under;
+  draw(s, grey, best, 2);
+  draw(s, rgba, as_rgba, 2);
+  const auto before = draw_detail::limit_stamp_loop(draw_detail::StampLoop::Avx2);
+  draw(s, grey, avx2, 2);
+  draw_detail::limit_stamp_loop(draw_detail::StampLoop::Portable);
+  draw(s, grey, portable, 2);
+  draw_detail::limit_stamp_loop(before);
+  EXPECT_GT(std::abs(best.total(3) - under.total(3)), 100.0);  // something was drawn
+  EXPECT_EQ(std::memcmp(best.px.data(), portable.px.data(), best.px.size() * sizeof(float)), 0);
+  EXPECT_EQ(std::memcmp(avx2.px.data(), portable.px.data(), avx2.px.size() * sizeof(float)), 0);
+  EXPECT_EQ(std::memcmp(as_rgba.px.data(), portable.px.data(), as_rgba.px.size() * sizeof(float)), 0);
+  std::size_t negative_zeros = 0;  // some survived where nothing covered them
+  for (std::size_t k = 0; k < best.px.size(); ++k) negative_zeros += best.px[k] == 0.0f && std::signbit(best.px[k]);
+  EXPECT_GT(negative_zeros, 0u);
+}
+
+TEST(StampLoops, OnlyTexturesWithEqualChannelsEverywhereAreGrey) {
+  EXPECT_EQ(build_mipmaps(bordered_white(16)).padded_grey.size(), 5u);  // 16, 8, 4, 2, 1
+  const MipTexture g = build_mipmaps(bordered_white(16));
+  EXPECT_EQ(g.padded_grey[0].size(), 17u * 17u);
+  for (std::size_t k = 0; k < g.padded_grey[0].size(); ++k) ASSERT_EQ(g.padded_grey[0][k], g.padded[0][4 * k]);
+  // One texel's green off by one step: RGBA only.
+  EXPECT_TRUE(build_mipmaps(make_texture(16, 16, [](int x, int y, float* p) {
+                const float g = x == 3 && y == 9 ? std::nextafter(0.5f, 1.0f) : 0.5f;
+                set(p, 0.5f, g, 0.5f, 0.5f);
+              })).padded_grey.empty());
+  EXPECT_TRUE(scene_textures()[0].padded_grey.empty());
+}
+
 TEST(StampTranslation, WholePixelShiftIsBitExact) {
   const std::vector<MipTexture> tex = scene_textures();
   Scene s = random_scene(5000, 300, 200, 3, 11);
@@ -492,6 +550,17 @@ TEST(TextureLoad, PngIsDecodedFromSrgbAndPremultiplied) {
   EXPECT_NEAR(top_right[3], 128.0 / 255.0, 1e-6);
   EXPECT_EQ(bottom_left[0], 0.0f);  // premultiplied by alpha 0
   EXPECT_EQ(bottom_left[3], 0.0f);
+  std::filesystem::remove(path);
+}
+
+TEST(TextureLoad, AWhiteBrushFileIsGrey) {
+  // The shipped brushes are white with an alpha (scripts/make_textures.py): premultiplied,
+  // every channel is the alpha, so their stamps take the one-channel loop.
+  const auto path = temp_file("white_brush.png");
+  write_image(path, 2, 2, 4, std::vector<std::uint8_t>{255, 255, 255, 0, 255, 255, 255, 77, 255, 255, 255, 200, 255, 255, 255, 255},
+              OIIO::TypeDesc::UINT8);
+  const MipTexture mip = build_mipmaps(load_texture(path.string()));
+  EXPECT_EQ(mip.padded_grey.size(), mip.levels.size());
   std::filesystem::remove(path);
 }
 

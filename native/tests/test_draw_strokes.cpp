@@ -354,3 +354,53 @@ TEST(StrokeBuffers, ReleaseGivesTheKeptSegmentsBack) {
   draw_strokes(strokes, threads(1), f);  // and taken again
   EXPECT_GT(heap_in_use(), kept - (1u << 20));
 }
+
+namespace {
+
+// Stroke k of s alone.
+Strokes one_stroke(const Strokes& s, std::size_t k) {
+  Strokes out;
+  const int p0 = s.first[k], p1 = s.first[k + 1];
+  out.points = s.points.middleRows(p0, p1 - p0);
+  out.widths = s.widths.segment(p0, p1 - p0);
+  out.first = {0, p1 - p0};
+  out.colors = s.colors.row(static_cast<Eigen::Index>(k));
+  return out;
+}
+
+// The largest channel difference between drawing s at once and compositing its strokes one
+// by one, each drawn alone, "over" a frame holding background (opaque, in every pixel).
+double largest_difference_from_one_by_one(const Strokes& s, int w, int h, float background) {
+  Image all(w, h, 0.0f), reference(w, h, 0.0f);
+  for (std::size_t i = 0; i < all.px.size(); i += 4) {
+    for (int c = 0; c < 3; ++c) all.px[i + c] = reference.px[i + c] = background;
+    all.px[i + 3] = reference.px[i + 3] = background > 0.0f ? 1.0f : 0.0f;
+  }
+  Frame f = all.frame();
+  draw_strokes(s, threads(2), f);
+  for (std::size_t k = 0; k + 1 < s.first.size(); ++k) {
+    Image alone(w, h, 0.0f);
+    Frame g = alone.frame();
+    draw_strokes(one_stroke(s, k), threads(1), g);
+    for (std::size_t i = 0; i < alone.px.size(); i += 4)
+      for (int c = 0; c < 4; ++c)
+        reference.px[i + c] = alone.px[i + c] + reference.px[i + c] * (1.0f - alone.px[i + 3]);
+  }
+  double worst = 0.0;
+  for (std::size_t i = 0; i < all.px.size(); ++i) worst = std::max(worst, std::abs(double(all.px[i]) - reference.px[i]));
+  return worst;
+}
+
+}  // namespace
+
+// Pixels whose transmittance is nearly gone are closed (PAINTERLY stacks ~45 strokes on every
+// pixel): the picture stays within half an 8-bit step of stroke-after-stroke "over", also with
+// bright (HDR) strokes over a bright frame, where the cutoff tightens.
+TEST(StrokeOrder, ClosingNearlyHiddenPixelsKeepsThePictureWithinHalfAStep) {
+  const Strokes s = random_strokes(1500, 160, 120, 11);
+  EXPECT_LT(largest_difference_from_one_by_one(s, 160, 120, 0.0f), 0.5 / 255.0 + 1e-5);
+  EXPECT_LT(largest_difference_from_one_by_one(s, 160, 120, 0.8f), 0.5 / 255.0 + 1e-5);
+  Strokes bright = s;
+  bright.colors.leftCols(3) *= 4.0f;  // straight colours up to 4
+  EXPECT_LT(largest_difference_from_one_by_one(bright, 160, 120, 3.0f), 0.5 / 255.0 + 1e-5);
+}

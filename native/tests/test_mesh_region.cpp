@@ -153,3 +153,16 @@ TEST(MeshRegion, UniformBoundaryKeepsCornersExactly) {
   EXPECT_NEAR(mesh_region({l}, s).mesh_area, 4.0, 1e-9);
   EXPECT_NEAR(mesh_region({el}, s).mesh_area, 4.0 + 2.0, 1e-9);
 }
+
+// Found by fuzz_regions: a quad reaching 1e12 units down, meshed with a budget of 15, put about
+// two million points on its outline (an area-based spacing on a sliver) and ran for minutes.
+TEST(MeshRegion, LongSliverKeepsItsOutlineNearTheBudget) {
+  Loop l(4, 2);
+  l << -12.875, -16.0, -16.0, -15.625, 13.625, -1e12, 15.75, -16.0;
+  MeshRegionSettings s = budget(15, 1, 96);
+  const RegionMesh m = mesh_region({l}, s);
+  // At most 1000 outline points, then at most 4 splits each (and 1000 more) to protect it.
+  EXPECT_LE(m.boundary_vertex_count, 6100);
+  EXPECT_LE(m.vertices.rows(), 6100);
+  EXPECT_NEAR(m.mesh_area, m.region_area, 1e-9 * m.region_area);
+}

@@ -135,6 +135,23 @@ TEST(Particles, MappingFollowsTheDeformedTriangles) {
   EXPECT_THROW(map_particles(m.vertices, m.triangles, broken, out), std::invalid_argument);
 }
 
+TEST(Particles, BlueNoiseOnAMeshWhoseAreaOverflowsIsRefusedNotEndless) {
+  // Found by fuzz_meshes: a mesh 1e200 across has an infinite area, so the blue-noise spacing and
+  // weights were NaN; NaN is never equal to itself, and the elimination skipped every entry for
+  // ever. Now a message; uniform particles still place.
+  Points2 V(3, 2);
+  V << 0, 0, 1e200, 0, 0, 1e200;
+  Triangles3 F(1, 3);
+  F << 0, 1, 2;
+  try {
+    blue_noise_particles(V, F, 20, 1);
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("too large for its spacing"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(uniform_particles(V, F, 20, 1).size(), 20);
+}
+
 TEST(Particles, SubsetMappingEqualsMappingAllThenPicking) {
   const RegionMesh m = square_mesh(300);
   const Particles p = uniform_particles(m.vertices, m.triangles, 3000, 6);

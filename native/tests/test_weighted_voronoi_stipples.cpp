@@ -176,6 +176,29 @@ TEST(StippleTest, SameInputsSameBitsOtherSeedOtherPoints) {
   EXPECT_GT((a.points - c.points).rowwise().norm().mean(), 1.0);
 }
 
+TEST(StippleTest, AnyThreadCountGivesTheSameBits) {
+  const int w = 160, h = 120;
+  const std::vector<float> d = blob_and_gradient(w, h);
+  StippleSettings s;
+  s.iterations = 8;
+  s.threads = 1;
+  const StippleResult one = weighted_voronoi_stipples(d.data(), w, h, 3000, s);
+  for (const int threads : {2, 3, 8}) {
+    s.threads = threads;
+    const StippleResult many = weighted_voronoi_stipples(d.data(), w, h, 3000, s);
+    EXPECT_TRUE(same_bits(one.points, many.points)) << threads << " threads";
+    EXPECT_EQ(std::memcmp(one.mass.data(), many.mass.data(), sizeof(double) * one.mass.size()), 0) << threads;
+    EXPECT_EQ(one.energy, many.energy) << threads << " threads";
+  }
+  const StippleCells a = weighted_voronoi_cells(d.data(), w, h, one.points, 1, 1);
+  const StippleCells b = weighted_voronoi_cells(d.data(), w, h, one.points, 1, 4);
+  EXPECT_TRUE(same_bits(a.centroids, b.centroids));
+  EXPECT_EQ(a.energy, b.energy);
+  s.threads = -1;
+  EXPECT_NE(invalid_argument_message([&] { weighted_voronoi_stipples(d.data(), w, h, 10, s); }).find("thread count"),
+            std::string::npos);
+}
+
 TEST(StippleTest, UniformDensityOnePointGoesToCentre) {
   const int w = 37, h = 20;
   const std::vector<float> d(static_cast<std::size_t>(w) * h, 0.25f);

@@ -4,7 +4,9 @@ import hashlib
 
 import numpy as np
 
+from ..core import memory_budget
 from ..core import references as ref_math
+from ..core import work_counts
 from ..frame.cache import BoundedCache
 from ..frame.snapshot import ImageData
 
@@ -32,6 +34,8 @@ def image_data(image):
     cached = _images.get(image.as_pointer())
     if cached is not None and cached[0] == signature and not image.is_dirty:
         return cached[1]
+    memory_budget.check_image(width, height, image.name)
+    work_counts.note("read image")
     flat = np.empty(width * height * 4, dtype=np.float32)
     image.pixels.foreach_get(flat)
     pixels = flat.reshape(height, width, 4)
@@ -40,6 +44,7 @@ def image_data(image):
         pixels[:, :, :3] = ref_math.srgb_to_linear(pixels[:, :, :3])
     content = repr(signature)
     if image.is_dirty:
+        work_counts.note("hash image")
         content += " " + hashlib.blake2b(pixels.tobytes(), digest_size=16).hexdigest()
     pixels.flags.writeable = False  # shared by every snapshot until the image changes
     data = ImageData(image.name, pixels, content, image.colorspace_settings.name)

@@ -13,9 +13,10 @@ import bpy
 
 from ..core.errors import LiveCanvasError
 from ..core.handle_math import plane_is_collapsed
-from ..frame import deformation
+from ..frame import blas_threads, deformation
 from ..frame.cache import BoundedCache
 from . import app_handlers, invalidation, mesh_data, render_state
+from .compat.shape_key_points import shape_key_points
 
 SHAPE_KEY = "LiveCanvas"
 
@@ -110,8 +111,10 @@ def update_object(obj, depsgraph, trust_cached_rest=False):
     if _written.get(obj.as_pointer()) == data:
         return False
     key = ensure_shape_keys(obj)
-    key.data.foreach_set("co", positions.ravel())
-    obj.data.update()
+    shape_key_points(key).foreach_set("co", positions.ravel())
+    # Tagging the shape keys alone re-evaluates the mesh from them; Mesh.update() would also
+    # throw away the mesh's derived data and cost twice the evaluation.
+    obj.data.shape_keys.update_tag()
     _written.put(obj.as_pointer(), data)
     return True
 
@@ -133,6 +136,11 @@ def update_scene(scene, depsgraph):
     if render_state.rendering():
         return  # a render computes the deformation itself and must not see ID data change
     note_rest_changes(depsgraph)
+    with blas_threads.one_thread():
+        _update_objects(scene, depsgraph)
+
+
+def _update_objects(scene, depsgraph):
     for obj in scene.objects:
         # In Edit Mode the mesh lives in a BMesh and the user is editing the rest pose:
         # leave its data alone until they are back in Object Mode.

@@ -4,7 +4,7 @@ live deformation handlers."""
 import numpy as np
 
 from ..core.errors import LiveCanvasError
-from ..core.handle_math import local_affine, stack_affines
+from ..core.handle_math import REST_POSE, local_affines, planar_inverse, stack_affines
 from ..core.planar import matrix_array
 from ..core.timing import held_frame
 from . import handle_animation
@@ -13,6 +13,8 @@ from ..frame.cache import BoundedCache
 # (object pointer, deformer signature) → [(n,) int32] per handle. Which vertices a group holds
 # is read when this changes or the caches are invalidated (Re-bind does that).
 _handle_sets = BoundedCache("handle vertex sets", max_bytes=256 << 20)
+# bind pose bytes → its planar inverse (4x4); a wrong bind pose raises, and is never kept.
+_rest_inverses = BoundedCache("bind pose inverses", max_bytes=1 << 20, size=lambda _: 256)
 
 
 def mesh_arrays(mesh):
@@ -106,12 +108,18 @@ def handle_vertex_sets(obj, signature=None):
 def handle_affines(obj, depsgraph):
     """(H, 2, 3) handle maps rest → now in the object's local XY, from evaluated transforms."""
     obj_matrix = matrix_array(obj.evaluated_get(depsgraph).matrix_world)
-    affines = []
-    for i, handle in enumerate(obj.livecanvas.handles):
-        current = matrix_array(handle_object(handle, i).evaluated_get(depsgraph).matrix_world)
-        rest = matrix_array(handle.rest_matrix)
-        affines.append(local_affine(obj_matrix, current, rest))
-    return stack_affines(affines)
+    pairs = [(matrix_array(handle_object(handle, i).evaluated_get(depsgraph).matrix_world),
+              matrix_array(handle.rest_matrix)) for i, handle in enumerate(obj.livecanvas.handles)]
+    return stack_affines(local_affines(obj_matrix, pairs, _rest_inverse))
+
+
+def _rest_inverse(rest):
+    """planar_inverse of a bind pose, kept: bind poses change only on Re-bind."""
+    key = rest.tobytes()
+    inverse = _rest_inverses.get(key)
+    if inverse is None:
+        inverse = _rest_inverses.put(key, planar_inverse(rest, REST_POSE))
+    return inverse
 
 
 def shown_frame(obj, scene):

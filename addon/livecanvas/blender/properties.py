@@ -391,9 +391,16 @@ class LiveCanvasSceneSettings(bpy.types.PropertyGroup):
         items=[("1", "1 sample", "No antialiasing"), ("2", "4 samples", "2 x 2 per pixel"),
                ("4", "16 samples", "4 x 4 per pixel"), ("8", "64 samples", "8 x 8 per pixel")],
         description="Coverage samples per pixel for filled faces")
+    coarse_preview: BoolProperty(
+        name="Coarse While Moving", default=True,
+        description="While a handle is dragged, the view turned or the timeline scrubbed, the Rendered viewport "
+                    "draws at a fraction of its resolution, and in full a moment after it stops")
     strict_references: BoolProperty(
         name="Strict References", default=False,
         description="A missing or unreadable reference image stops the render instead of showing a placeholder")
+    saved_with: StringProperty(
+        name="Saved With", default="",
+        description="The LiveCanvas version that last saved this file (written on save; the preflight compares it)")
 
 
 class LiveCanvasViewLayerSettings(bpy.types.PropertyGroup):

@@ -8,10 +8,12 @@ import os
 import time
 import traceback
 
+from .. import provenance
 from ..core import memory_budget
 from ..core.camera import render_size
 from ..core.errors import LiveCanvasError
 from ..core.render_plan import check_render_size
+from ..frame import blas_threads
 from ..frame import render as frame_render
 from ..frame import snapshot_file
 from ..frame.buffers import FrameBuffers
@@ -43,20 +45,25 @@ def render_threads(render):
     return max(1, int(render.threads))
 
 
-def render_snapshot(depsgraph):
-    """The FrameSnapshot an F12 render of the depsgraph's frame draws."""
+def render_snapshot(depsgraph, strict_references=None, skip_failed=False, percentage=None):
+    """The FrameSnapshot an F12 render of the depsgraph's frame draws. The preflight overrides
+    the scene's Strict References, keeps going past a region that cannot be read (skip_failed)
+    and may draw smaller (percentage instead of the scene's own)."""
     scene = depsgraph.scene
-    width, height = render_size(scene.render.resolution_x, scene.render.resolution_y,
-                                scene.render.resolution_percentage)
-    check_render_size(width, height)
-    memory_budget.check(width * height * memory_budget.BYTES_PER_PIXEL, f"a {width} x {height} render",
+    full = render_size(scene.render.resolution_x, scene.render.resolution_y, scene.render.resolution_percentage)
+    check_render_size(*full)
+    memory_budget.check(full[0] * full[1] * memory_budget.BYTES_PER_PIXEL, f"a {full[0]} x {full[1]} render",
                         "render it smaller, or in parts (Render Region)")
+    width, height = full if percentage is None else render_size(
+        scene.render.resolution_x, scene.render.resolution_y, scene.render.resolution_percentage * percentage / 100)
     camera = scene.camera
     if camera is None:
         raise LiveCanvasError(f"scene '{scene.name}' has no camera to render from")
+    if strict_references is None:
+        strict_references = scene.livecanvas.strict_references
     view, projection = camera_matrices(depsgraph, camera.evaluated_get(depsgraph), width, height)
     return frame_snapshot(depsgraph, view, projection, width, height, int(scene.livecanvas.samples),
-                          render_threads(scene.render), scene.livecanvas.strict_references)
+                          render_threads(scene.render), strict_references, skip_failed=skip_failed)
 
 
 def save_snapshot(snapshot):
@@ -70,6 +77,11 @@ def save_snapshot(snapshot):
 
 
 def render_frame(engine, depsgraph):
+    with blas_threads.one_thread():
+        _render_frame(engine, depsgraph)
+
+
+def _render_frame(engine, depsgraph):
     try:
         memory.before_frame()
         view_layer = depsgraph.view_layer
@@ -116,3 +128,12 @@ def write_result(engine, layer_name, planes):
     for name, data in planes:
         set_pass_pixels(layer.passes[name], data)
     engine.end_result(result)
+    stamp_provenance(engine)
+
+
+def stamp_provenance(engine):
+    """Writes which build made the frame into the render's metadata (PNG text, EXR header), so
+    that a studio can prove it; the whole render's result holds it (a layer's result does not)."""
+    whole = engine.get_result()
+    for field, value in provenance.frame_metadata():
+        whole.stamp_data_add_field(field, value)

@@ -53,6 +53,20 @@ def _array(value):
         return value
 
 
+# Blender stores an infinity given to a number field without a hard maximum as the largest
+# float32, 3.4e38: as infinite as infinity for everything drawn from it.
+_INFINITE = 1e38
+
+
+def _not_finite(group, name, value):
+    """A NaN or infinite setting (Blender's number fields accept them from scripts and drivers)
+    stops the frame with the setting's name, before it reaches any pixel."""
+    owner = group.id_data
+    what = f"{'scene' if isinstance(owner, bpy.types.Scene) else 'object'} '{owner.name}'"
+    label = group.bl_rna.properties[name].name or name
+    raise LiveCanvasError(f"{what}: {label} is {value}, not a finite number; set it to a number")
+
+
 def read_settings(group, found_images):
     """A PropertyGroup's values as frame.snapshot.Settings; Images met on the way are added to
     found_images (name → bpy Image) for the snapshot to read."""
@@ -60,9 +74,13 @@ def read_settings(group, found_images):
     for name, kind in _layout(group):
         value = getattr(group, name)
         if kind == "value":
+            if isinstance(value, float) and not abs(value) < _INFINITE:
+                _not_finite(group, name, value)
             values[name] = value
         elif kind == "array":
             values[name] = _array(value)
+            if any(isinstance(v, float) and not abs(v) < _INFINITE for v in np.ravel(values[name])):
+                _not_finite(group, name, values[name])
         elif kind == "flags":
             values[name] = tuple(sorted(value))
         elif kind == "group":
@@ -123,6 +141,10 @@ def _object_snapshot(depsgraph, instance, obj, settings):
         points, triangles = mesh_data.mesh_arrays(mesh)
     finally:
         obj.to_mesh_clear()
+    if not np.isfinite(points).all():
+        bad = int(np.flatnonzero(~np.isfinite(points).all(axis=1))[0])
+        raise LiveCanvasError(f"object '{obj.name}': vertex {bad} of its mesh is at {tuple(points[bad].tolist())}, "
+                              "not a finite position: move it back (a script or a driver may have put it there)")
     original = obj.original
     deformed = mesh_data.has_deformation(original)
     rest = deformation = None

@@ -38,6 +38,7 @@ class LIVECANVAS_PT_render(bpy.types.Panel):
         layout.use_property_split = True
         layout.prop(settings, "paper_color")
         layout.prop(settings, "samples")
+        layout.prop(settings, "coarse_preview")
         layout.prop(context.scene.render, "film_transparent")
         layout.prop(settings, "strict_references")
         layout.prop(settings, "paper_texture")
@@ -46,6 +47,7 @@ class LIVECANVAS_PT_render(bpy.types.Panel):
         if settings.paper_texture != "NONE":
             layout.prop(settings, "paper_strength")
             layout.prop(settings, "paper_scale")
+        layout.operator("livecanvas.preflight", icon="CHECKMARK")
 
 
 class LIVECANVAS_PT_passes(bpy.types.Panel):

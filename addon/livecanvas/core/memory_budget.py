@@ -10,12 +10,15 @@ measured (docs/reliability.md): the estimates err on the large side.
 import os
 
 from .errors import LiveCanvasError
+from .mesh_settings import MAX_VERTICES
 
 LIMIT_FRACTION = 0.8
 ENVIRONMENT = "LIVECANVAS_MEMORY_LIMIT_GB"
 # Measured peaks in Blender 3.4 (the process's growth over a render), rounded up.
 BYTES_PER_PIXEL = 96        # a render: the strokes, the paper, the combined frame, Blender's result
 BYTES_PER_PARTICLE = 1024   # a particle pass drawn in BRUSH (particles, their mapping, the stamps)
+BYTES_PER_MESH_VERTEX = 1024  # meshing (~330 B natively) and Blender's mesh with its two shape keys
+BYTES_PER_IMAGE_TEXEL = 48    # an image read for a frame: Blender's float copy, ours, premultiplied + mipmaps
 
 
 def available_bytes():
@@ -61,3 +64,34 @@ def check(needed, what, fix, environ=None, available=None):
     if limit is not None and needed > limit:
         raise LiveCanvasError(f"{what} would need about {gib_text(needed)} of memory, more than LiveCanvas may take "
                               f"({gib_text(limit)}: {source}); {fix}")
+
+
+def outline_area(loops):
+    """Sum of the loops' enclosed areas ((N, 2) arrays): at least the region's area."""
+    import numpy as np
+
+    total = 0.0
+    for loop in loops:
+        p = np.asarray(loop, dtype=np.float64).reshape(-1, 2)
+        if len(p) >= 3:
+            x, y = p[:, 0], p[:, 1]
+            total += abs(float(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1)))) / 2.0
+    return total
+
+
+def check_mesh(loops, arguments, environ=None, available=None):
+    """Refuses a meshing whose vertex count (the budget, or density x area) would not fit. Past
+    the meshing's vertex limit it leaves the refusal to that limit, whose message is clearer."""
+    if "vertex_budget" in arguments:
+        vertices = float(arguments["vertex_budget"])
+    else:
+        vertices = outline_area(loops) * float(arguments["density"])
+    if vertices <= MAX_VERTICES:
+        check(vertices * BYTES_PER_MESH_VERTEX, f"a mesh of about {vertices:,.0f} vertices",
+              "use a lower density or vertex budget", environ, available)
+
+
+def check_image(width, height, name, environ=None, available=None):
+    """Refuses reading an image for a frame when it would not fit."""
+    check(width * height * BYTES_PER_IMAGE_TEXEL, f"image '{name}' ({width} x {height} px)",
+          "use a smaller copy of it", environ, available)

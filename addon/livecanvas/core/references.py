@@ -12,11 +12,26 @@ from .errors import LiveCanvasError
 PLACEHOLDER_COLOR = (1.0, 0.0, 1.0, 1.0)
 
 
+def _srgb_decoded(v):
+    return v / 12.92 if v <= 0.04045 else ((v + 0.055) / 1.055) ** 2.4
+
+
+# Each 8-bit code's linear value, worked out one scalar at a time: numpy's vectorised power
+# rounds some values one unit in the last place apart depending on where its temporaries lie in
+# memory, and a reference must decode to the same bits in every frame and on every machine.
+SRGB_BYTE_TO_LINEAR = np.array([_srgb_decoded(code / 255.0) for code in range(256)], dtype=np.float32)
+
+
 def srgb_to_linear(values):
     """The sRGB transfer function inverted (IEC 61966-2-1), for 8-bit images Blender hands
-    over still encoded."""
+    over still encoded; values that are bytes (k / 255, however Blender rounded the division)
+    decode through the table above."""
     v = np.asarray(values, dtype=np.float32)
-    return np.where(v <= 0.04045, v / 12.92, ((v + 0.055) / 1.055) ** 2.4).astype(np.float32)
+    codes = np.rint(v * np.float32(255.0))
+    if (np.all(np.abs(codes * np.float32(1.0 / 255.0) - v) <= 1e-6)
+            and codes.min(initial=0) >= 0 and codes.max(initial=0) <= 255):
+        return SRGB_BYTE_TO_LINEAR[codes.astype(np.uint8)]
+    return np.vectorize(_srgb_decoded, otypes=[np.float64])(v.astype(np.float64)).astype(np.float32)
 
 
 def sample_image_bilinear(pixels, uv):

@@ -6,6 +6,7 @@ key (blender/live_deform.py), so both show the same deformation.
 import numpy as np
 
 from .. import native
+from ..core import work_counts
 from .cache import BoundedCache
 
 
@@ -64,6 +65,7 @@ def prepared(identity, signature, rest, settings, triangles, handle_sets):
     kept = _prepared.get(identity)
     if kept is not None and kept.signature == signature and np.array_equal(kept.rest, rest):
         return kept
+    work_counts.note("precompute deformer")
     tris = triangles() if callable(triangles) else triangles
     sets = handle_sets() if callable(handle_sets) else handle_sets
     deformer = native.module().Deformer(

@@ -7,6 +7,7 @@ import numpy as np
 from .. import native
 from ..core import memory_budget
 from ..core import references as ref_math
+from ..core import work_counts
 from ..core.errors import LiveCanvasError
 from . import planning, references
 from .cache import BoundedCache
@@ -54,6 +55,7 @@ def pass_particles(obj, index, images, problems, seed_offset=0):
     memory_budget.check(p.count * memory_budget.BYTES_PER_PARTICLE,
                         f"object '{obj.name}': particle pass {index + 1}'s {p.count:,} particles",
                         "use fewer particles, or split the region into parts")
+    work_counts.note("generate particles")
     lc = native.module()
     try:
         if p.distribution in ("UNIFORM", "BLUE_NOISE"):

@@ -10,6 +10,7 @@ import numpy as np
 
 from .. import native
 from ..core import references as ref_math
+from ..core import work_counts
 from ..core.errors import LiveCanvasError
 from .cache import BoundedCache
 
@@ -96,6 +97,7 @@ def reference_samples(obj, reference, particles_key, particles, images, problems
     cached = _samples.get(key)
     if cached is not None:
         return cached
+    work_counts.note("sample reference")
     uv = ref_math.barycentric_uv(uv_loops, rest.triangle_loops, particles["triangle"], particles["barycentric"])
     if pixels is not None:
         samples = ref_math.sample_image_bilinear(pixels, uv)
@@ -151,6 +153,7 @@ def edge_angles(obj, particles_key, particles, images, problems):
     cached = _angles.get(key)
     if cached is not None:
         return cached
+    work_counts.note("edge angles")
     loop_uv = loop_uvs(rest, reference.uv_map)
     uv = ref_math.barycentric_uv(loop_uv, rest.triangle_loops, particles["triangle"], particles["barycentric"])
     if reference.kind == "IMAGE":

@@ -10,9 +10,9 @@ from .. import native
 from ..core.camera import project_to_pixels
 from ..core.errors import LiveCanvasError
 from ..core.render_plan import DrawItem, draw_order, visible_triangles
-from . import deformation, styles
+from . import cancel, deformation, styles
 from .compose import draw_layers
-from .paper import paper_image
+from .paper import missing_paper_image, paper_image
 from .references import ReferenceProblem
 from .styles.context import FlatFrame, ObjectFrame
 from .styles.overlay import overlay_calls
@@ -82,10 +82,22 @@ def _draw_item(snapshot, obj, problems):
 
 
 def render_layers(snapshot, want_index=False, should_stop=None, progress=None, buffers=None, skip_failed=False):
-    """The Frame of a snapshot, or None when should_stop() says so. progress(number, total,
-    name) is called before each object is drawn; buffers: a buffers.FrameBuffers to draw into;
-    skip_failed: see draw_items."""
+    """The Frame of a snapshot, or None when should_stop() says so (asked between objects, and
+    every few milliseconds during native work, which then stops: frame/cancel.py). progress(number,
+    total, name) is called before each object is drawn; buffers: a buffers.FrameBuffers to draw
+    into; skip_failed: see draw_items."""
+    if should_stop is None:
+        return _render_layers(snapshot, want_index, None, progress, buffers, skip_failed)
+    with cancel.stopping_when(should_stop):
+        try:
+            return _render_layers(snapshot, want_index, should_stop, progress, buffers, skip_failed)
+        except cancel.cancelled_error():
+            return None
+
+
+def _render_layers(snapshot, want_index, should_stop, progress, buffers, skip_failed):
     problems = ReferenceProblem(snapshot.strict_references)
+    missing_paper_image(snapshot.paper, snapshot.images, problems)
     items = draw_items(snapshot, problems, skip_failed)
     layers = draw_layers(native.module(), items, snapshot.width, snapshot.height, snapshot.samples,
                          snapshot.threads, snapshot.images, want_index=want_index, should_stop=should_stop,

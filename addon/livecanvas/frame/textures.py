@@ -11,6 +11,7 @@ import os
 import numpy as np
 
 from .. import native
+from ..core import work_counts
 from ..core.errors import LiveCanvasError
 from .cache import BoundedCache
 
@@ -27,15 +28,17 @@ def _load(name, images):
     if name.startswith("image:"):
         image = images.get(name[len("image:"):])
         if image is None:
-            raise LiveCanvasError(f"the brush image '{name[6:]}' has no pixels to stamp")
+            raise LiveCanvasError(f"the image '{name[6:]}' has no pixels (is its file missing?)")
         cached = _pixels.get(name)
         if cached is not None and cached[0] == image.content:
             return cached
+        work_counts.note("load texture")
         premultiplied = image.pixels.copy()
         premultiplied[:, :, :3] *= premultiplied[:, :, 3:4]
         return _pixels.put(name, (image.content, premultiplied))
     cached = _pixels.get(name)
     if cached is None:
+        work_counts.note("load texture")
         path = os.path.join(SHIPPED, name + ".png")
         try:
             cached = _pixels.put(name, (name, native.module().load_texture(path)))
@@ -60,15 +63,21 @@ def texture_set(names, images):
     key = tuple((n, content) for n, (content, _) in zip(names, loaded))
     cached = _sets.get(key)
     if cached is None:
+        work_counts.note("mipmap textures")
         arrays = [np.ascontiguousarray(p) for _, p in loaded]
         cached = _sets.put(key, (native.module().TextureSet(arrays), arrays))
     return cached[0]
 
 
-def brush_name(stroke):
-    """The texture name of a style's brush settings."""
+def brush_name(stroke, images, problems, owner):
+    """The texture name of a style's brush settings. A brush image without pixels (its file
+    missing) stamps the Round brush instead and says so, as a missing reference does."""
     if stroke.brush == "IMAGE":
         if stroke.brush_image is None:
             raise LiveCanvasError("the brush is set to Image but no brush image is chosen")
+        if images.get(stroke.brush_image) is None:
+            problems.missing(f"object '{owner}': the brush image '{stroke.brush_image}' has no pixels "
+                             "(is its file missing?)", "stamping the Round brush")
+            return BRUSHES["ROUND"]
         return "image:" + stroke.brush_image
     return BRUSHES[stroke.brush]

@@ -53,6 +53,10 @@ struct MipTexture {
   // RGBA (see pad_texture). draw_stamps samples these; made by build_mipmaps (draw_stamps
   // pads a level itself where they are missing).
   std::vector<std::vector<float>> padded;
+  // For a grey texture (every texel's r, g, b and a the same bits: a white brush,
+  // premultiplied), each padded level's one channel, (w + 1) by (h + 1) floats; else empty.
+  // Made by build_mipmaps; draw_stamps' AVX2 loop then reads a quarter of the texels.
+  std::vector<std::vector<float>> padded_grey;
 };
 
 // A texture's texels with a copy of its last column on the right and of its last row on top,
@@ -62,7 +66,8 @@ std::vector<float> pad_texture(const Texture& texture);
 
 // Inputs:
 //   texture  a texture with pixels (sizes as in texture_from_pixels)
-// Returns its mipmaps, padded too (MipTexture::padded). Each level is the box-filtered previous one: an even side is averaged
+// Returns its mipmaps, padded too (MipTexture::padded, and MipTexture::padded_grey for a grey
+//   texture). Each level is the box-filtered previous one: an even side is averaged
 //   in pairs; an odd side n becomes ⌊n/2⌋ texels that each average an exact n/⌊n/2⌋-texel
 //   stretch (a texel shared by two outputs is split between them by its overlap), so every
 //   level covers the same picture, none is shifted, and the mean colour is kept.

@@ -12,8 +12,9 @@
 // and the energy vector is a usable convergence signal.
 //
 // Coordinates are pixels: x right, y up, pixel (i, j) covers [i, i+1] × [j, j+1], row 0 at
-// the bottom. Deterministic: the same inputs give the same bits (single-threaded, fixed
-// summation order, DeterministicRandom for every random choice).
+// the bottom. Deterministic: the same inputs give the same bits for any thread count (the
+// cells are integrated in parallel, each on its own, and summed in a fixed order;
+// DeterministicRandom for every random choice).
 #include "livecanvas/points.h"
 
 #include <Eigen/Core>
@@ -32,6 +33,8 @@ struct StippleSettings {
   // Stop early once no stipple moved more than this in one iteration (pixels); 0 runs all
   // iterations.
   double stop_when_moved_below = 0.0;
+  // Worker threads for the cells (>= 0; 0 = hardware concurrency); the bits do not depend on it.
+  int threads = 0;
 };
 
 struct StippleResult {
@@ -89,8 +92,9 @@ StippleResult relax_weighted_voronoi(const float* density, int width, int height
 class StippleRelaxation {
  public:
   // Copies the density. Inputs as relax_weighted_voronoi; seed drives the separating nudges.
+  // threads as StippleSettings::threads.
   StippleRelaxation(const float* density, int width, int height, const Points2& start,
-                    std::uint64_t seed = 1);
+                    std::uint64_t seed = 1, int threads = 0);
   ~StippleRelaxation();
   StippleRelaxation(StippleRelaxation&&) noexcept;
   StippleRelaxation& operator=(StippleRelaxation&&) noexcept;
@@ -108,8 +112,8 @@ class StippleRelaxation {
 };
 
 // The cells of the given stipples on the density (inputs as relax_weighted_voronoi).
-// seed drives the separating nudges.
+// seed drives the separating nudges; threads as StippleSettings::threads.
 StippleCells weighted_voronoi_cells(const float* density, int width, int height, const Points2& points,
-                                    std::uint64_t seed = 1);
+                                    std::uint64_t seed = 1, int threads = 0);
 
 }  // namespace livecanvas

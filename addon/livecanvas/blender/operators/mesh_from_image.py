@@ -6,7 +6,7 @@ from bpy.props import EnumProperty, FloatProperty, IntProperty, StringProperty
 from ...core.errors import LiveCanvasError
 from ...core.grid_mesh import grid_mesh, grid_rows_for
 from ... import native
-from .mesh_settings_props import MeshSettingsProperties, mesh_report, remember_mesh_settings
+from .mesh_settings_props import MeshSettingsProperties, mesh_region, mesh_report, remember_mesh_settings
 from .region_object import add_region_object, build_mesh
 
 
@@ -82,12 +82,21 @@ class LIVECANVAS_OT_mesh_from_image(MeshSettingsProperties, bpy.types.Operator):
         return context.window_manager.invoke_props_dialog(self)
 
     def execute(self, context):
+        opened = None  # an image this call loaded, removed again if the call is refused
         if self.filepath:
+            known = {image.as_pointer() for image in bpy.data.images}
             image = open_image(self.filepath)
             if isinstance(image, str):
                 self.report({"ERROR"}, image)
                 return {"CANCELLED"}
+            opened = image if image.as_pointer() not in known else None
             self.image = image.name  # filepath stays: a redo undoes the load first, then loads again
+        status = self._mesh(context)
+        if status == {"CANCELLED"} and opened is not None:
+            bpy.data.images.remove(opened)
+        return status
+
+    def _mesh(self, context):
         image = bpy.data.images.get(self.image)
         if image is None:
             self.report({"ERROR"}, f"no image named '{self.image}'" if self.image else "choose an image")
@@ -109,7 +118,8 @@ class LIVECANVAS_OT_mesh_from_image(MeshSettingsProperties, bpy.types.Operator):
                 wm.progress_update(1)
                 if not loops_px:
                     raise LiveCanvasError(f"no pixels with alpha >= {self.threshold:g}")
-                result = native.module().mesh_region([loop * scale for loop in loops_px], **arguments)
+                loops = [loop * scale for loop in loops_px]
+                result = mesh_region(loops, arguments)
                 vertices, triangles = result["vertices"], result["triangles"]
                 summary = mesh_report(result)
             wm.progress_update(2)

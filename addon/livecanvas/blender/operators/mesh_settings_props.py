@@ -1,7 +1,16 @@
 """Meshing properties shared by every operator that generates a region mesh."""
 from bpy.props import BoolProperty, EnumProperty, FloatProperty, IntProperty
 
+from ... import native
+from ...core import memory_budget
 from ...core.mesh_settings import mesh_arguments
+
+
+def mesh_region(loops, arguments):
+    """livecanvas_native.mesh_region of the loops, once the mesh is known to fit in memory:
+    the one way every meshing operator meshes."""
+    memory_budget.check_mesh(loops, arguments)
+    return native.module().mesh_region(loops, **arguments)
 
 
 class MeshSettingsProperties:

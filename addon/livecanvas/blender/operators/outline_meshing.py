@@ -3,11 +3,10 @@ Re-mesh from Source share (read the loops, put them in their plane, fill a lasso
 import numpy as np
 from mathutils import Matrix
 
-from ... import native
 from ...core.errors import LiveCanvasError
 from ...core.planar import planar_loops, transform_points
 from ..compat.gpencil import GPENCIL_TYPES
-from .mesh_settings_props import remember_mesh_settings
+from .mesh_settings_props import mesh_region, remember_mesh_settings
 from .region_object import add_region_object, build_mesh
 from .region_sources import filled_loops, region_loops, source_loops, source_name
 
@@ -40,7 +39,8 @@ def remesh_outline(op, region):
 def _mesh(op, source, loops):
     if getattr(op, "fill_crossings", False):
         loops = filled_loops(loops, f"the outline of {source_name(source)}", hand_drawn=source.type in GPENCIL_TYPES)
-    return native.module().mesh_region(loops, **op.mesh_arguments())
+    arguments = op.mesh_arguments()
+    return mesh_region(loops, arguments)
 
 
 def add_outline_region(context, op, name, source, result, frame, layer="", stroke=-1):

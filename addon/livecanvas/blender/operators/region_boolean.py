@@ -8,7 +8,7 @@ from ...core.errors import LiveCanvasError
 from ...core.planar import transform_points
 from ... import native
 from ...core.planar import matrix_array
-from .mesh_settings_props import MeshSettingsProperties, mesh_report, remember_mesh_settings
+from .mesh_settings_props import MeshSettingsProperties, mesh_region, mesh_report, remember_mesh_settings
 from .region_object import add_region_object, build_mesh, poll_reason
 from .region_sources import SOURCE_TYPES, region_loops
 
@@ -74,7 +74,7 @@ class LIVECANVAS_OT_region_boolean(MeshSettingsProperties, bpy.types.Operator):
             if not loops:
                 raise LiveCanvasError(f"the {_LABELS[self.operation].lower()} of '{active.name}' and "
                                       f"'{other.name}' is empty")
-            result = native.module().mesh_region(loops, **arguments)
+            result = mesh_region(loops, arguments)
             wm.progress_update(2)
         except (LiveCanvasError, ValueError) as error:
             self.report({"ERROR"}, str(error))

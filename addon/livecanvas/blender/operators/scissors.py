@@ -12,7 +12,7 @@ from ... import native
 from ...core.errors import LiveCanvasError
 from ..compat import gpu_drawing
 from .mesh_from_image import add_image_region, image_rgba
-from .mesh_settings_props import MeshSettingsProperties, mesh_report, remember_mesh_settings
+from .mesh_settings_props import MeshSettingsProperties, mesh_region, mesh_report, remember_mesh_settings
 from .pixel_points import LiveCanvasPixelPoint, point_list
 from .region_sources import filled_loops
 
@@ -68,7 +68,8 @@ def region_from_loop(op, context, image, loop_px):
     scale = op.size / max(width, height)
     loops = filled_loops([np.asarray(loop_px, dtype=np.float64) * scale], f"the outline traced on '{image.name}'")
     # (not hand_drawn: the traced path is pixel-exact and closes on its first seed)
-    result = native.module().mesh_region(loops, **op.mesh_arguments())
+    arguments = op.mesh_arguments()
+    result = mesh_region(loops, arguments)
     region = add_image_region(context, image, (width * scale, height * scale), result["vertices"], result["triangles"])
     remember_mesh_settings(region, op)
     return region, result

@@ -27,3 +27,21 @@ def test_the_environment_sets_the_limit_for_a_farm():
 def test_this_machine_says_how_much_it_has():
     available = memory_budget.available_bytes()
     assert available is None or available > 0
+
+
+def test_a_two_million_vertex_mesh_is_refused_where_it_would_not_fit():
+    square = [[0, 0], [100, 0], [100, 100], [0, 100]]
+    small = {memory_budget.ENVIRONMENT: "1.5"}
+    memory_budget.check_mesh([square], {"vertex_budget": 1_000_000}, environ=small)  # ~1 GiB: fits
+    with pytest.raises(LiveCanvasError, match=r"a mesh of about 2,000,000 vertices would need about 1\.9 GiB"):
+        memory_budget.check_mesh([square], {"vertex_budget": 2_000_000}, environ=small)
+    # By density: 200 per unit on 100 x 100 is the same 2 million.
+    with pytest.raises(LiveCanvasError, match="use a lower density or vertex budget"):
+        memory_budget.check_mesh([square], {"density": 200.0}, environ=small)
+    assert memory_budget.outline_area([square, [[10, 10], [20, 10], [20, 20]]]) == 10000 + 50
+
+
+def test_a_16k_image_is_refused_where_it_would_not_fit():
+    with pytest.raises(LiveCanvasError, match=r"image 'scan' \(16384 x 16384 px\) would need about 12\.0 GiB"):
+        memory_budget.check_image(16384, 16384, "scan", environ={memory_budget.ENVIRONMENT: "8"})
+    memory_budget.check_image(4096, 4096, "scan", environ={memory_budget.ENVIRONMENT: "8"})

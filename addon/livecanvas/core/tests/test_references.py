@@ -57,3 +57,16 @@ def test_particle_uvs_interpolate_their_triangle_corners():
     loop_uv = np.array([[0, 0], [1, 0], [0, 1]], float)
     uv = barycentric_uv(loop_uv, np.array([[0, 1, 2]]), np.array([0, 0]), np.array([[1, 0, 0], [0.2, 0.3, 0.5]]))
     assert np.allclose(uv, [[0, 0], [0.3, 0.5]])
+
+
+def test_srgb_decoding_of_bytes_is_the_same_bits_wherever_the_array_lies():
+    # Found by the bad-input sweep: a reference decoded before and after an undo differed by one
+    # unit in the last place (numpy's vectorised power depends on its temporaries' addresses).
+    codes = np.arange(256, dtype=np.float32) / np.float32(255.0)
+    expected = srgb_to_linear(codes)
+    for offset in range(1, 16):
+        buffer = np.zeros(256 + 16, np.float32)
+        shifted = buffer[offset:offset + 256]
+        shifted[:] = codes
+        assert srgb_to_linear(shifted).tobytes() == expected.tobytes()
+    assert srgb_to_linear(np.float32(213) / np.float32(255)) == np.float32(((213 / 255 + 0.055) / 1.055) ** 2.4)

@@ -3,23 +3,67 @@ style's angle (or the reference's edges) plus the particle's own jitter, stretch
 by its triangle's map."""
 import numpy as np
 
-from .. import textures
-from ...core import strokes
+from .. import references, textures
+from ..cache import BoundedCache
+from ...core import strokes, work_counts
 from ...core.draw_calls import Stamps
+
+# (object name, pass key) → what its stamps keep while only the mesh moves (see _rest_stamps).
+_rest = BoundedCache("brush stamps at rest", max_bytes=256 << 20, max_entries=64,
+                     size=lambda entry: sum(a.nbytes for a in entry[3]))
 
 
 def draw(f):
     s = f.stroke
-    name = textures.brush_name(s)
+    name = textures.brush_name(s, f.images, f.problems, f.object.name)
     calls = []
     for key, p in f.particle_sets():
         keep = f.visible_in_order(p)
         if len(keep) == 0:
             continue
-        random = p["random"][keep]
-        angles = strokes.particle_angles(f.base_angles(key, p, keep), random, s.angle_jitter)
-        size = strokes.jittered(np.full(len(keep), s.size), random[:, strokes.SIZE], s.size_jitter)
-        axes = strokes.oriented_axes(f.jacobians[p["triangle"][keep]], angles, size * s.aspect, size)
-        calls.append(Stamps(f.positions(p, keep), axes, strokes.premultiplied(f.stroke_colors(key, p, keep)),
-                            np.zeros(len(keep), np.int32), (name,)))
+        rectangles, colors = _rest_stamps(f, key, p, keep)
+        axes = strokes.carried_axes(f.jacobians[p["triangle"][keep]], rectangles)
+        calls.append(Stamps(f.positions(p, keep), axes, colors, np.zeros(len(keep), np.int32), (name,)))
     return calls
+
+
+def _rest_stamps(f, key, p, keep):
+    """The stamps' rest-space rectangles (strokes.rest_rectangles) and premultiplied colours:
+    what a drag or a scrub leaves as it is. Made again when a setting, the particles, the
+    visible particles or the colour and angle sources (the references' cached arrays, compared
+    by identity and kept alive here) change."""
+    s = f.stroke
+    settings = f.object.settings
+    # The arrays the colours and angles come from; asking for them also reports their problems.
+    color_source = (f.colors(key, p) if len(settings.references) else tuple(settings.color)) \
+        if s.use_reference_color else tuple(s.pencil_color)
+    angle_source = (references.edge_angles(f.object, key, p, f.images, f.problems) if s.follow_reference
+                    else float(s.angle))
+    values = (s.angle_jitter, s.size, s.size_jitter, s.aspect, s.color_jitter, s.opacity, s.use_reference_color,
+              s.follow_reference)
+    sources = (p, p["random"], color_source, angle_source)
+    cache_key = (f.object.name, key)
+    cached = _rest.get(cache_key)
+    if cached is not None:
+        c_values, c_sources, c_keep, result = cached
+        if (c_values == values and all(_same(a, b) for a, b in zip(c_sources, sources))
+                and len(c_keep) == len(keep) and np.array_equal(c_keep, keep)):
+            return result[:4], result[4]
+    work_counts.note("brush stamps at rest")
+    random = p["random"][keep]
+    base = np.full(len(keep), float(s.angle)) if not s.follow_reference else angle_source[keep]
+    angles = strokes.particle_angles(base, random, s.angle_jitter)
+    size = strokes.jittered(np.full(len(keep), s.size), random[:, strokes.SIZE], s.size_jitter)
+    rectangles = strokes.rest_rectangles(angles, size * s.aspect, size)
+    colors = strokes.premultiplied(f.stroke_colors(key, p, keep))
+    for array in (*rectangles, colors):
+        array.flags.writeable = False  # shared by every frame until remade
+    _rest.put(cache_key, (values, sources, keep, (*rectangles, colors)))
+    return rectangles, colors
+
+
+def _same(a, b):
+    """The same array object, or equal plain values."""
+    if isinstance(a, np.ndarray) or isinstance(b, np.ndarray) or isinstance(a, dict) or isinstance(b, dict):
+        return a is b
+    return a == b

@@ -4,6 +4,7 @@ fixed wobble and each pass with its own start and overshoot, and ride the mesh."
 import numpy as np
 
 from ...core import strokes
+from ...core import work_counts
 from ...core.boundary_loops import chain_loops
 from ...core.deterministic import stream
 from ...core.draw_calls import Strokes
@@ -49,6 +50,7 @@ def _plan(f):
     cached = _plans.get(key)
     if cached is not None:
         return cached
+    work_counts.note("plan CONTOUR")
     spacing = max(s.length / 6.0, 1e-6)
     random = stream(seed)
     tri, bary, offsets, first = [], [], [], [0]
@@ -95,5 +97,5 @@ def draw(f):
     rgba = np.asarray(s.pencil_color, np.float32).copy()
     rgba[3] *= s.opacity
     colors = np.tile(strokes.premultiplied(rgba[None])[0], (int(visible.sum()), 1))
-    pts, w, sf = strokes.smooth_strokes(points[keep], widths[keep], sub_first, 2)
+    pts, w, sf = f.lc.smooth_strokes(np.ascontiguousarray(points[keep], np.float64), widths[keep], sub_first, 2)
     return [Strokes(pts, w, sf, colors)]

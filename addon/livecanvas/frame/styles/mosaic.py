@@ -6,6 +6,7 @@ import numpy as np
 from .. import planning
 from ..cache import BoundedCache
 from ...core import strokes
+from ...core import work_counts
 from ...core.draw_calls import Blend, Faces, Stamps
 from ...core.render_plan import face_colors
 
@@ -21,6 +22,7 @@ def _plan(f, reference):
     cached = _plans.get(key)
     if cached is not None:
         return key, cached
+    work_counts.note("plan MOSAIC")
     plan = planning.PlanImage(f.object, reference, s.plan_resolution, f.images, f.problems, "MOSAIC")
     tile_px = min(max(s.tile_size * plan.px_per_rest, 1.0), float(min(plan.width, plan.height)))
     tiles = f.lc.mosaic_tiles(plan.rgba, plan.mask, tile_size=tile_px,

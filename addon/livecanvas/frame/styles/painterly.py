@@ -7,6 +7,7 @@ import numpy as np
 from .. import planning
 from ..cache import BoundedCache
 from ...core import strokes
+from ...core import work_counts
 from ...core.draw_calls import Blend, Strokes
 
 _plans = BoundedCache("painterly plans", max_bytes=256 << 20, max_entries=16)
@@ -23,6 +24,7 @@ def _plan(f, reference):
     cached = _plans.get(key)
     if cached is not None:
         return key, cached
+    work_counts.note("plan PAINTERLY")
     plan = planning.PlanImage(f.object, reference, s.plan_resolution, f.images, f.problems, "PAINTERLY")
     planned = f.lc.painterly_strokes(
         plan.rgba, plan.mask, brush_radii=[r * plan.px_per_rest for r in sorted(radii, reverse=True)],
@@ -72,6 +74,6 @@ def _draw_plan(f, reference):
     sub_first = np.concatenate([[0], np.cumsum(lengths)]).astype(np.int32)
     points = positions[sel]
     widths = 2.0 * np.repeat(plan["radius"][chosen], lengths) * f.scales[p["triangle"][sel]]
-    points, widths, sub_first = strokes.smooth_strokes(points, widths, sub_first, 2)
+    points, widths, sub_first = f.lc.smooth_strokes(np.ascontiguousarray(points, np.float64), widths, sub_first, 2)
     colors = f.stroke_colors(key, p, starts[chosen])  # each stroke the colour under its start
     return [Strokes(points, widths, sub_first, strokes.premultiplied(colors))]

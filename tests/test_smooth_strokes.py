@@ -1,0 +1,50 @@
+"""The native smooth_strokes (what PAINTERLY and CONTOUR draw each frame) against the numpy
+reference in core/strokes.py: the same curves, bit for bit at 2 samples per segment (the
+styles' choice), to rounding at others; and clear errors for bad input."""
+import numpy as np
+import pytest
+
+from livecanvas import native
+from livecanvas.core import strokes
+
+
+def random_strokes(seed, count=400):
+    rng = np.random.default_rng(seed)
+    lengths = rng.integers(0, 9, count)  # empty strokes and single points included
+    first = np.concatenate([[0], np.cumsum(lengths)]).astype(np.int32)
+    points = rng.normal(size=(first[-1], 2)) * 50.0
+    widths = rng.uniform(0.1, 30.0, first[-1])
+    return points, widths, first
+
+
+@pytest.mark.parametrize("samples", [1, 2, 3, 5])
+def test_native_curves_are_the_numpy_curves(samples):
+    points, widths, first = random_strokes(samples)
+    ours = native.module().smooth_strokes(points, widths, first, samples)
+    reference = strokes.smooth_strokes(points, widths, first, samples)
+    assert np.array_equal(ours[2], reference[2])
+    if samples <= 2:  # t in {0, 1/2}: every power exact, so the same bits
+        assert np.array_equal(ours[0], reference[0]) and np.array_equal(ours[1], reference[1])
+    else:
+        assert np.allclose(ours[0], reference[0], rtol=0, atol=1e-12)
+        assert np.allclose(ours[1], reference[1], rtol=0, atol=1e-12)
+    # The curves pass through their control points.
+    n = np.diff(first)
+    for s in np.flatnonzero(n > 0)[:50]:
+        at = ours[2][s] + np.arange(n[s]) * samples
+        assert np.array_equal(ours[0][at], points[first[s]:first[s + 1]])
+
+
+def test_bad_input_is_refused_with_a_reason():
+    lc = native.module()
+    points, widths, first = random_strokes(1, count=5)
+    with pytest.raises(ValueError, match="samples_per_segment"):
+        lc.smooth_strokes(points, widths, first, 0)
+    with pytest.raises(ValueError, match="widths for"):
+        lc.smooth_strokes(points, widths[:-1], first, 2)
+    with pytest.raises(ValueError, match="offsets"):
+        lc.smooth_strokes(points, widths, np.append(first, first[-1] + 1).astype(np.int32), 2)
+    bad = points.copy()
+    bad[0, 0] = np.nan
+    with pytest.raises(ValueError, match="finite"):
+        lc.smooth_strokes(bad, widths, first, 2)
