@@ -53,8 +53,9 @@ test-sanitize:
 
 # libFuzzer harnesses (native/fuzz/), built with clang and ASan + UBSan over the whole core
 # library. `make fuzz` runs each for FUZZ_SECONDS (60 by default) from its committed seed corpus,
-# writing out/fuzz/results.json and any crash under out/fuzz/<harness>/; `make test` runs each
-# for a few seconds so that none of them can rot.
+# writing out/fuzz/results.json and any crash under out/fuzz/<harness>/; `make test` runs 2000
+# inputs of each from a fixed seed (nearly the same on every machine), so that none of them can
+# rot and a red smoke run means the code changed, not the dice.
 FUZZ_SECONDS ?= 60
 FUZZ_BUILD ?= $(BUILD)-fuzz
 fuzz-build: setup
@@ -67,7 +68,7 @@ fuzz: fuzz-build
 	$(PYTHON) scripts/run_fuzz.py --build $(FUZZ_BUILD) --seconds $(FUZZ_SECONDS) --out out/fuzz
 
 test-fuzz: fuzz-build
-	$(PYTHON) scripts/run_fuzz.py --build $(FUZZ_BUILD) --seconds 4 --out $(FUZZ_BUILD)/smoke
+	$(PYTHON) scripts/run_fuzz.py --build $(FUZZ_BUILD) --runs 2000 --seed 1 --out $(FUZZ_BUILD)/smoke
 
 # Plain pytest, no Blender: core/ on its own, and tests/ (the architecture checks, and frames
 # rendered by the pure pipeline from saved snapshots, with the built native module).

@@ -4,6 +4,13 @@
 reports executions, coverage and any crash, leak, timeout or out-of-memory.
 
     scripts/run_fuzz.py --build build-fuzz [--seconds 60] [--out out/fuzz] [--only NAME] [--timeout 20]
+    scripts/run_fuzz.py --build build-fuzz --runs 2000 --seed 1 --out build-fuzz/smoke
+
+The first form explores (a new random seed each time, the working corpus kept between runs).
+The second is the smoke run of `make test`: a set number of inputs from a fixed seed and an
+empty working corpus, so that it runs nearly the same inputs on every machine (coverage from
+worker threads varies a little) and a red CI means the code changed, not that the dice of this
+run found an old problem.
 
 Writes OUT/results.json (one entry per harness) and keeps each failing input under
 OUT/<harness>/ (libFuzzer's crash-…, leak-…, timeout-…, oom-… files). Exits 1 when any
@@ -13,6 +20,7 @@ import argparse
 import json
 import os
 import re
+import shutil
 import subprocess
 import sys
 import time
@@ -37,19 +45,24 @@ def stats(output):
     return found
 
 
-def run(build, name, seconds, out, timeout=TIMEOUT_S):
+def run(build, name, seconds, out, timeout=TIMEOUT_S, runs=None, seed=None):
     binary = os.path.join(build, "native", "fuzz", name)
     if not os.path.exists(binary):
         return {"name": name, "ok": False, "problem": f"{binary} is not built (make fuzz-build)"}
     seeds = os.path.join(ROOT, "native", "fuzz", "corpus", name)
     work = os.path.join(out, name, "corpus")
     artifacts = os.path.join(out, name) + os.sep
+    if runs is not None and os.path.isdir(work):
+        shutil.rmtree(work)  # a repeatable run starts from the seed corpus alone
     os.makedirs(work, exist_ok=True)
     # A damaged file may make a reader ask for tens of gigabytes at once. The product's answer
     # (a failed allocation becomes a message) is what is under test, so such a request fails
     # the way it does outside ASan instead of ending the run: malloc returns null above the
     # RSS limit, and libFuzzer's own malloc limit sits above that.
-    command = [binary, f"-max_total_time={seconds}", f"-rss_limit_mb={RSS_LIMIT_MB}", f"-timeout={timeout}",
+    budget = [f"-runs={runs}"] if runs is not None else [f"-max_total_time={seconds}"]
+    if seed is not None:
+        budget.append(f"-seed={seed}")
+    command = [binary, *budget, f"-rss_limit_mb={RSS_LIMIT_MB}", f"-timeout={timeout}",
                f"-malloc_limit_mb={4 * RSS_LIMIT_MB}",
                "-print_final_stats=1", f"-artifact_prefix={artifacts}", work]
     if os.path.isdir(seeds):
@@ -83,12 +96,14 @@ def main():
     parser.add_argument("--out", default="out/fuzz")
     parser.add_argument("--only", action="append")
     parser.add_argument("--timeout", type=int, default=TIMEOUT_S, help="seconds one input may run (20)")
+    parser.add_argument("--runs", type=int, help="run this many inputs instead of --seconds (repeatable with --seed)")
+    parser.add_argument("--seed", type=int, help="libFuzzer's random seed (default: a new one each run)")
     args = parser.parse_args()
     out = os.path.abspath(args.out)
     os.makedirs(out, exist_ok=True)
     results = []
     for name in args.only or HARNESSES:
-        result = run(args.build, name, args.seconds, out, args.timeout)
+        result = run(args.build, name, args.seconds, out, args.timeout, args.runs, args.seed)
         results.append(result)
         figures = ", ".join(f"{k} {result[k]:,}" for k in ("executions", "coverage_edges", "corpus") if k in result)
         print(f"{'ok  ' if result['ok'] else 'FAIL'} {name} ({result.get('seconds', 0)} s): {figures}"

@@ -6,3 +6,6 @@ foreach(harness fuzz_regions fuzz_draw_calls fuzz_images fuzz_meshes fuzz_textur
   target_link_libraries(${harness} PRIVATE livecanvas_core)
   target_link_options(${harness} PRIVATE -fsanitize=fuzzer)
 endforeach()
+# Textures go through third-party readers that may ask for tens of gigabytes on a damaged file:
+# there a failed allocation must throw, as in a real process (see throwing_new.cpp).
+target_sources(fuzz_textures PRIVATE throwing_new.cpp)

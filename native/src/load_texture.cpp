@@ -6,6 +6,7 @@
 #include <cstring>
 #include <cmath>
 #include <cstddef>
+#include <fstream>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -92,17 +93,35 @@ Texture load_texture(const std::string& path) {
   const std::string what = "texture \"" + path + "\"";
   try {
     return read_texture(path, what);
+  } catch (const std::invalid_argument&) {
+    throw;
   } catch (const std::bad_alloc&) {
     // A damaged file can make a reader ask for more memory than there is, whatever its header
     // says (a 6 by 5 TIFF whose strips asked OpenImageIO for 31 GB; found by fuzz_textures).
     throw std::invalid_argument("cannot read " + what + ": it asks for more memory than this machine can give "
                                 "(is the file damaged?)");
+  } catch (const std::exception& e) {
+    // Readers may throw what they meet (a damaged GIF made OpenImageIO's reader throw
+    // std::length_error; found by fuzz_textures): still a message about the file, not a crash.
+    throw std::invalid_argument("cannot read " + what + ": the reader failed (" + e.what() + "; is the file damaged?)");
   }
 }
 
 namespace {
 
+// OpenImageIO 2.4's GIF reader reads past its colour table on damaged files (SEGV) and is
+// tried on any file that starts like a GIF, whatever its name (found by fuzz_textures); giflib,
+// under it, knows a GIF by these three bytes alone. Blender reads no GIFs either.
+bool starts_like_a_gif(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  char magic[3] = {};
+  return in.read(magic, 3) && magic[0] == 'G' && magic[1] == 'I' && magic[2] == 'F';
+}
+
 Texture read_texture(const std::string& path, const std::string& what) {
+  if (starts_like_a_gif(path))
+    throw std::invalid_argument(what + " is a GIF file, which LiveCanvas does not read (OpenImageIO's GIF reader "
+                                "is not safe on damaged files): save it as a PNG");
   // Readers also leave messages in OpenImageIO's per-thread error, which keeps growing until
   // someone takes it (LeakSanitizer found the string held at exit): always take it.
   struct ClearGlobalError {

@@ -81,6 +81,32 @@ TEST(LoadTexture, AMissingFileNamesItsPath) {
   }
 }
 
+TEST(LoadTexture, GifFilesAreRefusedWithAMessageWhateverTheirName) {
+  // Found by fuzz_textures: OpenImageIO 2.4's GIF reader reads past its colour table on a
+  // damaged GIF (a SEGV) and tries any file that starts like one. This is the 6 by 5 GIF of
+  // the seed corpus, its colour table cut to 2 entries while its pixels index up to 31.
+  const std::vector<unsigned char> gif = {
+      'G', 'I', 'F', '8', '7', 'a', 6, 0, 5, 0, 0x80, 0, 0, 0, 0, 0, 0xff, 0xff, 0xff, ',', 0, 0, 0, 0, 6, 0, 5, 0, 0,
+      8, 0x24, 0, 1, 4, 0x30, 0xb0, 0, 0x42, 5, 0, 2, 0x0e, 0x30, 0x88, 0x60, 1, 0xc0, 0, 4, 0x0d, 0x24, 0x5c, 0, 0x40,
+      0x20, 0x81, 0x83, 9, 0x18, 0, 0x14, 0x50, 0xf0, 0x80, 0x42, 0x86, 0x80, 0, ';'};
+  for (const char* name : {"brush.gif", "brush.png"}) {
+    const std::string path = ::testing::TempDir() + "livecanvas_" + std::to_string(::getpid()) + "_" + name;
+    FILE* f = std::fopen(path.c_str(), "wb");
+    ASSERT_NE(f, nullptr);
+    std::fwrite(gif.data(), 1, gif.size(), f);
+    std::fclose(f);
+    try {
+      load_texture(path);
+      FAIL() << "no exception for " << name;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(name), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("is a GIF file, which LiveCanvas does not read"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("save it as a PNG"), std::string::npos) << e.what();
+    }
+    std::remove(path.c_str());
+  }
+}
+
 TEST(LoadTexture, AHugeImageIsRefusedFromItsHeaderBeforeAnythingIsAllocated) {
   // Found by fuzz_textures: a Targa header declaring some 165 million texels made the loader
   // ask for 2.6 GB. An 18-byte header claiming 16000 by 16000 (and no pixels) is refused by

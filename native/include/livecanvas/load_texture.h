@@ -32,7 +32,8 @@ struct Texture {
 // Returns the texture, rows flipped so that row 0 is the bottom of the picture.
 // Throws std::invalid_argument, naming the path, when the file is missing or unreadable,
 //   larger than 16384 px per side or 2^26 texels in all, holds more than 1 GiB of decoded
-//   channels (a file of thousands of channels), or holds non-finite values.
+//   channels (a file of thousands of channels), holds non-finite values, or is a GIF (by its
+//   first bytes, whatever its name), and when the reader throws or runs out of memory.
 Texture load_texture(const std::string& path);
 
 // Inputs:
