@@ -659,6 +659,18 @@ bool have_avx512() {
 // value whichever tile it is drawn in and wherever the stamp is.
 std::atomic<int> loop_limit{static_cast<int>(draw_detail::StampLoop::Best)};
 
+// The loop that draws under `limit` on this CPU: the widest the CPU has, at most the limit
+// (Best stands for the AVX-512 loop).
+draw_detail::StampLoop loop_that_runs(draw_detail::StampLoop limit) {
+  using draw_detail::StampLoop;
+#if defined(LIVECANVAS_STAMPS_AVX2)
+  if (limit == StampLoop::Best && have_avx512()) return StampLoop::Best;
+  if (limit != StampLoop::Portable && have_avx2()) return StampLoop::Avx2;
+#endif
+  (void)limit;
+  return StampLoop::Portable;
+}
+
 void draw_stamp_in_tile(const Stamp& d, int tx0, int tx1, int ty0, int ty1, const Frame& frame, draw_detail::StampLoop limit) {
   const int x0 = std::max(d.x0, tx0), x1 = std::min(d.x1, tx1);
   const int y0 = std::max(d.y0, ty0), y1 = std::min(d.y1, ty1);
@@ -666,9 +678,15 @@ void draw_stamp_in_tile(const Stamp& d, int tx0, int tx1, int ty0, int ty1, cons
   const bool two = d.blend > 0.0f;
 #if defined(LIVECANVAS_STAMPS_AVX2)
   using draw_detail::StampLoop;
-  if (limit == StampLoop::Best && have_avx512()) return two ? stamp_avx512<true>(d, x0, x1, y0, y1, frame) : stamp_avx512<false>(d, x0, x1, y0, y1, frame);
-  if (d.grey) return two ? stamp_avx2_grey<true>(d, x0, x1, y0, y1, frame) : stamp_avx2_grey<false>(d, x0, x1, y0, y1, frame);
-  if (limit != StampLoop::Portable && have_avx2()) return two ? stamp_avx2<true>(d, x0, x1, y0, y1, frame) : stamp_avx2<false>(d, x0, x1, y0, y1, frame);
+  switch (loop_that_runs(limit)) {
+    case StampLoop::Best:
+      return two ? stamp_avx512<true>(d, x0, x1, y0, y1, frame) : stamp_avx512<false>(d, x0, x1, y0, y1, frame);
+    case StampLoop::Avx2:
+      if (d.grey) return two ? stamp_avx2_grey<true>(d, x0, x1, y0, y1, frame) : stamp_avx2_grey<false>(d, x0, x1, y0, y1, frame);
+      return two ? stamp_avx2<true>(d, x0, x1, y0, y1, frame) : stamp_avx2<false>(d, x0, x1, y0, y1, frame);
+    case StampLoop::Portable:
+      break;
+  }
 #endif
   (void)limit;
   two ? stamp_portable<true>(d, x0, x1, y0, y1, frame) : stamp_portable<false>(d, x0, x1, y0, y1, frame);
@@ -705,16 +723,7 @@ struct PaddedLevels {
 
 // Whether stamps of a texture with grey planes are drawn by stamp_avx2_grey: where the AVX2
 // loop is the one that runs (AVX-512 and portable loops read RGBA).
-bool grey_loop_runs(draw_detail::StampLoop limit) {
-#if defined(LIVECANVAS_STAMPS_AVX2)
-  using draw_detail::StampLoop;
-  if (limit == StampLoop::Best && have_avx512()) return false;
-  return limit != StampLoop::Portable && have_avx2();
-#else
-  (void)limit;
-  return false;
-#endif
-}
+bool grey_loop_runs(draw_detail::StampLoop limit) { return loop_that_runs(limit) == draw_detail::StampLoop::Avx2; }
 
 // Fills lane pair `slot` (0 or 1) of d's texel-coordinate constants for level t:
 // X = (s + ½)·w − ½ with s = sa·dx + sb·dy (texel centres at integers), Y likewise.

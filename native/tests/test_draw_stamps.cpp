@@ -98,16 +98,18 @@ Scene random_scene(int n, int w, int h, int textures, std::uint64_t seed) {
   return s;
 }
 
-// A few textures of awkward sizes with soft, noisy alpha and transparent borders.
-std::vector<MipTexture> scene_textures() {
+// A few textures of awkward sizes: soft discs with noisy alpha. Coloured, with transparent
+// borders; or grey (r = g = b = a: white brushes, premultiplied).
+std::vector<MipTexture> disc_textures(bool grey) {
   std::vector<MipTexture> out;
   const int sides[3][2] = {{64, 64}, {37, 23}, {8, 8}};
-  Rng rng(99);
+  Rng rng(grey ? 7 : 99);
   for (const auto& sd : sides) {
     const int w = sd[0], h = sd[1];
     out.push_back(build_mipmaps(make_texture(w, h, [&](int x, int y, float* p) {
       const double dx = (x + 0.5) / w - 0.5, dy = (y + 0.5) / h - 0.5, r = 2.0 * std::sqrt(dx * dx + dy * dy);
       const float a = static_cast<float>(std::max(0.0, 1.0 - r) * rng.uniform(0.6, 1.0));
+      if (grey) return set(p, a, a, a, a);
       const bool border = x == 0 || y == 0 || x == w - 1 || y == h - 1;
       const float av = border ? 0.0f : a;
       set(p, av * static_cast<float>(rng.uniform()), av * 0.5f, av, av);
@@ -115,6 +117,8 @@ std::vector<MipTexture> scene_textures() {
   }
   return out;
 }
+
+std::vector<MipTexture> scene_textures() { return disc_textures(false); }
 
 void draw(const Scene& s, const std::vector<MipTexture>& tex, Image& img, int n_threads) {
   Frame f = img.frame();
@@ -313,27 +317,11 @@ TEST(StampLoops, EveryInnerLoopGivesTheSameBits) {
   EXPECT_EQ(std::memcmp(avx2.px.data(), portable.px.data(), avx2.px.size() * sizeof(float)), 0);
 }
 
-// Grey textures (r = g = b = a: white brushes, premultiplied) of the sides scene_textures has.
-std::vector<MipTexture> grey_textures() {
-  std::vector<MipTexture> out;
-  const int sides[3][2] = {{64, 64}, {37, 23}, {8, 8}};
-  Rng rng(7);
-  for (const auto& sd : sides) {
-    const int w = sd[0], h = sd[1];
-    out.push_back(build_mipmaps(make_texture(w, h, [&](int x, int y, float* p) {
-      const double dx = (x + 0.5) / w - 0.5, dy = (y + 0.5) / h - 0.5, r = 2.0 * std::sqrt(dx * dx + dy * dy);
-      const float a = static_cast<float>(std::max(0.0, 1.0 - r) * rng.uniform(0.6, 1.0));
-      set(p, a, a, a, a);
-    })));
-  }
-  return out;
-}
-
 TEST(StampLoops, GreyBrushesGiveTheBitsOfTheirRgbaTexels) {
   // A grey texture's stamps are drawn from one channel where the AVX2 loop runs: the same
   // bits as every loop reading all four, over a frame that already holds a picture (pixels
   // a transparent texel must leave as they are, negative zeros included).
-  std::vector<MipTexture> grey = grey_textures();
+  std::vector<MipTexture> grey = disc_textures(true);
   for (const MipTexture& t : grey) ASSERT_EQ(t.padded_grey.size(), t.levels.size());
   std::vector<MipTexture> rgba = grey;
   for (MipTexture& t : rgba) t.padded_grey.clear();  // the same texels, read as RGBA
