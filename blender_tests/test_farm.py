@@ -50,8 +50,24 @@ ANNOUNCE = ("import bpy; bpy.app.handlers.render_pre.append("
             "lambda scene, *rest: print('DRAWING', scene.frame_current, flush=True))")
 
 
-def _start(blend, output, announce=False):
+# Holds a process until `count` processes have reached it (a file each in `folder`), as a
+# farm's workers are all running when a shot is given to them. Without it, one process that
+# loads faster than the others can draw the whole 12-frame shot before they start (seen in a
+# fresh-clone make test: frames saved by each process [0, 0, 12]).
+BARRIER = """import os, time
+folder, count = {folder!r}, {count}
+open(os.path.join(folder, str(os.getpid())), "w").close()
+waited = time.monotonic()
+while len(os.listdir(folder)) < count and time.monotonic() - waited < 120:
+    time.sleep(0.005)
+"""
+
+
+def _start(blend, output, announce=False, barrier=None):
     python = ["--python-expr", ANNOUNCE] if announce else []
+    if barrier is not None:
+        os.makedirs(barrier[0], exist_ok=True)
+        python += ["--python-expr", BARRIER.format(folder=barrier[0], count=barrier[1])]
     return subprocess.Popen(harness.blender_command() + ["-b", blend] + python + ["-o", output, "-a"],
                             env=harness.farm_env(), stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
 
@@ -76,7 +92,8 @@ def test_three_processes_on_one_folder_render_every_frame_with_the_bytes_of_one_
     blend = _save_shot(directory)
     single = _single_run(directory, blend)
     shared = os.path.join(directory, "shared")
-    procs = [_start(blend, os.path.join(shared, "f_####")) for _ in range(3)]
+    barrier = (os.path.join(directory, "started"), 3)
+    procs = [_start(blend, os.path.join(shared, "f_####"), barrier=barrier) for _ in range(3)]
     logs = [proc.communicate()[0] for proc in procs]
     assert [proc.returncode for proc in procs] == [0, 0, 0], [log[-2000:] for log in logs]
     saved = [os.path.basename(path) for log in logs for path in SAVED.findall(log)]
