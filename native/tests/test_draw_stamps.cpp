@@ -125,6 +125,17 @@ void draw(const Scene& s, const std::vector<MipTexture>& tex, Image& img, int n_
   draw_stamps(s.c, s.ax, s.col, s.idx, tex, threads(n_threads), f);
 }
 
+// Draws s into best, avx2 and portable on 2 threads, each by at most that loop (best: the
+// widest this CPU has), and restores the loop limit.
+void draw_by_each_loop(const Scene& s, const std::vector<MipTexture>& tex, Image& best, Image& avx2, Image& portable) {
+  draw(s, tex, best, 2);
+  const auto before = draw_detail::limit_stamp_loop(draw_detail::StampLoop::Avx2);
+  draw(s, tex, avx2, 2);
+  draw_detail::limit_stamp_loop(draw_detail::StampLoop::Portable);
+  draw(s, tex, portable, 2);
+  draw_detail::limit_stamp_loop(before);
+}
+
 std::filesystem::path temp_file(const std::string& name) {
   const auto dir = std::filesystem::temp_directory_path() / "livecanvas_test_draw_stamps";
   std::filesystem::create_directories(dir);
@@ -306,12 +317,7 @@ TEST(StampLoops, EveryInnerLoopGivesTheSameBits) {
   const std::vector<MipTexture> tex = scene_textures();
   const Scene s = random_scene(20000, 517, 389, 3, 13);
   Image best(517, 389), avx2(517, 389), portable(517, 389);
-  draw(s, tex, best, 2);
-  const auto before = draw_detail::limit_stamp_loop(draw_detail::StampLoop::Avx2);
-  draw(s, tex, avx2, 2);
-  draw_detail::limit_stamp_loop(draw_detail::StampLoop::Portable);
-  draw(s, tex, portable, 2);
-  draw_detail::limit_stamp_loop(before);
+  draw_by_each_loop(s, tex, best, avx2, portable);
   EXPECT_GT(best.total(3), 1000.0);
   EXPECT_EQ(std::memcmp(best.px.data(), portable.px.data(), best.px.size() * sizeof(float)), 0);
   EXPECT_EQ(std::memcmp(avx2.px.data(), portable.px.data(), avx2.px.size() * sizeof(float)), 0);
@@ -330,13 +336,8 @@ TEST(StampLoops, GreyBrushesGiveTheBitsOfTheirRgbaTexels) {
   Rng rng(31);
   for (std::size_t k = 0; k < under.px.size(); ++k) under.px[k] = rng.uniform() < 0.1 ? -0.0f : static_cast<float>(rng.uniform());
   Image best = under, avx2 = under, portable = under, as_rgba = under;
-  draw(s, grey, best, 2);
+  draw_by_each_loop(s, grey, best, avx2, portable);
   draw(s, rgba, as_rgba, 2);
-  const auto before = draw_detail::limit_stamp_loop(draw_detail::StampLoop::Avx2);
-  draw(s, grey, avx2, 2);
-  draw_detail::limit_stamp_loop(draw_detail::StampLoop::Portable);
-  draw(s, grey, portable, 2);
-  draw_detail::limit_stamp_loop(before);
   EXPECT_GT(std::abs(best.total(3) - under.total(3)), 100.0);  // something was drawn
   EXPECT_EQ(std::memcmp(best.px.data(), portable.px.data(), best.px.size() * sizeof(float)), 0);
   EXPECT_EQ(std::memcmp(avx2.px.data(), portable.px.data(), avx2.px.size() * sizeof(float)), 0);
