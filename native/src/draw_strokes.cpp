@@ -73,6 +73,16 @@ struct Stroke {
   float color[4];
 };
 
+// A stroke in one tile: the run of its segments that touch the tile (segments in between that
+// do not touch it add no coverage) and the box of their pixels there, relative to the tile.
+struct Piece {
+  int stroke;  // index into the visible strokes
+  int tile;
+  std::uint32_t seg_first, seg_last;  // inclusive
+  std::uint8_t x0, x1, y0, y1;
+};
+static_assert(T <= 256, "piece boxes are kept in bytes");
+
 enum ShapeKind { kCone, kDiscA, kDiscB };
 
 // What coverage needs of a segment, derived from it when a tile draws it (cheap next to the
@@ -327,26 +337,40 @@ void make_segment(double px, double py, double qx, double qy, double wp, double 
   push_segment(s, w, h, out);
 }
 
-// Per row of a tile: how many of its pixels are not hidden yet (by strokes above, whose
-// transmittance left is exactly 0), and the columns [lo, hi] they all lie within.
-struct OpenRow {
-  int count, lo, hi;
-};
+// Per row of a tile, which of its pixels are not hidden yet (by strokes above, whose
+// transmittance left is exactly 0): bit i for the tile's column i. A row's open pixels in any
+// range of columns are then found at once, without reading the pixels.
+using OpenBits = std::uint64_t;
+static_assert(T == 64, "a tile row's open pixels are kept in one 64-bit word");
+
+// The bits of columns x0 … x1 of a tile row (0 <= x0, x1 < T; none when x0 > x1).
+inline OpenBits columns(int x0, int x1) {
+  if (x0 > x1) return 0;
+  const OpenBits upto = x1 == T - 1 ? ~OpenBits{0} : (OpenBits{1} << (x1 + 1)) - 1;
+  return upto & (~OpenBits{0} << x0);
+}
 
 // Adds the coverage of segment s within the tile's rows and columns to cov (the tile's
 // coverage buffer, row stride T, origin (tx0, ty0)) by taking the maximum. Pixels whose
 // transmittance `through` (same layout) is 0 are hidden by strokes above: they are skipped,
-// whole rows and the ends of rows at once (rows[j − ty0]).
+// whole rows and the ends of rows at once (open[j − ty0]).
 void segment_coverage(const Segment& s, int tx0, int tx1, int ty0, int ty1, const float* through,
-                      const OpenRow* rows, float* cov) {
+                      const OpenBits* open, float* cov) {
   const int y0 = std::max(s.y0, ty0), y1 = std::min(s.y1, ty1);
   const int sx0 = std::max(s.x0, tx0), sx1 = std::min(s.x1, tx1);
   if (y0 > y1 || sx0 > sx1) return;
+  // Nothing to do where every row it reaches is hidden there (common under the finer layers):
+  // found before the shape is made.
+  const OpenBits reach = columns(sx0 - tx0, sx1 - tx0);
+  int open_y0 = y0;
+  while (open_y0 <= y1 && (open[open_y0 - ty0] & reach) == 0) ++open_y0;
+  if (open_y0 > y1) return;
   const Shape h = make_shape(s);
-  for (int j = y0; j <= y1; ++j) {
-    const OpenRow& open = rows[j - ty0];
-    const int x0 = std::max(sx0, open.lo), x1 = std::min(sx1, open.hi);
-    if (open.count == 0 || x0 > x1) continue;
+  for (int j = open_y0; j <= y1; ++j) {
+    const OpenBits bits = open[j - ty0] & reach;
+    if (bits == 0) continue;
+    // The first and last open columns the segment's box reaches in this row.
+    const int x0 = tx0 + __builtin_ctzll(bits), x1 = tx0 + (T - 1) - __builtin_clzll(bits);
     const double yc = static_cast<double>(j - s.oy) + 0.5;
     const RowSpans spans = capsule_rows(h, yc);
     if (!(spans.lo <= spans.hi)) continue;
@@ -381,6 +405,24 @@ void segment_coverage(const Segment& s, int tx0, int tx1, int ty0, int ty1, cons
   }
 }
 
+// The largest channel value in the tile's pixels, at least 1: with the strokes' brightest it
+// bounds what a closed pixel leaves out (TileLayers::cutoff). Eight running maxima, so that
+// the loop is not one long chain of dependent comparisons (the maximum is the same).
+float brightest_in_tile(const Frame& frame, int tx0, int tx1, int ty0, int ty1) {
+  float lanes[8] = {1.0f, 1.0f, 1.0f, 1.0f, 1.0f, 1.0f, 1.0f, 1.0f};
+  const int n = 4 * (tx1 - tx0 + 1);
+  for (int j = ty0; j <= ty1; ++j) {
+    const float* row = frame.rgba + (static_cast<std::size_t>(j) * frame.width + tx0) * 4;
+    int k = 0;
+    for (; k + 8 <= n; k += 8)
+      for (int l = 0; l < 8; ++l) lanes[l] = row[k + l] > lanes[l] ? row[k + l] : lanes[l];
+    for (; k < n; ++k) lanes[0] = row[k] > lanes[0] ? row[k] : lanes[0];
+  }
+  float m = lanes[0];
+  for (float v : lanes) m = std::max(m, v);
+  return m;
+}
+
 // One tile's strokes composited front to back (the last one first), keeping per pixel the
 // colour gathered so far and the transmittance left (the product of 1 − alpha·coverage of the
 // strokes above): out = gathered + transmittance · frame, the same picture as stroke after
@@ -390,17 +432,22 @@ void segment_coverage(const Segment& s, int tx0, int tx1, int ty0, int ty1, cons
 // frames stack ~45 strokes on every pixel, most of them under others.
 struct TileLayers {
   int tx0, tx1, ty0, ty1;
-  std::array<float, T * T> cov;      // the stroke's coverage: the maximum over its segments
+  // The stroke's coverage, the maximum over its segments. Zero at every open pixel between
+  // strokes: gather reads and clears what a stroke left there (a closed pixel's value is
+  // never read again), so no stroke has to clear its box first.
+  std::array<float, T * T> cov;
   std::array<float, T * T> through;  // transmittance left
   std::array<float, T * T * 4> gathered;
-  std::array<OpenRow, T> rows;
+  std::array<OpenBits, T> rows;  // open pixels, per row
   int open;  // pixels of the tile not hidden yet
 
   TileLayers(int x0, int x1, int y0, int y1) : tx0(x0), tx1(x1), ty0(y0), ty1(y1) {
+    cov.fill(0.0f);
+    rows.fill(0);
     for (int j = ty0; j <= ty1; ++j) {
       std::fill_n(through.data() + (j - ty0) * T, tx1 - tx0 + 1, 1.0f);
       std::fill_n(gathered.data() + (j - ty0) * T * 4, 4 * (tx1 - tx0 + 1), 0.0f);
-      rows[j - ty0] = {tx1 - tx0 + 1, tx0, tx1};
+      rows[j - ty0] = columns(0, tx1 - tx0);
     }
     open = (tx1 - tx0 + 1) * (ty1 - ty0 + 1);
   }
@@ -411,20 +458,11 @@ struct TileLayers {
   float* coverage_row(int j) { return cov.data() + (j - ty0) * T - tx0; }
 
   // Whether every pixel of the box is hidden already.
-  bool hidden(int x0, int x1, int y0, int y1) {
-    for (int j = y0; j <= y1; ++j) {
-      const OpenRow& row = rows[j - ty0];
-      if (row.count == 0) continue;
-      const float* l = left(j);
-      bool all = true;
-      for (int i = std::max(x0, row.lo), end = std::min(x1, row.hi); i <= end; ++i) all = all && l[i] == 0.0f;
-      if (!all) return false;
-    }
+  bool hidden(int x0, int x1, int y0, int y1) const {
+    const OpenBits box = columns(x0 - tx0, x1 - tx0);
+    for (int j = y0; j <= y1; ++j)
+      if (rows[j - ty0] & box) return false;
     return true;
-  }
-
-  void clear_coverage(int x0, int x1, int y0, int y1) {
-    for (int j = y0; j <= y1; ++j) std::fill_n(coverage_row(j) + x0, x1 - x0 + 1, 0.0f);
   }
 
   // Transmittance below this is taken as none (set to exactly 0: the pixel is closed). What
@@ -434,25 +472,25 @@ struct TileLayers {
   float cutoff = 0.0f;
 
   // The stroke of this colour, at the coverage in cov over the box, goes under what is there.
+  // Only the box's open pixels are visited (their coverage read and cleared).
   void gather(const float* color, int x0, int x1, int y0, int y1) {
+    const OpenBits box = columns(x0 - tx0, x1 - tx0);
     for (int j = y0; j <= y1; ++j) {
-      OpenRow& row = rows[j - ty0];
-      if (row.count == 0) continue;
-      const float* c = coverage_row(j);
+      OpenBits& row = rows[j - ty0];
+      float* c = coverage_row(j);
       float* l = left(j);
       float* acc = sum(j);
-      const int before = row.count;
-      for (int i = std::max(x0, row.lo), end = std::min(x1, row.hi); i <= end; ++i) {
-        if (!(c[i] > 0.0f) || l[i] == 0.0f) continue;
-        const float weight = l[i] * c[i];
+      for (OpenBits bits = row & box; bits != 0; bits &= bits - 1) {
+        const int b = __builtin_ctzll(bits);
+        const int i = tx0 + b;
+        const float ci = c[i];
+        c[i] = 0.0f;
+        if (!(ci > 0.0f)) continue;
+        const float weight = l[i] * ci;
         for (int ch = 0; ch < 4; ++ch) acc[4 * i + ch] += color[ch] * weight;
-        l[i] *= 1.0f - color[3] * c[i];
+        l[i] *= 1.0f - color[3] * ci;
         if (l[i] < cutoff) l[i] = 0.0f;
-        if (l[i] == 0.0f) --open, --row.count;
-      }
-      if (row.count != before) {  // pixels closed: the open ones may lie in fewer columns
-        while (row.lo <= row.hi && l[row.lo] == 0.0f) ++row.lo;
-        while (row.hi >= row.lo && l[row.hi] == 0.0f) --row.hi;
+        if (l[i] == 0.0f) --open, row &= ~(OpenBits{1} << b);
       }
     }
   }
@@ -548,16 +586,22 @@ void draw_strokes(const Strokes& strokes, const DrawSettings& settings, Frame& f
   // Bins in stroke order. Per band of tile rows only the tiles under a segment's span there
   // are listed, so a long diagonal stroke is not given every tile of its bounding box. Each
   // stroke's tiles are found once, in parallel (strokes in chunks; a stroke's list does not
-  // depend on which thread makes it), then binned in order.
+  // depend on which thread makes it), then binned in order. A stroke is listed once per tile
+  // it touches, as a piece: the run of its segments that touch the tile and their box there,
+  // so that a tile reads only those segments of a long stroke.
   const int tiles_x = (w + T - 1) / T, tiles_y = (h + T - 1) / T;
-  std::vector<std::vector<int>> stroke_tiles(visible.size());
+  std::vector<std::vector<Piece>> stroke_pieces(visible.size());
   constexpr int kStrokesPerChunk = 256;
   const int chunks = static_cast<int>((visible.size() + kStrokesPerChunk - 1) / kStrokesPerChunk);
   draw_detail::parallel_chunks(chunks, threads, [&](int c) {
     const std::size_t k0 = static_cast<std::size_t>(c) * kStrokesPerChunk;
     const std::size_t k1 = std::min(visible.size(), k0 + kStrokesPerChunk);
+    // slot[t]: where tile t's piece of the current stroke is in its list, or −1 (all −1
+    // again after each stroke; kept per thread, as a large frame has many tiles).
+    thread_local std::vector<int> slot;
+    if (slot.size() != static_cast<std::size_t>(tiles_x) * tiles_y) slot.assign(static_cast<std::size_t>(tiles_x) * tiles_y, -1);
     for (std::size_t k = k0; k < k1; ++k) {
-      std::vector<int>& touched = stroke_tiles[k];
+      std::vector<Piece>& list = stroke_pieces[k];
       for (std::size_t g = visible[k].seg_begin; g < visible[k].seg_end; ++g) {
         const Segment& s = segments[g];
         const Shape sh = make_shape(s);
@@ -568,17 +612,40 @@ void draw_strokes(const Strokes& strokes, const DrawSettings& settings, Frame& f
           std::int64_t fx, lx;
           centre_range(lo, hi, fx, lx);
           const std::int64_t c0 = std::max<std::int64_t>(s.x0, s.ox + fx), c1 = std::min<std::int64_t>(s.x1, s.ox + lx);
-          for (std::int64_t tx = c0 / T; c0 <= c1 && tx <= c1 / T; ++tx) touched.push_back(ty * tiles_x + static_cast<int>(tx));
+          for (std::int64_t tx = c0 / T; c0 <= c1 && tx <= c1 / T; ++tx) {
+            const int t = ty * tiles_x + static_cast<int>(tx);
+            const int bx0 = static_cast<int>(tx) * T, by0 = ty * T;
+            const auto x0 = static_cast<std::uint8_t>(std::max(s.x0, bx0) - bx0);
+            const auto x1 = static_cast<std::uint8_t>(std::min(s.x1, bx0 + T - 1) - bx0);
+            const auto y0 = static_cast<std::uint8_t>(r0 - by0), y1 = static_cast<std::uint8_t>(r1 - by0);
+            // A stroke is composited once per pixel: each tile lists it once, as one piece.
+            if (slot[t] < 0) {
+              slot[t] = static_cast<int>(list.size());
+              list.push_back({static_cast<int>(k), t, static_cast<std::uint32_t>(g), static_cast<std::uint32_t>(g), x0, x1, y0, y1});
+              continue;
+            }
+            Piece& m = list[static_cast<std::size_t>(slot[t])];
+            m.seg_last = static_cast<std::uint32_t>(g);  // segments come in order
+            m.x0 = std::min(m.x0, x0), m.x1 = std::max(m.x1, x1);
+            m.y0 = std::min(m.y0, y0), m.y1 = std::max(m.y1, y1);
+          }
         }
       }
-      // A stroke is composited once per pixel: each tile lists it once.
-      std::sort(touched.begin(), touched.end());
-      touched.erase(std::unique(touched.begin(), touched.end()), touched.end());
+      for (const Piece& p : list) slot[p.tile] = -1;
     }
   });
+  // The pieces laid out tile by tile, each tile's in stroke order (pieces[i] is the piece of
+  // stroke bins.items[i]), so that a tile reads its own contiguously.
   const draw_detail::TileBins bins = draw_detail::bin_by_tile(tiles_x * tiles_y, visible.size(), [&](std::size_t k, auto&& add) {
-    for (int t : stroke_tiles[k]) add(t);
+    for (const Piece& p : stroke_pieces[k]) add(p.tile);
   });
+  std::vector<Piece> pieces(bins.items.size());
+  {
+    std::vector<std::size_t> fill(bins.first.begin(), bins.first.end() - 1);
+    for (const std::vector<Piece>& list : stroke_pieces)
+      for (const Piece& p : list) pieces[fill[static_cast<std::size_t>(p.tile)]++] = p;
+  }
+  std::vector<std::vector<Piece>>().swap(stroke_pieces);
 
   // The brightest straight colour of any visible stroke (premultiplied over alpha): with the
   // frame's, it bounds what a closed pixel leaves out (TileLayers::cutoff).
@@ -593,29 +660,15 @@ void draw_strokes(const Strokes& strokes, const DrawSettings& settings, Frame& f
     const int tx1 = std::min(tx0 + T, w) - 1, ty1 = std::min(ty0 + T, h) - 1;
     draw_detail::prefetch_tile(frame, tx0, tx1, ty0, ty1);
     TileLayers tile(tx0, tx1, ty0, ty1);
-    float brightest = std::max(1.0f, brightest_stroke);
-    for (int j = ty0; j <= ty1; ++j) {
-      const float* row = frame.rgba + (static_cast<std::size_t>(j) * frame.width + tx0) * 4;
-      for (int k = 0; k < 4 * (tx1 - tx0 + 1); ++k) brightest = std::max(brightest, row[k]);
-    }
-    tile.cutoff = kUnseen / brightest;
+    tile.cutoff = kUnseen / std::max(brightest_stroke, brightest_in_tile(frame, tx0, tx1, ty0, ty1));
     const std::size_t begin = bins.first[t];
     for (std::size_t k = bins.first[t + 1]; k > begin && tile.open > 0; --k) {
-      const Stroke& s = visible[bins.items[k - 1]];
-      int rx0 = tx1 + 1, rx1 = tx0 - 1, ry0 = ty1 + 1, ry1 = ty0 - 1;  // its box in the tile
-      for (std::size_t g = s.seg_begin; g < s.seg_end; ++g) {
-        const Segment& sg = segments[g];
-        const int x0 = std::max(sg.x0, tx0), x1 = std::min(sg.x1, tx1);
-        const int y0 = std::max(sg.y0, ty0), y1 = std::min(sg.y1, ty1);
-        if (x0 > x1 || y0 > y1) continue;
-        rx0 = std::min(rx0, x0), rx1 = std::max(rx1, x1);
-        ry0 = std::min(ry0, y0), ry1 = std::max(ry1, y1);
-      }
-      if (rx0 > rx1 || tile.hidden(rx0, rx1, ry0, ry1)) continue;
-      tile.clear_coverage(rx0, rx1, ry0, ry1);
-      for (std::size_t g = s.seg_begin; g < s.seg_end; ++g)
+      const Piece& p = pieces[k - 1];
+      const int rx0 = tx0 + p.x0, rx1 = tx0 + p.x1, ry0 = ty0 + p.y0, ry1 = ty0 + p.y1;  // its box in the tile
+      if (tile.hidden(rx0, rx1, ry0, ry1)) continue;
+      for (std::size_t g = p.seg_first; g <= p.seg_last; ++g)
         segment_coverage(segments[g], tx0, tx1, ty0, ty1, tile.through.data(), tile.rows.data(), tile.cov.data());
-      tile.gather(s.color, rx0, rx1, ry0, ry1);
+      tile.gather(visible[static_cast<std::size_t>(p.stroke)].color, rx0, rx1, ry0, ry1);
     }
     tile.composite_over(frame);
   });
