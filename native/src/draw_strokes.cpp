@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -40,32 +41,49 @@ struct Segment {
   int x0, x1, y0, y1;     // pixels with coverage lie in here (inclusive, clipped to the frame)
 };
 
-// The segments of a call, in a vector the calling thread keeps for its next call (its
-// capacity, up to kKeptSegmentBytes, ~800k segments): fresh memory costs a page fault per
-// 4 KB where it is first written, and a 1080p PAINTERLY frame has hundreds of thousands of
-// segments (plus the copies of a growing vector).
+// The segments of a call, in storage the calling thread keeps for its next call (up to
+// kKeptSegmentBytes, ~800k segments): fresh memory costs a page fault per 4 KB where it is
+// first written, and a 1080p PAINTERLY frame has hundreds of thousands of segments.
 constexpr std::size_t kKeptSegmentBytes = std::size_t{64} << 20;
 
-std::vector<Segment>& kept_segments() {
-  thread_local std::vector<Segment> buffer;
-  return buffer;
+struct KeptSegments {
+  std::unique_ptr<Segment[]> data;
+  std::size_t capacity = 0;
+};
+
+KeptSegments& kept_segments() {
+  thread_local KeptSegments kept;
+  return kept;
 }
 
+// Room for `count` segments, not initialised: the thread's kept storage (grown with a quarter
+// to spare, so that a slightly larger next frame does not fault it in again), or for a call
+// too large to keep, storage of its own given back at its end.
 class SegmentBuffer {
  public:
-  explicit SegmentBuffer(std::size_t expected) : segments_(kept_segments()) {
-    segments_.clear();
-    if (expected * sizeof(Segment) <= kKeptSegmentBytes) segments_.reserve(expected);
-  }
-  ~SegmentBuffer() {
-    if (segments_.capacity() * sizeof(Segment) > kKeptSegmentBytes) std::vector<Segment>().swap(segments_);
+  explicit SegmentBuffer(std::size_t count) {
+    constexpr std::size_t kKeptMax = kKeptSegmentBytes / sizeof(Segment);
+    if (count > kKeptMax) {
+      own_.reset(new Segment[count]);
+      data_ = own_.get();
+      return;
+    }
+    KeptSegments& kept = kept_segments();
+    if (kept.capacity < count) {
+      kept.data.reset();
+      const std::size_t room = std::min(kKeptMax, count + count / 4);
+      kept.data.reset(new Segment[room]);
+      kept.capacity = room;
+    }
+    data_ = kept.data.get();
   }
   SegmentBuffer(const SegmentBuffer&) = delete;
   SegmentBuffer& operator=(const SegmentBuffer&) = delete;
-  std::vector<Segment>& get() { return segments_; }
+  Segment* get() { return data_; }
 
  private:
-  std::vector<Segment>& segments_;
+  std::unique_ptr<Segment[]> own_;
+  Segment* data_ = nullptr;
 };
 
 struct Stroke {
@@ -105,13 +123,17 @@ struct Shape {
   double inner;
 };
 
+// Pixel centres with coverage of segment s lie closer than this to it: the hull lies within
+// the larger radius (at least 0.5 px, see draw_strokes.h) of the segment, and coverage needs
+// d < 0.5. All that the box and the binning of a segment need of its shape.
+inline double segment_reach(const Segment& s) { return std::max(std::max(0.5 * s.wa, 0.5), std::max(0.5 * s.wb, 0.5)) + 0.5 + kMargin; }
+
 Shape make_shape(const Segment& s) {
   Shape h{};
   h.ax = s.ax, h.ay = s.ay, h.bx = s.bx, h.by = s.by;
   h.ra = std::max(0.5 * s.wa, 0.5);
   h.rb = std::max(0.5 * s.wb, 0.5);
-  // The hull lies within max(ra, rb) of the segment, and coverage needs d < 0.5.
-  h.reach = std::max(h.ra, h.rb) + 0.5 + kMargin;
+  h.reach = segment_reach(s);
   const double dx = s.bx - s.ax, dy = s.by - s.ay;
   const double len = std::sqrt(dx * dx + dy * dy);
   h.len = len;
@@ -181,25 +203,25 @@ inline double coverage(const Shape& h, double px, double py) {
 // x-interval [lo, hi] (local) holding every pixel centre with coverage whose y lies in
 // [ylo, yhi]: the part of the segment within reach of that band of y, widened by reach.
 // False when there is none.
-bool band_span(const Shape& h, double ylo, double yhi, double& lo, double& hi) {
-  const double b0 = ylo - h.reach, b1 = yhi + h.reach;
+bool band_span(const Segment& s, double reach, double ylo, double yhi, double& lo, double& hi) {
+  const double b0 = ylo - reach, b1 = yhi + reach;
   double xa, xb;
-  if (h.ay == h.by) {
-    if (h.ay < b0 || h.ay > b1) return false;
-    xa = h.ax;
-    xb = h.bx;
+  if (s.ay == s.by) {
+    if (s.ay < b0 || s.ay > b1) return false;
+    xa = s.ax;
+    xb = s.bx;
   } else {
-    const double inv = 1.0 / (h.by - h.ay);
-    double t0 = (b0 - h.ay) * inv, t1 = (b1 - h.ay) * inv;
+    const double inv = 1.0 / (s.by - s.ay);
+    double t0 = (b0 - s.ay) * inv, t1 = (b1 - s.ay) * inv;
     if (t0 > t1) std::swap(t0, t1);
     t0 = std::max(t0, 0.0);
     t1 = std::min(t1, 1.0);
     if (t0 > t1) return false;
-    xa = h.ax + t0 * (h.bx - h.ax);
-    xb = h.ax + t1 * (h.bx - h.ax);
+    xa = s.ax + t0 * (s.bx - s.ax);
+    xb = s.ax + t1 * (s.bx - s.ax);
   }
-  lo = std::min(xa, xb) - h.reach;
-  hi = std::max(xa, xb) + h.reach;
+  lo = std::min(xa, xb) - reach;
+  hi = std::max(xa, xb) + reach;
   return true;
 }
 
@@ -283,25 +305,28 @@ bool clip_with_widths(double& px, double& py, double& qx, double& qy, double& wp
   return true;
 }
 
+// Whether a segment's width crosses 1 px between its ends (make_segment splits it there).
+inline bool crosses_one_pixel(double wp, double wq) { return std::min(wp, wq) < 1.0 && std::max(wp, wq) > 1.0; }
+
 // Splits a coordinate snapped to 1/kSub px into its integer sub-pixel count.
 inline std::int64_t snap(double c) { return static_cast<std::int64_t>(std::nearbyint(c * kSub)); }
 
 // Completes s (its pixel box, from its reach) and keeps it when that box meets the frame.
-void push_segment(Segment s, int w, int h, std::vector<Segment>& out) {
-  const Shape sh = make_shape(s);
+void push_segment(Segment s, int w, int h, Segment*& out) {
+  const double reach = segment_reach(s);
   std::int64_t fx, lx, fy, ly;
-  centre_range(std::min(s.ax, s.bx) - sh.reach, std::max(s.ax, s.bx) + sh.reach, fx, lx);
-  centre_range(std::min(s.ay, s.by) - sh.reach, std::max(s.ay, s.by) + sh.reach, fy, ly);
+  centre_range(std::min(s.ax, s.bx) - reach, std::max(s.ax, s.bx) + reach, fx, lx);
+  centre_range(std::min(s.ay, s.by) - reach, std::max(s.ay, s.by) + reach, fy, ly);
   s.x0 = static_cast<int>(std::max<std::int64_t>(0, s.ox + fx));
   s.x1 = static_cast<int>(std::min<std::int64_t>(w - 1, s.ox + lx));
   s.y0 = static_cast<int>(std::max<std::int64_t>(0, s.oy + fy));
   s.y1 = static_cast<int>(std::min<std::int64_t>(h - 1, s.oy + ly));
-  if (s.x0 <= s.x1 && s.y0 <= s.y1) out.push_back(s);
+  if (s.x0 <= s.x1 && s.y0 <= s.y1) *out++ = s;
 }
 
-// Appends the visible parts of segment p → q (widths wp, wq) to out.
-void make_segment(double px, double py, double qx, double qy, double wp, double wq, int w, int h,
-                  std::vector<Segment>& out) {
+// Writes the visible parts of segment p → q (widths wp, wq) at out, advancing it: at most
+// two (segments_at_most counts them).
+void make_segment(double px, double py, double qx, double qy, double wp, double wq, int w, int h, Segment*& out) {
   if (!(std::max(wp, wq) > 0.0)) return;  // zero width everywhere: the fade leaves nothing
   // Coverage lies within max(r, 0.5) + 0.5 of the segment: cull on its box grown by that.
   const double grow = std::max(0.5 * std::max(wp, wq), 0.5) + 1.0;
@@ -320,7 +345,7 @@ void make_segment(double px, double py, double qx, double qy, double wp, double 
   s.by = static_cast<double>(qky - s.oy * sub) / kSub;
   s.wa = wp;
   s.wb = wq;
-  if (std::min(wp, wq) < 1.0 && std::max(wp, wq) > 1.0) {
+  if (crosses_one_pixel(wp, wq)) {
     // The width crosses 1 px: the part thinner than that is drawn 1 px wide and faded, the
     // rest at its true width. Splitting at the crossing keeps the thick part's outline exact
     // (clamping the thin end's radius instead would widen the whole segment). The split point
@@ -511,7 +536,11 @@ struct TileLayers {
 
 }  // namespace
 
-void release_kept_segments() { std::vector<Segment>().swap(kept_segments()); }
+void release_kept_segments() {
+  KeptSegments& kept = kept_segments();
+  kept.data.reset();
+  kept.capacity = 0;
+}
 
 void draw_strokes(const Strokes& strokes, const DrawSettings& settings, Frame& frame) {
   // Everything is checked before the frame is touched.
@@ -557,30 +586,50 @@ void draw_strokes(const Strokes& strokes, const DrawSettings& settings, Frame& f
     for (int c = 0; c < 4; ++c)
       if (!std::isfinite(strokes.colors(k, c))) throw std::invalid_argument("stroke " + std::to_string(k) + " has a non-finite colour");
 
-  // Visible strokes and their visible segments, in input order.
+  // Visible strokes and their visible segments, in input order. Each stroke writes its
+  // segments into its own room in one buffer (its count of segments before culling, a split
+  // at 1 px counted as two), so strokes are cut into segments in parallel; the room culled
+  // segments leave is not read.
   const int w = frame.width, h = frame.height;
-  // A stroke of n points has n − 1 segments (one for a dot), each split in two at most.
-  SegmentBuffer segment_buffer(static_cast<std::size_t>(np));
-  std::vector<Segment>& segments = segment_buffer.get();
-  std::vector<Stroke> visible;
-  for (Eigen::Index k = 0; k < ns; ++k) {
-    const int p0 = first[k], p1 = first[k + 1];
-    if (p0 == p1) continue;
+  const auto drawn = [&](Eigen::Index k) {
     const auto col = strokes.colors.row(k);
-    if (col(0) == 0.0f && col(1) == 0.0f && col(2) == 0.0f && col(3) == 0.0f) continue;
-    Stroke s;
-    s.seg_begin = segments.size();
-    if (p1 - p0 == 1) {
-      make_segment(P(p0, 0), P(p0, 1), P(p0, 0), P(p0, 1), strokes.widths(p0), strokes.widths(p0), w, h, segments);
-    } else {
-      for (int i = p0; i + 1 < p1; ++i)
-        make_segment(P(i, 0), P(i, 1), P(i + 1, 0), P(i + 1, 1), strokes.widths(i), strokes.widths(i + 1), w, h, segments);
+    return first[k] != first[k + 1] && !(col(0) == 0.0f && col(1) == 0.0f && col(2) == 0.0f && col(3) == 0.0f);
+  };
+  std::vector<std::size_t> room(static_cast<std::size_t>(ns) + 1, 0);
+  for (Eigen::Index k = 0; k < ns; ++k) {
+    std::size_t count = 0;
+    if (drawn(k)) {
+      count = first[k + 1] - first[k] == 1 ? 1 : 0;
+      for (int i = first[k]; i + 1 < first[k + 1]; ++i) count += crosses_one_pixel(strokes.widths(i), strokes.widths(i + 1)) ? 2 : 1;
     }
-    s.seg_end = segments.size();
-    if (s.seg_begin == s.seg_end) continue;
-    for (int c = 0; c < 4; ++c) s.color[c] = col(c);
-    visible.push_back(s);
+    room[k + 1] = room[k] + count;
   }
+  SegmentBuffer segment_buffer(room.back());
+  Segment* const segments = segment_buffer.get();
+  std::vector<Stroke> cut(static_cast<std::size_t>(ns));
+  constexpr int kCutChunk = 512;
+  draw_detail::parallel_chunks(static_cast<int>((ns + kCutChunk - 1) / kCutChunk), threads, [&](int c) {
+    const Eigen::Index k0 = static_cast<Eigen::Index>(c) * kCutChunk, k1 = std::min<Eigen::Index>(ns, k0 + kCutChunk);
+    for (Eigen::Index k = k0; k < k1; ++k) {
+      Stroke& s = cut[static_cast<std::size_t>(k)];
+      s.seg_begin = s.seg_end = room[static_cast<std::size_t>(k)];
+      if (!drawn(k)) continue;
+      const int p0 = first[k], p1 = first[k + 1];
+      Segment* out = segments + s.seg_begin;
+      if (p1 - p0 == 1) {
+        make_segment(P(p0, 0), P(p0, 1), P(p0, 0), P(p0, 1), strokes.widths(p0), strokes.widths(p0), w, h, out);
+      } else {
+        for (int i = p0; i + 1 < p1; ++i)
+          make_segment(P(i, 0), P(i, 1), P(i + 1, 0), P(i + 1, 1), strokes.widths(i), strokes.widths(i + 1), w, h, out);
+      }
+      s.seg_end = static_cast<std::size_t>(out - segments);
+      for (int ch = 0; ch < 4; ++ch) s.color[ch] = strokes.colors(k, ch);
+    }
+  });
+  std::vector<Stroke> visible;
+  for (const Stroke& s : cut)
+    if (s.seg_begin != s.seg_end) visible.push_back(s);
+  std::vector<Stroke>().swap(cut);
   if (visible.empty()) return;
 
   // Bins in stroke order. Per band of tile rows only the tiles under a segment's span there
@@ -604,11 +653,11 @@ void draw_strokes(const Strokes& strokes, const DrawSettings& settings, Frame& f
       std::vector<Piece>& list = stroke_pieces[k];
       for (std::size_t g = visible[k].seg_begin; g < visible[k].seg_end; ++g) {
         const Segment& s = segments[g];
-        const Shape sh = make_shape(s);
+        const double reach = segment_reach(s);
         for (int ty = s.y0 / T; ty <= s.y1 / T; ++ty) {
           const int r0 = std::max(s.y0, ty * T), r1 = std::min(s.y1, ty * T + T - 1);
           double lo, hi;
-          if (!band_span(sh, static_cast<double>(r0 - s.oy) + 0.5, static_cast<double>(r1 - s.oy) + 0.5, lo, hi)) continue;
+          if (!band_span(s, reach, static_cast<double>(r0 - s.oy) + 0.5, static_cast<double>(r1 - s.oy) + 0.5, lo, hi)) continue;
           std::int64_t fx, lx;
           centre_range(lo, hi, fx, lx);
           const std::int64_t c0 = std::max<std::int64_t>(s.x0, s.ox + fx), c1 = std::min<std::int64_t>(s.x1, s.ox + lx);
