@@ -287,9 +287,15 @@ RowSpans capsule_rows(const Shape& h, double yc) {
 }
 
 // Local pixel indices whose centres (index + 0.5) lie in [lo, hi].
+// lo and hi are finite and far below 2^52 in size (local coordinates stay below 2^23 px):
+// ceil and floor through integer truncation give the same values as std::ceil and std::floor
+// without a library call (the portable build has no SSE4.1 rounding instruction).
 inline void centre_range(double lo, double hi, std::int64_t& first, std::int64_t& last) {
-  first = static_cast<std::int64_t>(std::ceil(lo - 0.5));
-  last = static_cast<std::int64_t>(std::floor(hi - 0.5));
+  const double a = lo - 0.5, b = hi - 0.5;
+  first = static_cast<std::int64_t>(a);
+  if (static_cast<double>(first) < a) ++first;
+  last = static_cast<std::int64_t>(b);
+  if (static_cast<double>(last) > b) --last;
 }
 
 // Clips segment p → q (widths wp → wq) to the box, the widths of cut ends taken linearly
@@ -380,7 +386,7 @@ inline OpenBits columns(int x0, int x1) {
 // transmittance `through` (same layout) is 0 are hidden by strokes above: they are skipped,
 // whole rows and the ends of rows at once (open[j − ty0]).
 void segment_coverage(const Segment& s, int tx0, int tx1, int ty0, int ty1, const float* through,
-                      const OpenBits* open, float* cov) {
+                      const OpenBits* open, float* cov, OpenBits* touched) {
   const int y0 = std::max(s.y0, ty0), y1 = std::min(s.y1, ty1);
   const int sx0 = std::max(s.x0, tx0), sx1 = std::min(s.x1, tx1);
   if (y0 > y1 || sx0 > sx1) return;
@@ -412,6 +418,7 @@ void segment_coverage(const Segment& s, int tx0, int tx1, int ty0, int ty1, cons
       k1 = static_cast<int>(std::min<std::int64_t>(i1, s.ox + last));
       if (k0 > k1) k0 = i1 + 1, k1 = i1;
     }
+    touched[j - ty0] |= columns(i0 - tx0, i1 - tx0);
     float* row = cov + static_cast<std::size_t>(j - ty0) * T;
     const float* seen = through + static_cast<std::size_t>(j - ty0) * T;
     const auto evaluate = [&](int from, int to) {
@@ -464,11 +471,15 @@ struct TileLayers {
   std::array<float, T * T> through;  // transmittance left
   std::array<float, T * T * 4> gathered;
   std::array<OpenBits, T> rows;  // open pixels, per row
+  // Per row, the columns where the stroke's segments may have left coverage (a superset):
+  // gather visits only those, and clears them.
+  std::array<OpenBits, T> touched;
   int open;  // pixels of the tile not hidden yet
 
   TileLayers(int x0, int x1, int y0, int y1) : tx0(x0), tx1(x1), ty0(y0), ty1(y1) {
     cov.fill(0.0f);
     rows.fill(0);
+    touched.fill(0);
     for (int j = ty0; j <= ty1; ++j) {
       std::fill_n(through.data() + (j - ty0) * T, tx1 - tx0 + 1, 1.0f);
       std::fill_n(gathered.data() + (j - ty0) * T * 4, 4 * (tx1 - tx0 + 1), 0.0f);
@@ -497,15 +508,16 @@ struct TileLayers {
   float cutoff = 0.0f;
 
   // The stroke of this colour, at the coverage in cov over the box, goes under what is there.
-  // Only the box's open pixels are visited (their coverage read and cleared).
-  void gather(const float* color, int x0, int x1, int y0, int y1) {
-    const OpenBits box = columns(x0 - tx0, x1 - tx0);
+  // Only the open pixels its segments touched in rows y0 … y1 (its box) are visited, their
+  // coverage read and cleared.
+  void gather(const float* color, int y0, int y1) {
     for (int j = y0; j <= y1; ++j) {
       OpenBits& row = rows[j - ty0];
+      if (touched[j - ty0] == 0) continue;
       float* c = coverage_row(j);
       float* l = left(j);
       float* acc = sum(j);
-      for (OpenBits bits = row & box; bits != 0; bits &= bits - 1) {
+      for (OpenBits bits = row & touched[j - ty0]; bits != 0; bits &= bits - 1) {
         const int b = __builtin_ctzll(bits);
         const int i = tx0 + b;
         const float ci = c[i];
@@ -517,6 +529,7 @@ struct TileLayers {
         if (l[i] < cutoff) l[i] = 0.0f;
         if (l[i] == 0.0f) --open, row &= ~(OpenBits{1} << b);
       }
+      touched[j - ty0] = 0;
     }
   }
 
@@ -716,8 +729,9 @@ void draw_strokes(const Strokes& strokes, const DrawSettings& settings, Frame& f
       const int rx0 = tx0 + p.x0, rx1 = tx0 + p.x1, ry0 = ty0 + p.y0, ry1 = ty0 + p.y1;  // its box in the tile
       if (tile.hidden(rx0, rx1, ry0, ry1)) continue;
       for (std::size_t g = p.seg_first; g <= p.seg_last; ++g)
-        segment_coverage(segments[g], tx0, tx1, ty0, ty1, tile.through.data(), tile.rows.data(), tile.cov.data());
-      tile.gather(visible[static_cast<std::size_t>(p.stroke)].color, rx0, rx1, ry0, ry1);
+        segment_coverage(segments[g], tx0, tx1, ty0, ty1, tile.through.data(), tile.rows.data(), tile.cov.data(),
+                         tile.touched.data());
+      tile.gather(visible[static_cast<std::size_t>(p.stroke)].color, ry0, ry1);
     }
     tile.composite_over(frame);
   });
