@@ -384,9 +384,11 @@ inline OpenBits columns(int x0, int x1) {
 // Adds the coverage of segment s within the tile's rows and columns to cov (the tile's
 // coverage buffer, row stride T, origin (tx0, ty0)) by taking the maximum. Pixels whose
 // transmittance `through` (same layout) is 0 are hidden by strokes above: they are skipped,
-// whole rows and the ends of rows at once (open[j − ty0]).
+// whole rows and the ends of rows at once (open[j − ty0]), as are pixels the stroke already
+// covers fully (full[j − ty0], which it extends). touched[j − ty0] gets the columns it may
+// have written.
 void segment_coverage(const Segment& s, int tx0, int tx1, int ty0, int ty1, const float* through,
-                      const OpenBits* open, float* cov, OpenBits* touched) {
+                      const OpenBits* open, float* cov, OpenBits* touched, OpenBits* full) {
   const int y0 = std::max(s.y0, ty0), y1 = std::min(s.y1, ty1);
   const int sx0 = std::max(s.x0, tx0), sx1 = std::min(s.x1, tx1);
   if (y0 > y1 || sx0 > sx1) return;
@@ -394,11 +396,13 @@ void segment_coverage(const Segment& s, int tx0, int tx1, int ty0, int ty1, cons
   // found before the shape is made.
   const OpenBits reach = columns(sx0 - tx0, sx1 - tx0);
   int open_y0 = y0;
-  while (open_y0 <= y1 && (open[open_y0 - ty0] & reach) == 0) ++open_y0;
+  while (open_y0 <= y1 && (open[open_y0 - ty0] & reach & ~full[open_y0 - ty0]) == 0) ++open_y0;
   if (open_y0 > y1) return;
   const Shape h = make_shape(s);
   for (int j = open_y0; j <= y1; ++j) {
-    const OpenBits bits = open[j - ty0] & reach;
+    // Open pixels that the stroke's segments so far have not covered fully: where the row
+    // has none (inside a stroke of short, wide segments), the row is done.
+    const OpenBits bits = open[j - ty0] & reach & ~full[j - ty0];
     if (bits == 0) continue;
     // The first and last open columns the segment's box reaches in this row.
     const int x0 = tx0 + __builtin_ctzll(bits), x1 = tx0 + (T - 1) - __builtin_clzll(bits);
@@ -433,6 +437,7 @@ void segment_coverage(const Segment& s, int tx0, int tx1, int ty0, int ty1, cons
     };
     evaluate(i0, std::min(k0, i1 + 1));
     for (int i = k0; i <= k1; ++i) row[i - tx0] = 1.0f;
+    full[j - ty0] |= columns(k0 - tx0, k1 - tx0);
     evaluate(std::max(k0, k1 + 1), i1 + 1);
   }
 }
@@ -474,12 +479,14 @@ struct TileLayers {
   // Per row, the columns where the stroke's segments may have left coverage (a superset):
   // gather visits only those, and clears them.
   std::array<OpenBits, T> touched;
+  std::array<OpenBits, T> full;  // per row, columns the stroke covers fully (a subset of touched)
   int open;  // pixels of the tile not hidden yet
 
   TileLayers(int x0, int x1, int y0, int y1) : tx0(x0), tx1(x1), ty0(y0), ty1(y1) {
     cov.fill(0.0f);
     rows.fill(0);
     touched.fill(0);
+    full.fill(0);
     for (int j = ty0; j <= ty1; ++j) {
       std::fill_n(through.data() + (j - ty0) * T, tx1 - tx0 + 1, 1.0f);
       std::fill_n(gathered.data() + (j - ty0) * T * 4, 4 * (tx1 - tx0 + 1), 0.0f);
@@ -530,6 +537,7 @@ struct TileLayers {
         if (l[i] == 0.0f) --open, row &= ~(OpenBits{1} << b);
       }
       touched[j - ty0] = 0;
+      full[j - ty0] = 0;
     }
   }
 
@@ -730,7 +738,7 @@ void draw_strokes(const Strokes& strokes, const DrawSettings& settings, Frame& f
       if (tile.hidden(rx0, rx1, ry0, ry1)) continue;
       for (std::size_t g = p.seg_first; g <= p.seg_last; ++g)
         segment_coverage(segments[g], tx0, tx1, ty0, ty1, tile.through.data(), tile.rows.data(), tile.cov.data(),
-                         tile.touched.data());
+                         tile.touched.data(), tile.full.data());
       tile.gather(visible[static_cast<std::size_t>(p.stroke)].color, ry0, ry1);
     }
     tile.composite_over(frame);
