@@ -40,9 +40,11 @@ def _plan(f, reference):
         complete = np.logical_and.reduceat(point_particle >= 0, first[:-1]) & (lengths > 0)
     else:
         complete = np.zeros(0, bool)
+    point_index = point_particle[np.repeat(complete, lengths)]
     result = {
         "particles": located,
-        "point_index": point_particle[np.repeat(complete, lengths)],
+        "point_index": point_index,
+        "point_triangle": np.asarray(located["triangle"])[point_index],  # each point's rest triangle
         "first": np.concatenate([[0], np.cumsum(lengths[complete])]).astype(np.int64),
         "radius": np.asarray(planned["radius"])[complete] / plan.px_per_rest,  # rest units
     }
@@ -58,22 +60,24 @@ def draw(f):
 
 def _draw_plan(f, reference):
     key, plan = _plan(f, reference)
-    p, first, idx = plan["particles"], plan["first"], plan["point_index"]
+    p, first, idx, triangle = plan["particles"], plan["first"], plan["point_index"], plan["point_triangle"]
     count = len(first) - 1
     if count == 0:
         return []
     starts = idx[first[:-1]]
-    visible = f.visible[p["triangle"][idx]]
-    stroke_visible = np.logical_and.reduceat(visible, first[:-1]) if len(idx) else np.zeros(0, bool)
-    chosen = np.flatnonzero(stroke_visible)
-    if len(chosen) == 0:
-        return []
-    positions = f.positions(p, np.arange(len(p["triangle"])))
-    sel = idx[np.repeat(stroke_visible, np.diff(first))]
-    lengths = np.diff(first)[chosen]
+    stroke_visible = np.logical_and.reduceat(f.visible[triangle], first[:-1]) if len(idx) else np.zeros(0, bool)
+    if stroke_visible.all():  # the usual case: every point as planned, no selection to make
+        chosen, point_kept, lengths = slice(None), slice(None), np.diff(first)
+    else:
+        chosen = np.flatnonzero(stroke_visible)
+        if len(chosen) == 0:
+            return []
+        point_kept = np.repeat(stroke_visible, np.diff(first))
+        lengths = np.diff(first)[chosen]
     sub_first = np.concatenate([[0], np.cumsum(lengths)]).astype(np.int32)
-    points = positions[sel]
-    widths = 2.0 * np.repeat(plan["radius"][chosen], lengths) * f.scales[p["triangle"][sel]]
+    # Only the kept control points are mapped, straight into stroke order.
+    points = f.positions(p, idx[point_kept])
+    widths = 2.0 * np.repeat(plan["radius"][chosen], lengths) * f.scales[triangle[point_kept]]
     points, widths, sub_first = f.lc.smooth_strokes(np.ascontiguousarray(points, np.float64), widths, sub_first, 2)
     colors = f.stroke_colors(key, p, starts[chosen])  # each stroke the colour under its start
     return [Strokes(points, widths, sub_first, strokes.premultiplied(colors))]
