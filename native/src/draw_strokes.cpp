@@ -660,9 +660,10 @@ void draw_strokes(const Strokes& strokes, const DrawSettings& settings, Frame& f
   // it touches, as a piece: the run of its segments that touch the tile and their box there,
   // so that a tile reads only those segments of a long stroke.
   const int tiles_x = (w + T - 1) / T, tiles_y = (h + T - 1) / T;
-  std::vector<std::vector<Piece>> stroke_pieces(visible.size());
+  // Each chunk of strokes lists its strokes' pieces in stroke order, in one vector.
   constexpr int kStrokesPerChunk = 256;
   const int chunks = static_cast<int>((visible.size() + kStrokesPerChunk - 1) / kStrokesPerChunk);
+  std::vector<std::vector<Piece>> chunk_pieces(static_cast<std::size_t>(chunks));
   draw_detail::parallel_chunks(chunks, threads, [&](int c) {
     const std::size_t k0 = static_cast<std::size_t>(c) * kStrokesPerChunk;
     const std::size_t k1 = std::min(visible.size(), k0 + kStrokesPerChunk);
@@ -670,8 +671,9 @@ void draw_strokes(const Strokes& strokes, const DrawSettings& settings, Frame& f
     // again after each stroke; kept per thread, as a large frame has many tiles).
     thread_local std::vector<int> slot;
     if (slot.size() != static_cast<std::size_t>(tiles_x) * tiles_y) slot.assign(static_cast<std::size_t>(tiles_x) * tiles_y, -1);
+    std::vector<Piece>& list = chunk_pieces[static_cast<std::size_t>(c)];
     for (std::size_t k = k0; k < k1; ++k) {
-      std::vector<Piece>& list = stroke_pieces[k];
+      const std::size_t stroke_first = list.size();
       for (std::size_t g = visible[k].seg_begin; g < visible[k].seg_end; ++g) {
         const Segment& s = segments[g];
         const double reach = segment_reach(s);
@@ -701,21 +703,23 @@ void draw_strokes(const Strokes& strokes, const DrawSettings& settings, Frame& f
           }
         }
       }
-      for (const Piece& p : list) slot[p.tile] = -1;
+      for (std::size_t i = stroke_first; i < list.size(); ++i) slot[list[i].tile] = -1;
     }
   });
-  // The pieces laid out tile by tile, each tile's in stroke order (pieces[i] is the piece of
-  // stroke bins.items[i]), so that a tile reads its own contiguously.
-  const draw_detail::TileBins bins = draw_detail::bin_by_tile(tiles_x * tiles_y, visible.size(), [&](std::size_t k, auto&& add) {
-    for (const Piece& p : stroke_pieces[k]) add(p.tile);
-  });
-  std::vector<Piece> pieces(bins.items.size());
+  // The pieces laid out tile by tile, each tile's in stroke order (chunks in order, and each
+  // chunk's list in stroke order), so that a tile reads its own contiguously.
+  draw_detail::TileBins bins;  // first only: the items are the pieces
+  bins.first.assign(static_cast<std::size_t>(tiles_x) * tiles_y + 1, 0);
+  for (const std::vector<Piece>& list : chunk_pieces)
+    for (const Piece& p : list) ++bins.first[static_cast<std::size_t>(p.tile) + 1];
+  for (std::size_t t = 0; t + 1 < bins.first.size(); ++t) bins.first[t + 1] += bins.first[t];
+  std::vector<Piece> pieces(bins.first.back());
   {
     std::vector<std::size_t> fill(bins.first.begin(), bins.first.end() - 1);
-    for (const std::vector<Piece>& list : stroke_pieces)
+    for (const std::vector<Piece>& list : chunk_pieces)
       for (const Piece& p : list) pieces[fill[static_cast<std::size_t>(p.tile)]++] = p;
   }
-  std::vector<std::vector<Piece>>().swap(stroke_pieces);
+  std::vector<std::vector<Piece>>().swap(chunk_pieces);
 
   // The brightest straight colour of any visible stroke (premultiplied over alpha): with the
   // frame's, it bounds what a closed pixel leaves out (TileLayers::cutoff).
