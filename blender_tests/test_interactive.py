@@ -1,7 +1,8 @@
 """The interactive loop (issue 16): dragging a handle or stepping the timeline with the Rendered
 viewport open redoes only what the motion changes. Counted here, with the viewport's own
 preview path (blender/viewport.preview_frame) in background mode: no PAINTERLY, MOSAIC or
-CONTOUR re-plan, no image read or re-hash, no reference re-sampled, no particles made again,
+CONTOUR re-plan, no image read or re-hash (a painted image is read, but hashed only when its
+pixels changed), no reference re-sampled, no particles made again,
 no paper or brush texture rebuilt, no deformer re-bound. The texture upload of view_draw needs
 a window: the last test drives Blender's real window under Xvfb (viewport_case.py)."""
 import json
@@ -104,6 +105,36 @@ def test_a_scrub_redoes_no_planning_reading_sampling_or_binding_in_any_style():
     for style in STYLES:
         harness.fresh_scene()
         check_scrub(style)
+
+
+def test_a_painted_reference_is_read_each_picture_but_hashed_only_when_its_pixels_change():
+    # A painted (dirty) image has no change counter: each picture reads it again, and only a
+    # read that differs from the last one makes a new digest (and new colours).
+    obj, tail = scene_with_every_cache("PAINTERLY")
+    image = obj.livecanvas.references[0].image
+    px = np.empty(len(image.pixels), np.float32)
+    image.pixels.foreach_get(px)
+    px.reshape(-1, 4)[:, 0] *= 0.5  # painted over: the image is dirty from now on
+    image.pixels.foreach_set(px)
+    image.update()
+    assert image.is_dirty, "writing pixels should leave the image dirty"
+    first = preview()
+
+    def drag():
+        for step in range(1, 4):
+            character.bend(tail, 0.04 * step)
+            bpy.context.view_layer.update()
+            preview()
+
+    work = counted(drag)
+    assert work == {"read image": 3}, f"a drag over an unchanged painted reference redid {work}"
+    px.reshape(-1, 4)[:, 1] = 1.0  # painted again
+    image.pixels.foreach_set(px)
+    image.update()
+    pictures = []
+    work = counted(lambda: pictures.append(preview()))
+    assert work.get("hash image") == 1 and work.get("sample reference", 0) >= 1, f"the new paint was not seen: {work}"
+    assert np.abs(pictures[0] - first).max() > 0.05, "the painted reference did not show"
 
 
 def test_the_counts_see_a_real_change():

@@ -48,3 +48,28 @@ def test_bad_input_is_refused_with_a_reason():
     bad[0, 0] = np.nan
     with pytest.raises(ValueError, match="finite"):
         lc.smooth_strokes(bad, widths, first, 2)
+
+
+def test_offsets_are_taken_from_any_integer_array_or_sequence_and_nothing_else():
+    # `first` of smooth_strokes and draw_strokes: int32 and int64 arrays (copied in one pass)
+    # and plain lists give the same result; floats, 2-D arrays and values beyond int are refused.
+    lc = native.module()
+    points, widths, first = random_strokes(2, count=50)
+    expected = lc.smooth_strokes(points, widths, first, 2)
+    frame = np.zeros((64, 64, 4), np.float32)
+    colors = np.tile(np.float32([0.5, 0.2, 0.1, 0.5]), (len(first) - 1, 1))
+    lc.draw_strokes(frame, points * 0.2 + 32, widths * 0.1, first, colors)
+    for same in (first.astype(np.int64), first.tolist()):
+        got = lc.smooth_strokes(points, widths, same, 2)
+        assert all(np.array_equal(a, b) for a, b in zip(got, expected))
+        other = np.zeros_like(frame)
+        lc.draw_strokes(other, points * 0.2 + 32, widths * 0.1, same, colors)
+        assert np.array_equal(other, frame) and frame.any()
+    with pytest.raises(TypeError, match="first must hold integers"):
+        lc.smooth_strokes(points, widths, first.astype(np.float64), 2)
+    with pytest.raises(TypeError, match="first must be a sequence of integers"):
+        lc.draw_strokes(frame, points, widths, ["0", 1], colors)
+    with pytest.raises(ValueError, match="first must be 1-D"):
+        lc.draw_strokes(frame, points, widths, first[None, :], colors)
+    with pytest.raises(ValueError, match=r"first\[1\] = 4294967296 is out of range"):
+        lc.smooth_strokes(points, widths, np.array([0, 2**32], np.int64), 2)

@@ -89,7 +89,8 @@ void bind_planning(py::module_& m) {
   m.def("smooth_stroke", [](const Points2& controls, int samples) { return smooth_stroke(controls, samples); },
         py::arg("controls"), py::arg("samples_per_segment"), "Catmull–Rom resampling through a stroke's control points.");
   m.def("smooth_strokes",
-        [](const Points2& points, const Eigen::VectorXd& widths, const std::vector<int>& first, int samples) {
+        [](const Points2& points, const Eigen::VectorXd& widths, const py::object& first_in, int samples) {
+          const std::vector<int> first = to_offsets(first_in, "first");
           SmoothedStrokes r;
           {
             py::gil_scoped_release release;

@@ -98,13 +98,13 @@ void bind_raster(py::module_& m) {
         },
         py::arg("dst"), py::arg("src"), py::arg("threads") = 0, "dst = src over dst, premultiplied RGBA frames.");
   m.def("draw_strokes",
-        [](FrameArray frame, const Points2& points, const Eigen::VectorXd& widths, const std::vector<int>& first,
+        [](FrameArray frame, const Points2& points, const Eigen::VectorXd& widths, const py::object& first,
            const Colors& colors, int threads) {
           Frame f = frame_of(frame);
           Strokes strokes;
           strokes.points = points;
           strokes.widths = widths;
-          strokes.first = first;
+          strokes.first = to_offsets(first, "first");
           strokes.colors = colors;
           const DrawSettings s = with_threads(threads);
           py::gil_scoped_release release;

@@ -1,5 +1,8 @@
 #include "converters.h"
 
+#include <limits>
+#include <string>
+
 namespace livecanvas::python {
 
 Frame frame_of(FrameArray& frame) {
@@ -72,6 +75,31 @@ Particles particles_from_dict(const py::dict& d) {
   if (p.barycentric.rows() != p.triangle.size() || p.random.rows() != p.triangle.size())
     throw std::invalid_argument("particles: triangle, barycentric and random must have the same length");
   return p;
+}
+
+std::vector<int> to_offsets(const py::object& values, const char* what) {
+  if (py::isinstance<py::array>(values)) {
+    const py::array array = py::reinterpret_borrow<py::array>(values);
+    const char kind = array.dtype().kind();
+    if (kind != 'i' && kind != 'u')
+      throw py::type_error(std::string(what) + " must hold integers, got an array of dtype " + std::string(py::str(array.dtype())));
+    if (array.ndim() != 1) throw std::invalid_argument(std::string(what) + " must be 1-D, got " + std::to_string(array.ndim()) + " dimensions");
+    const auto wide = py::array_t<long long, py::array::c_style | py::array::forcecast>::ensure(array);
+    if (!wide) throw py::error_already_set();
+    const long long* v = wide.data();
+    std::vector<int> out(static_cast<std::size_t>(wide.size()));
+    for (std::size_t i = 0; i < out.size(); ++i) {
+      if (v[i] < std::numeric_limits<int>::min() || v[i] > std::numeric_limits<int>::max())
+        throw std::invalid_argument(std::string(what) + "[" + std::to_string(i) + "] = " + std::to_string(v[i]) + " is out of range");
+      out[i] = static_cast<int>(v[i]);
+    }
+    return out;
+  }
+  try {
+    return values.cast<std::vector<int>>();
+  } catch (const py::cast_error&) {
+    throw py::type_error(std::string(what) + " must be a sequence of integers");
+  }
 }
 
 }  // namespace livecanvas::python

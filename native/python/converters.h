@@ -20,6 +20,7 @@
 #include <initializer_list>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace livecanvas::python {
 
@@ -34,6 +35,12 @@ using FrameArray = py::array_t<float, py::array::c_style>;
 
 // The Frame view of a (H, W, 4) float32 array, which must outlive it.
 Frame frame_of(FrameArray& frame);
+
+// Offsets such as draw_strokes' `first`: a 1-D integer numpy array is copied in one pass
+// (pybind11's list conversion makes a Python int of every element: 1.4 ms for 18k offsets);
+// any other sequence of ints as pybind11 converts it. Values outside int become ValueError,
+// anything not integers TypeError; `what` names the argument.
+std::vector<int> to_offsets(const py::object& values, const char* what);
 
 // Accepts any sequence of (P, 2) array-likes; shape errors become ValueError.
 Region to_region(const py::sequence& loops);

@@ -18,7 +18,8 @@ _images = BoundedCache("images", max_bytes=2 << 30, size=lambda entry: entry[1].
 def image_data(image):
     """The ImageData of a Blender image, or None when it has no pixels (a missing file, a
     broken one). A painted (dirty) image has no change counter Python can see, so it is read
-    again every time and its content is a digest of its pixels."""
+    again every time and compared with the last read; when it changed, its content is a digest
+    of its pixels."""
     width, height = image.size
     if width * height == 0 or not image.has_data:
         try:  # touching the pixels makes Blender load the file, if it can
@@ -42,6 +43,11 @@ def image_data(image):
     if not image.is_float and image.colorspace_settings.name == "sRGB":
         # Byte images come encoded; blending and tone want linear light.
         pixels[:, :, :3] = ref_math.srgb_to_linear(pixels[:, :, :3])
+    if cached is not None and cached[0] == signature and np.array_equal(cached[1].pixels, pixels):
+        # A painted image whose pixels did not change since the last read (every frame of a
+        # scrub or a drag): the same data, so no digest to make and every cache keyed by its
+        # content still holds.
+        return cached[1]
     content = repr(signature)
     if image.is_dirty:
         work_counts.note("hash image")
