@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <memory>
+#include <utility>
 
 namespace livecanvas::python {
 
@@ -98,14 +99,15 @@ void bind_raster(py::module_& m) {
         },
         py::arg("dst"), py::arg("src"), py::arg("threads") = 0, "dst = src over dst, premultiplied RGBA frames.");
   m.def("draw_strokes",
-        [](FrameArray frame, const Points2& points, const Eigen::VectorXd& widths, const py::object& first,
-           const Colors& colors, int threads) {
+        [](FrameArray frame, Points2 points, Eigen::VectorXd widths, const py::object& first, Colors colors,
+           int threads) {
           Frame f = frame_of(frame);
+          // The converted arrays are moved in, not copied again (a PAINTERLY frame's are ~9 MB).
           Strokes strokes;
-          strokes.points = points;
-          strokes.widths = widths;
+          strokes.points = std::move(points);
+          strokes.widths = std::move(widths);
           strokes.first = to_offsets(first, "first");
-          strokes.colors = colors;
+          strokes.colors = std::move(colors);
           const DrawSettings s = with_threads(threads);
           py::gil_scoped_release release;
           draw_strokes(strokes, s, f);
