@@ -184,8 +184,8 @@ class CellBuilder {
   // Computes the cells of pts (nudging near-coincident ones apart, in place) into out. Fastest
   // when pts is in Hilbert order.
   void build(const Image& im, Points2& pts, DeterministicRandom& rng, StippleCells& out, int threads) {
-    triangulate(im, pts, rng);
-    circumcentres();
+    triangulate(im, pts, rng, threads);
+    circumcentres(threads);
     const Eigen::Index n = pts.rows();
     out.centroids.resize(n, 2);
     out.mass.resize(n);
@@ -207,8 +207,8 @@ class CellBuilder {
   }
 
  private:
-  void triangulate(const Image& im, Points2& pts, DeterministicRandom& rng) {
-    if (moved_in_place(pts)) return;
+  void triangulate(const Image& im, Points2& pts, DeterministicRandom& rng, int threads) {
+    if (moved_in_place(pts, threads)) return;
     const Eigen::Index n = pts.rows();
     vertex_of_.resize(static_cast<std::size_t>(n));
     std::vector<char> nudge(static_cast<std::size_t>(n));
@@ -281,7 +281,7 @@ class CellBuilder {
   // the stipples stay in the box the guards were placed for; false (rebuild) otherwise. The
   // result is the Delaunay triangulation again, so the cells are the same; only cocircular
   // ties may split differently, deterministically.
-  bool moved_in_place(const Points2& pts) {
+  bool moved_in_place(const Points2& pts, int threads) {
     const Eigen::Index n = pts.rows();
     if (!built_ || static_cast<std::size_t>(n) != vertex_of_.size()) return false;
     for (Eigen::Index i = 0; i < n; ++i) {
@@ -291,55 +291,124 @@ class CellBuilder {
     }
     built_ = false;  // until the flips are done
     for (Eigen::Index i = 0; i < n; ++i) vertex_of_[static_cast<std::size_t>(i)]->set_point(K::Point_2(pts(i, 0), pts(i, 1)));
+    // The checks below only read the triangulation: they run in parallel over the faces (each
+    // face numbered in its info() until circumcentres() overwrites it), and only the flips
+    // themselves, in the order a serial pass would make them, run on one thread.
+    list_faces();
     const auto orientation = dt_.geom_traits().orientation_2_object();
-    for (auto f = dt_.finite_faces_begin(); f != dt_.finite_faces_end(); ++f) {
-      if (orientation(f->vertex(0)->point(), f->vertex(1)->point(), f->vertex(2)->point()) != CGAL::LEFT_TURN) {
-        return false;
-      }
-    }
+    if (!all_faces(threads, [&](Dt::Face_handle f) {
+          return orientation(f->vertex(0)->point(), f->vertex(1)->point(), f->vertex(2)->point()) == CGAL::LEFT_TURN;
+        }))
+      return false;
+    // Lawson's flips, edges taken as a serial pass takes them (last listed first, then the
+    // four outer edges of each flip). Whether an edge of the first list needs a flip is
+    // computed for all of them up front; the answer holds while neither of its two faces has
+    // been flipped since, and is computed again when one has.
     flips_.clear();
     for (auto e = dt_.finite_edges_begin(); e != dt_.finite_edges_end(); ++e) flips_.push_back(*e);
+    needs_flip_.assign(flips_.size(), 0);
+    const int chunks = static_cast<int>((flips_.size() + kFacesPerChunk - 1) / kFacesPerChunk);
+    draw_detail::parallel_chunks(chunks, threads, [&](int c) {
+      for (std::size_t k = static_cast<std::size_t>(c) * kFacesPerChunk, e = std::min(flips_.size(), k + kFacesPerChunk); k < e; ++k)
+        needs_flip_[k] = should_flip(flips_[k].first, flips_[k].second);
+    });
+    flipped_.assign(faces_.size(), 0);
+    std::size_t first_list_left = flips_.size();  // the first list lies below this on the stack
     while (!flips_.empty()) {
       const Dt::Face_handle f = flips_.back().first;
       const int i = flips_.back().second;
       flips_.pop_back();
-      if (dt_.is_infinite(f->vertex(i))) continue;
+      bool flip;
+      if (flips_.size() < first_list_left) {
+        first_list_left = flips_.size();
+        const bool touched = flipped_[static_cast<std::size_t>(f->info())] ||
+                             flipped_[static_cast<std::size_t>(f->neighbor(i)->info())];
+        flip = touched ? should_flip(f, i) : needs_flip_[first_list_left] != 0;
+      } else {
+        flip = should_flip(f, i);
+      }
+      if (!flip) continue;
       const Dt::Face_handle fi = f->neighbor(i);
       const int mi = dt_.tds().mirror_index(f, i);
-      const Dt::Vertex_handle vm = fi->vertex(mi);
-      if (dt_.is_infinite(vm)) continue;
-      // Symbolic perturbation breaks cocircular ties consistently, so the flips terminate.
-      if (dt_.side_of_oriented_circle(f, vm->point(), true) != CGAL::ON_POSITIVE_SIDE) continue;
       dt_.tds().flip(f, i);
+      flipped_[static_cast<std::size_t>(f->info())] = flipped_[static_cast<std::size_t>(fi->info())] = 1;
       // The four outer edges of the flipped quadrilateral, as CGAL's own restore does.
       flips_.emplace_back(f, i);
       flips_.emplace_back(f, Dt::cw(i));
       flips_.emplace_back(fi, Dt::cw(mi));
       flips_.emplace_back(fi, mi);
     }
-    for (auto e = dt_.finite_edges_begin(); e != dt_.finite_edges_end(); ++e) {
-      const auto a = e->first->vertex(Dt::cw(e->second)), b = e->first->vertex(Dt::ccw(e->second));
-      if (a->info() >= 0 && b->info() >= 0 &&
-          CGAL::squared_distance(a->point(), b->point()) < kMinSeparation * kMinSeparation) {
-        return false;  // the rebuild nudges them apart
+    // No two stipples nearer than kMinSeparation (each edge seen from both its faces).
+    const bool separated = all_faces(threads, [&](Dt::Face_handle f) {
+      for (int k = 0; k < 3; ++k) {
+        const auto a = f->vertex(Dt::cw(k)), b = f->vertex(Dt::ccw(k));
+        if (a->info() >= 0 && b->info() >= 0 &&
+            CGAL::squared_distance(a->point(), b->point()) < kMinSeparation * kMinSeparation)
+          return false;
       }
-    }
+      return true;
+    });
+    if (!separated) return false;  // the rebuild nudges them apart
     built_ = true;
     return true;
   }
 
+  // Whether edge (f, i) is not locally Delaunay and so is to be flipped (never an edge of the
+  // infinite face). Reads only.
+  bool should_flip(Dt::Face_handle f, int i) const {
+    if (dt_.is_infinite(f->vertex(i))) return false;
+    const Dt::Face_handle fi = f->neighbor(i);
+    const Dt::Vertex_handle vm = fi->vertex(dt_.tds().mirror_index(f, i));
+    if (dt_.is_infinite(vm)) return false;
+    // Symbolic perturbation breaks cocircular ties consistently, so the flips terminate.
+    return dt_.side_of_oriented_circle(f, vm->point(), true) == CGAL::ON_POSITIVE_SIDE;
+  }
+
+  static constexpr std::size_t kFacesPerChunk = 4096;
+
+  // faces_: every face, finite or not, numbered by its info() in iteration order.
+  void list_faces() {
+    faces_.clear();
+    for (auto f = dt_.all_faces_begin(); f != dt_.all_faces_end(); ++f) {
+      f->info() = static_cast<int>(faces_.size());
+      faces_.push_back(f);
+    }
+  }
+
+  // Whether test(f) holds for every finite face, the faces checked in parallel chunks.
+  template <class Test>
+  bool all_faces(int threads, const Test& test) {
+    std::vector<char> ok((faces_.size() + kFacesPerChunk - 1) / kFacesPerChunk, 1);
+    draw_detail::parallel_chunks(static_cast<int>(ok.size()), threads, [&](int c) {
+      for (std::size_t k = static_cast<std::size_t>(c) * kFacesPerChunk, e = std::min(faces_.size(), k + kFacesPerChunk); k < e; ++k)
+        if (!dt_.is_infinite(faces_[k]) && !test(faces_[k])) {
+          ok[static_cast<std::size_t>(c)] = 0;
+          return;
+        }
+    });
+    return std::all_of(ok.begin(), ok.end(), [](char v) { return v != 0; });
+  }
+
   // One circumcentre per face, stored once: the two cells sharing a Voronoi edge then read
   // the same two endpoints, cut every row at the same bits, and their spans tile the row.
-  void circumcentres() {
-    ccx_.clear();
-    ccy_.clear();
-    const auto circumcenter = dt_.geom_traits().construct_circumcenter_2_object();
+  void circumcentres(int threads) {
+    finite_faces_.clear();
     for (auto f = dt_.finite_faces_begin(); f != dt_.finite_faces_end(); ++f) {
-      f->info() = static_cast<int>(ccx_.size());
-      const K::Point_2 c = circumcenter(f->vertex(0)->point(), f->vertex(1)->point(), f->vertex(2)->point());
-      ccx_.push_back(c.x());
-      ccy_.push_back(c.y());
+      f->info() = static_cast<int>(finite_faces_.size());
+      finite_faces_.push_back(f);
     }
+    ccx_.resize(finite_faces_.size());
+    ccy_.resize(finite_faces_.size());
+    const auto circumcenter = dt_.geom_traits().construct_circumcenter_2_object();
+    const int chunks = static_cast<int>((finite_faces_.size() + kFacesPerChunk - 1) / kFacesPerChunk);
+    draw_detail::parallel_chunks(chunks, threads, [&](int c) {
+      for (std::size_t k = static_cast<std::size_t>(c) * kFacesPerChunk, e = std::min(finite_faces_.size(), k + kFacesPerChunk); k < e; ++k) {
+        const Dt::Face_handle f = finite_faces_[k];
+        const K::Point_2 p = circumcenter(f->vertex(0)->point(), f->vertex(1)->point(), f->vertex(2)->point());
+        ccx_[k] = p.x();
+        ccy_[k] = p.y();
+      }
+    });
   }
 
   // The cell of stipple s: its mass and centroid into out, its energy returned.
@@ -487,6 +556,9 @@ class CellBuilder {
   bool built_ = false;            // dt_ triangulates the stipples of the last build
   std::array<double, 4> box_{};   // x0, y0, x1, y1 the guards were placed for
   std::vector<Dt::Edge> flips_;
+  std::vector<char> needs_flip_;       // per edge of the first flip list
+  std::vector<char> flipped_;          // per face (by its info()): flipped since the list was made
+  std::vector<Dt::Face_handle> faces_, finite_faces_;
   std::vector<Dt::Vertex_handle> vertex_of_;
   std::vector<double> ccx_, ccy_;
   std::vector<double> cell_energy_;  // per stipple, of the last build
