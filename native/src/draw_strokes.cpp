@@ -71,6 +71,7 @@ class SegmentBuffer {
     KeptSegments& kept = kept_segments();
     if (kept.capacity < count) {
       kept.data.reset();
+      kept.capacity = 0;  // as it stands should the allocation below throw
       const std::size_t room = std::min(kKeptMax, count + count / 4);
       kept.data.reset(new Segment[room]);
       kept.capacity = room;
@@ -286,10 +287,10 @@ RowSpans capsule_rows(const Shape& h, double yc) {
   return r;
 }
 
-// Local pixel indices whose centres (index + 0.5) lie in [lo, hi].
-// lo and hi are finite and far below 2^52 in size (local coordinates stay below 2^23 px):
-// ceil and floor through integer truncation give the same values as std::ceil and std::floor
-// without a library call (the portable build has no SSE4.1 rounding instruction).
+// Local pixel indices whose centres (index + 0.5) lie in [lo, hi]. lo and hi are finite and
+// far below 2^52 in size (local coordinates stay below 2^23 px), so ceil and floor through
+// integer truncation give std::ceil's and std::floor's values without their library calls
+// (the portable build has no SSE4.1 rounding instruction).
 inline void centre_range(double lo, double hi, std::int64_t& first, std::int64_t& last) {
   const double a = lo - 0.5, b = hi - 0.5;
   first = static_cast<std::int64_t>(a);
@@ -331,7 +332,7 @@ void push_segment(Segment s, int w, int h, Segment*& out) {
 }
 
 // Writes the visible parts of segment p → q (widths wp, wq) at out, advancing it: at most
-// two (segments_at_most counts them).
+// two, the second only where the width crosses 1 px (draw_strokes makes room for them).
 void make_segment(double px, double py, double qx, double qy, double wp, double wq, int w, int h, Segment*& out) {
   if (!(std::max(wp, wq) > 0.0)) return;  // zero width everywhere: the fade leaves nothing
   // Coverage lies within max(r, 0.5) + 0.5 of the segment: cull on its box grown by that.
@@ -374,6 +375,26 @@ void make_segment(double px, double py, double qx, double qy, double wp, double 
 using OpenBits = std::uint64_t;
 static_assert(T == 64, "a tile row's open pixels are kept in one 64-bit word");
 
+// The lowest and the highest set bit of bits != 0.
+inline int lowest_bit(OpenBits bits) {
+#if defined(__GNUC__)
+  return __builtin_ctzll(bits);
+#else
+  int i = 0;
+  while (!((bits >> i) & 1)) ++i;
+  return i;
+#endif
+}
+inline int highest_bit(OpenBits bits) {
+#if defined(__GNUC__)
+  return T - 1 - __builtin_clzll(bits);
+#else
+  int i = T - 1;
+  while (!((bits >> i) & 1)) --i;
+  return i;
+#endif
+}
+
 // The bits of columns x0 … x1 of a tile row (0 <= x0, x1 < T; none when x0 > x1).
 inline OpenBits columns(int x0, int x1) {
   if (x0 > x1) return 0;
@@ -405,7 +426,7 @@ void segment_coverage(const Segment& s, int tx0, int tx1, int ty0, int ty1, cons
     const OpenBits bits = open[j - ty0] & reach & ~full[j - ty0];
     if (bits == 0) continue;
     // The first and last open columns the segment's box reaches in this row.
-    const int x0 = tx0 + __builtin_ctzll(bits), x1 = tx0 + (T - 1) - __builtin_clzll(bits);
+    const int x0 = tx0 + lowest_bit(bits), x1 = tx0 + highest_bit(bits);
     const double yc = static_cast<double>(j - s.oy) + 0.5;
     const RowSpans spans = capsule_rows(h, yc);
     if (!(spans.lo <= spans.hi)) continue;
@@ -525,7 +546,7 @@ struct TileLayers {
       float* l = left(j);
       float* acc = sum(j);
       for (OpenBits bits = row & touched[j - ty0]; bits != 0; bits &= bits - 1) {
-        const int b = __builtin_ctzll(bits);
+        const int b = lowest_bit(bits);
         const int i = tx0 + b;
         const float ci = c[i];
         c[i] = 0.0f;
