@@ -107,11 +107,19 @@ def test_a_scrub_redoes_no_planning_reading_sampling_or_binding_in_any_style():
         check_scrub(style)
 
 
-def test_a_painted_reference_is_read_each_picture_but_hashed_only_when_its_pixels_change():
+def check_painted_reference(byte_image):
     # A painted (dirty) image has no change counter: each picture reads it again, and only a
-    # read that differs from the last one makes a new digest (and new colours).
+    # read that differs from the last one makes a new digest (and new colours); a byte image
+    # is decoded from sRGB only then too.
     obj, tail = scene_with_every_cache("PAINTERLY")
     image = obj.livecanvas.references[0].image
+    if byte_image:  # what Image > New makes by default: 8-bit, sRGB
+        float_image, image = image, bpy.data.images.new("PaintedBytes", *image.size)
+        px = np.empty(len(float_image.pixels), np.float32)
+        float_image.pixels.foreach_get(px)
+        image.pixels.foreach_set(px)
+        obj.livecanvas.references[0].image = image
+        bpy.context.view_layer.update()
     px = np.empty(len(image.pixels), np.float32)
     image.pixels.foreach_get(px)
     px.reshape(-1, 4)[:, 0] *= 0.5  # painted over: the image is dirty from now on
@@ -134,7 +142,16 @@ def test_a_painted_reference_is_read_each_picture_but_hashed_only_when_its_pixel
     pictures = []
     work = counted(lambda: pictures.append(preview()))
     assert work.get("hash image") == 1 and work.get("sample reference", 0) >= 1, f"the new paint was not seen: {work}"
+    assert work.get("decode image", 0) == (1 if byte_image else 0), f"decoded from sRGB: {work}"
     assert np.abs(pictures[0] - first).max() > 0.05, "the painted reference did not show"
+
+
+def test_a_painted_reference_is_read_each_picture_but_hashed_only_when_its_pixels_change():
+    check_painted_reference(byte_image=False)
+
+
+def test_a_painted_byte_reference_is_decoded_only_when_its_pixels_change():
+    check_painted_reference(byte_image=True)
 
 
 def test_the_counts_see_a_real_change():

@@ -48,13 +48,10 @@ void composite_over(Frame& dst, const Frame& src, int threads) {
   // Bands of whole rows, handed out one at a time, so that a thread that is slowed down (or
   // never starts) leaves its share to the others. 32 rows of 4K are 2 MB: far more work than
   // handing one out costs. Which thread does a band has no effect on its pixels.
-  constexpr int kBandRows = 32;
-  const int rows = dst.height;
-  const int bands = (rows + kBandRows - 1) / kBandRows;
-  draw_detail::parallel_chunks(bands, workers, [&](int b) {
-    const int j0 = b * kBandRows, j1 = std::min(rows, j0 + kBandRows);
-    const std::size_t first = static_cast<std::size_t>(j0) * static_cast<std::size_t>(dst.width);
-    over_span(dst.rgba + 4 * first, src.rgba + 4 * first, static_cast<std::size_t>(j1 - j0) * static_cast<std::size_t>(dst.width));
+  constexpr std::size_t kBandRows = 32;
+  const std::size_t width = static_cast<std::size_t>(dst.width);
+  draw_detail::parallel_ranges(static_cast<std::size_t>(dst.height), kBandRows, workers, [&](int, std::size_t j0, std::size_t j1) {
+    over_span(dst.rgba + 4 * j0 * width, src.rgba + 4 * j0 * width, (j1 - j0) * width);
   });
 }
 

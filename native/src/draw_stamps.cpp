@@ -928,12 +928,12 @@ void draw_stamps(const Points2& centers, const Eigen::Matrix<double, Eigen::Dyna
     const double hw = 0.5 * (std::abs(ux) + std::abs(vx)), hh = 0.5 * (std::abs(uy) + std::abs(vy));
     return !(x + hw < -1.0 || y + hh < -1.0 || x - hw > w + 1.0 || y - hh > h + 1.0);
   };
-  constexpr Eigen::Index kChunk = 8192;
-  const int chunks = static_cast<int>((n + kChunk - 1) / kChunk);
+  constexpr std::size_t kChunk = 8192;
+  const int chunks = draw_detail::chunk_count(static_cast<std::size_t>(n), kChunk);
   std::vector<std::size_t> offset(static_cast<std::size_t>(chunks) + 1, 0);
-  draw_detail::parallel_chunks(chunks, threads, [&](int c) {
+  draw_detail::parallel_ranges(static_cast<std::size_t>(n), kChunk, threads, [&](int c, std::size_t i0, std::size_t i1) {
     std::size_t count = 0;
-    for (Eigen::Index i = c * kChunk, e = std::min(n, i + kChunk); i < e; ++i) count += maybe_visible(i);
+    for (Eigen::Index i = static_cast<Eigen::Index>(i0), e = static_cast<Eigen::Index>(i1); i < e; ++i) count += maybe_visible(i);
     offset[static_cast<std::size_t>(c) + 1] = count;
   });
   for (int c = 0; c < chunks; ++c) offset[c + 1] += offset[c];
@@ -947,9 +947,9 @@ void draw_stamps(const Points2& centers, const Eigen::Matrix<double, Eigen::Dyna
   std::vector<StampBox>& kept_boxes = buffer.once ? once_boxes : kept_stamps().boxes;
   if (kept_boxes.size() < count) kept_boxes.resize(count);
   StampBox* const boxes = kept_boxes.data();
-  draw_detail::parallel_chunks(chunks, threads, [&](int c) {
+  draw_detail::parallel_ranges(static_cast<std::size_t>(n), kChunk, threads, [&](int c, std::size_t i0, std::size_t i1) {
     std::size_t k = offset[static_cast<std::size_t>(c)];
-    for (Eigen::Index i = c * kChunk, e = std::min(n, i + kChunk); i < e; ++i)
+    for (Eigen::Index i = static_cast<Eigen::Index>(i0), e = static_cast<Eigen::Index>(i1); i < e; ++i)
       if (maybe_visible(i)) {
         const int t = texture_index(i);
         if (!make_stamp(centers.row(i), axes.row(i), colors.row(i), textures[static_cast<std::size_t>(t)],

@@ -649,10 +649,9 @@ void draw_strokes(const Strokes& strokes, const DrawSettings& settings, Frame& f
   SegmentBuffer segment_buffer(room.back());
   Segment* const segments = segment_buffer.get();
   std::vector<Stroke> cut(static_cast<std::size_t>(ns));
-  constexpr int kCutChunk = 512;
-  draw_detail::parallel_chunks(static_cast<int>((ns + kCutChunk - 1) / kCutChunk), threads, [&](int c) {
-    const Eigen::Index k0 = static_cast<Eigen::Index>(c) * kCutChunk, k1 = std::min<Eigen::Index>(ns, k0 + kCutChunk);
-    for (Eigen::Index k = k0; k < k1; ++k) {
+  constexpr std::size_t kCutChunk = 512;
+  draw_detail::parallel_ranges(static_cast<std::size_t>(ns), kCutChunk, threads, [&](int, std::size_t k0, std::size_t k1) {
+    for (Eigen::Index k = static_cast<Eigen::Index>(k0); k < static_cast<Eigen::Index>(k1); ++k) {
       Stroke& s = cut[static_cast<std::size_t>(k)];
       s.seg_begin = s.seg_end = room[static_cast<std::size_t>(k)];
       if (!drawn(k)) continue;
@@ -682,12 +681,10 @@ void draw_strokes(const Strokes& strokes, const DrawSettings& settings, Frame& f
   // so that a tile reads only those segments of a long stroke.
   const int tiles_x = (w + T - 1) / T, tiles_y = (h + T - 1) / T;
   // Each chunk of strokes lists its strokes' pieces in stroke order, in one vector.
-  constexpr int kStrokesPerChunk = 256;
-  const int chunks = static_cast<int>((visible.size() + kStrokesPerChunk - 1) / kStrokesPerChunk);
+  constexpr std::size_t kStrokesPerChunk = 256;
+  const int chunks = draw_detail::chunk_count(visible.size(), kStrokesPerChunk);
   std::vector<std::vector<Piece>> chunk_pieces(static_cast<std::size_t>(chunks));
-  draw_detail::parallel_chunks(chunks, threads, [&](int c) {
-    const std::size_t k0 = static_cast<std::size_t>(c) * kStrokesPerChunk;
-    const std::size_t k1 = std::min(visible.size(), k0 + kStrokesPerChunk);
+  draw_detail::parallel_ranges(visible.size(), kStrokesPerChunk, threads, [&](int c, std::size_t k0, std::size_t k1) {
     // slot[t]: where tile t's piece of the current stroke is in its list, or −1 (all −1
     // again after each stroke; kept per thread, as a large frame has many tiles).
     thread_local std::vector<int> slot;

@@ -75,6 +75,20 @@ TileBins bin_by_box(const TileGrid& grid, const Primitive* primitives, std::size
 // calling thread's cancel flag is set (cancel.h) no chunk starts, and Cancelled is thrown.
 void parallel_chunks(int chunks, int threads, const std::function<void(int)>& work);
 
+// How many runs of `chunk` indices (chunk > 0) cover the indices 0 … count−1.
+inline int chunk_count(std::size_t count, std::size_t chunk) { return static_cast<int>((count + chunk - 1) / chunk); }
+
+// Cuts the indices 0 … count−1 into runs of `chunk` (chunk > 0) and runs work(c, begin, end)
+// for each run c = [begin, end) through parallel_chunks: a run's results kept in its own slot
+// c and combined in run order afterwards depend on no thread count.
+template <class Work>
+void parallel_ranges(std::size_t count, std::size_t chunk, int threads, const Work& work) {
+  parallel_chunks(chunk_count(count, chunk), threads, [&](int c) {
+    const std::size_t begin = static_cast<std::size_t>(c) * chunk;
+    work(c, begin, std::min(count, begin + chunk));
+  });
+}
+
 // Runs work(t) once for every tile t whose bin is not empty, on up to `threads` threads
 // (fewer if threads cannot be started); each tile is done wholly by one thread. work must
 // not throw.

@@ -193,12 +193,11 @@ class CellBuilder {
     // chunks (each cell writes its own rows), their energies summed afterwards in index
     // order, so the bits depend on no thread count.
     cell_energy_.resize(static_cast<std::size_t>(n));
-    constexpr Eigen::Index kCellsPerChunk = 512;
-    const int chunks = static_cast<int>((n + kCellsPerChunk - 1) / kCellsPerChunk);
-    draw_detail::parallel_chunks(chunks, threads, [&](int c) {
+    constexpr std::size_t kCellsPerChunk = 512;
+    draw_detail::parallel_ranges(static_cast<std::size_t>(n), kCellsPerChunk, threads, [&](int, std::size_t i0, std::size_t i1) {
       Polygon polygon;
-      for (Eigen::Index i = c * kCellsPerChunk, e = std::min(n, i + kCellsPerChunk); i < e; ++i)
-        cell_energy_[static_cast<std::size_t>(i)] = integrate_cell(im, pts, i, out, polygon);
+      for (std::size_t i = i0; i < i1; ++i)
+        cell_energy_[i] = integrate_cell(im, pts, static_cast<Eigen::Index>(i), out, polygon);
     });
     double energy = 0.0;
     for (const double e : cell_energy_) energy += e;
@@ -307,10 +306,8 @@ class CellBuilder {
     flips_.clear();
     for (auto e = dt_.finite_edges_begin(); e != dt_.finite_edges_end(); ++e) flips_.push_back(*e);
     needs_flip_.assign(flips_.size(), 0);
-    const int chunks = static_cast<int>((flips_.size() + kFacesPerChunk - 1) / kFacesPerChunk);
-    draw_detail::parallel_chunks(chunks, threads, [&](int c) {
-      for (std::size_t k = static_cast<std::size_t>(c) * kFacesPerChunk, e = std::min(flips_.size(), k + kFacesPerChunk); k < e; ++k)
-        needs_flip_[k] = should_flip(flips_[k].first, flips_[k].second);
+    draw_detail::parallel_ranges(flips_.size(), kFacesPerChunk, threads, [&](int, std::size_t k0, std::size_t k1) {
+      for (std::size_t k = k0; k < k1; ++k) needs_flip_[k] = should_flip(flips_[k].first, flips_[k].second);
     });
     flipped_.assign(faces_.size(), 0);
     std::size_t first_list_left = flips_.size();  // the first list lies below this on the stack
@@ -378,9 +375,9 @@ class CellBuilder {
   // Whether test(f) holds for every finite face, the faces checked in parallel chunks.
   template <class Test>
   bool all_faces(int threads, const Test& test) {
-    std::vector<char> ok((faces_.size() + kFacesPerChunk - 1) / kFacesPerChunk, 1);
-    draw_detail::parallel_chunks(static_cast<int>(ok.size()), threads, [&](int c) {
-      for (std::size_t k = static_cast<std::size_t>(c) * kFacesPerChunk, e = std::min(faces_.size(), k + kFacesPerChunk); k < e; ++k)
+    std::vector<char> ok(static_cast<std::size_t>(draw_detail::chunk_count(faces_.size(), kFacesPerChunk)), 1);
+    draw_detail::parallel_ranges(faces_.size(), kFacesPerChunk, threads, [&](int c, std::size_t k0, std::size_t k1) {
+      for (std::size_t k = k0; k < k1; ++k)
         if (!dt_.is_infinite(faces_[k]) && !test(faces_[k])) {
           ok[static_cast<std::size_t>(c)] = 0;
           return;
@@ -400,9 +397,8 @@ class CellBuilder {
     ccx_.resize(finite_faces_.size());
     ccy_.resize(finite_faces_.size());
     const auto circumcenter = dt_.geom_traits().construct_circumcenter_2_object();
-    const int chunks = static_cast<int>((finite_faces_.size() + kFacesPerChunk - 1) / kFacesPerChunk);
-    draw_detail::parallel_chunks(chunks, threads, [&](int c) {
-      for (std::size_t k = static_cast<std::size_t>(c) * kFacesPerChunk, e = std::min(finite_faces_.size(), k + kFacesPerChunk); k < e; ++k) {
+    draw_detail::parallel_ranges(finite_faces_.size(), kFacesPerChunk, threads, [&](int, std::size_t k0, std::size_t k1) {
+      for (std::size_t k = k0; k < k1; ++k) {
         const Dt::Face_handle f = finite_faces_[k];
         const K::Point_2 p = circumcenter(f->vertex(0)->point(), f->vertex(1)->point(), f->vertex(2)->point());
         ccx_[k] = p.x();

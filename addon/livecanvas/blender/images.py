@@ -10,9 +10,12 @@ from ..core import work_counts
 from ..frame.cache import BoundedCache
 from ..frame.snapshot import ImageData
 
-# image pointer → (signature, ImageData). A file load may give an old address to another image
-# with other pixels: the invalidation path clears this on load (blender/invalidation.py).
-_images = BoundedCache("images", max_bytes=2 << 30, size=lambda entry: entry[1].pixels.nbytes)
+# image pointer → (signature, ImageData, raw). raw: the pixels as Blender gave them, kept for a
+# painted byte image only, so that its next read is compared before it is decoded. A file load
+# may give an old address to another image with other pixels: the invalidation path clears this
+# on load (blender/invalidation.py).
+_images = BoundedCache("images", max_bytes=2 << 30,
+                       size=lambda entry: entry[1].pixels.nbytes + (entry[2].nbytes if entry[2] is not None else 0))
 
 
 def image_data(image):
@@ -39,22 +42,27 @@ def image_data(image):
     work_counts.note("read image")
     flat = np.empty(width * height * 4, dtype=np.float32)
     image.pixels.foreach_get(flat)
+    # Byte images come encoded; blending and tone want linear light.
+    encoded = not image.is_float and image.colorspace_settings.name == "sRGB"
+    if cached is not None and cached[0] == signature:
+        last = cached[2] if encoded else cached[1].pixels.reshape(-1)
+        if last is not None and np.array_equal(last, flat):
+            # A painted image whose pixels did not change since the last read (every frame of
+            # a scrub or a drag): the same data, so nothing to decode, no digest to make, and
+            # every cache keyed by its content still holds.
+            return cached[1]
+    raw = flat.copy() if encoded and image.is_dirty else None
     pixels = flat.reshape(height, width, 4)
-    if not image.is_float and image.colorspace_settings.name == "sRGB":
-        # Byte images come encoded; blending and tone want linear light.
+    if encoded:
+        work_counts.note("decode image")
         pixels[:, :, :3] = ref_math.srgb_to_linear(pixels[:, :, :3])
-    if cached is not None and cached[0] == signature and np.array_equal(cached[1].pixels, pixels):
-        # A painted image whose pixels did not change since the last read (every frame of a
-        # scrub or a drag): the same data, so no digest to make and every cache keyed by its
-        # content still holds.
-        return cached[1]
     content = repr(signature)
     if image.is_dirty:
         work_counts.note("hash image")
         content += " " + hashlib.blake2b(pixels.tobytes(), digest_size=16).hexdigest()
     pixels.flags.writeable = False  # shared by every snapshot until the image changes
     data = ImageData(image.name, pixels, content, image.colorspace_settings.name)
-    _images.put(image.as_pointer(), (signature, data))
+    _images.put(image.as_pointer(), (signature, data, raw))
     return data
 
 

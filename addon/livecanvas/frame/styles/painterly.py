@@ -66,14 +66,15 @@ def _draw_plan(f, reference):
         return []
     starts = idx[first[:-1]]
     stroke_visible = np.logical_and.reduceat(f.visible[triangle], first[:-1]) if len(idx) else np.zeros(0, bool)
+    lengths = np.diff(first)
     if stroke_visible.all():  # the usual case: every point as planned, no selection to make
-        chosen, point_kept, lengths = slice(None), slice(None), np.diff(first)
+        chosen, point_kept = slice(None), slice(None)
     else:
         chosen = np.flatnonzero(stroke_visible)
         if len(chosen) == 0:
             return []
-        point_kept = np.repeat(stroke_visible, np.diff(first))
-        lengths = np.diff(first)[chosen]
+        point_kept = np.repeat(stroke_visible, lengths)
+        lengths = lengths[chosen]
     sub_first = np.concatenate([[0], np.cumsum(lengths)]).astype(np.int32)
     # Only the kept control points are mapped, straight into stroke order.
     points = f.positions(p, idx[point_kept])
