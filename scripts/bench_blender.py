@@ -172,7 +172,8 @@ def deform_benchmarks(lc):
         assert moved[:, 0].max() > 10.5, "our mesh did not follow the handle"
         note = (f"{count} vertices, one handle of two moved along the bar; peer: Laplacian Deform modifier "
                 f"(Hook-driven anchors, default iterations) on the same mesh and anchors; median of 41 frames, "
-                f"both counting until the evaluated mesh holds the positions")
+                f"both counting until the evaluated mesh holds the positions" +
+                ("; target speedup >= 10" if name == "10k" else ""))
         label = {"10k": "arap_frame_10k", "40k": "arap_frame_40k", "tps10k": "tps_frame_10k",
                  "feature10k": "feature_frame_10k"}[name]
         results[label] = {"ours_ms": round(ours_frame, 3), "peer_ms": round(peer_frame, 3),
@@ -467,7 +468,7 @@ def render_benchmarks(lc):
         "ours_ms": round(ours, 1), "peer_ms": round(peer, 1), "speedup": round(peer / ours, 2),
         "notes": ("blender -b, bpy.ops.render.render of a 1920x1080 frame with 100k BRUSH stamps (particles cached, "
                   "as in an animation) against Cycles CPU rendering the same stamps as Geometry-Nodes-instanced "
-                  "alpha-textured quads (emission through the brush alpha), 1 sample, no denoising; target >= 20"),
+                  "alpha-textured quads (emission through the brush alpha), 1 sample, no denoising; target >= 50"),
     }
     # PAINTERLY at 1080p, three brushes, on a painted picture: the first frame plans the
     # strokes (once per shot), later frames only carry and draw them.
@@ -493,7 +494,8 @@ def render_benchmarks(lc):
     results["painterly_1080p"] = {
         "ours_ms": round(later, 1), "peer_ms": None, "speedup": None, "first_frame_ms": round(first, 1),
         "notes": (f"a 1920x1080 PAINTERLY frame, three brushes (30, 14, 7 px), {strokes} strokes planned on a "
-                  "960-px picture: first_frame_ms includes planning (once per shot), ours_ms is a later frame"),
+                  "960-px picture: first_frame_ms includes planning (once per shot), ours_ms is a later frame; "
+                  "target <= 100 ms"),
     }
     counts, times = [], []
     for count in (25000, 100000, 400000):
