@@ -305,20 +305,17 @@ def test_viewport_preview_shows_what_the_render_shows():
     assert np.abs(preview - rendered).max() < 1e-6
     # A preview keeps freed memory as a render does, and the idle timer gives it back 10 s
     # after the last preview (not sooner).
-    import ctypes
-
     from livecanvas import native
     from livecanvas.blender import memory, render_state
 
-    if hasattr(ctypes.CDLL(None), "mallctl"):  # Debian's Blender links jemalloc
-        memory.release_kept_frames()
-        viewport.preview_pixels(depsgraph, view, projection, 200, 200)
-        assert native.module().freed_memory_state()["active"]
-        memory._release_when_idle()
-        assert native.module().freed_memory_state()["active"], "given back right after the preview"
-        render_state._state["ended"] -= memory.RELEASE_AFTER_S
-        memory._release_when_idle()
-        assert not native.module().freed_memory_state()["active"]
+    memory.release_kept_frames()
+    viewport.preview_pixels(depsgraph, view, projection, 200, 200)
+    assert native.module().freed_memory_state()["active"]
+    memory._release_when_idle()
+    assert native.module().freed_memory_state()["active"], "given back right after the preview"
+    render_state._state["ended"] -= memory.RELEASE_AFTER_S
+    memory._release_when_idle()
+    assert not native.module().freed_memory_state()["active"]
 
 
 def test_stipple_pass_follows_the_reference_darkness():

@@ -119,15 +119,14 @@ def test_a_render_keeps_freed_memory_warm_until_the_kept_frames_go_back():
     from livecanvas import native
     from livecanvas.blender import memory, render_state
 
-    has_jemalloc = hasattr(ctypes.CDLL(None), "mallctl")  # Debian's Blender links jemalloc
+    # Debian's Blender links jemalloc; the bpy module (and numpy in an official Blender, whose
+    # jemalloc is linked in hidden) allocates with glibc's malloc.
+    allocator = "jemalloc" if hasattr(ctypes.CDLL(None), "mallctl") else "glibc"
     ortho_camera(4.0)
     region("Disc")
     render_exr(os.path.join(harness.tmp_dir(), "blocks.exr"))
     state = native.module().freed_memory_state()
-    if not has_jemalloc:
-        assert not state["active"] and "found no jemalloc to tune" in state["detail"], state
-        return
-    assert state["active"], state
+    assert state["active"] and state["allocator"].startswith(allocator + " "), state
     sizes = (12288, 256)  # a 48 MB render result pass, a 1 MB numpy temporary
     for pages in sizes:
         for _ in range(2):  # the first blocks of a size may come fresh (what earlier tests left varies)

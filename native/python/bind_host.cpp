@@ -23,10 +23,10 @@ py::dict freed_memory_dict(const FreedMemoryState& state) {
 
 void bind_host(py::module_& m) {
   m.def("keep_freed_memory", [] { return freed_memory_dict(keep_freed_memory()); },
-        "Keep the process's freed memory (jemalloc's arenas) for reuse instead of handing it back to the OS, so that "
-        "frame-sized buffers come back without page faults; takes in arenas started since the last call. Returns "
-        "{active, arenas, allocator, detail}; changes nothing (active False, detail says why) where the allocator "
-        "is not jemalloc 5.");
+        "Keep the process's freed memory (jemalloc's arenas, or glibc malloc's heap) for reuse instead of handing it "
+        "back to the OS, so that frame-sized buffers come back without page faults; takes in jemalloc arenas started "
+        "since the last call. Returns {active, arenas, allocator, detail} (arenas: jemalloc's, 0 for glibc); changes "
+        "nothing (active False, detail says why) where the allocator is neither jemalloc 5 nor glibc's malloc.");
   m.def("release_freed_memory", [] { return freed_memory_dict(release_freed_memory()); },
         "Undo keep_freed_memory and hand the kept pages back to the OS now.");
   m.def("freed_memory_state", [] { return freed_memory_dict(freed_memory_state()); },

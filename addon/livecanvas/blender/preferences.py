@@ -26,7 +26,7 @@ class LiveCanvasPreferences(bpy.types.AddonPreferences):
             "While rendering or redrawing the rendered viewport, keep the memory Blender frees for the next "
             "frame instead of handing it back to the system, so that frames after the first render faster. It "
             "is given back 10 s after the last render or redraw (at exit in blender -b). Works where Blender "
-            "allocates with jemalloc (Linux builds); elsewhere it does nothing"),
+            "allocates with jemalloc or glibc's malloc (Linux); elsewhere it does nothing"),
         default=True,
         update=_reuse_changed,
     )

@@ -2,7 +2,13 @@
 
 #include <dlfcn.h>
 #include <sys/types.h>
+#if defined(__GLIBC__)
+#include <gnu/libc-version.h>
+#include <malloc.h>
+#endif
 
+#include <climits>
+#include <cstdlib>
 #include <cstring>
 #include <map>
 #include <mutex>
@@ -107,6 +113,68 @@ std::string arena_ctl(unsigned arena, const char* leaf) {
   return "arena." + std::to_string(arena) + "." + leaf;
 }
 
+// glibc's malloc (the bpy module's, or a Blender built without jemalloc): whether it serves
+// this process's malloc calls. Asked of glibc itself: a block allocated here must show in its
+// own counters (mallinfo2), which a preloaded allocator or a sanitizer's runtime leaves alone.
+// (Comparing symbol addresses cannot tell: in an executable built without PIE, `malloc` resolves
+// to the executable's own stub.) `version` is glibc's; `why` is added to when it is not.
+bool glibc_malloc_in_use(std::string& version, std::string& why) {
+#if defined(__GLIBC__) && (__GLIBC__ > 2 || (__GLIBC__ == 2 && __GLIBC_MINOR__ >= 33))
+  static const bool serves = [] {
+    // Through a volatile pointer, so that the compiler cannot drop the malloc and free pair.
+    void* (*volatile allocate)(std::size_t) = std::malloc;
+    constexpr std::size_t kProbe = 1u << 20;
+    const struct mallinfo2 before = mallinfo2();
+    void* probe = allocate(kProbe);
+    const struct mallinfo2 after = mallinfo2();
+    std::free(probe);
+    return probe != nullptr && after.uordblks + after.hblkhd >= before.uordblks + before.hblkhd + kProbe;
+  }();
+  if (serves) {
+    version = gnu_get_libc_version();
+    return true;
+  }
+  why += "; malloc is not glibc's either (another allocator, or a sanitizer's)";
+#else
+  why += "; not built against glibc 2.33 or newer either";
+#endif
+  (void)version;
+  return false;
+}
+
+// glibc's defaults (malloc.c: DEFAULT_MMAP_MAX, DEFAULT_TRIM_THRESHOLD), put back on release.
+constexpr int kGlibcMmapMax = 65536;
+constexpr int kGlibcTrimThreshold = 128 * 1024;
+bool glibc_kept = false;
+
+// glibc hands a block of 32 MB or more (a 1080p RGBA float pass is 33 MB) to its own mmap, and
+// munmaps it on free: each frame's passes fault in afresh. Keeping means taking such blocks
+// from the heap instead (M_MMAP_MAX 0; a thread's heap too small for one still maps it) and
+// not trimming what is freed at the heap's top (M_TRIM_THRESHOLD): the next frame's blocks
+// come back warm, calloc clearing them with memset. Setting either one also fixes glibc's
+// self-adjusting mmap threshold at the value it has reached, for the life of the process.
+FreedMemoryState keep_glibc(const std::string& version) {
+#if defined(__GLIBC__)
+  if (!glibc_kept && mallopt(M_MMAP_MAX, 0) == 1 && mallopt(M_TRIM_THRESHOLD, INT_MAX) == 1) glibc_kept = true;
+#endif
+  return {glibc_kept, 0, "glibc " + version + " malloc",
+          glibc_kept ? "freed memory of glibc's malloc is kept for reuse until released (large blocks from its heap, none trimmed)"
+                     : "glibc's mallopt refused the settings that keep freed memory"};
+}
+
+FreedMemoryState release_glibc() {
+#if defined(__GLIBC__)
+  mallopt(M_MMAP_MAX, kGlibcMmapMax);
+  mallopt(M_TRIM_THRESHOLD, kGlibcTrimThreshold);
+  malloc_trim(0);
+#endif
+  glibc_kept = false;
+  FreedMemoryState released = state;
+  released.active = false;
+  released.detail = "released: glibc's malloc maps large blocks and trims its heap again, and was trimmed";
+  return released;
+}
+
 }  // namespace
 
 FreedMemoryState keep_freed_memory() {
@@ -114,6 +182,11 @@ FreedMemoryState keep_freed_memory() {
   Jemalloc je;
   std::string why;
   if (!find_jemalloc(je, why)) {
+    std::string glibc_version;
+    if (je.version.empty() && glibc_malloc_in_use(glibc_version, why)) {
+      state = keep_glibc(glibc_version);
+      return state;
+    }
     state = {false, 0, je.version.empty() ? "" : "jemalloc " + je.version, why};
     return state;
   }
@@ -164,6 +237,10 @@ FreedMemoryState keep_freed_memory() {
 
 FreedMemoryState release_freed_memory() {
   std::lock_guard<std::mutex> lock(state_mutex);
+  if (glibc_kept) {
+    state = release_glibc();
+    return state;
+  }
   if (!state.active && !default_decay_changed) return state;
   Jemalloc je;
   std::string why;

@@ -22,6 +22,20 @@ bool expect_jemalloc() {
   return flag != nullptr && std::string(flag) == "1";
 }
 
+// Without jemalloc preloaded the process allocates with glibc's malloc, unless a sanitizer's
+// runtime owns malloc (then there is nothing to keep).
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+constexpr bool kSanitizerMalloc = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer) || __has_feature(memory_sanitizer)
+constexpr bool kSanitizerMalloc = true;
+#else
+constexpr bool kSanitizerMalloc = false;
+#endif
+#else
+constexpr bool kSanitizerMalloc = false;
+#endif
+
 long minor_faults() {
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);
@@ -60,15 +74,21 @@ constexpr std::size_t kSizes[] = {48u << 20, 1u << 20};
 
 TEST(KeepFreedMemory, KeptBlocksComeBackWarmAndZeroedThenGoBackToTheOS) {
   const FreedMemoryState kept = keep_freed_memory();
-  if (!expect_jemalloc()) {
+  if (!expect_jemalloc() && kSanitizerMalloc) {
     EXPECT_FALSE(kept.active);
     EXPECT_NE(kept.detail.find("found no jemalloc to tune"), std::string::npos) << kept.detail;
+    EXPECT_NE(kept.detail.find("malloc is not glibc's either"), std::string::npos) << kept.detail;
     EXPECT_FALSE(release_freed_memory().active);
     return;
   }
   ASSERT_TRUE(kept.active) << kept.detail;
-  EXPECT_EQ(kept.allocator.rfind("jemalloc 5.", 0), 0u) << kept.allocator;
-  EXPECT_GE(kept.arenas, 2) << "the main thread's arena and the oversize one, at least";
+  if (expect_jemalloc()) {
+    EXPECT_EQ(kept.allocator.rfind("jemalloc 5.", 0), 0u) << kept.allocator;
+    EXPECT_GE(kept.arenas, 2) << "the main thread's arena and the oversize one, at least";
+  } else {
+    EXPECT_EQ(kept.allocator.rfind("glibc 2.", 0), 0u) << kept.allocator;
+    EXPECT_NE(kept.detail.find("glibc's malloc is kept"), std::string::npos) << kept.detail;
+  }
   EXPECT_TRUE(keep_freed_memory().active);  // again: takes in new arenas, keeps the rest
 
   for (const std::size_t bytes : kSizes) {
@@ -90,7 +110,7 @@ TEST(KeepFreedMemory, KeptBlocksComeBackWarmAndZeroedThenGoBackToTheOS) {
     const BlockUse cold = use_a_zeroed_block(bytes);
     EXPECT_TRUE(cold.read_zero);
     EXPECT_GT(cold.faults, static_cast<long>(bytes / 4096) / 2)
-        << "after release, jemalloc should hand the pages to the OS again, " << bytes << " bytes";
+        << "after release, the allocator should hand the pages to the OS again, " << bytes << " bytes";
   }
 
   EXPECT_TRUE(keep_freed_memory().active) << "keeping again after a release";

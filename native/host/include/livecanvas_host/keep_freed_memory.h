@@ -18,10 +18,18 @@
 //     under hooks that are not its built-in table, jemalloc clears reused blocks with memset
 //     instead of handing their pages back.
 // Release puts both back and purges those arenas, so the kept pages go to the OS at once.
-// What is kept is bounded by the process's peak use while active.
 //
-// Nothing here throws: where the process's allocator is not jemalloc 5 (glibc malloc, or hooks
-// someone else installed on an arena), the calls change nothing there and say why.
+// Where the process allocates with glibc's malloc instead (the bpy module, a Blender built
+// without jemalloc), a block of 32 MB or more gets an mmap of its own, unmapped on free, so
+// the same faults come back every frame. There, with mallopt: M_MMAP_MAX = 0 (large blocks
+// from the heap; a thread's heap too small for one still maps it) and M_TRIM_THRESHOLD =
+// INT_MAX (freed memory at the heap's top is not handed back). Release puts glibc's defaults
+// back and calls malloc_trim(0). Either mallopt also fixes glibc's self-adjusting mmap
+// threshold where it stands, for the life of the process.
+//
+// What is kept is bounded by the process's peak use while active. Nothing here throws: where
+// the allocator is neither (a preloaded one, a sanitizer's runtime, hooks someone else
+// installed on a jemalloc arena), the calls change nothing there and say why.
 #include <string>
 
 namespace livecanvas {
