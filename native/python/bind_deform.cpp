@@ -61,9 +61,10 @@ void bind_deform(py::module_& m) {
              return U;
            }, py::arg("targets"), "Deformed (V, 2) vertices from (C, 2) targets of the handle vertices, handle by handle.")
       .def("solve_transforms", [](const DeformerData& d, py::array_t<double, py::array::c_style | py::array::forcecast> t,
-                                  py::object out) -> py::object {
+                                  py::object out, bool count_inverted) -> py::object {
              if (t.ndim() != 3 || t.shape(1) != 2 || t.shape(2) != 3) throw std::invalid_argument("transforms must have shape (H, 2, 3)");
              const HandleTransforms T = Eigen::Map<const HandleTransforms>(t.data(), 2 * t.shape(0), 3);
+             if (count_inverted && out.is_none()) throw std::invalid_argument("count_inverted needs out=");
              if (out.is_none()) {
                Points2 U;
                {
@@ -80,6 +81,7 @@ void bind_deform(py::module_& m) {
                throw std::invalid_argument("out must be a writable C-contiguous float32 array of shape (" +
                                            std::to_string(d.rest.rows()) + ", 3)");
              float* dst = a.mutable_data();
+             int inverted = 0;
              {
                py::gil_scoped_release release;
                thread_local Points2 U;
@@ -88,11 +90,20 @@ void bind_deform(py::module_& m) {
                  dst[3 * i] = static_cast<float>(U(i, 0));
                  dst[3 * i + 1] = static_cast<float>(U(i, 1));
                }
+               if (count_inverted) {
+                 // Counted on the float32 positions as written (what the shape key holds), in
+                 // place of a second call that would copy rest, positions and triangles again.
+                 for (Eigen::Index i = 0; i < U.rows(); ++i) U(i, 0) = dst[3 * i], U(i, 1) = dst[3 * i + 1];
+                 inverted = count_inverted_triangles(d.rest, U, d.triangles);
+               }
              }
+             if (count_inverted) return py::make_tuple(out, inverted);
              return out;
-           }, py::arg("transforms"), py::arg("out") = py::none(),
+           }, py::arg("transforms"), py::arg("out") = py::none(), py::arg("count_inverted") = false,
            "Deformed vertices from each handle's 2x3 affine map rest → now, shape (H, 2, 3): a new (V, 2) float64 "
-           "array, or with out= x and y written into a float32 (V, 3) array (z left alone), which is returned.")
+           "array, or with out= x and y written into a float32 (V, 3) array (z left alone), which is returned. "
+           "With out= and count_inverted=True, (out, n): n the triangles given at construction that those float32 "
+           "positions turn inside out or collapse (as count_inverted_triangles counts them).")
       .def_property_readonly("vertex_count", [](const DeformerData& d) { return d.rest.rows(); })
       .def_property_readonly("handle_count", [](const DeformerData& d) { return d.layout.first.size() - 1; })
       .def_property_readonly("constrained", [](const DeformerData& d) { return d.layout.constrained; })

@@ -34,6 +34,7 @@ void deformer_precompute(DeformerKind kind, const Points2& V, const Triangles3& 
   data = DeformerData();
   data.kind = kind;
   data.rest = V;
+  data.triangles = F;
   data.layout = layout_handles(V, handles);
   const int h_count = static_cast<int>(handles.size());
   data.single_handle = h_count == 1;

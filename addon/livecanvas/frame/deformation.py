@@ -30,9 +30,9 @@ class Prepared:
         again when they have not changed (e.g. the update our own shape-key write triggered)."""
         key = affines.tobytes()
         if self.last_affines != key:
-            self.deformer.solve_transforms(affines, out=self.positions)
+            _, inverted = self.deformer.solve_transforms(affines, out=self.positions, count_inverted=True)
             self.last_affines = key
-            self.inverted = self.live_inverted = self._count_inverted(self.positions[:, :2])
+            self.inverted = self.live_inverted = inverted
         return self.positions
 
     def solve_f64(self, affines):

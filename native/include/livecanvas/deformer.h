@@ -27,6 +27,7 @@ struct DeformerSettings {
 struct DeformerData {
   DeformerKind kind = DeformerKind::Arap;
   Points2 rest;
+  Triangles3 triangles;  // #F by 3 as given, for the inverted-triangle count of a solve
   HandleLayout layout;
   bool single_handle = false;
   std::vector<std::pair<int, int>> feature_pairs;  // handle index pairs actually used
