@@ -187,6 +187,11 @@ def deform_benchmarks(lc):
                 "ours_ms": round(ours_bind, 3), "peer_ms": round(peer_bind, 3), "speedup": round(peer_bind / ours_bind, 3),
                 "notes": f"ARAP precompute (groups, triangles, both factorisations, first solve and write) vs "
                          f"Laplacian Deform bind (operator + the evaluation that binds), {count} vertices"}
+        if name == "tps10k":
+            results["tps_bind_10k"] = {
+                "ours_ms": round(ours_bind, 3), "peer_ms": round(peer_bind, 3), "speedup": round(peer_bind / ours_bind, 3),
+                "notes": f"TPS precompute (groups, the spline's system and its response to the handles' maps, first "
+                         f"solve and write) vs Laplacian Deform bind (operator + the evaluation that binds), {count} vertices"}
     return results
 
 

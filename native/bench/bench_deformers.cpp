@@ -102,6 +102,7 @@ static void BM_arap_fold_free_solve(benchmark::State& s) { solve(s, DeformerKind
 // The bent blob folds: the two-step frame against the repaired one.
 static void BM_arap_bent_solve(benchmark::State& s) { solve(s, DeformerKind::Arap, false, true); }
 static void BM_arap_fold_free_bent_solve(benchmark::State& s) { solve(s, DeformerKind::Arap, true, true); }
+static void BM_tps_precompute(benchmark::State& s) { precompute(s, DeformerKind::Tps); }
 static void BM_tps_solve(benchmark::State& s) { solve(s, DeformerKind::Tps); }
 static void BM_feature_solve(benchmark::State& s) { solve(s, DeformerKind::Feature); }
 BENCHMARK(BM_arap_precompute)->Arg(10000)->Arg(40000)->Unit(benchmark::kMillisecond);
@@ -109,5 +110,6 @@ BENCHMARK(BM_arap_solve)->Arg(10000)->Arg(40000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_arap_fold_free_solve)->Arg(10000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_arap_bent_solve)->Arg(10000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_arap_fold_free_bent_solve)->Arg(10000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_tps_precompute)->Arg(10000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_tps_solve)->Arg(10000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_feature_solve)->Arg(10000)->Unit(benchmark::kMillisecond);

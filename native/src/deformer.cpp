@@ -47,9 +47,15 @@ void deformer_precompute(DeformerKind kind, const Points2& V, const Triangles3& 
       // Handles move their vertices by affine maps: step 1 from its response to the maps.
       arap_precompute_affine_response(V, data.layout.first, data.arap);
       break;
-    case DeformerKind::Tps:
-      tps_precompute(V, controls, settings.tps_regularization, data.tps);
+    case DeformerKind::Tps: {
+      // Handles move their controls by affine maps: a frame from the response to the maps,
+      // and the #V by #C map from any targets (a bind's largest cost) only where that
+      // response would not be cheaper.
+      const bool map_cheaper = 3 * h_count >= static_cast<int>(controls.rows());
+      tps_precompute(V, controls, settings.tps_regularization, data.tps, map_cheaper);
+      tps_precompute_affine_response(controls, data.layout.first, 0, data.tps);
       break;
+    }
     case DeformerKind::Feature: {
       data.feature_pairs = settings.feature_lines;
       if (data.feature_pairs.empty())
@@ -90,6 +96,10 @@ void deformer_solve_transforms(const DeformerData& data, const HandleTransforms&
   }
   if (data.kind == DeformerKind::Arap) {
     arap_solve_affine(data.arap, transforms, targets, U);
+    return;
+  }
+  if (data.kind == DeformerKind::Tps) {
+    tps_solve_affine(data.tps, transforms, targets, U);
     return;
   }
   deformer_solve(data, targets, U);

@@ -1,6 +1,9 @@
 #include "livecanvas/thin_plate_spline.h"
 
+#include "parallel_tiles.h"
+
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -13,9 +16,30 @@ inline double kernel(double r2) { return r2 > 0.0 ? 0.5 * r2 * std::log(r2) : 0.
 
 constexpr double kMaxEvaluationEntries = 1.0e7;  // 80 MB of doubles
 
+// out.row(v) = the spline with coefficients W ((#C + 3) by k: the controls' kernel weights,
+// then the affine part's 1, x, y) at normalised rest vertex v, for every vertex. Each row on
+// its own, in the same order of operations whichever thread makes it.
+template <class Out>
+void evaluate_rows(const TpsData& data, const Eigen::MatrixXd& W, int threads, Out& out) {
+  const Eigen::Index c = data.controls.rows();
+  const Points2& Vn = data.rest;
+  out.resize(Vn.rows(), W.cols());
+  DrawSettings settings;
+  settings.threads = threads;
+  draw_detail::parallel_ranges(static_cast<std::size_t>(Vn.rows()), 256, draw_detail::thread_count(settings),
+                               [&](int, std::size_t begin, std::size_t end) {
+                                 Eigen::RowVectorXd r(W.cols());
+                                 for (auto v = static_cast<Eigen::Index>(begin); v < static_cast<Eigen::Index>(end); ++v) {
+                                   r = W.row(c) + Vn(v, 0) * W.row(c + 1) + Vn(v, 1) * W.row(c + 2);
+                                   for (Eigen::Index i = 0; i < c; ++i) r += kernel((Vn.row(v) - data.controls.row(i)).squaredNorm()) * W.row(i);
+                                   out.row(v) = r;
+                                 }
+                               });
+}
+
 }  // namespace
 
-void tps_precompute(const Points2& V, const Points2& controls, double regularization, TpsData& data) {
+void tps_precompute(const Points2& V, const Points2& controls, double regularization, TpsData& data, bool keep_map) {
   if (!(regularization >= 0.0) || !std::isfinite(regularization)) throw std::invalid_argument("TPS: regularization must be >= 0");
   if (!V.allFinite() || !controls.allFinite()) throw std::invalid_argument("TPS: a position is not finite");
   const Eigen::Index c = controls.rows();
@@ -49,8 +73,10 @@ void tps_precompute(const Points2& V, const Points2& controls, double regulariza
   data.rest = (V.rowwise() - data.centre) * data.scale;
   const Points2& Vn = data.rest;
   data.lu = Eigen::PartialPivLU<Eigen::MatrixXd>(L);
+  data.group_first.clear();
+  data.affine_response.resize(0, 0);
   data.evaluation.resize(0, 0);
-  if (static_cast<double>(V.rows()) * static_cast<double>(c) <= kMaxEvaluationEntries) {
+  if (keep_map && static_cast<double>(V.rows()) * static_cast<double>(c) <= kMaxEvaluationEntries) {
     // E = [U P] · L⁻¹[:, :C], so that a frame is one #V by #C product.
     Eigen::MatrixXd basis(V.rows(), c + 3);
     for (Eigen::Index v = 0; v < V.rows(); ++v) {
@@ -75,13 +101,47 @@ void tps_solve(const TpsData& data, const Points2& targets, Points2& U) {
   }
   Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(c + 3, 2);
   rhs.topRows(c) = targets;
-  const Eigen::MatrixXd wa = data.lu.solve(rhs);
-  U.resize(data.rest.rows(), 2);
-  for (Eigen::Index v = 0; v < data.rest.rows(); ++v) {
-    Eigen::RowVector2d p = wa.row(c) + data.rest(v, 0) * wa.row(c + 1) + data.rest(v, 1) * wa.row(c + 2);
-    for (Eigen::Index i = 0; i < c; ++i) p += kernel((data.rest.row(v) - data.controls.row(i)).squaredNorm()) * wa.row(i);
-    U.row(v) = p;
+  evaluate_rows(data, data.lu.solve(rhs), 0, U);
+}
+
+void tps_precompute_affine_response(const Points2& controls, const std::vector<int>& first, int threads, TpsData& data) {
+  const Eigen::Index c = data.controls.rows();
+  if (controls.rows() != c) throw std::invalid_argument("TPS: the controls do not match the precompute");
+  if (first.size() < 2 || first.front() != 0 || first.back() != static_cast<int>(c) || !std::is_sorted(first.begin(), first.end()))
+    throw std::invalid_argument("TPS: group offsets must run from 0 to the control count, non-decreasing");
+  if (threads < 0) throw std::invalid_argument("TPS: threads must be >= 0");
+  data.group_first.clear();
+  data.affine_response.resize(0, 0);
+  const Eigen::Index columns = 3 * static_cast<Eigen::Index>(first.size() - 1);
+  const bool cheaper = data.evaluation.size() == 0 || columns < c;
+  if (!cheaper || static_cast<double>(data.rest.rows()) * static_cast<double>(columns) > kMaxEvaluationEntries) return;
+  // The spline's coefficients for each group coordinate on its own (its controls' x, y or 1,
+  // the others' 0): a map's targets are these columns weighted by the map's entries.
+  Eigen::MatrixXd X = Eigen::MatrixXd::Zero(c + 3, columns);
+  for (std::size_t g = 0; g + 1 < first.size(); ++g)
+    for (int k = first[g]; k < first[g + 1]; ++k) {
+      X(k, 3 * g) = controls(k, 0);
+      X(k, 3 * g + 1) = controls(k, 1);
+      X(k, 3 * g + 2) = 1.0;
+    }
+  evaluate_rows(data, data.lu.solve(X), threads, data.affine_response);  // X's columns' splines
+  data.group_first = first;
+}
+
+void tps_solve_affine(const TpsData& data, const HandleTransforms& transforms, const Points2& targets, Points2& U) {
+  if (data.group_first.empty()) {
+    tps_solve(data, targets, U);
+    return;
   }
+  const Eigen::Index groups = static_cast<Eigen::Index>(data.group_first.size()) - 1;
+  if (transforms.rows() != 2 * groups)
+    throw std::invalid_argument("TPS: need " + std::to_string(groups) + " group maps, got " + std::to_string(transforms.rows() / 2));
+  if (!transforms.allFinite()) throw std::invalid_argument("TPS: a group map is not finite");
+  // Column 3g + b of the response, weighted by entry b of each output row of group g's map.
+  Eigen::Matrix<double, Eigen::Dynamic, 2> weights(3 * groups, 2);
+  for (Eigen::Index g = 0; g < groups; ++g)
+    for (int b = 0; b < 3; ++b) weights.row(3 * g + b) << transforms(2 * g, b), transforms(2 * g + 1, b);
+  U.noalias() = data.affine_response * weights;
 }
 
 }  // namespace livecanvas
