@@ -50,3 +50,17 @@ def test_a_count_needs_the_array_it_counts():
     d = lc.Deformer("ARAP", v, tri, handles)
     with pytest.raises(ValueError, match="count_inverted needs out="):
         d.solve_transforms(maps(0.0, 0.0, 0.0), count_inverted=True)
+
+
+@pytest.mark.parametrize("kind", ["ARAP", "TPS", "FEATURE"])
+def test_a_pose_from_maps_is_the_pose_from_the_targets_they_make(kind):
+    # ARAP and TPS solve a pose from their precomputed responses to the handles' maps; it
+    # must be the deformation of the handle vertices those maps move.
+    lc, v, tri, handles = bar()
+    d = lc.Deformer(kind, v, tri, handles)
+    pose = maps(35.0, -2.0, 1.5)
+    targets = np.concatenate([v[h] @ pose[i][:, :2].T + pose[i][:, 2] for i, h in enumerate(handles)])
+    from_maps, from_targets = d.solve_transforms(pose), d.solve(targets)
+    assert np.abs(from_maps - from_targets).max() < 1e-9
+    moved = np.abs(from_maps - v).max()
+    assert moved > 1.0, moved
