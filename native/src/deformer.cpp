@@ -48,11 +48,8 @@ void deformer_precompute(DeformerKind kind, const Points2& V, const Triangles3& 
       arap_precompute_affine_response(V, data.layout.first, data.arap);
       break;
     case DeformerKind::Tps: {
-      // Handles move their controls by affine maps: a frame from the response to the maps,
-      // and the #V by #C map from any targets (a bind's largest cost) only where that
-      // response would not be cheaper.
-      const bool map_cheaper = 3 * h_count >= static_cast<int>(controls.rows());
-      tps_precompute(V, controls, settings.tps_regularization, data.tps, map_cheaper);
+      // Handles move their controls by affine maps: a frame from the response to the maps.
+      tps_precompute(V, controls, settings.tps_regularization, data.tps);
       tps_precompute_affine_response(controls, data.layout.first, 0, data.tps);
       break;
     }

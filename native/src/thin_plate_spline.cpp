@@ -19,6 +19,10 @@ constexpr double kMaxEvaluationEntries = 1.0e7;  // 80 MB of doubles
 // out.row(v) = the spline with coefficients W ((#C + 3) by k: the controls' kernel weights,
 // then the affine part's 1, x, y) at normalised rest vertex v, for every vertex. Each row on
 // its own, in the same order of operations whichever thread makes it.
+// out.row(v) = the spline with coefficients W ((#C + 3) by k: the controls' kernel weights,
+// then the affine part's 1, x, y) at normalised rest vertex v, for every vertex. Each row on
+// its own, in the same order of operations whichever thread makes it, and written in place
+// (nothing allocated inside the parallel work, which must not throw).
 template <class Out>
 void evaluate_rows(const TpsData& data, const Eigen::MatrixXd& W, int threads, Out& out) {
   const Eigen::Index c = data.controls.rows();
@@ -28,18 +32,32 @@ void evaluate_rows(const TpsData& data, const Eigen::MatrixXd& W, int threads, O
   settings.threads = threads;
   draw_detail::parallel_ranges(static_cast<std::size_t>(Vn.rows()), 256, draw_detail::thread_count(settings),
                                [&](int, std::size_t begin, std::size_t end) {
-                                 Eigen::RowVectorXd r(W.cols());
                                  for (auto v = static_cast<Eigen::Index>(begin); v < static_cast<Eigen::Index>(end); ++v) {
+                                   auto r = out.row(v);
                                    r = W.row(c) + Vn(v, 0) * W.row(c + 1) + Vn(v, 1) * W.row(c + 2);
                                    for (Eigen::Index i = 0; i < c; ++i) r += kernel((Vn.row(v) - data.controls.row(i)).squaredNorm()) * W.row(i);
-                                   out.row(v) = r;
                                  }
                                });
 }
 
+// E = [U P] · L⁻¹[:, :C]: the #V by #C map from targets to positions.
+Eigen::MatrixXd make_target_map(const TpsData& data) {
+  const Eigen::Index c = data.controls.rows();
+  const Points2& Vn = data.rest;
+  Eigen::MatrixXd basis(Vn.rows(), c + 3);
+  for (Eigen::Index v = 0; v < Vn.rows(); ++v) {
+    for (Eigen::Index i = 0; i < c; ++i) basis(v, i) = kernel((Vn.row(v) - data.controls.row(i)).squaredNorm());
+    basis(v, c) = 1.0;
+    basis(v, c + 1) = Vn(v, 0);
+    basis(v, c + 2) = Vn(v, 1);
+  }
+  const Eigen::MatrixXd inverse_cols = data.lu.solve(Eigen::MatrixXd::Identity(c + 3, c + 3)).leftCols(c);
+  return basis * inverse_cols;
+}
+
 }  // namespace
 
-void tps_precompute(const Points2& V, const Points2& controls, double regularization, TpsData& data, bool keep_map) {
+void tps_precompute(const Points2& V, const Points2& controls, double regularization, TpsData& data) {
   if (!(regularization >= 0.0) || !std::isfinite(regularization)) throw std::invalid_argument("TPS: regularization must be >= 0");
   if (!V.allFinite() || !controls.allFinite()) throw std::invalid_argument("TPS: a position is not finite");
   const Eigen::Index c = controls.rows();
@@ -71,32 +89,23 @@ void tps_precompute(const Points2& V, const Points2& controls, double regulariza
   }
   data.controls = xc;
   data.rest = (V.rowwise() - data.centre) * data.scale;
-  const Points2& Vn = data.rest;
   data.lu = Eigen::PartialPivLU<Eigen::MatrixXd>(L);
+  data.target_map = std::make_shared<TpsData::TargetMap>();
   data.group_first.clear();
   data.affine_response.resize(0, 0);
-  data.evaluation.resize(0, 0);
-  if (keep_map && static_cast<double>(V.rows()) * static_cast<double>(c) <= kMaxEvaluationEntries) {
-    // E = [U P] · L⁻¹[:, :C], so that a frame is one #V by #C product.
-    Eigen::MatrixXd basis(V.rows(), c + 3);
-    for (Eigen::Index v = 0; v < V.rows(); ++v) {
-      for (Eigen::Index i = 0; i < c; ++i) basis(v, i) = kernel((Vn.row(v) - xc.row(i)).squaredNorm());
-      basis(v, c) = 1.0;
-      basis(v, c + 1) = Vn(v, 0);
-      basis(v, c + 2) = Vn(v, 1);
-    }
-    const Eigen::MatrixXd inverse_cols = data.lu.solve(Eigen::MatrixXd::Identity(c + 3, c + 3)).leftCols(c);
-    data.evaluation = basis * inverse_cols;
-  }
 }
 
 void tps_solve(const TpsData& data, const Points2& targets, Points2& U) {
   const Eigen::Index c = data.controls.rows();
   if (targets.rows() != c) throw std::invalid_argument("TPS: need " + std::to_string(c) + " targets, got " + std::to_string(targets.rows()));
   if (!targets.allFinite()) throw std::invalid_argument("TPS: a target is not finite");
-  if (data.evaluation.size()) {
+  TpsData::TargetMap& map = *data.target_map;
+  std::call_once(map.made, [&] {
+    if (static_cast<double>(data.rest.rows()) * static_cast<double>(c) <= kMaxEvaluationEntries) map.matrix = make_target_map(data);
+  });
+  if (map.matrix.size()) {
     const Eigen::MatrixXd t = targets;  // column-major: the product streams E's columns
-    U = data.evaluation * t;
+    U = map.matrix * t;
     return;
   }
   Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(c + 3, 2);
@@ -106,15 +115,16 @@ void tps_solve(const TpsData& data, const Points2& targets, Points2& U) {
 
 void tps_precompute_affine_response(const Points2& controls, const std::vector<int>& first, int threads, TpsData& data) {
   const Eigen::Index c = data.controls.rows();
-  if (controls.rows() != c) throw std::invalid_argument("TPS: the controls do not match the precompute");
+  // The same arithmetic as tps_precompute's, so the same controls give the same bits.
+  if (controls.rows() != c || ((controls.rowwise() - data.centre) * data.scale) != data.controls)
+    throw std::invalid_argument("TPS: the controls do not match the precompute");
   if (first.size() < 2 || first.front() != 0 || first.back() != static_cast<int>(c) || !std::is_sorted(first.begin(), first.end()))
     throw std::invalid_argument("TPS: group offsets must run from 0 to the control count, non-decreasing");
   if (threads < 0) throw std::invalid_argument("TPS: threads must be >= 0");
   data.group_first.clear();
   data.affine_response.resize(0, 0);
   const Eigen::Index columns = 3 * static_cast<Eigen::Index>(first.size() - 1);
-  const bool cheaper = data.evaluation.size() == 0 || columns < c;
-  if (!cheaper || static_cast<double>(data.rest.rows()) * static_cast<double>(columns) > kMaxEvaluationEntries) return;
+  if (columns >= c || static_cast<double>(data.rest.rows()) * static_cast<double>(columns) > kMaxEvaluationEntries) return;
   // The spline's coefficients for each group coordinate on its own (its controls' x, y or 1,
   // the others' 0): a map's targets are these columns weighted by the map's entries.
   Eigen::MatrixXd X = Eigen::MatrixXd::Zero(c + 3, columns);

@@ -112,6 +112,42 @@ TEST(Deformers, SingleHandleMovesTheMeshWithItsOwnMap) {
   }
 }
 
+TEST(Deformers, TpsSolvesFromTheHandlesMapsWithoutTheTargetMap) {
+  // The bar's three handles hold many vertices each: a frame from maps is the #V by 9
+  // response, and no #V by #C map is made for it (the bind's largest cost before).
+  const Bar b = bar();
+  DeformerData d;
+  deformer_precompute(DeformerKind::Tps, b.V, b.F, b.handles, {}, d);
+  ASSERT_GT(d.layout.constrained.size(), 9u);
+  EXPECT_EQ(d.tps.affine_response.rows(), b.V.rows());
+  EXPECT_EQ(d.tps.affine_response.cols(), 9);
+  Points2 U;
+  deformer_solve_transforms(d, same_for_all(rigid(0.3, 1.0, 2.0), 3), U);
+  EXPECT_EQ(d.tps.target_map->matrix.size(), 0);
+  // Handles of one vertex each: the response would be wider than the map, which is used.
+  Bar single = b;
+  // One vertex of each handle, the highest of handle 2 and the lowest of handle 0: not on one line.
+  const auto extreme = [&](int h, double sign) {
+    int best = b.handles[h][0];
+    for (int v : b.handles[h])
+      if (sign * b.V(v, 1) > sign * b.V(best, 1)) best = v;
+    return best;
+  };
+  const int fourth = extreme(0, -1.0);
+  single.handles = {{b.handles[0][0] == fourth ? b.handles[0][1] : b.handles[0][0]}, {b.handles[1][0]}, {extreme(2, 1.0)}, {fourth}};
+  DeformerData s;
+  deformer_precompute(DeformerKind::Tps, single.V, single.F, single.handles, {}, s);
+  EXPECT_EQ(s.tps.affine_response.size(), 0);
+  HandleTransforms T = same_for_all(rigid(0.3, 1.0, 2.0), 4);
+  T(7, 2) += 0.5;  // the fourth handle moved on its own
+  deformer_solve_transforms(s, T, U);
+  EXPECT_EQ(s.tps.target_map->matrix.cols(), 4);
+  // TPS passes through its controls: the lone vertex lands where its own map sends it.
+  const Points2 lone = b.V.row(fourth);
+  const Points2 expected = apply(rigid(0.3, 1.0, 2.0), lone).rowwise() + Eigen::RowVector2d(0.0, 0.5);
+  EXPECT_LT((U.row(fourth) - expected.row(0)).norm(), 1e-8);
+}
+
 TEST(Deformers, TpsInterpolatesControlsAndReproducesAffineMaps) {
   const Bar b = bar();
   DeformerData d;

@@ -142,18 +142,58 @@ TEST(ThinPlateSpline, AffineResponseGivesTheSplineThroughTheMappedControls) {
 }
 
 TEST(ThinPlateSpline, AffineResponseIsTheSameForAnyThreadCount) {
-  const Groups g = groups();
+  // 4,900 vertices: 20 runs of rows, shared out differently by each thread count.
+  Groups g = groups();
+  g.V.resize(70 * 70, 2);
+  for (int j = 0; j < 70; ++j)
+    for (int i = 0; i < 70; ++i) g.V.row(70 * j + i) << 16.0 * i / 69.0, 16.0 * j / 69.0;
   const Points2 targets = mapped_controls(g);
   Points2 reference;
-  for (const int threads : {1, 2, 3, 0}) {
+  for (const int threads : {1, 2, 3, 7, 0}) {
     TpsData d;
-    tps_precompute(g.V, g.controls, 0.0, d);
+    tps_precompute(g.V, g.controls, 0.5, d);
     tps_precompute_affine_response(g.controls, g.first, threads, d);
     Points2 U;
     tps_solve_affine(d, g.maps, targets, U);
     if (reference.size() == 0) reference = U;
     EXPECT_TRUE(U == reference) << threads << " threads";
   }
+}
+
+TEST(ThinPlateSpline, AffineResponseKeepsTheRegularisedSpline) {
+  const Groups g = groups();
+  const Points2 targets = mapped_controls(g);
+  for (const double lambda : {0.5, 10.0}) {
+    TpsData d;
+    tps_precompute(g.V, g.controls, lambda, d);
+    tps_precompute_affine_response(g.controls, g.first, 0, d);
+    Points2 expected, U;
+    tps_solve(d, targets, expected);
+    tps_solve_affine(d, g.maps, targets, U);
+    EXPECT_LT((U - expected).cwiseAbs().maxCoeff(), 1e-9) << "lambda " << lambda;
+    // Regularised, the spline no longer passes through the turned handle's controls.
+    EXPECT_GT((U.row(16) - targets.row(9)).norm(), 1e-3) << "lambda " << lambda;
+  }
+}
+
+TEST(ThinPlateSpline, ReusedDataForgetsTheEarlierResponseAndMap) {
+  const Groups g = groups();
+  TpsData d;
+  tps_precompute(g.V, g.controls, 0.0, d);
+  tps_precompute_affine_response(g.controls, g.first, 0, d);
+  Points2 U;
+  tps_solve(d, mapped_controls(g), U);  // makes the #V by #C map
+  ASSERT_EQ(d.target_map->matrix.rows(), g.V.rows());
+  // The same data for another mesh and controls: nothing of the first may be used.
+  tps_precompute(grid(), controls(), 0.0, d);
+  EXPECT_TRUE(d.group_first.empty());
+  EXPECT_EQ(d.affine_response.size(), 0);
+  EXPECT_EQ(d.target_map->matrix.size(), 0);
+  Points2 targets = controls();
+  targets.row(4) << 5, 3;
+  tps_solve(d, targets, U);
+  ASSERT_EQ(U.rows(), 81);
+  EXPECT_LT((U.row(40) - targets.row(4)).norm(), 1e-9);
 }
 
 TEST(ThinPlateSpline, AffineResponseIsSkippedWhereTheMapIsCheaper) {
@@ -180,6 +220,8 @@ TEST(ThinPlateSpline, AffineResponseChecksItsInputs) {
   EXPECT_THROW(tps_precompute_affine_response(g.controls, {0, 12, 9, 22}, 0, d), std::invalid_argument);
   EXPECT_THROW(tps_precompute_affine_response(g.controls.topRows(21), {0, 9, 18, 21}, 0, d), std::invalid_argument);
   EXPECT_THROW(tps_precompute_affine_response(g.controls, g.first, -1, d), std::invalid_argument);
+  // Other controls of the same count: their spline would give wrong poses.
+  EXPECT_THROW(tps_precompute_affine_response(2.0 * g.controls, g.first, 0, d), std::invalid_argument);
   tps_precompute_affine_response(g.controls, g.first, 0, d);
   const Points2 targets = mapped_controls(g);
   Points2 U;

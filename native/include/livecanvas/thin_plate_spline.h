@@ -5,6 +5,8 @@
 
 #include <Eigen/Dense>
 
+#include <memory>
+#include <mutex>
 #include <vector>
 
 namespace livecanvas {
@@ -14,9 +16,15 @@ struct TpsData {
   double scale = 1.0;
   Points2 controls;                      // #C by 2 normalised rest positions of the controls
   Eigen::PartialPivLU<Eigen::MatrixXd> lu;  // of [K + λI, P; Pᵀ, 0]
-  // #V by #C map from control targets to vertex positions, when it fits in memory.
-  Eigen::MatrixXd evaluation;
-  Points2 rest;                           // #V by 2 normalised, for evaluating on the fly otherwise
+  Points2 rest;                           // #V by 2 normalised
+  // The #V by #C map from control targets to vertex positions, made by the first tps_solve
+  // (where it fits in memory: otherwise tps_solve evaluates the spline on the fly), so that
+  // later ones are one product; shared by copies of this data.
+  struct TargetMap {
+    std::once_flag made;
+    Eigen::MatrixXd matrix;
+  };
+  std::shared_ptr<TargetMap> target_map = std::make_shared<TargetMap>();
   // Optional (tps_precompute_affine_response): the positions as a linear function of the
   // control groups' affine maps, #V by 3·#G (entry (v, 3g + b) is vertex v's response to
   // coordinate b of group g's points, b = 2 the constant 1). Empty when not precomputed.
@@ -28,13 +36,11 @@ struct TpsData {
 //   V               #V by 2 rest positions
 //   controls        #C by 2 rest positions of the control points
 //   regularization  λ >= 0
-//   keep_map        build the #V by #C map from targets to positions (where it fits in
-//                   memory): a frame from any targets is then one product. Without it,
-//                   tps_solve evaluates the spline on the fly (for frames that come from
-//                   tps_solve_affine, which does not need the map).
 // Throws std::invalid_argument with fewer than 3 non-collinear control points.
-void tps_precompute(const Points2& V, const Points2& controls, double regularization, TpsData& data, bool keep_map = true);
+void tps_precompute(const Points2& V, const Points2& controls, double regularization, TpsData& data);
 
+// The first call makes data.target_map (#V by #C products of kernels: ~0.6 s at 10k
+// vertices and 500 controls), later calls are one product.
 // Inputs:
 //   targets  #C by 2 destinations of the control points
 // Output:
@@ -44,9 +50,9 @@ void tps_solve(const TpsData& data, const Points2& targets, Points2& U);
 // Precomputes the spline's response to affine maps of groups of controls (handles moved,
 // turned, scaled or sheared as a whole), so that such a frame costs #V by 3·#G multiply-adds
 // instead of #V by #C. Skipped (tps_solve_affine then falls back to tps_solve) where it would
-// not be cheaper (3·#G >= #C while the #V by #C map is kept) or would not fit in memory.
+// not be cheaper (3·#G >= #C) or would not fit in memory (#V·3·#G > 10^7).
 // Inputs:
-//   controls  #C by 2 rest positions of the controls, as given to tps_precompute
+//   controls  #C by 2 rest positions of the controls, exactly as given to tps_precompute
 //   first     #G+1 offsets: group g is controls[first[g] .. first[g+1])
 //   threads   for the rows (0: all cores); the result does not depend on it
 void tps_precompute_affine_response(const Points2& controls, const std::vector<int>& first, int threads, TpsData& data);
