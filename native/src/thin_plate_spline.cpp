@@ -18,9 +18,6 @@ constexpr double kMaxEvaluationEntries = 1.0e7;  // 80 MB of doubles
 
 // out.row(v) = the spline with coefficients W ((#C + 3) by k: the controls' kernel weights,
 // then the affine part's 1, x, y) at normalised rest vertex v, for every vertex. Each row on
-// its own, in the same order of operations whichever thread makes it.
-// out.row(v) = the spline with coefficients W ((#C + 3) by k: the controls' kernel weights,
-// then the affine part's 1, x, y) at normalised rest vertex v, for every vertex. Each row on
 // its own, in the same order of operations whichever thread makes it, and written in place
 // (nothing allocated inside the parallel work, which must not throw).
 template <class Out>
