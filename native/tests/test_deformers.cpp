@@ -1,5 +1,6 @@
 #include "livecanvas/deformer.h"
 #include "livecanvas/mesh_region.h"
+#include "invalid_argument.h"
 #include "shapes.h"
 
 #include <gtest/gtest.h>
@@ -252,28 +253,19 @@ TEST(Deformers, ArapScaleAdjustmentUndoesStepOneScaling) {
 TEST(Deformers, ClearErrorsForBadHandles) {
   const Bar b = bar();
   DeformerData d;
-  auto message = [&](DeformerKind kind, const HandleSets& h) -> std::string {
-    try {
-      deformer_precompute(kind, b.V, b.F, h, {}, d);
-    } catch (const std::invalid_argument& e) {
-      return e.what();
-    }
-    return "";
+  auto precompute = [&](DeformerKind kind, const HandleSets& h) {
+    return [&, kind, h] { deformer_precompute(kind, b.V, b.F, h, {}, d); };
   };
-  EXPECT_NE(message(DeformerKind::Arap, {b.handles[0], {}}).find("handle 1 has no vertices"), std::string::npos);
-  EXPECT_NE(message(DeformerKind::Arap, {b.handles[0], {b.handles[0][0]}}).find("is in two handles (0 and 1)"), std::string::npos);
-  EXPECT_NE(message(DeformerKind::Arap, {{0}, {0 + 100000}}).find("but the mesh has"), std::string::npos);
-  EXPECT_NE(message(DeformerKind::Tps, {{b.handles[0][0]}, {b.handles[1][0]}}).find("TPS needs at least 3"), std::string::npos);
-  EXPECT_EQ(message(DeformerKind::Arap, {{b.handles[0][0]}, {b.handles[1][0]}}), "");  // two points fix ARAP
+  EXPECT_TRUE(refused_with(precompute(DeformerKind::Arap, {b.handles[0], {}}), {"handle 1 has no vertices"}));
+  EXPECT_TRUE(refused_with(precompute(DeformerKind::Arap, {b.handles[0], {b.handles[0][0]}}), {"is in two handles (0 and 1)"}));
+  EXPECT_TRUE(refused_with(precompute(DeformerKind::Arap, {{0}, {0 + 100000}}), {"but the mesh has"}));
+  EXPECT_TRUE(refused_with(precompute(DeformerKind::Tps, {{b.handles[0][0]}, {b.handles[1][0]}}), {"TPS needs at least 3"}));
+  EXPECT_NO_THROW(precompute(DeformerKind::Arap, {{b.handles[0][0]}, {b.handles[1][0]}})());  // two points fix ARAP
   // Coincident handles.
   Bar twin = b;
   twin.V.row(1) = twin.V.row(0);
-  try {
-    deformer_precompute(DeformerKind::Arap, twin.V, twin.F, {{0}, {1}}, {}, d);
-    FAIL();
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("same point"), std::string::npos);
-  }
+  EXPECT_TRUE(refused_with([&] { deformer_precompute(DeformerKind::Arap, twin.V, twin.F, {{0}, {1}}, {}, d); },
+                           {"same point"}));
 }
 
 TEST(Deformers, ArapRefusesAPieceWithoutHandles) {
@@ -287,12 +279,8 @@ TEST(Deformers, ArapRefusesAPieceWithoutHandles) {
     if (m.vertices(i, 0) > 0.8 && m.vertices(i, 0) < 1.5) h[1].push_back(static_cast<int>(i));
   }
   DeformerData d;
-  try {
-    deformer_precompute(DeformerKind::Arap, m.vertices, m.triangles, h, {}, d);
-    FAIL();
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("not held by any handle"), std::string::npos) << e.what();
-  }
+  EXPECT_TRUE(refused_with([&] { deformer_precompute(DeformerKind::Arap, m.vertices, m.triangles, h, {}, d); },
+                           {"not held by any handle"}));
 }
 
 TEST(Deformers, ArapSkipsZeroAreaTriangles) {

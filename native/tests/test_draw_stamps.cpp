@@ -3,6 +3,7 @@
 #include "livecanvas/load_texture.h"
 
 #include "draw_test_support.h"
+#include "invalid_argument.h"
 
 #include <OpenImageIO/imageio.h>
 #include <gtest/gtest.h>
@@ -460,12 +461,7 @@ TEST(StampInput, BadInputThrowsAndLeavesFrameUntouched) {
     Frame empty;
     EXPECT_THROW(draw_stamps(s.c, s.ax, s.col, s.idx, tex, threads(1), empty), std::invalid_argument);
   }
-  try {
-    draw(two(One(30, 30, 20, 0, 0, 20, 1, 1, 1, 1)), {}, img);
-    ADD_FAILURE() << "no textures should throw";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("stamp 0"), std::string::npos) << e.what();
-  }
+  EXPECT_TRUE(refused_with([&] { draw(two(One(30, 30, 20, 0, 0, 20, 1, 1, 1, 1)), {}, img); }, {"stamp 0"}));
 }
 
 // --- Compositing --------------------------------------------------------------------------
@@ -590,20 +586,10 @@ TEST(TextureLoad, FloatFilesAreLinear) {
 
 TEST(TextureLoad, MissingOrBrokenFileThrowsNamingThePath) {
   const std::string missing = (std::filesystem::temp_directory_path() / "livecanvas_no_such_brush.png").string();
-  try {
-    load_texture(missing);
-    ADD_FAILURE() << "a missing file should throw";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find(missing), std::string::npos) << e.what();
-  }
+  EXPECT_TRUE(refused_with([&] { load_texture(missing); }, {missing}));
   const auto junk = temp_file("junk.png");
   std::ofstream(junk) << "not an image at all";
-  try {
-    load_texture(junk.string());
-    ADD_FAILURE() << "a broken file should throw";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find(junk.string()), std::string::npos) << e.what();
-  }
+  EXPECT_TRUE(refused_with([&] { load_texture(junk.string()); }, {junk.string()}));
   std::filesystem::remove(junk);
 }
 

@@ -1,6 +1,7 @@
 #include "livecanvas/filled_region.h"
 #include "livecanvas/oriented_region.h"
 #include "livecanvas/validate_region.h"
+#include "invalid_argument.h"
 #include "shapes.h"
 
 #include <gtest/gtest.h>
@@ -120,12 +121,8 @@ TEST(FilledRegion, DegenerateInputsGiveNothing) {
 }
 
 TEST(FilledRegion, NonFiniteCoordinateIsNamed) {
-  try {
-    filled_region({loop_of({{0, 0}, {1, NAN}, {1, 1}})}, FillRule::NonZero);
-    FAIL() << "expected invalid_argument";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_STREQ(e.what(), "loop 0 point 1 has a coordinate that is not finite");
-  }
+  EXPECT_EQ(invalid_argument_message([] { filled_region({loop_of({{0, 0}, {1, NAN}, {1, 1}})}, FillRule::NonZero); }),
+            "loop 0 point 1 has a coordinate that is not finite");
 }
 
 TEST(FilledRegion, Deterministic) {
@@ -161,13 +158,8 @@ TEST(FilledRegion, CoordinatesBeyondTheLimitAreRefused) {
   // at 1e300 among ordinary ones.
   Loop lasso(7, 2);
   lasso << 10.875, 1e300, -16, -16, -16, -16, -16, -16, -16, -16, -16, -16, -16, -16;
-  try {
-    filled_region({lasso}, FillRule::NonZero);
-    FAIL() << "accepted a point at 1e300";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("loop 0 point 0 lies farther than 1e12 from the origin"), std::string::npos)
-        << e.what();
-  }
+  EXPECT_TRUE(refused_with([&] { filled_region({lasso}, FillRule::NonZero); },
+                           {"loop 0 point 0 lies farther than 1e12 from the origin"}));
 }
 
 TEST(FilledRegion, NegativeToleranceIsRefused) {

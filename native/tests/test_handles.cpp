@@ -1,5 +1,7 @@
 #include "livecanvas/handles.h"
 
+#include "invalid_argument.h"
+
 #include <gtest/gtest.h>
 
 #include <stdexcept>
@@ -16,12 +18,7 @@ Points2 square() {
 }
 
 std::string error_of(const Points2& V, const HandleSets& h) {
-  try {
-    layout_handles(V, h);
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  return "";
+  return test::invalid_argument_message([&] { layout_handles(V, h); });
 }
 
 }  // namespace

@@ -1,6 +1,8 @@
 #include "livecanvas/deterministic_random.h"
 #include "livecanvas/intelligent_scissors.h"
 
+#include "invalid_argument.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -64,13 +66,9 @@ double shoelace(const Points2& loop) {
   return 0.5 * a;
 }
 
-std::string message_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  return "(no std::invalid_argument)";
+template <class F>
+std::string message_of(F&& f) {
+  return livecanvas::test::invalid_argument_message(std::forward<F>(f));
 }
 
 }  // namespace

@@ -1,5 +1,7 @@
 #include "livecanvas/load_texture.h"
 
+#include "invalid_argument.h"
+
 #include <OpenImageIO/imageio.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -12,6 +14,7 @@
 #include <vector>
 
 using namespace livecanvas;
+using livecanvas::test::refused_with;
 
 namespace {
 
@@ -73,12 +76,7 @@ TEST(LoadTexture, GreyFilesBecomeOpaqueGreyRgba) {
 }
 
 TEST(LoadTexture, AMissingFileNamesItsPath) {
-  try {
-    load_texture("/nonexistent/brush.png");
-    FAIL() << "no exception";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("/nonexistent/brush.png"), std::string::npos) << e.what();
-  }
+  EXPECT_TRUE(refused_with([] { load_texture("/nonexistent/brush.png"); }, {"/nonexistent/brush.png"}));
 }
 
 TEST(LoadTexture, GifFilesAreRefusedWithAMessageWhateverTheirName) {
@@ -95,14 +93,8 @@ TEST(LoadTexture, GifFilesAreRefusedWithAMessageWhateverTheirName) {
     ASSERT_NE(f, nullptr);
     std::fwrite(gif.data(), 1, gif.size(), f);
     std::fclose(f);
-    try {
-      load_texture(path);
-      FAIL() << "no exception for " << name;
-    } catch (const std::invalid_argument& e) {
-      EXPECT_NE(std::string(e.what()).find(name), std::string::npos) << e.what();
-      EXPECT_NE(std::string(e.what()).find("is a GIF file, which LiveCanvas does not read"), std::string::npos) << e.what();
-      EXPECT_NE(std::string(e.what()).find("save it as a PNG"), std::string::npos) << e.what();
-    }
+    EXPECT_TRUE(refused_with([&] { load_texture(path); },
+                             {name, "is a GIF file, which LiveCanvas does not read", "save it as a PNG"}));
     std::remove(path.c_str());
   }
 }
@@ -117,12 +109,7 @@ TEST(LoadTexture, AHugeImageIsRefusedFromItsHeaderBeforeAnythingIsAllocated) {
   ASSERT_NE(f, nullptr);
   std::fwrite(header, 1, sizeof header, f);
   std::fclose(f);
-  try {
-    load_texture(path);
-    FAIL() << "no exception";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("is 16000 by 16000 texels; at most 67108864 texels"), std::string::npos) << e.what();
-  }
+  EXPECT_TRUE(refused_with([&] { load_texture(path); }, {"is 16000 by 16000 texels; at most 67108864 texels"}));
   std::remove(path.c_str());
   std::vector<float> px(4, 1.0f);
   EXPECT_THROW(texture_from_pixels(px.data(), 16384, 8192, true), std::invalid_argument);  // 2^27 texels

@@ -1,5 +1,6 @@
 #include "livecanvas/mesh_region.h"
 #include "livecanvas/oriented_region.h"
+#include "invalid_argument.h"
 #include "shapes.h"
 
 #include <gtest/gtest.h>
@@ -95,31 +96,13 @@ TEST(MeshRegion, SeveralOuterLoopsAndNestedIsland) {
 TEST(MeshRegion, ClearErrorsForBadSettings) {
   const Region r = {rectangle(0, 0, 1, 1)};
   MeshRegionSettings s;
-  EXPECT_THROW(
-      {
-        try {
-          mesh_region(r, s);
-        } catch (const std::invalid_argument& e) {
-          EXPECT_NE(std::string(e.what()).find("density must be a positive"), std::string::npos);
-          throw;
-        }
-      },
-      std::invalid_argument);
+  const auto mesh = [&] { mesh_region(r, s); };
+  EXPECT_TRUE(refused_with(mesh, {"density must be a positive"}));
   s.vertex_budget = 1000000000;
-  try {
-    mesh_region(r, s);
-    FAIL() << "absurd budget accepted";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("over the limit"), std::string::npos);
-  }
+  EXPECT_TRUE(refused_with(mesh, {"over the limit"}));
   s.vertex_budget = 0;
   s.density = 1e12;
-  try {
-    mesh_region(r, s);
-    FAIL() << "absurd density accepted";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("the limit is"), std::string::npos);
-  }
+  EXPECT_TRUE(refused_with(mesh, {"the limit is"}));
 }
 
 TEST(MeshRegion, ThinSliverStillMeshesExactly) {

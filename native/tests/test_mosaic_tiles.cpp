@@ -2,6 +2,8 @@
 
 #include "livecanvas/deterministic_random.h"
 
+#include "invalid_argument.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -91,15 +93,7 @@ bool same_bits(const T& a, const T& b) {
   return a.size() == b.size() && std::memcmp(a.data(), b.data(), sizeof(*a.data()) * a.size()) == 0;
 }
 
-template <class F>
-std::string invalid_argument_message(F&& f) {
-  try {
-    f();
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  return "(nothing thrown)";
-}
+using livecanvas::test::invalid_argument_message;
 
 }  // namespace
 

@@ -1,5 +1,6 @@
 #include "livecanvas/mesh_region.h"
 #include "livecanvas/particles.h"
+#include "invalid_argument.h"
 #include "shapes.h"
 
 #include <gtest/gtest.h>
@@ -9,6 +10,7 @@
 
 using namespace livecanvas;
 using livecanvas::test::rectangle;
+using livecanvas::test::refused_with;
 
 namespace {
 
@@ -143,12 +145,7 @@ TEST(Particles, BlueNoiseOnAMeshWhoseAreaOverflowsIsRefusedNotEndless) {
   V << 0, 0, 1e200, 0, 0, 1e200;
   Triangles3 F(1, 3);
   F << 0, 1, 2;
-  try {
-    blue_noise_particles(V, F, 20, 1);
-    FAIL() << "expected std::invalid_argument";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("too large for its spacing"), std::string::npos) << e.what();
-  }
+  EXPECT_TRUE(refused_with([&] { blue_noise_particles(V, F, 20, 1); }, {"too large for its spacing"}));
   EXPECT_EQ(uniform_particles(V, F, 20, 1).size(), 20);
 }
 
@@ -205,10 +202,5 @@ TEST(Particles, BadInputIsRefusedClearly) {
   flat << 0, 0, 1, 0, 2, 0;
   Triangles3 one(1, 3);
   one << 0, 1, 2;
-  try {
-    uniform_particles(flat, one, 10, 1);
-    FAIL() << "a mesh without area was accepted";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("no area"), std::string::npos) << e.what();
-  }
+  EXPECT_TRUE(refused_with([&] { uniform_particles(flat, one, 10, 1); }, {"no area"}));
 }

@@ -1,5 +1,6 @@
 #include "livecanvas/oriented_region.h"
 #include "livecanvas/region_boolean.h"
+#include "invalid_argument.h"
 #include "shapes.h"
 
 #include <gtest/gtest.h>
@@ -39,10 +40,6 @@ TEST(RegionBoolean, DisjointIntersectionIsEmpty) {
 TEST(RegionBoolean, InvalidInputNamesTheRegion) {
   Loop bowtie(4, 2);
   bowtie << 0, 0, 1, 1, 1, 0, 0, 1;
-  try {
-    region_boolean({rectangle(0, 0, 1, 1)}, {bowtie}, BooleanOperation::Union);
-    FAIL();
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("second region: loop 0 crosses itself"), std::string::npos) << e.what();
-  }
+  EXPECT_TRUE(refused_with([&] { region_boolean({rectangle(0, 0, 1, 1)}, {bowtie}, BooleanOperation::Union); },
+                           {"second region: loop 0 crosses itself"}));
 }

@@ -1,5 +1,7 @@
 #include "livecanvas/thin_plate_spline.h"
 
+#include "invalid_argument.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -8,6 +10,7 @@
 #include <vector>
 
 using namespace livecanvas;
+using livecanvas::test::refused_with;
 
 namespace {
 
@@ -228,10 +231,5 @@ TEST(ThinPlateSpline, AffineResponseChecksItsInputs) {
   EXPECT_THROW(tps_solve_affine(d, g.maps.topRows(4), targets, U), std::invalid_argument);
   HandleTransforms bad = g.maps;
   bad(3, 2) = std::nan("");
-  try {
-    tps_solve_affine(d, bad, targets, U);
-    ADD_FAILURE() << "a NaN map was taken";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("not finite"), std::string::npos) << e.what();
-  }
+  EXPECT_TRUE(refused_with([&] { tps_solve_affine(d, bad, targets, U); }, {"not finite"}));
 }

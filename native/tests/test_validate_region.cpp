@@ -1,5 +1,6 @@
 #include "livecanvas/oriented_region.h"
 #include "livecanvas/validate_region.h"
+#include "invalid_argument.h"
 #include "shapes.h"
 
 #include <gtest/gtest.h>
@@ -10,29 +11,24 @@ using namespace livecanvas::test;
 
 namespace {
 
-std::string error_of(const Region& r) {
-  try {
-    validate_region(r);
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  return "";
+::testing::AssertionResult refused(const Region& r, std::string_view part) {
+  return refused_with([&] { validate_region(r); }, {part});
 }
 
 }  // namespace
 
 TEST(ValidateRegion, AcceptsSquareWithHole) {
-  EXPECT_EQ(error_of({rectangle(0, 0, 4, 4), rectangle(1, 1, 2, 2)}), "");
+  EXPECT_NO_THROW(validate_region({rectangle(0, 0, 4, 4), rectangle(1, 1, 2, 2)}));
 }
 
-TEST(ValidateRegion, RejectsEmptyRegion) { EXPECT_NE(error_of({}).find("no boundary loops"), std::string::npos); }
+TEST(ValidateRegion, RejectsEmptyRegion) { EXPECT_TRUE(refused({}, "no boundary loops")); }
 
 TEST(ValidateRegion, RejectsNonFiniteCoordinates) {
   Loop l = rectangle(0, 0, 1, 1);
   l(2, 1) = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_NE(error_of({l}).find("point 2 has a non-finite coordinate"), std::string::npos);
+  EXPECT_TRUE(refused({l}, "point 2 has a non-finite coordinate"));
   l(2, 1) = std::numeric_limits<double>::infinity();
-  EXPECT_NE(error_of({l}).find("non-finite"), std::string::npos);
+  EXPECT_TRUE(refused({l}, "non-finite"));
 }
 
 TEST(ValidateRegion, RejectsCoordinatesBeyondTheLimit) {
@@ -40,24 +36,23 @@ TEST(ValidateRegion, RejectsCoordinatesBeyondTheLimit) {
   // behaviour (UBSan: unreachable code reached in its segment intersection).
   Loop l = rectangle(0, 0, 1, 1);
   l(1, 0) = 1e300;
-  EXPECT_NE(error_of({l}).find("point 1 lies farther than 1e12 from the origin"), std::string::npos) << error_of({l});
+  EXPECT_TRUE(refused({l}, "point 1 lies farther than 1e12 from the origin"));
   l(1, 0) = -2e12;
-  EXPECT_NE(error_of({l}).find("within ±1e12"), std::string::npos);
+  EXPECT_TRUE(refused({l}, "within ±1e12"));
   l(1, 0) = 1e11;  // large, but a drawing's
-  EXPECT_EQ(error_of({l}), "");
+  EXPECT_NO_THROW(validate_region({l}));
 }
 
 TEST(ValidateRegion, RejectsTooFewPoints) {
   Loop l(2, 2);
   l << 0, 0, 1, 0;
-  EXPECT_NE(error_of({l}).find("needs at least 3"), std::string::npos);
+  EXPECT_TRUE(refused({l}, "needs at least 3"));
 }
 
 TEST(ValidateRegion, RejectsDuplicateConsecutivePoints) {
   Loop l(5, 2);
   l << 0, 0, 1, 0, 1, 0, 1, 1, 0, 1;
-  const std::string e = error_of({l});
-  EXPECT_NE(e.find("points 1 and 2 are the same point"), std::string::npos) << e;
+  EXPECT_TRUE(refused({l}, "points 1 and 2 are the same point"));
 }
 
 TEST(ValidateRegion, RepairDropsDuplicatesIncludingClosingPoint) {
@@ -66,35 +61,32 @@ TEST(ValidateRegion, RepairDropsDuplicatesIncludingClosingPoint) {
   const Region r = repair_region({l});
   ASSERT_EQ(r.size(), 1u);
   EXPECT_EQ(r[0].rows(), 4);
-  EXPECT_EQ(error_of(r), "");
+  EXPECT_NO_THROW(validate_region(r));
 }
 
 TEST(ValidateRegion, RejectsZeroArea) {
   Loop l(3, 2);
   l << 0, 0, 1, 1, 2, 2;  // collinear: the closing edge runs back over the others
-  EXPECT_NE(error_of({l}).find("doubles back"), std::string::npos) << error_of({l});
+  EXPECT_TRUE(refused({l}, "doubles back"));
   Loop tiny(3, 2);
   tiny << 0, 0, 1, 0, 0.5, 1e-14;  // a sliver whose area is lost in rounding
-  EXPECT_NE(error_of({tiny}).find("zero area"), std::string::npos) << error_of({tiny});
+  EXPECT_TRUE(refused({tiny}, "zero area"));
 }
 
 TEST(ValidateRegion, RejectsBowtie) {
   Loop l(4, 2);
   l << 0, 0, 1, 1, 1, 0, 0, 1;
-  const std::string e = error_of({l});
-  EXPECT_NE(e.find("crosses itself"), std::string::npos) << e;
+  EXPECT_TRUE(refused({l}, "crosses itself"));
 }
 
 TEST(ValidateRegion, RejectsLoopDoublingBack) {
   Loop l(5, 2);
   l << 0, 0, 2, 0, 1, 0, 1, 1, 0, 1;  // 0,0 → 2,0 → back to 1,0
-  const std::string e = error_of({l});
-  EXPECT_NE(e.find("doubles back"), std::string::npos) << e;
+  EXPECT_TRUE(refused({l}, "doubles back"));
 }
 
 TEST(ValidateRegion, RejectsOverlappingLoops) {
-  const std::string e = error_of({rectangle(0, 0, 2, 2), rectangle(1, 1, 3, 3)});
-  EXPECT_NE(e.find("loops 0 and 1 cross"), std::string::npos) << e;
+  EXPECT_TRUE(refused({rectangle(0, 0, 2, 2), rectangle(1, 1, 3, 3)}, "loops 0 and 1 cross"));
 }
 
 TEST(OrientedRegion, OuterCounterClockwiseHoleClockwiseAndArea) {

@@ -2,6 +2,8 @@
 
 #include "livecanvas/deterministic_random.h"
 
+#include "invalid_argument.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -51,15 +53,7 @@ double min_pair_distance(const Points2& p) {
   return best;
 }
 
-template <class F>
-std::string invalid_argument_message(F&& f) {
-  try {
-    f();
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  return "(no std::invalid_argument thrown)";
-}
+using livecanvas::test::invalid_argument_message;
 
 }  // namespace
 
