@@ -260,7 +260,8 @@ TEST(Deformers, ClearErrorsForBadHandles) {
   EXPECT_TRUE(refused_with(precompute(DeformerKind::Arap, {b.handles[0], {b.handles[0][0]}}), {"is in two handles (0 and 1)"}));
   EXPECT_TRUE(refused_with(precompute(DeformerKind::Arap, {{0}, {0 + 100000}}), {"but the mesh has"}));
   EXPECT_TRUE(refused_with(precompute(DeformerKind::Tps, {{b.handles[0][0]}, {b.handles[1][0]}}), {"TPS needs at least 3"}));
-  EXPECT_NO_THROW(precompute(DeformerKind::Arap, {{b.handles[0][0]}, {b.handles[1][0]}})());  // two points fix ARAP
+  // Two points fix ARAP.
+  EXPECT_NO_THROW(deformer_precompute(DeformerKind::Arap, b.V, b.F, {{b.handles[0][0]}, {b.handles[1][0]}}, {}, d));
   // Coincident handles.
   Bar twin = b;
   twin.V.row(1) = twin.V.row(0);

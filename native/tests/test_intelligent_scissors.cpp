@@ -66,10 +66,7 @@ double shoelace(const Points2& loop) {
   return 0.5 * a;
 }
 
-template <class F>
-std::string message_of(F&& f) {
-  return livecanvas::test::invalid_argument_message(std::forward<F>(f));
-}
+using livecanvas::test::invalid_argument_message;
 
 }  // namespace
 
@@ -143,7 +140,7 @@ TEST(IntelligentScissors, LineWeightsTraceALineAlongItsMiddle) {
 TEST(IntelligentScissors, DarknessWeightIsValidated) {
   ScissorsSettings s;
   s.darkness_weight = -1.0;
-  EXPECT_EQ(message_of([&] { scissors_precompute(ring_image(8, 8, 4, 4, 2), s); }),
+  EXPECT_EQ(invalid_argument_message([&] { scissors_precompute(ring_image(8, 8, 4, 4, 2), s); }),
             "scissors weights must be finite and >= 0, got (zero_crossing 0.43, direction 0.43, magnitude 0.14, "
             "darkness -1)");
 }
@@ -292,39 +289,39 @@ TEST(IntelligentScissors, TinyImages) {
 }
 
 TEST(IntelligentScissors, RejectsBadInputWithClearMessages) {
-  EXPECT_EQ(message_of([] { scissors_precompute(ScissorsGrey(0, 0)); }), "the scissors image has no pixels (0 by 0)");
+  EXPECT_EQ(invalid_argument_message([] { scissors_precompute(ScissorsGrey(0, 0)); }), "the scissors image has no pixels (0 by 0)");
   ScissorsGrey g = ScissorsGrey::Constant(48, 64, 0.5f);
   g(7, 3) = std::nanf("");
-  EXPECT_EQ(message_of([&] { scissors_precompute(g); }),
+  EXPECT_EQ(invalid_argument_message([&] { scissors_precompute(g); }),
             "the scissors image has a non-finite value at pixel (x, y) = (3, 7)");
   g(7, 3) = INFINITY;
   EXPECT_THROW(scissors_precompute(g), std::invalid_argument);
   // Found by fuzz_images: values near the float limit overflow the gradients' squares and the
   // costs became NaN, converted to integers (UBSan).
   g(7, 3) = 3e38f;
-  EXPECT_NE(message_of([&] { scissors_precompute(g); }).find("grey values must lie within ±1e6"), std::string::npos);
+  EXPECT_NE(invalid_argument_message([&] { scissors_precompute(g); }).find("grey values must lie within ±1e6"), std::string::npos);
   g(7, 3) = 0.5f;
 
   ScissorsSettings s;
   s.direction_weight = -0.1;
-  EXPECT_NE(message_of([&] { scissors_precompute(g, s); }).find("weights must be finite and >= 0"), std::string::npos);
+  EXPECT_NE(invalid_argument_message([&] { scissors_precompute(g, s); }).find("weights must be finite and >= 0"), std::string::npos);
   s = ScissorsSettings{};
   s.magnitude_weight = NAN;
   EXPECT_THROW(scissors_precompute(g, s), std::invalid_argument);
   s.zero_crossing_weight = s.direction_weight = s.magnitude_weight = 0.0;
-  EXPECT_EQ(message_of([&] { scissors_precompute(g, s); }), "scissors weights must not all be zero");
+  EXPECT_EQ(invalid_argument_message([&] { scissors_precompute(g, s); }), "scissors weights must not all be zero");
   s = ScissorsSettings{};
   s.min_edge_gradient = 1.5;
-  EXPECT_NE(message_of([&] { scissors_precompute(g, s); }).find("min_edge_gradient must be in [0, 1]"),
+  EXPECT_NE(invalid_argument_message([&] { scissors_precompute(g, s); }).find("min_edge_gradient must be in [0, 1]"),
             std::string::npos);
 
   const ScissorsImage image = scissors_precompute(g);
-  EXPECT_EQ(message_of([&] { scissors_map(image, Eigen::RowVector2d(64, 10)); }),
+  EXPECT_EQ(invalid_argument_message([&] { scissors_map(image, Eigen::RowVector2d(64, 10)); }),
             "the seed (x, y) = (64, 10) is outside the 64 by 48 image (0 <= x < 64, 0 <= y < 48)");
   EXPECT_THROW(ScissorsSearch(image, Eigen::RowVector2d(-0.01, 10)), std::invalid_argument);
   EXPECT_THROW(ScissorsSearch(image, Eigen::RowVector2d(NAN, 10)), std::invalid_argument);
   ScissorsSearch search(image, Eigen::RowVector2d(1, 1));
-  EXPECT_EQ(message_of([&] { search.path_to(Eigen::RowVector2d(5, 48.5)); }),
+  EXPECT_EQ(invalid_argument_message([&] { search.path_to(Eigen::RowVector2d(5, 48.5)); }),
             "the target (x, y) = (5, 48.5) is outside the 64 by 48 image (0 <= x < 64, 0 <= y < 48)");
   const ScissorsMap map = scissors_map(image, Eigen::RowVector2d(1, 1));
   EXPECT_THROW(scissors_path(map, Eigen::RowVector2d(5, -1)), std::invalid_argument);
@@ -333,11 +330,11 @@ TEST(IntelligentScissors, RejectsBadInputWithClearMessages) {
 
   Points2 seeds(3, 2);
   seeds << 10.1, 10.2, 10.9, 10.8, 10.5, 10.5;  // one pixel
-  EXPECT_EQ(message_of([&] { scissors_loop(image, seeds); }),
+  EXPECT_EQ(invalid_argument_message([&] { scissors_loop(image, seeds); }),
             "scissors_loop needs at least 2 different seeds (seeds in different pixels), got 3 seed(s) in 1 pixel(s)");
   EXPECT_THROW(scissors_loop(image, Points2(0, 2)), std::invalid_argument);
   seeds.row(2) << 30, 60;
-  EXPECT_EQ(message_of([&] { scissors_loop(image, seeds); }),
+  EXPECT_EQ(invalid_argument_message([&] { scissors_loop(image, seeds); }),
             "scissors seed 2 (x, y) = (30, 60) is outside the 64 by 48 image (0 <= x < 64, 0 <= y < 48)");
   seeds.row(2) << 30, 20;  // two different seeds are enough
   const Loop loop = scissors_loop(image, seeds);
