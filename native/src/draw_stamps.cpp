@@ -341,6 +341,61 @@ LIVECANVAS_AVX2_INLINE __m256 in_span2(__m256 dx, __m256 lo, __m256 hi) {
   return _mm256_and_ps(_mm256_cmp_ps(dx, lo, _CMP_GE_OQ), _mm256_cmp_ps(dx, hi, _CMP_LE_OQ));
 }
 
+// row_span for rows j and j + 1 at once, the four edge conditions (s and t on each row) in
+// the four lanes of one register: the same double operations on each as clip_span does, so
+// the same spans. A span's bounds do not depend on clamping to the box a first edge left
+// rather than to the whole one (clamped bounds only differ where the span is empty), so all
+// four are clamped to the same box. False where a row's span is empty.
+struct RowPairSpans {
+  __m256d k0_lo, k0_hi, q, negative;  // lanes: (s, t, s, t), negative all bits where e.negative
+  __m256d box_lo, box_hi;             // kmin − 1, kmax + 1 of the columns [x0, x1]
+  __m128i kmin, kmax;                 // x0 − ci, x1 − ci
+  double offy;
+  int cj;
+};
+
+LIVECANVAS_AVX2_INLINE RowPairSpans row_pair_spans(const Stamp& d, int x0, int x1) {
+  RowPairSpans r;
+  r.k0_lo = _mm256_setr_pd(d.s.k0_lo, d.t.k0_lo, d.s.k0_lo, d.t.k0_lo);
+  r.k0_hi = _mm256_setr_pd(d.s.k0_hi, d.t.k0_hi, d.s.k0_hi, d.t.k0_hi);
+  r.q = _mm256_setr_pd(d.s.q, d.t.q, d.s.q, d.t.q);
+  const double ns = d.s.negative ? -1.0 : 0.0, nt = d.t.negative ? -1.0 : 0.0;
+  r.negative = _mm256_cmp_pd(_mm256_setr_pd(ns, nt, ns, nt), _mm256_setzero_pd(), _CMP_NEQ_OQ);
+  const int kmin = x0 - d.ci, kmax = x1 - d.ci;
+  r.box_lo = _mm256_set1_pd(static_cast<double>(kmin) - 1.0);
+  r.box_hi = _mm256_set1_pd(static_cast<double>(kmax) + 1.0);
+  r.kmin = _mm_set1_epi32(kmin);
+  r.kmax = _mm_set1_epi32(kmax);
+  r.offy = d.offy;
+  r.cj = d.cj;
+  return r;
+}
+
+// Rows j and j + 1's spans (k offsets); bit 0: row j's is not empty, bit 1: row j + 1's.
+LIVECANVAS_AVX2_INLINE unsigned two_row_spans(const RowPairSpans& r, int j, int& kmin0, int& kmax0, int& kmin1, int& kmax1) {
+  const double dy0 = static_cast<double>(j - r.cj) + r.offy, dy1 = static_cast<double>(j + 1 - r.cj) + r.offy;
+  const __m256d dy = _mm256_setr_pd(dy0, dy0, dy1, dy1);
+  const __m256d qdy = _mm256_mul_pd(r.q, dy);
+  const __m256d lo = _mm256_add_pd(r.k0_lo, qdy), hi = _mm256_add_pd(r.k0_hi, qdy);
+  // An edge so nearly flat that inf·0 came out empties its row (as in clip_span).
+  const int nan = _mm256_movemask_pd(_mm256_cmp_pd(lo, hi, _CMP_UNORD_Q));
+  const __m256d klo = _mm256_min_pd(_mm256_max_pd(lo, r.box_lo), r.box_hi);
+  const __m256d khi = _mm256_min_pd(_mm256_max_pd(hi, r.box_lo), r.box_hi);
+  const __m256d one = _mm256_set1_pd(1.0);
+  // ⌈klo⌉ where the edge's a > 0, ⌊klo⌋ + 1 where a < 0; ⌈khi⌉ − 1, or ⌊khi⌋.
+  const __m256d first = _mm256_blendv_pd(_mm256_round_pd(klo, _MM_FROUND_TO_POS_INF | _MM_FROUND_NO_EXC),
+                                         _mm256_add_pd(_mm256_round_pd(klo, _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC), one), r.negative);
+  const __m256d last = _mm256_blendv_pd(_mm256_sub_pd(_mm256_round_pd(khi, _MM_FROUND_TO_POS_INF | _MM_FROUND_NO_EXC), one),
+                                        _mm256_round_pd(khi, _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC), r.negative);
+  // Lanes (s, t) of each row: the larger first, the smaller last, within the box.
+  __m128i lo4 = _mm256_cvtpd_epi32(first), hi4 = _mm256_cvtpd_epi32(last);
+  lo4 = _mm_max_epi32(_mm_max_epi32(lo4, _mm_shuffle_epi32(lo4, _MM_SHUFFLE(2, 3, 0, 1))), r.kmin);
+  hi4 = _mm_min_epi32(_mm_min_epi32(hi4, _mm_shuffle_epi32(hi4, _MM_SHUFFLE(2, 3, 0, 1))), r.kmax);
+  kmin0 = _mm_cvtsi128_si32(lo4), kmax0 = _mm_cvtsi128_si32(hi4);
+  kmin1 = _mm_extract_epi32(lo4, 2), kmax1 = _mm_extract_epi32(hi4, 2);
+  return static_cast<unsigned>(kmin0 <= kmax0 && (nan & 3) == 0) | static_cast<unsigned>(kmin1 <= kmax1 && (nan & 12) == 0) << 1;
+}
+
 // Two rows per pass, over the union of their spans, each kept to its own (as in
 // stamp_avx512): the rows' chains of dependent steps overlap. The union lies inside
 // [x0, x1] and both rows inside [y0, y1], so every pixel written is this tile's.
@@ -362,10 +417,11 @@ __attribute__((target("avx2"))) void stamp_avx2(const Stamp& d, int x0, int x1, 
   const __m256 two = _mm256_set1_ps(2.0f);
   const __m256 halves = _mm256_setr_ps(0, 0, 0, 0, 1, 1, 1, 1);
   const float offx = static_cast<float>(d.offx), offy = static_cast<float>(d.offy);
+  const RowPairSpans spans = row_pair_spans(d, x0, x1);
   for (int j = y0; j <= y1; j += 2) {
-    int kmin0, kmax0, kmin1 = 1, kmax1 = 0;
-    const bool first = row_span(d, j, x0, x1, kmin0, kmax0);
-    const bool second = j + 1 <= y1 && row_span(d, j + 1, x0, x1, kmin1, kmax1);
+    int kmin0, kmax0, kmin1, kmax1;
+    const unsigned inside = two_row_spans(spans, j, kmin0, kmax0, kmin1, kmax1);
+    const bool first = inside & 1u, second = j + 1 <= y1 && (inside & 2u);
     if (!first && !second) continue;
     if (!first) kmin0 = kmin1, kmax0 = kmin1 - 1;  // empty, inside the other's range
     if (!second) kmin1 = kmin0, kmax1 = kmin0 - 1;
@@ -456,6 +512,43 @@ LIVECANVAS_AVX2_INLINE void composite_pair(const ConstsGrey& c, __m256i pick, __
   }
 }
 
+// Row j's pixels k in [kmin, kmax] of stamp_avx2_grey: eight at a time for the texel
+// lookups, then composited in pairs. pick[p]: lanes of pixels 2p and 2p + 1; lanes: 0 … 7.
+template <bool Two>
+LIVECANVAS_AVX2_INLINE void grey_row(const ConstsGrey& c, const Stamp& d, const __m256i* pick, __m256 lanes, int j, int kmin,
+                                     int kmax, const Frame& frame) {
+  const __m256 eight = _mm256_set1_ps(8.0f);
+  const float offx = static_cast<float>(d.offx), offy = static_cast<float>(d.offy);
+  // B·dy + C per coordinate, in the same float operations as the RGBA loops' lanes.
+  const float dyf = static_cast<float>(j - d.cj) + offy;
+  float row[4];
+  for (int q = 0; q < 4; ++q) row[q] = d.B[q] * dyf + d.C[q];
+  float* px = pixel_at(frame, d.ci + kmin, j);
+  __m256 dx = _mm256_add_ps(_mm256_set1_ps(static_cast<float>(kmin) + offx), lanes);  // exact
+  for (int k = kmin; k <= kmax; k += 8, px += 32, dx = _mm256_add_ps(dx, eight)) {
+    __m256i wx, wy;
+    const __m256 fx = coordinate8(c, 0, dx, row[0], wx), fy = coordinate8(c, 1, dx, row[1], wy);
+    __m256 t = bilinear8(c.t0, _mm256_add_epi32(wx, _mm256_mullo_epi32(wy, _mm256_set1_epi32(c.stride0))), c.stride0, fx, fy);
+    if (Two) {
+      const __m256 gx = coordinate8(c, 2, dx, row[2], wx), gy = coordinate8(c, 3, dx, row[3], wy);
+      const __m256 other = bilinear8(c.t1, _mm256_add_epi32(wx, _mm256_mullo_epi32(wy, _mm256_set1_epi32(c.stride1))), c.stride1, gx, gy);
+      t = _mm256_add_ps(t, _mm256_mul_ps(_mm256_sub_ps(other, t), c.blend));
+    }
+    // src = t·colour: a pixel is written where any of its four channels is not zero.
+    const __m256 sa = _mm256_mul_ps(t, c.a);
+    const __m256 write = _mm256_or_ps(
+        _mm256_or_ps(_mm256_cmp_ps(_mm256_mul_ps(t, c.r), c.zero, _CMP_NEQ_UQ), _mm256_cmp_ps(_mm256_mul_ps(t, c.g), c.zero, _CMP_NEQ_UQ)),
+        _mm256_or_ps(_mm256_cmp_ps(_mm256_mul_ps(t, c.b), c.zero, _CMP_NEQ_UQ), _mm256_cmp_ps(sa, c.zero, _CMP_NEQ_UQ)));
+    const __m256 keep = _mm256_sub_ps(c.one, sa);
+    // The group's pixels in the row: pairs, then an odd last one alone (the pixel after
+    // the span may be another tile's).
+    const int n = std::min(8, kmax - k + 1);
+    int p = 0;
+    for (; 2 * p + 1 < n; ++p) composite_pair<false>(c, pick[p], t, write, keep, px + 8 * p);
+    if (2 * p < n) composite_pair<true>(c, pick[p], t, write, keep, px + 8 * p);
+  }
+}
+
 template <bool Two>
 __attribute__((target("avx2"))) void stamp_avx2_grey(const Stamp& d, int x0, int x1, int y0, int y1, const Frame& frame) {
   ConstsGrey c;
@@ -468,39 +561,14 @@ __attribute__((target("avx2"))) void stamp_avx2_grey(const Stamp& d, int x0, int
   c.t1 = d.texels[1];
   const __m256i pick[4] = {_mm256_setr_epi32(0, 0, 0, 0, 1, 1, 1, 1), _mm256_setr_epi32(2, 2, 2, 2, 3, 3, 3, 3),
                            _mm256_setr_epi32(4, 4, 4, 4, 5, 5, 5, 5), _mm256_setr_epi32(6, 6, 6, 6, 7, 7, 7, 7)};
-  const __m256 lanes = _mm256_setr_ps(0, 1, 2, 3, 4, 5, 6, 7), eight = _mm256_set1_ps(8.0f);
-  const float offx = static_cast<float>(d.offx), offy = static_cast<float>(d.offy);
-  for (int j = y0; j <= y1; ++j) {
-    int kmin, kmax;
-    if (!row_span(d, j, x0, x1, kmin, kmax)) continue;
-    // B·dy + C per coordinate, in the same float operations as the RGBA loops' lanes.
-    const float dyf = static_cast<float>(j - d.cj) + offy;
-    float row[4];
-    for (int q = 0; q < 4; ++q) row[q] = d.B[q] * dyf + d.C[q];
-    float* px = pixel_at(frame, d.ci + kmin, j);
-    __m256 dx = _mm256_add_ps(_mm256_set1_ps(static_cast<float>(kmin) + offx), lanes);  // exact
-    for (int k = kmin; k <= kmax; k += 8, px += 32, dx = _mm256_add_ps(dx, eight)) {
-      __m256i wx, wy;
-      const __m256 fx = coordinate8(c, 0, dx, row[0], wx), fy = coordinate8(c, 1, dx, row[1], wy);
-      __m256 t = bilinear8(c.t0, _mm256_add_epi32(wx, _mm256_mullo_epi32(wy, _mm256_set1_epi32(c.stride0))), c.stride0, fx, fy);
-      if (Two) {
-        const __m256 gx = coordinate8(c, 2, dx, row[2], wx), gy = coordinate8(c, 3, dx, row[3], wy);
-        const __m256 other = bilinear8(c.t1, _mm256_add_epi32(wx, _mm256_mullo_epi32(wy, _mm256_set1_epi32(c.stride1))), c.stride1, gx, gy);
-        t = _mm256_add_ps(t, _mm256_mul_ps(_mm256_sub_ps(other, t), c.blend));
-      }
-      // src = t·colour: a pixel is written where any of its four channels is not zero.
-      const __m256 sa = _mm256_mul_ps(t, c.a);
-      const __m256 write = _mm256_or_ps(
-          _mm256_or_ps(_mm256_cmp_ps(_mm256_mul_ps(t, c.r), c.zero, _CMP_NEQ_UQ), _mm256_cmp_ps(_mm256_mul_ps(t, c.g), c.zero, _CMP_NEQ_UQ)),
-          _mm256_or_ps(_mm256_cmp_ps(_mm256_mul_ps(t, c.b), c.zero, _CMP_NEQ_UQ), _mm256_cmp_ps(sa, c.zero, _CMP_NEQ_UQ)));
-      const __m256 keep = _mm256_sub_ps(c.one, sa);
-      // The group's pixels in the row: pairs, then an odd last one alone (the pixel after
-      // the span may be another tile's).
-      const int n = std::min(8, kmax - k + 1);
-      int p = 0;
-      for (; 2 * p + 1 < n; ++p) composite_pair<false>(c, pick[p], t, write, keep, px + 8 * p);
-      if (2 * p < n) composite_pair<true>(c, pick[p], t, write, keep, px + 8 * p);
-    }
+  const __m256 lanes = _mm256_setr_ps(0, 1, 2, 3, 4, 5, 6, 7);
+  // Rows in pairs for their spans (two_row_spans), drawn one after the other.
+  const RowPairSpans spans = row_pair_spans(d, x0, x1);
+  for (int j = y0; j <= y1; j += 2) {
+    int kmin0, kmax0, kmin1, kmax1;
+    const unsigned inside = two_row_spans(spans, j, kmin0, kmax0, kmin1, kmax1);
+    if (inside & 1u) grey_row<Two>(c, d, pick, lanes, j, kmin0, kmax0, frame);
+    if (j + 1 <= y1 && (inside & 2u)) grey_row<Two>(c, d, pick, lanes, j + 1, kmin1, kmax1, frame);
   }
 }
 
@@ -618,10 +686,11 @@ __attribute__((target("avx512f"))) void stamp_avx512(const Stamp& d, int x0, int
   const __m512 four = _mm512_set1_ps(4.0f);
   const __m512 lanes = _mm512_setr_ps(0, 0, 0, 0, 1, 1, 1, 1, 2, 2, 2, 2, 3, 3, 3, 3);
   const float offx = static_cast<float>(d.offx), offy = static_cast<float>(d.offy);
+  const RowPairSpans spans = row_pair_spans(d, x0, x1);
   for (int j = y0; j <= y1; j += 2) {
-    int kmin0, kmax0, kmin1 = 1, kmax1 = 0;
-    const bool first = row_span(d, j, x0, x1, kmin0, kmax0);
-    const bool second = j + 1 <= y1 && row_span(d, j + 1, x0, x1, kmin1, kmax1);
+    int kmin0, kmax0, kmin1, kmax1;
+    const unsigned inside = two_row_spans(spans, j, kmin0, kmax0, kmin1, kmax1);
+    const bool first = inside & 1u, second = j + 1 <= y1 && (inside & 2u);
     if (!first && !second) continue;
     if (!first) kmin0 = kmin1, kmax0 = kmin1 - 1;  // empty, inside the other's range
     if (!second) kmin1 = kmin0, kmax1 = kmin0 - 1;

@@ -324,6 +324,46 @@ TEST(StampLoops, EveryInnerLoopGivesTheSameBits) {
   EXPECT_EQ(std::memcmp(avx2.px.data(), portable.px.data(), avx2.px.size() * sizeof(float)), 0);
 }
 
+TEST(StampLoops, AxisAlignedAndNearlyFlatEdgesGiveTheSameBits) {
+  // Edges that are row conditions (axis-aligned stamps, slopes below 1e-12 of their rise) and
+  // nearly flat ones, in every orientation, over the frame's edges: the SIMD loops find each
+  // row's span their own way, and must find the portable loop's.
+  const std::vector<MipTexture> tex = scene_textures();
+  const double turns[] = {0.0, 0.5 * kPi, kPi, 1.5 * kPi, 1e-13, -1e-13, 1e-7, 0.5 * kPi + 1e-9, kPi - 1e-6};
+  Scene s = random_scene(4000, 517, 389, 3, 41);
+  Rng rng(43);
+  for (Eigen::Index i = 0; i < s.ax.rows(); ++i) {
+    const double angle = turns[i % 9], size = rng.uniform(1, 60), aspect = rng.uniform(0.2, 1.5);
+    const double ux = size * std::cos(angle), uy = size * std::sin(angle);
+    s.ax.row(i) << ux, uy, -aspect * uy, aspect * ux;
+    if (i % 4 == 0) {
+      // Whole sizes at whole and half pixels, exactly axis-aligned: spans that end exactly on
+      // a pixel centre (where an edge's side, a < 0 or a > 0, decides the pixel).
+      const double side = std::floor(rng.uniform(1, 40)), other = std::floor(rng.uniform(1, 40));
+      const double sx = (i / 4) % 2 ? side : -side, sy = (i / 8) % 2 ? other : -other;
+      s.c.row(i) << 0.5 * std::floor(rng.uniform(-20, 2 * 517 + 20)), 0.5 * std::floor(rng.uniform(-20, 2 * 389 + 20));
+      if ((i / 4) % 3 == 0)
+        s.ax.row(i) << sx, 0, 0, sy;
+      else
+        s.ax.row(i) << 0, sy, sx, 0;
+    }
+    if (i % 50 == 1)  // a denormal component (see ADenormalAxisComponentDrawsTheSquareItAlmostIs)
+      s.ax.row(i) << s.ax(i, 0), -4.243991581436479e-314, 0, s.ax(i, 0);
+  }
+  Image best(517, 389), avx2(517, 389), portable(517, 389);
+  draw_by_each_loop(s, tex, best, avx2, portable);
+  EXPECT_GT(best.total(3), 1000.0);
+  EXPECT_EQ(std::memcmp(best.px.data(), portable.px.data(), best.px.size() * sizeof(float)), 0);
+  EXPECT_EQ(std::memcmp(avx2.px.data(), portable.px.data(), avx2.px.size() * sizeof(float)), 0);
+  // Grey textures: the AVX2 loop reads one channel, with the same spans.
+  const std::vector<MipTexture> grey = disc_textures(true);
+  Image grey_best(517, 389), grey_avx2(517, 389), grey_portable(517, 389);
+  draw_by_each_loop(s, grey, grey_best, grey_avx2, grey_portable);
+  EXPECT_GT(grey_best.total(3), 1000.0);
+  EXPECT_EQ(std::memcmp(grey_best.px.data(), grey_portable.px.data(), grey_best.px.size() * sizeof(float)), 0);
+  EXPECT_EQ(std::memcmp(grey_avx2.px.data(), grey_portable.px.data(), grey_avx2.px.size() * sizeof(float)), 0);
+}
+
 TEST(StampLoops, GreyBrushesGiveTheBitsOfTheirRgbaTexels) {
   // A grey texture's stamps are drawn from one channel where the AVX2 loop runs: the same
   // bits as every loop reading all four, over a frame that already holds a picture (pixels
