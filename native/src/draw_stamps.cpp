@@ -615,29 +615,19 @@ LIVECANVAS_AVX512_INLINE __m512 bilinear4(const float* t, int o0, int o1, int o2
   return _mm512_add_ps(bottom, _mm512_mul_ps(_mm512_sub_ps(top, bottom), fy));
 }
 
-// Lane q of a 4-bit mask → bit 4q (the first float of pixel q's RGBA).
-constexpr unsigned spread4(unsigned m) { return (m & 1u) | (m & 2u) << 3 | (m & 4u) << 6 | (m & 8u) << 9; }
-
-// The lanes q in 0..3 whose pixel k + q lies in [kmin, kmax], as spread4 bits.
-LIVECANVAS_AVX512_INLINE unsigned span_lanes(int k, int kmin, int kmax) {
-  const int lo = std::max(kmin - k, 0), hi = std::min(kmax - k, 3);
-  if (lo > hi) return 0u;
-  return spread4(((2u << hi) - 1u) & ~((1u << lo) - 1u));
-}
-
 // The stamp's constants for pixels4, in 512-bit registers.
 struct Consts512 {
   __m512 A, M, B, C, color, zero, one, blend;
-  __m512i stride;
+  __m512i stride, magnitude;  // magnitude: every bit but the sign
   int up0, up1;
   const float* t0;
   const float* t1;
 };
 
 // Four pixels of one row at offsets dx (lane q: pixel k + q), composited at px where
-// in_span (spread4 bits) says, the others untouched.
+// in_span (all four bits of a pixel's lanes) says, the others untouched.
 template <bool Two>
-LIVECANVAS_AVX512_INLINE void pixels4(const Consts512& c, __m512 dx, __m512 row, float* px, unsigned in_span) {
+LIVECANVAS_AVX512_INLINE void pixels4(const Consts512& c, __m512 dx, __m512 row, float* px, __mmask16 in_span) {
   const __m512 xy = _mm512_min_ps(_mm512_max_ps(_mm512_add_ps(_mm512_mul_ps(c.A, dx), row), c.zero), c.M);
   const __m512i whole = _mm512_cvttps_epi32(xy);
   const __m512 frac = _mm512_sub_ps(xy, _mm512_cvtepi32_ps(whole));
@@ -656,9 +646,12 @@ LIVECANVAS_AVX512_INLINE void pixels4(const Consts512& c, __m512 dx, __m512 row,
   // Write only the pixels whose src is not all zero (the others keep their bits). No branch
   // on an empty mask: at a brush's soft edge it would be taken at random, and a mispredicted
   // branch costs more than a masked load and store that touch nothing.
-  unsigned m = _mm512_cmp_ps_mask(src, c.zero, _CMP_NEQ_UQ);
-  m = (m | (m >> 1) | (m >> 2) | (m >> 3)) & in_span;
-  const __mmask16 write = static_cast<__mmask16>(m * 0xFu);
+  // A channel is not zero (NaN included, −0 not) where its bits other than the sign are not
+  // all zero: OR-ed over the pixel's four lanes, tested in each, all in vector registers.
+  const __m512i bits = _mm512_castps_si512(src);
+  const __m512i pairs = _mm512_or_si512(bits, _mm512_shuffle_epi32(bits, static_cast<_MM_PERM_ENUM>(0xB1)));
+  const __m512i any = _mm512_or_si512(pairs, _mm512_shuffle_epi32(pairs, static_cast<_MM_PERM_ENUM>(0x4E)));
+  const __mmask16 write = _mm512_mask_test_epi32_mask(in_span, any, c.magnitude);
   const __m512 dst = _mm512_maskz_loadu_ps(write, px);
   const __m512 out = _mm512_add_ps(src, _mm512_mul_ps(dst, _mm512_sub_ps(c.one, _mm512_permute_ps(src, 0xFF))));
   _mm512_mask_storeu_ps(px, write, out);
@@ -678,6 +671,7 @@ __attribute__((target("avx512f"))) void stamp_avx512(const Stamp& d, int x0, int
   c.color = _mm512_broadcast_f32x4(_mm_load_ps(d.color));
   c.zero = _mm512_setzero_ps(), c.one = _mm512_set1_ps(1.0f);
   c.blend = _mm512_set1_ps(d.blend);
+  c.magnitude = _mm512_set1_epi32(0x7FFFFFFF);
   // Per lane, like (x, y, x', y'): the padded levels' row strides.
   c.stride = _mm512_broadcast_i32x4(_mm_setr_epi32(1, d.w[0] + 1, 1, d.w[1] + 1));
   c.up0 = 4 * (d.w[0] + 1), c.up1 = 4 * (d.w[1] + 1);
@@ -702,12 +696,16 @@ __attribute__((target("avx512f"))) void stamp_avx512(const Stamp& d, int x0, int
     float* px0 = pixel_at(frame, d.ci + kmin, j);
     float* px1 = second ? pixel_at(frame, d.ci + kmin, j + 1) : px0;
     __m512 dx = _mm512_add_ps(_mm512_set1_ps(static_cast<float>(kmin) + offx), lanes);  // exact
+    // dx of each row's first and last pixel, exact as dx is: a lane is in its row's span
+    // where its dx lies between them (an empty row's lo is above its hi).
+    const __m512 lo0 = _mm512_set1_ps(static_cast<float>(kmin0) + offx), hi0 = _mm512_set1_ps(static_cast<float>(kmax0) + offx);
+    const __m512 lo1 = _mm512_set1_ps(static_cast<float>(kmin1) + offx), hi1 = _mm512_set1_ps(static_cast<float>(kmax1) + offx);
     // The rows' last one to three pixels ride in a partial group, masked, rather than one by
     // one: rows are short (a 20 px stamp's are), and the lanes beyond a span read clamped
     // texels and touch no pixel.
     for (int k = kmin; k <= kmax; k += 4, px0 += 16, px1 += 16, dx = _mm512_add_ps(dx, four)) {
-      pixels4<Two>(c, dx, row0, px0, span_lanes(k, kmin0, kmax0));
-      pixels4<Two>(c, dx, row1, px1, span_lanes(k, kmin1, kmax1));
+      pixels4<Two>(c, dx, row0, px0, _mm512_mask_cmp_ps_mask(_mm512_cmp_ps_mask(dx, lo0, _CMP_GE_OQ), dx, hi0, _CMP_LE_OQ));
+      pixels4<Two>(c, dx, row1, px1, _mm512_mask_cmp_ps_mask(_mm512_cmp_ps_mask(dx, lo1, _CMP_GE_OQ), dx, hi1, _CMP_LE_OQ));
     }
   }
 }
