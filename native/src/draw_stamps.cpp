@@ -418,9 +418,12 @@ __attribute__((target("avx2"))) void stamp_avx2(const Stamp& d, int x0, int x1, 
   const __m256 halves = _mm256_setr_ps(0, 0, 0, 0, 1, 1, 1, 1);
   const float offx = static_cast<float>(d.offx), offy = static_cast<float>(d.offy);
   const RowPairSpans spans = row_pair_spans(d, x0, x1);
+  int next[4];  // a pass ahead, as in stamp_avx512
+  unsigned next_inside = two_row_spans(spans, y0, next[0], next[1], next[2], next[3]);
   for (int j = y0; j <= y1; j += 2) {
-    int kmin0, kmax0, kmin1, kmax1;
-    const unsigned inside = two_row_spans(spans, j, kmin0, kmax0, kmin1, kmax1);
+    int kmin0 = next[0], kmax0 = next[1], kmin1 = next[2], kmax1 = next[3];
+    const unsigned inside = next_inside;
+    next_inside = two_row_spans(spans, j + 2, next[0], next[1], next[2], next[3]);
     const bool first = inside & 1u, second = j + 1 <= y1 && (inside & 2u);
     if (!first && !second) continue;
     if (!first) kmin0 = kmin1, kmax0 = kmin1 - 1;  // empty, inside the other's range
@@ -564,9 +567,12 @@ __attribute__((target("avx2"))) void stamp_avx2_grey(const Stamp& d, int x0, int
   const __m256 lanes = _mm256_setr_ps(0, 1, 2, 3, 4, 5, 6, 7);
   // Rows in pairs for their spans (two_row_spans), drawn one after the other.
   const RowPairSpans spans = row_pair_spans(d, x0, x1);
+  int next[4];  // a pass ahead, as in stamp_avx512
+  unsigned next_inside = two_row_spans(spans, y0, next[0], next[1], next[2], next[3]);
   for (int j = y0; j <= y1; j += 2) {
-    int kmin0, kmax0, kmin1, kmax1;
-    const unsigned inside = two_row_spans(spans, j, kmin0, kmax0, kmin1, kmax1);
+    const int kmin0 = next[0], kmax0 = next[1], kmin1 = next[2], kmax1 = next[3];
+    const unsigned inside = next_inside;
+    next_inside = two_row_spans(spans, j + 2, next[0], next[1], next[2], next[3]);
     if (inside & 1u) grey_row<Two>(c, d, pick, lanes, j, kmin0, kmax0, frame);
     if (j + 1 <= y1 && (inside & 2u)) grey_row<Two>(c, d, pick, lanes, j + 1, kmin1, kmax1, frame);
   }
@@ -681,9 +687,15 @@ __attribute__((target("avx512f"))) void stamp_avx512(const Stamp& d, int x0, int
   const __m512 lanes = _mm512_setr_ps(0, 0, 0, 0, 1, 1, 1, 1, 2, 2, 2, 2, 3, 3, 3, 3);
   const float offx = static_cast<float>(d.offx), offy = static_cast<float>(d.offy);
   const RowPairSpans spans = row_pair_spans(d, x0, x1);
+  // Each pair's spans are found a pass ahead, before the pixels of the pair before them: the
+  // end of a row's pixels is a branch the CPU cannot predict, and what it fetched after that
+  // branch is thrown away, so that the next spans' long chain would start late every time.
+  int next[4];
+  unsigned next_inside = two_row_spans(spans, y0, next[0], next[1], next[2], next[3]);
   for (int j = y0; j <= y1; j += 2) {
-    int kmin0, kmax0, kmin1, kmax1;
-    const unsigned inside = two_row_spans(spans, j, kmin0, kmax0, kmin1, kmax1);
+    int kmin0 = next[0], kmax0 = next[1], kmin1 = next[2], kmax1 = next[3];
+    const unsigned inside = next_inside;
+    next_inside = two_row_spans(spans, j + 2, next[0], next[1], next[2], next[3]);
     const bool first = inside & 1u, second = j + 1 <= y1 && (inside & 2u);
     if (!first && !second) continue;
     if (!first) kmin0 = kmin1, kmax0 = kmin1 - 1;  // empty, inside the other's range
