@@ -1040,7 +1040,12 @@ void draw_stamps(const Points2& centers, const Eigen::Matrix<double, Eigen::Dyna
   });
 
   // Bins in stamp order: each tile composites its stamps bottom to top.
-  const draw_detail::TileGrid grid(w, h);
+  // Tiles of 128 px (256 KB of float RGBA, within a core's L2) rather than 64: about half as
+  // many stamps are cut by a tile's edges, each cut one more set-up and more part-filled
+  // groups of pixels. 64 px where 128 leaves fewer than four tiles a thread. Which one it is
+  // changes no bit (each pixel's value depends on the stamps alone).
+  const int side = draw_detail::TileGrid(w, h, 2 * draw_detail::kTile).count() >= 4 * threads ? 2 * draw_detail::kTile : draw_detail::kTile;
+  const draw_detail::TileGrid grid(w, h, side);
   const draw_detail::TileBins bins = draw_detail::bin_by_box(grid, boxes, count);
 
   draw_detail::run_tiles(bins, threads, [&](int t) {

@@ -43,17 +43,19 @@ TileBins bin_by_tile(int tiles, std::size_t count, const Visit& visit) {
   return bins;
 }
 
-// The kTile × kTile tiles of a width × height frame.
+// The side × side tiles of a width × height frame (side > 0: kTile unless a caller's
+// primitives want another).
 struct TileGrid {
-  int width, height, tiles_x, tiles_y;
-  TileGrid(int w, int h) : width(w), height(h), tiles_x((w + kTile - 1) / kTile), tiles_y((h + kTile - 1) / kTile) {}
+  int width, height, side, tiles_x, tiles_y;
+  TileGrid(int w, int h, int tile_side = kTile)
+      : width(w), height(h), side(tile_side), tiles_x((w + side - 1) / side), tiles_y((h + side - 1) / side) {}
   int count() const { return tiles_x * tiles_y; }
   // Inclusive pixel bounds of tile t.
   void bounds(int t, int& x0, int& x1, int& y0, int& y1) const {
-    x0 = (t % tiles_x) * kTile;
-    y0 = (t / tiles_x) * kTile;
-    x1 = std::min(x0 + kTile, width) - 1;
-    y1 = std::min(y0 + kTile, height) - 1;
+    x0 = (t % tiles_x) * side;
+    y0 = (t / tiles_x) * side;
+    x1 = std::min(x0 + side, width) - 1;
+    y1 = std::min(y0 + side, height) - 1;
   }
 };
 
@@ -64,8 +66,8 @@ TileBins bin_by_box(const TileGrid& grid, const Primitive* primitives, std::size
   return bin_by_tile(grid.count(), count, [&](std::size_t k, auto&& add) {
     const Primitive& p = primitives[k];
     if (p.x0 > p.x1) return;
-    for (int ty = p.y0 / kTile; ty <= p.y1 / kTile; ++ty)
-      for (int tx = p.x0 / kTile; tx <= p.x1 / kTile; ++tx) add(ty * grid.tiles_x + tx);
+    for (int ty = p.y0 / grid.side; ty <= p.y1 / grid.side; ++ty)
+      for (int tx = p.x0 / grid.side; tx <= p.x1 / grid.side; ++tx) add(ty * grid.tiles_x + tx);
   });
 }
 

@@ -26,8 +26,9 @@
 // Centres are snapped to 1/256 px and every per-pixel quantity is computed relative to the
 // stamp's own integer pixel, so moving all stamps by whole pixels moves the picture by
 // exactly those pixels, bit for bit. Tiles and threads as in draw_dots.h: stamps are binned
-// by the 64 × 64 tiles their bounding box touches, in input order, each tile is done by one
-// thread, and the result is bit-identical for any thread count. The inner loops run on SSE2,
+// by the tiles their bounding box touches (128 × 128, or 64 × 64 where that gives each thread
+// fewer than four), in input order, each tile is done by one thread, and the result is
+// bit-identical for any thread count and tile size. The inner loops run on SSE2,
 // or AVX2 (two pixels at a time) or AVX-512F (four) where the CPU has them, chosen at run
 // time; every path does the same single-precision operations in the same order (no fused
 // multiply-adds), so the picture does not depend on which one ran.
