@@ -302,7 +302,7 @@ TEST(StampDraw, StampsCompositeInOrder) {
 
 TEST(StampThreads, BitIdenticalForAnyThreadCount) {
   // 517 by 389 px: 20 tiles of 128 px, so one and two threads draw in those and seven in the
-  // 35 tiles of 64 px: the tile size changes no bit either.
+  // 63 tiles of 64 px: the tile size changes no bit either.
   const std::vector<MipTexture> tex = scene_textures();
   const Scene s = random_scene(20000, 517, 389, 3, 7);
   Image one(517, 389), two(517, 389), seven(517, 389);
