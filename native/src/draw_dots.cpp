@@ -175,7 +175,7 @@ void draw_dots(const Points2& centers, const Eigen::VectorXd& radii,
 
   // Bins in dot order: each tile composites its dots bottom to top.
   const draw_detail::TileGrid grid(w, h);
-  const draw_detail::TileBins bins = draw_detail::bin_by_box(grid, dots.data(), dots.size());
+  const draw_detail::TileBins bins = draw_detail::bin_by_box(grid, dots.data(), dots.size(), threads);
 
   draw_detail::run_tiles(bins, threads, [&](int t) {
     int tx0, tx1, ty0, ty1;

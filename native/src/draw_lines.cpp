@@ -276,7 +276,7 @@ void draw_lines(const Points2& a, const Points2& b, const Eigen::VectorXd& width
   // listed, so a long diagonal line is not given every tile of its bounding box.
   constexpr int T = draw_detail::kTile;
   const int tiles_x = (w + T - 1) / T, tiles_y = (h + T - 1) / T;
-  const draw_detail::TileBins bins = draw_detail::bin_by_tile(tiles_x * tiles_y, lines.size(), [&](std::size_t k, auto&& add) {
+  const draw_detail::TileBins bins = draw_detail::bin_by_tile(tiles_x * tiles_y, lines.size(), threads, [&](std::size_t k, auto&& add) {
     const Line& l = lines[k];
     const Edges edges(l.quad);
     for (int ty = l.y0 / T; ty <= l.y1 / T; ++ty) {

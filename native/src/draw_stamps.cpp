@@ -1046,7 +1046,7 @@ void draw_stamps(const Points2& centers, const Eigen::Matrix<double, Eigen::Dyna
   // changes no bit (each pixel's value depends on the stamps alone).
   const int side = draw_detail::TileGrid(w, h, 2 * draw_detail::kTile).count() >= 4 * threads ? 2 * draw_detail::kTile : draw_detail::kTile;
   const draw_detail::TileGrid grid(w, h, side);
-  const draw_detail::TileBins bins = draw_detail::bin_by_box(grid, boxes, count);
+  const draw_detail::TileBins bins = draw_detail::bin_by_box(grid, boxes, count, threads);
 
   draw_detail::run_tiles(bins, threads, [&](int t) {
     int tx0, tx1, ty0, ty1;

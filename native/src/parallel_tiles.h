@@ -28,21 +28,6 @@ struct TileBins {
   std::vector<int> items;
 };
 
-// Bins primitives 0 … count−1 into `tiles` tiles: visit(k, add) must call add(t) for each
-// tile t that primitive k touches, the same way each time (it is called twice: to count,
-// then to fill, so that the lists are allocated once).
-template <class Visit>
-TileBins bin_by_tile(int tiles, std::size_t count, const Visit& visit) {
-  TileBins bins;
-  bins.first.assign(static_cast<std::size_t>(tiles) + 1, 0);
-  for (std::size_t k = 0; k < count; ++k) visit(k, [&](int t) { ++bins.first[static_cast<std::size_t>(t) + 1]; });
-  for (int t = 0; t < tiles; ++t) bins.first[t + 1] += bins.first[t];
-  bins.items.resize(bins.first.back());
-  std::vector<std::size_t> fill(bins.first.begin(), bins.first.end() - 1);
-  for (std::size_t k = 0; k < count; ++k) visit(k, [&](int t) { bins.items[fill[t]++] = static_cast<int>(k); });
-  return bins;
-}
-
 // The side × side tiles of a width × height frame (side > 0: kTile unless a caller's
 // primitives want another).
 struct TileGrid {
@@ -58,18 +43,6 @@ struct TileGrid {
     y1 = std::min(y0 + side, height) - 1;
   }
 };
-
-// Bins primitives by the tiles their pixel box touches: each has int members x0, x1, y0, y1
-// (inclusive, clipped to the frame); one with x0 > x1 is empty and in no tile.
-template <class Primitive>
-TileBins bin_by_box(const TileGrid& grid, const Primitive* primitives, std::size_t count) {
-  return bin_by_tile(grid.count(), count, [&](std::size_t k, auto&& add) {
-    const Primitive& p = primitives[k];
-    if (p.x0 > p.x1) return;
-    for (int ty = p.y0 / grid.side; ty <= p.y1 / grid.side; ++ty)
-      for (int tx = p.x0 / grid.side; tx <= p.x1 / grid.side; ++tx) add(ty * grid.tiles_x + tx);
-  });
-}
 
 // Runs work(c) for c = 0 … chunks−1 on up to `threads` threads (this one included; fewer if
 // threads cannot be started: running out of them is no error, the others take the chunks).
@@ -88,6 +61,59 @@ void parallel_ranges(std::size_t count, std::size_t chunk, int threads, const Wo
   parallel_chunks(chunk_count(count, chunk), threads, [&](int c) {
     const std::size_t begin = static_cast<std::size_t>(c) * chunk;
     work(c, begin, std::min(count, begin + chunk));
+  });
+}
+
+// Bins primitives 0 … count−1 into `tiles` tiles on up to `threads` threads: visit(k, add)
+// must call add(t) for each tile t that primitive k touches, the same way each time (it is
+// called twice: to count, then to fill, so that the lists are allocated once), and may run on
+// any thread. Runs of primitives are counted and filled in parallel, each into its own place,
+// so every tile lists its primitives in primitive order whatever the thread count.
+template <class Visit>
+TileBins bin_by_tile(int tiles, std::size_t count, int threads, const Visit& visit) {
+  const std::size_t T = static_cast<std::size_t>(tiles);
+  // A run per thread or so, and at most 4M (run, tile) counters (32 MB) for huge frames.
+  const std::size_t runs_wanted = std::min<std::size_t>(static_cast<std::size_t>(std::max(1, 2 * threads)),
+                                                        std::max<std::size_t>(1, (std::size_t{1} << 22) / std::max<std::size_t>(T, 1)));
+  const std::size_t chunk = std::max<std::size_t>(16384, (count + runs_wanted - 1) / runs_wanted);
+  const int runs = chunk_count(count, chunk);
+  // at[r·T + t]: how many of run r's primitives touch tile t; then where the first goes.
+  std::vector<std::size_t> at(static_cast<std::size_t>(runs) * T, 0);
+  parallel_ranges(count, chunk, threads, [&](int r, std::size_t begin, std::size_t end) {
+    std::size_t* mine = at.data() + static_cast<std::size_t>(r) * T;
+    for (std::size_t k = begin; k < end; ++k) visit(k, [&](int t) { ++mine[t]; });
+  });
+  TileBins bins;
+  bins.first.assign(T + 1, 0);
+  std::size_t total = 0;
+  for (std::size_t t = 0; t < T; ++t) {
+    bins.first[t] = total;
+    for (std::size_t r = 0; r < static_cast<std::size_t>(runs); ++r) {
+      std::size_t& slot = at[r * T + t];
+      const std::size_t n = slot;
+      slot = total;
+      total += n;
+    }
+  }
+  bins.first[T] = total;
+  bins.items.resize(total);
+  parallel_ranges(count, chunk, threads, [&](int r, std::size_t begin, std::size_t end) {
+    std::size_t* mine = at.data() + static_cast<std::size_t>(r) * T;
+    for (std::size_t k = begin; k < end; ++k) visit(k, [&](int t) { bins.items[mine[t]++] = static_cast<int>(k); });
+  });
+  return bins;
+}
+
+// Bins primitives by the tiles their pixel box touches, on up to `threads` threads: each has
+// int members x0, x1, y0, y1 (inclusive, clipped to the frame); one with x0 > x1 is empty and
+// in no tile.
+template <class Primitive>
+TileBins bin_by_box(const TileGrid& grid, const Primitive* primitives, std::size_t count, int threads) {
+  return bin_by_tile(grid.count(), count, threads, [&](std::size_t k, auto&& add) {
+    const Primitive& p = primitives[k];
+    if (p.x0 > p.x1) return;
+    for (int ty = p.y0 / grid.side; ty <= p.y1 / grid.side; ++ty)
+      for (int tx = p.x0 / grid.side; tx <= p.x1 / grid.side; ++tx) add(ty * grid.tiles_x + tx);
   });
 }
 

@@ -314,6 +314,21 @@ TEST(StampThreads, BitIdenticalForAnyThreadCount) {
   EXPECT_EQ(std::memcmp(one.px.data(), seven.px.data(), one.px.size() * sizeof(float)), 0);
 }
 
+TEST(StampThreads, ManySmallStampsBinnedInRunsGiveTheSameBits) {
+  // 70,000 stamps are binned in runs counted and filled in parallel: 2 runs on one thread, 4 on
+  // two, 5 on five. Every tile must still list its stamps in input order.
+  const std::vector<MipTexture> tex = scene_textures();
+  Scene s = random_scene(70000, 517, 389, 3, 17);
+  s.ax *= 0.08;  // 0.04–7 px: many stamps per tile, each in few tiles
+  Image one(517, 389), two(517, 389), five(517, 389);
+  draw(s, tex, one, 1);
+  draw(s, tex, two, 2);
+  draw(s, tex, five, 5);
+  EXPECT_GT(one.total(3), 1000.0);
+  EXPECT_EQ(std::memcmp(one.px.data(), two.px.data(), one.px.size() * sizeof(float)), 0);
+  EXPECT_EQ(std::memcmp(one.px.data(), five.px.data(), one.px.size() * sizeof(float)), 0);
+}
+
 TEST(StampLoops, EveryInnerLoopGivesTheSameBits) {
   // The portable, AVX2 and AVX-512 loops (the widest ones only where this CPU has them) on
   // stamps of every size, shape and mip level, rows of every length, frame edges included.
