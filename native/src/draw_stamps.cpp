@@ -345,7 +345,7 @@ LIVECANVAS_AVX2_INLINE __m256 in_span2(__m256 dx, __m256 lo, __m256 hi) {
 // the four lanes of one register: the same double operations on each as clip_span does, so
 // the same spans. A span's bounds do not depend on clamping to the box a first edge left
 // rather than to the whole one (clamped bounds only differ where the span is empty), so all
-// four are clamped to the same box. False where a row's span is empty.
+// four are clamped to the same box.
 struct RowPairSpans {
   __m256d k0_lo, k0_hi, q, negative;  // lanes: (s, t, s, t), negative all bits where e.negative
   __m256d box_lo, box_hi;             // kmin − 1, kmax + 1 of the columns [x0, x1]
