@@ -315,10 +315,11 @@ TEST(StampThreads, BitIdenticalForAnyThreadCount) {
 }
 
 TEST(StampThreads, ManySmallStampsBinnedInRunsGiveTheSameBits) {
-  // 70,000 stamps are binned in runs counted and filled in parallel: 2 runs on one thread, 4 on
-  // two, 5 on five. Every tile must still list its stamps in input order.
+  // Stamps are binned in runs counted and filled in parallel, at least 16,384 a run and about
+  // two runs a thread: of these 100,000, 73,849 reach the frame, in 2 runs on one thread,
+  // 4 on two, 5 on five. Every tile must still list its stamps in input order.
   const std::vector<MipTexture> tex = scene_textures();
-  Scene s = random_scene(70000, 517, 389, 3, 17);
+  Scene s = random_scene(100000, 517, 389, 3, 17);
   s.ax *= 0.08;  // 0.04–7 px: many stamps per tile, each in few tiles
   Image one(517, 389), two(517, 389), five(517, 389);
   draw(s, tex, one, 1);
