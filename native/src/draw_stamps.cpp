@@ -396,6 +396,26 @@ LIVECANVAS_AVX2_INLINE unsigned two_row_spans(const RowPairSpans& r, int j, int&
   return static_cast<unsigned>(kmin0 <= kmax0 && (nan & 3) == 0) | static_cast<unsigned>(kmin1 <= kmax1 && (nan & 12) == 0) << 1;
 }
 
+// A stamp's rows in pairs, each pair's spans (two_row_spans) found a pass ahead: taking rows
+// j and j + 1 starts on j + 2 and j + 3, before the pair just taken draws. The end of a row's
+// pixels is a branch the CPU cannot predict, and what it fetched after that branch is thrown
+// away, so spans found after the pixels would start their long chain late every time.
+struct RowPairs {
+  RowPairSpans spans;
+  int next[4];
+  unsigned next_inside;
+  LIVECANVAS_AVX2_INLINE RowPairs(const Stamp& d, int x0, int x1, int y0) : spans(row_pair_spans(d, x0, x1)) {
+    next_inside = two_row_spans(spans, y0, next[0], next[1], next[2], next[3]);
+  }
+  // Rows j and j + 1's spans, as two_row_spans gives them; j steps by 2 from y0.
+  LIVECANVAS_AVX2_INLINE unsigned take(int j, int& kmin0, int& kmax0, int& kmin1, int& kmax1) {
+    kmin0 = next[0], kmax0 = next[1], kmin1 = next[2], kmax1 = next[3];
+    const unsigned inside = next_inside;
+    next_inside = two_row_spans(spans, j + 2, next[0], next[1], next[2], next[3]);
+    return inside;
+  }
+};
+
 // Two rows per pass, over the union of their spans, each kept to its own (as in
 // stamp_avx512): the rows' chains of dependent steps overlap. The union lies inside
 // [x0, x1] and both rows inside [y0, y1], so every pixel written is this tile's.
@@ -417,13 +437,10 @@ __attribute__((target("avx2"))) void stamp_avx2(const Stamp& d, int x0, int x1, 
   const __m256 two = _mm256_set1_ps(2.0f);
   const __m256 halves = _mm256_setr_ps(0, 0, 0, 0, 1, 1, 1, 1);
   const float offx = static_cast<float>(d.offx), offy = static_cast<float>(d.offy);
-  const RowPairSpans spans = row_pair_spans(d, x0, x1);
-  int next[4];  // a pass ahead, as in stamp_avx512
-  unsigned next_inside = two_row_spans(spans, y0, next[0], next[1], next[2], next[3]);
+  RowPairs rows(d, x0, x1, y0);
   for (int j = y0; j <= y1; j += 2) {
-    int kmin0 = next[0], kmax0 = next[1], kmin1 = next[2], kmax1 = next[3];
-    const unsigned inside = next_inside;
-    next_inside = two_row_spans(spans, j + 2, next[0], next[1], next[2], next[3]);
+    int kmin0, kmax0, kmin1, kmax1;
+    const unsigned inside = rows.take(j, kmin0, kmax0, kmin1, kmax1);
     const bool first = inside & 1u, second = j + 1 <= y1 && (inside & 2u);
     if (!first && !second) continue;
     if (!first) kmin0 = kmin1, kmax0 = kmin1 - 1;  // empty, inside the other's range
@@ -565,14 +582,11 @@ __attribute__((target("avx2"))) void stamp_avx2_grey(const Stamp& d, int x0, int
   const __m256i pick[4] = {_mm256_setr_epi32(0, 0, 0, 0, 1, 1, 1, 1), _mm256_setr_epi32(2, 2, 2, 2, 3, 3, 3, 3),
                            _mm256_setr_epi32(4, 4, 4, 4, 5, 5, 5, 5), _mm256_setr_epi32(6, 6, 6, 6, 7, 7, 7, 7)};
   const __m256 lanes = _mm256_setr_ps(0, 1, 2, 3, 4, 5, 6, 7);
-  // Rows in pairs for their spans (two_row_spans), drawn one after the other.
-  const RowPairSpans spans = row_pair_spans(d, x0, x1);
-  int next[4];  // a pass ahead, as in stamp_avx512
-  unsigned next_inside = two_row_spans(spans, y0, next[0], next[1], next[2], next[3]);
+  // Rows in pairs for their spans, drawn one after the other.
+  RowPairs rows(d, x0, x1, y0);
   for (int j = y0; j <= y1; j += 2) {
-    const int kmin0 = next[0], kmax0 = next[1], kmin1 = next[2], kmax1 = next[3];
-    const unsigned inside = next_inside;
-    next_inside = two_row_spans(spans, j + 2, next[0], next[1], next[2], next[3]);
+    int kmin0, kmax0, kmin1, kmax1;
+    const unsigned inside = rows.take(j, kmin0, kmax0, kmin1, kmax1);
     if (inside & 1u) grey_row<Two>(c, d, pick, lanes, j, kmin0, kmax0, frame);
     if (j + 1 <= y1 && (inside & 2u)) grey_row<Two>(c, d, pick, lanes, j + 1, kmin1, kmax1, frame);
   }
@@ -619,6 +633,11 @@ LIVECANVAS_AVX512_INLINE __m512 bilinear4(const float* t, int o0, int o1, int o2
   const __m512 bottom = _mm512_add_ps(p00, _mm512_mul_ps(_mm512_sub_ps(p10, p00), fx));
   const __m512 top = _mm512_add_ps(p01, _mm512_mul_ps(_mm512_sub_ps(p11, p01), fx));
   return _mm512_add_ps(bottom, _mm512_mul_ps(_mm512_sub_ps(top, bottom), fy));
+}
+
+// The lanes of pixels whose dx lies in [lo, hi] (as in_span2, as a mask).
+LIVECANVAS_AVX512_INLINE __mmask16 in_span4(__m512 dx, __m512 lo, __m512 hi) {
+  return _mm512_mask_cmp_ps_mask(_mm512_cmp_ps_mask(dx, lo, _CMP_GE_OQ), dx, hi, _CMP_LE_OQ);
 }
 
 // The stamp's constants for pixels4, in 512-bit registers.
@@ -686,16 +705,10 @@ __attribute__((target("avx512f"))) void stamp_avx512(const Stamp& d, int x0, int
   const __m512 four = _mm512_set1_ps(4.0f);
   const __m512 lanes = _mm512_setr_ps(0, 0, 0, 0, 1, 1, 1, 1, 2, 2, 2, 2, 3, 3, 3, 3);
   const float offx = static_cast<float>(d.offx), offy = static_cast<float>(d.offy);
-  const RowPairSpans spans = row_pair_spans(d, x0, x1);
-  // Each pair's spans are found a pass ahead, before the pixels of the pair before them: the
-  // end of a row's pixels is a branch the CPU cannot predict, and what it fetched after that
-  // branch is thrown away, so that the next spans' long chain would start late every time.
-  int next[4];
-  unsigned next_inside = two_row_spans(spans, y0, next[0], next[1], next[2], next[3]);
+  RowPairs rows(d, x0, x1, y0);
   for (int j = y0; j <= y1; j += 2) {
-    int kmin0 = next[0], kmax0 = next[1], kmin1 = next[2], kmax1 = next[3];
-    const unsigned inside = next_inside;
-    next_inside = two_row_spans(spans, j + 2, next[0], next[1], next[2], next[3]);
+    int kmin0, kmax0, kmin1, kmax1;
+    const unsigned inside = rows.take(j, kmin0, kmax0, kmin1, kmax1);
     const bool first = inside & 1u, second = j + 1 <= y1 && (inside & 2u);
     if (!first && !second) continue;
     if (!first) kmin0 = kmin1, kmax0 = kmin1 - 1;  // empty, inside the other's range
@@ -716,8 +729,8 @@ __attribute__((target("avx512f"))) void stamp_avx512(const Stamp& d, int x0, int
     // one: rows are short (a 20 px stamp's are), and the lanes beyond a span read clamped
     // texels and touch no pixel.
     for (int k = kmin; k <= kmax; k += 4, px0 += 16, px1 += 16, dx = _mm512_add_ps(dx, four)) {
-      pixels4<Two>(c, dx, row0, px0, _mm512_mask_cmp_ps_mask(_mm512_cmp_ps_mask(dx, lo0, _CMP_GE_OQ), dx, hi0, _CMP_LE_OQ));
-      pixels4<Two>(c, dx, row1, px1, _mm512_mask_cmp_ps_mask(_mm512_cmp_ps_mask(dx, lo1, _CMP_GE_OQ), dx, hi1, _CMP_LE_OQ));
+      pixels4<Two>(c, dx, row0, px0, in_span4(dx, lo0, hi0));
+      pixels4<Two>(c, dx, row1, px1, in_span4(dx, lo1, hi1));
     }
   }
 }
