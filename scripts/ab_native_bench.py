@@ -45,7 +45,7 @@ def main():
                 times[b].setdefault(name, []).extend(t)
     for b in args.binaries:
         for name, t in times[b].items():
-            print(f"{b} {name}: min {min(t):.1f} ms, median {statistics.median(t):.1f} ms, of {len(t)}")
+            print(f"{b} {name}: min {min(t):.4g} ms, median {statistics.median(t):.4g} ms, of {len(t)}")
 
 
 if __name__ == "__main__":

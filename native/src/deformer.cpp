@@ -26,19 +26,9 @@ void apply(const Eigen::Matrix<double, 2, 3>& T, const Points2& rest, Points2& U
   U = (rest * T.leftCols<2>().transpose()).rowwise() + T.col(2).transpose();
 }
 
-}  // namespace
-
-void deformer_precompute(DeformerKind kind, const Points2& V, const Triangles3& F, const HandleSets& handles,
-                         const DeformerSettings& settings, DeformerData& data) {
-  if (!V.allFinite()) throw std::invalid_argument("a rest vertex is not finite");
-  data = DeformerData();
-  data.kind = kind;
-  data.rest = V;
-  data.triangles = F;
-  data.layout = layout_handles(V, handles);
-  const int h_count = static_cast<int>(handles.size());
-  data.single_handle = h_count == 1;
-  if (data.single_handle) return;  // the handle's own map moves everything
+// The chosen deformer's own precompute, for two handles or more.
+void precompute_kind(DeformerKind kind, const Points2& V, const Triangles3& F, const DeformerSettings& settings,
+                     int h_count, DeformerData& data) {
   Points2 controls(data.layout.constrained.size(), 2);
   for (std::size_t k = 0; k < data.layout.constrained.size(); ++k) controls.row(k) = V.row(data.layout.constrained[k]);
   switch (kind) {
@@ -65,6 +55,23 @@ void deformer_precompute(DeformerKind kind, const Points2& V, const Triangles3& 
       break;
     }
   }
+}
+
+}  // namespace
+
+void deformer_precompute(DeformerKind kind, const Points2& V, const Triangles3& F, const HandleSets& handles,
+                         const DeformerSettings& settings, DeformerData& data) {
+  if (!V.allFinite()) throw std::invalid_argument("a rest vertex is not finite");
+  data = DeformerData();
+  data.kind = kind;
+  data.rest = V;
+  data.triangles = F;
+  data.layout = layout_handles(V, handles);
+  const int h_count = static_cast<int>(handles.size());
+  data.single_handle = h_count == 1;  // the handle's own map moves everything
+  if (!data.single_handle) precompute_kind(kind, V, F, settings, h_count, data);
+  // After the deformer's own checks, which name its own faults first.
+  data.rest_areas = rest_areas(V, F);
 }
 
 void deformer_solve(const DeformerData& data, const Points2& targets, Points2& U) {

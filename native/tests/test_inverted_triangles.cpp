@@ -85,3 +85,28 @@ TEST(InvertedTriangles, RefusesMalformedInputs) {
   EXPECT_THROW(inverted_triangles(s.V, s.V, s.F, 1.0), std::invalid_argument);
   EXPECT_THROW(inverted_triangles(s.V, s.V, s.F, std::nan("")), std::invalid_argument);
 }
+
+TEST(InvertedTriangles, RestAreasMadeOnceCountTheSameForEveryPose) {
+  Square s = square();
+  s.F.conservativeResize(3, 3);
+  s.F.row(2) << 0, 1, 1;  // of no rest area
+  const RestAreas rest = rest_areas(s.V, s.F);
+  EXPECT_EQ(rest.vertex_count, 4);
+  EXPECT_EQ(rest.twice(2), 0.0);
+  Points2 U = s.V;
+  const double poses[][2] = {{1, 0}, {0.8, 1.6}, {0.5, 0.5}, {0.6, 0.5}, {-3, 2}};
+  for (const auto& p : poses) {
+    U.row(1) << p[0], p[1];
+    for (const double fraction : {0.0, 0.05, 0.2, -1.0})
+      EXPECT_EQ(count_inverted_triangles(rest, U, s.F, fraction), count_inverted_triangles(s.V, U, s.F, fraction))
+          << p[0] << ", " << p[1] << " at " << fraction;
+  }
+  U(2, 0) = std::nan("");
+  EXPECT_EQ(count_inverted_triangles(rest, U, s.F), 2);
+  EXPECT_THROW(count_inverted_triangles(rest, Points2(3, 2), s.F), std::invalid_argument);
+  EXPECT_THROW(count_inverted_triangles(rest, U, square().F), std::invalid_argument);
+  EXPECT_THROW(count_inverted_triangles(rest, U, s.F, 1.0), std::invalid_argument);
+  Triangles3 bad = s.F;
+  bad(1, 2) = 4;
+  EXPECT_THROW(rest_areas(s.V, bad), std::invalid_argument);
+}

@@ -8,6 +8,7 @@
 #include "livecanvas/arap.h"
 #include "livecanvas/feature_warp.h"
 #include "livecanvas/handles.h"
+#include "livecanvas/inverted_triangles.h"
 #include "livecanvas/thin_plate_spline.h"
 
 #include <string>
@@ -28,6 +29,7 @@ struct DeformerData {
   DeformerKind kind = DeformerKind::Arap;
   Points2 rest;
   Triangles3 triangles;  // #F by 3 as given, for the inverted-triangle count of a solve
+  RestAreas rest_areas;  // of rest and triangles, made once for that count
   HandleLayout layout;
   bool single_handle = false;
   std::vector<std::pair<int, int>> feature_pairs;  // handle index pairs actually used

@@ -25,6 +25,25 @@ std::vector<int> inverted_triangles(const Points2& V, const Points2& U, const Tr
 // How many triangles inverted_triangles would return, without building the list.
 int count_inverted_triangles(const Points2& V, const Points2& U, const Triangles3& F, double min_fraction = 0.0);
 
+// What count_inverted_triangles needs of the rest pose, for counting many poses of one mesh
+// (a deformer's every frame): each triangle's twice signed rest area, 0 for those of no area.
+struct RestAreas {
+  Eigen::VectorXd twice;          // #F
+  Eigen::Index vertex_count = 0;  // #V
+};
+
+// Inputs:
+//   V  #V by 2 rest positions
+//   F  #F by 3 triangles
+// Throws std::invalid_argument when a triangle names a vertex out of range.
+RestAreas rest_areas(const Points2& V, const Triangles3& F);
+
+// count_inverted_triangles(V, U, F, min_fraction), the same count, for the V and F that
+// `rest` was made from (F is not checked again).
+// Throws std::invalid_argument when U or F does not match `rest` in size, or min_fraction is
+// not below 1.
+int count_inverted_triangles(const RestAreas& rest, const Points2& U, const Triangles3& F, double min_fraction = 0.0);
+
 // The smallest ratio of deformed to rest signed area over the triangles of non-zero rest
 // area: negative when some triangle is inside out (−5.5: inverted, 5.5 times its rest area).
 // 1 for an empty mesh.
