@@ -1,7 +1,9 @@
 #!/usr/bin/env python3
 """`make bench`: runs the native Google Benchmark suite and the Blender-side benchmarks, and
 writes out/bench/results.json as {"<name>": {"ours_ms", "peer_ms", "speedup", "notes", "blender"}}
-(speedup = peer_ms / ours_ms), plus the raw native JSON beside it.
+(speedup = peer_ms / ours_ms), plus the raw native JSON beside it. The native benchmarks with a
+peer run a second time as repetitions interleaved with the peer's (native-paired.json), and
+their ratios are of those medians.
 
 The Blender-side benchmarks run in Debian's `blender` (their entries at the top level, as the
 table in docs/benchmarks.md has always shown) and again in the newest bpy environment of the
@@ -9,6 +11,7 @@ matrix, ours and the peer in the same process each time, under results["in bpy X
 import argparse
 import json
 import os
+import re
 import subprocess
 import sys
 import tempfile
@@ -18,12 +21,29 @@ sys.path.insert(0, os.path.join(ROOT, "scripts"))
 import blender_matrix  # noqa: E402
 
 
+# The native benchmarks that have a peer, run again as repetitions in random order: ours and
+# the peer's then sample the same moments of a shared machine, whose speed drifts by half within
+# minutes, and their medians are what the ratios compare.
+PAIRED = ("^BM_(stamps_1080p_100k_(ours|ours_1thread|ours_avx2|cairo)|lloyd_(ours|cgal)_10k|"
+          "composite_4k_(ours|memcpy)|particle_map_1m(_memcpy)?)$")
+PAIRED_REPETITIONS = 5
+
+
 def native_results(build, out):
-    raw = os.path.join(out, "native.json")
-    subprocess.run([os.path.join(build, "native", "bench", "livecanvas_bench"), f"--benchmark_out={raw}",
-                    "--benchmark_out_format=json", "--benchmark_min_time=1"], check=True)
+    binary = os.path.join(build, "native", "bench", "livecanvas_bench")
+    raw, paired = os.path.join(out, "native.json"), os.path.join(out, "native-paired.json")
+    subprocess.run([binary, f"--benchmark_out={raw}", "--benchmark_out_format=json", "--benchmark_min_time=1"],
+                   check=True)
+    subprocess.run([binary, f"--benchmark_filter={PAIRED}", f"--benchmark_repetitions={PAIRED_REPETITIONS}",
+                    "--benchmark_enable_random_interleaving=true", "--benchmark_report_aggregates_only=true",
+                    f"--benchmark_out={paired}", "--benchmark_out_format=json", "--benchmark_min_time=1"], check=True)
     with open(raw) as f:
         runs = {b["name"]: b for b in json.load(f)["benchmarks"]}
+    with open(paired) as f:
+        medians = {b["run_name"]: b for b in json.load(f)["benchmarks"] if b.get("aggregate_name") == "median"}
+    missing = {name for name in runs if re.match(PAIRED, name)} - set(medians)
+    assert not missing, f"no interleaved median for {sorted(missing)}"
+    runs.update(medians)
     ms = lambda name: runs[name]["real_time"]  # units are milliseconds (set in the bench)
     ours, peer = runs["BM_lloyd_ours_10k"], runs["BM_lloyd_cgal_10k"]
     stipple_ms = ms("BM_stipple_lloyd_1mpx_20k")
@@ -42,7 +62,8 @@ def native_results(build, out):
             "speedup_avx2": round(ms("BM_stamps_1080p_100k_cairo") / ms("BM_stamps_1080p_100k_ours_avx2"), 3),
             "notes": (f"100k oriented, bilinear-textured (mipmapped) stamps 6-30 px into a 1920x1080 float frame on "
                       f"{int(stamps.get('threads', 0))} threads, against Cairo (ARGB32, bilinear, one thread) drawing "
-                      "the same stamps with the brush as a mask; target >= 12 (AVX2 loop >= 8)"),
+                      "the same stamps with the brush as a mask; medians of 5 repetitions interleaved with the peer's; "
+                      "target >= 12 (AVX2 loop >= 8)"),
         },
         "composite_4k": {
             "ours_ms": round(ms("BM_composite_4k_ours"), 3),
