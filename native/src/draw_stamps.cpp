@@ -66,7 +66,6 @@ inline V4 split_floor(V4 a, int whole[4]) {
   _mm_storeu_si128(reinterpret_cast<__m128i*>(whole), i);
   return {_mm_sub_ps(a.v, _mm_cvtepi32_ps(i))};
 }
-inline bool all_zero(V4 a) { return _mm_movemask_ps(_mm_cmpneq_ps(a.v, _mm_setzero_ps())) == 0; }
 #else
 struct V4 {
   float f[4];
@@ -101,7 +100,6 @@ inline V4 split_floor(V4 a, int whole[4]) {
   }
   return a;
 }
-inline bool all_zero(V4 a) { return a.f[0] == 0.0f && a.f[1] == 0.0f && a.f[2] == 0.0f && a.f[3] == 0.0f; }
 #endif
 
 // One of the inside test's two conditions, lo <= a·dx + b·dy < hi, solved for the offsets
@@ -231,9 +229,10 @@ inline void span_pixel(const Stamp& d, const Consts& c, V4 dx, V4 row, float* px
     texel = texel + (other - texel) * c.blend;
   }
   const V4 src = texel * c.color;
-  // A transparent texel changes nothing (out·1 + 0); skipping it spares the write.
-  if (all_zero(src)) return;
   // draw_detail::over at coverage 1, four channels at once: out = src + out·(1 − src.a).
+  // Every pixel of the span, a transparent texel's too: out·1 + 0 is out again, the same
+  // number (a −0 comes out +0). The SIMD loops do as this one does, and testing each pixel
+  // for it costs them more than the writes it spares (docs/benchmarks.md).
   store(px, src + load(px) * (c.one - lane<3>(src)));
 }
 
@@ -298,8 +297,8 @@ struct Consts256 {
 };
 
 // Two pixels of one row at offsets dx (the low half pixel k, the high half k + 1), composited
-// at px where `keep` (all bits of a half) says and their src is not all zero; the others are
-// written back unchanged (this tile's pixels are this thread's). Plain loads, stores and a
+// at px where `keep` (all bits of a half) says; the others are written back unchanged (this
+// tile's pixels are this thread's). Plain loads, stores and a
 // blend rather than masked ones (microcoded on AMD), and no branch on an empty pair: at a
 // brush's soft edge it goes either way at random. Alone: only pixel k is touched (k + 1 may
 // be another tile's), in 128 bits.
@@ -319,10 +318,7 @@ LIVECANVAS_AVX2_INLINE void pixels2(const Consts256& c, __m256 dx, __m256 row, f
     texel = _mm256_add_ps(texel, _mm256_mul_ps(_mm256_sub_ps(other, texel), c.blend));
   }
   const __m256 src = _mm256_mul_ps(texel, c.color);
-  // "Any channel non-zero", spread over each pixel's four lanes.
-  const __m256 nonzero = _mm256_cmp_ps(src, c.zero, _CMP_NEQ_UQ);
-  const __m256 any2 = _mm256_or_ps(nonzero, _mm256_permute_ps(nonzero, _MM_SHUFFLE(2, 3, 0, 1)));
-  const __m256 write = _mm256_and_ps(_mm256_or_ps(any2, _mm256_permute_ps(any2, _MM_SHUFFLE(1, 0, 3, 2))), keep);
+  const __m256 write = keep;
   if (Alone) {
     const __m128 s = _mm256_castps256_ps128(src), dst = _mm_loadu_ps(px);
     const __m128 a = _mm_shuffle_ps(s, s, _MM_SHUFFLE(3, 3, 3, 3));
@@ -516,19 +512,17 @@ LIVECANVAS_AVX2_INLINE __m256 bilinear8(const float* t, __m256i at, int stride, 
 }
 
 // Pixels k + 2p and k + 2p + 1 (Alone: k + 2p only, in 128 bits) of a group whose texel
-// values, write mask and 1 − src.a are t, write, keep (lane: pixel).
+// values and 1 − src.a are t and keep (lane: pixel).
 template <bool Alone>
-LIVECANVAS_AVX2_INLINE void composite_pair(const ConstsGrey& c, __m256i pick, __m256 t, __m256 write, __m256 keep, float* px) {
+LIVECANVAS_AVX2_INLINE void composite_pair(const ConstsGrey& c, __m256i pick, __m256 t, __m256 keep, float* px) {
   const __m256 src = _mm256_mul_ps(_mm256_permutevar8x32_ps(t, pick), c.color);
-  const __m256 w = _mm256_permutevar8x32_ps(write, pick), k = _mm256_permutevar8x32_ps(keep, pick);
+  const __m256 k = _mm256_permutevar8x32_ps(keep, pick);
   if (Alone) {
     const __m128 dst = _mm_loadu_ps(px);
-    const __m128 out = _mm_add_ps(_mm256_castps256_ps128(src), _mm_mul_ps(dst, _mm256_castps256_ps128(k)));
-    _mm_storeu_ps(px, _mm_blendv_ps(dst, out, _mm256_castps256_ps128(w)));
+    _mm_storeu_ps(px, _mm_add_ps(_mm256_castps256_ps128(src), _mm_mul_ps(dst, _mm256_castps256_ps128(k))));
   } else {
     const __m256 dst = _mm256_loadu_ps(px);
-    const __m256 out = _mm256_add_ps(src, _mm256_mul_ps(dst, k));
-    _mm256_storeu_ps(px, _mm256_blendv_ps(dst, out, w));
+    _mm256_storeu_ps(px, _mm256_add_ps(src, _mm256_mul_ps(dst, k)));
   }
 }
 
@@ -554,18 +548,14 @@ LIVECANVAS_AVX2_INLINE void grey_row(const ConstsGrey& c, const Stamp& d, const 
       const __m256 other = bilinear8(c.t1, _mm256_add_epi32(wx, _mm256_mullo_epi32(wy, _mm256_set1_epi32(c.stride1))), c.stride1, gx, gy);
       t = _mm256_add_ps(t, _mm256_mul_ps(_mm256_sub_ps(other, t), c.blend));
     }
-    // src = t·colour: a pixel is written where any of its four channels is not zero.
-    const __m256 sa = _mm256_mul_ps(t, c.a);
-    const __m256 write = _mm256_or_ps(
-        _mm256_or_ps(_mm256_cmp_ps(_mm256_mul_ps(t, c.r), c.zero, _CMP_NEQ_UQ), _mm256_cmp_ps(_mm256_mul_ps(t, c.g), c.zero, _CMP_NEQ_UQ)),
-        _mm256_or_ps(_mm256_cmp_ps(_mm256_mul_ps(t, c.b), c.zero, _CMP_NEQ_UQ), _mm256_cmp_ps(sa, c.zero, _CMP_NEQ_UQ)));
-    const __m256 keep = _mm256_sub_ps(c.one, sa);
+    // src = t·colour; its alpha t·a.
+    const __m256 keep = _mm256_sub_ps(c.one, _mm256_mul_ps(t, c.a));
     // The group's pixels in the row: pairs, then an odd last one alone (the pixel after
     // the span may be another tile's).
     const int n = std::min(8, kmax - k + 1);
     int p = 0;
-    for (; 2 * p + 1 < n; ++p) composite_pair<false>(c, pick[p], t, write, keep, px + 8 * p);
-    if (2 * p < n) composite_pair<true>(c, pick[p], t, write, keep, px + 8 * p);
+    for (; 2 * p + 1 < n; ++p) composite_pair<false>(c, pick[p], t, keep, px + 8 * p);
+    if (2 * p < n) composite_pair<true>(c, pick[p], t, keep, px + 8 * p);
   }
 }
 
@@ -643,7 +633,7 @@ LIVECANVAS_AVX512_INLINE __mmask16 in_span4(__m512 dx, __m512 lo, __m512 hi) {
 // The stamp's constants for pixels4, in 512-bit registers.
 struct Consts512 {
   __m512 A, M, B, C, color, zero, one, blend;
-  __m512i stride, magnitude;  // magnitude: every bit but the sign
+  __m512i stride;
   int up0, up1;
   const float* t0;
   const float* t1;
@@ -668,18 +658,10 @@ LIVECANVAS_AVX512_INLINE void pixels4(const Consts512& c, __m512 dx, __m512 row,
     texel = _mm512_add_ps(texel, _mm512_mul_ps(_mm512_sub_ps(other, texel), c.blend));
   }
   const __m512 src = _mm512_mul_ps(texel, c.color);
-  // Write only the pixels whose src is not all zero (the others keep their bits). No branch
-  // on an empty mask: at a brush's soft edge it would be taken at random, and a mispredicted
-  // branch costs more than a masked load and store that touch nothing.
-  // A channel is not zero (NaN included, −0 not) where its bits other than the sign are not
-  // all zero: OR-ed over the pixel's four lanes, tested in each, all in vector registers.
-  const __m512i bits = _mm512_castps_si512(src);
-  const __m512i pairs = _mm512_or_si512(bits, _mm512_shuffle_epi32(bits, static_cast<_MM_PERM_ENUM>(0xB1)));
-  const __m512i any = _mm512_or_si512(pairs, _mm512_shuffle_epi32(pairs, static_cast<_MM_PERM_ENUM>(0x4E)));
-  const __mmask16 write = _mm512_mask_test_epi32_mask(in_span, any, c.magnitude);
-  const __m512 dst = _mm512_maskz_loadu_ps(write, px);
+  // Every pixel of the span, as stamp_portable (a transparent texel's too).
+  const __m512 dst = _mm512_maskz_loadu_ps(in_span, px);
   const __m512 out = _mm512_add_ps(src, _mm512_mul_ps(dst, _mm512_sub_ps(c.one, _mm512_permute_ps(src, 0xFF))));
-  _mm512_mask_storeu_ps(px, write, out);
+  _mm512_mask_storeu_ps(px, in_span, out);
 }
 
 // Two rows per pass, over the union of their spans, each masked to its own: the rows'
@@ -696,7 +678,6 @@ __attribute__((target("avx512f"))) void stamp_avx512(const Stamp& d, int x0, int
   c.color = _mm512_broadcast_f32x4(_mm_load_ps(d.color));
   c.zero = _mm512_setzero_ps(), c.one = _mm512_set1_ps(1.0f);
   c.blend = _mm512_set1_ps(d.blend);
-  c.magnitude = _mm512_set1_epi32(0x7FFFFFFF);
   // Per lane, like (x, y, x', y'): the padded levels' row strides.
   c.stride = _mm512_broadcast_i32x4(_mm_setr_epi32(1, d.w[0] + 1, 1, d.w[1] + 1));
   c.up0 = 4 * (d.w[0] + 1), c.up1 = 4 * (d.w[1] + 1);

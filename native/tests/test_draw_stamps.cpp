@@ -384,8 +384,9 @@ TEST(StampLoops, AxisAlignedAndNearlyFlatEdgesGiveTheSameBits) {
 
 TEST(StampLoops, GreyBrushesGiveTheBitsOfTheirRgbaTexels) {
   // A grey texture's stamps are drawn from one channel where the AVX2 loop runs: the same
-  // bits as every loop reading all four, over a frame that already holds a picture (pixels
-  // a transparent texel must leave as they are, negative zeros included).
+  // bits as every loop reading all four, over a frame that already holds a picture with
+  // negative zeros in it (a stamp's transparent texels make them +0 in every loop alike, and
+  // they stay where no stamp covers them).
   std::vector<MipTexture> grey = disc_textures(true);
   for (const MipTexture& t : grey) ASSERT_EQ(t.padded_grey.size(), t.levels.size());
   std::vector<MipTexture> rgba = grey;
