@@ -649,8 +649,12 @@ LIVECANVAS_AVX512_INLINE void pixels4(const Consts512& c, __m512 dx, __m512 row,
   // Per pixel: offsets (o, o, o', o') in floats, steps (sx, sy, sx', sy').
   const __m512i prod = _mm512_mullo_epi32(whole, c.stride);
   const __m512i at = _mm512_slli_epi32(_mm512_add_epi32(prod, _mm512_shuffle_epi32(prod, static_cast<_MM_PERM_ENUM>(0xB1))), 2);
+  // Through memory: left alone, the compiler turns this store and the four loads below into
+  // lane extracts, which wait for the same shuffle units as the texels' inserts and shuffles,
+  // the loop's busiest; a store and four loads take the load units instead.
   alignas(64) int o[16];
   _mm512_store_si512(o, at);
+  __asm__("" : "+m"(o));
   __m512 texel = bilinear4(c.t0, o[0], o[4], o[8], o[12], c.up0, _mm512_permute_ps(frac, 0x00), _mm512_permute_ps(frac, 0x55));
   if (Two) {
     const __m512 other =
