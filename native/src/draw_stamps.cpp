@@ -298,10 +298,9 @@ struct Consts256 {
 
 // Two pixels of one row at offsets dx (the low half pixel k, the high half k + 1), composited
 // at px where `keep` (all bits of a half) says; the others are written back unchanged (this
-// tile's pixels are this thread's). Plain loads, stores and a
-// blend rather than masked ones (microcoded on AMD), and no branch on an empty pair: at a
-// brush's soft edge it goes either way at random. Alone: only pixel k is touched (k + 1 may
-// be another tile's), in 128 bits.
+// tile's pixels are this thread's). Plain loads, stores and a blend rather than masked ones
+// (microcoded on AMD). Alone: only pixel k is touched (k + 1 may be another tile's), in 128
+// bits.
 template <bool Two, bool Alone>
 LIVECANVAS_AVX2_INLINE void pixels2(const Consts256& c, __m256 dx, __m256 row, float* px, __m256 keep) {
   const __m256 xy = _mm256_min_ps(_mm256_max_ps(_mm256_add_ps(_mm256_mul_ps(c.A, dx), row), c.zero), c.M);
@@ -318,16 +317,15 @@ LIVECANVAS_AVX2_INLINE void pixels2(const Consts256& c, __m256 dx, __m256 row, f
     texel = _mm256_add_ps(texel, _mm256_mul_ps(_mm256_sub_ps(other, texel), c.blend));
   }
   const __m256 src = _mm256_mul_ps(texel, c.color);
-  const __m256 write = keep;
   if (Alone) {
     const __m128 s = _mm256_castps256_ps128(src), dst = _mm_loadu_ps(px);
     const __m128 a = _mm_shuffle_ps(s, s, _MM_SHUFFLE(3, 3, 3, 3));
     const __m128 out = _mm_add_ps(s, _mm_mul_ps(dst, _mm_sub_ps(_mm256_castps256_ps128(c.one), a)));
-    _mm_storeu_ps(px, _mm_blendv_ps(dst, out, _mm256_castps256_ps128(write)));
+    _mm_storeu_ps(px, _mm_blendv_ps(dst, out, _mm256_castps256_ps128(keep)));
   } else {
     const __m256 dst = _mm256_loadu_ps(px);
     const __m256 out = _mm256_add_ps(src, _mm256_mul_ps(dst, _mm256_sub_ps(c.one, _mm256_permute_ps(src, 0xFF))));
-    _mm256_storeu_ps(px, _mm256_blendv_ps(dst, out, write));
+    _mm256_storeu_ps(px, _mm256_blendv_ps(dst, out, keep));
   }
 }
 
@@ -470,7 +468,7 @@ __attribute__((target("avx2"))) void stamp_avx2(const Stamp& d, int x0, int x1, 
 // levels.
 struct ConstsGrey {
   __m256 A[4], C[4], M[4];  // per coordinate (x, y, x', y'), as Stamp's lanes
-  __m256 zero, one, blend, color, r, g, b, a;
+  __m256 zero, one, blend, color, a;  // a: the colour's alpha
   int stride0, stride1;  // the padded levels' row lengths, w + 1
   const float* t0;
   const float* t1;
@@ -565,7 +563,7 @@ __attribute__((target("avx2"))) void stamp_avx2_grey(const Stamp& d, int x0, int
   for (int q = 0; q < 4; ++q) c.A[q] = _mm256_set1_ps(d.A[q]), c.C[q] = _mm256_set1_ps(d.C[q]), c.M[q] = _mm256_set1_ps(d.M[q]);
   c.zero = _mm256_setzero_ps(), c.one = _mm256_set1_ps(1.0f), c.blend = _mm256_set1_ps(d.blend);
   c.color = _mm256_broadcast_ps(reinterpret_cast<const __m128*>(d.color));
-  c.r = _mm256_set1_ps(d.color[0]), c.g = _mm256_set1_ps(d.color[1]), c.b = _mm256_set1_ps(d.color[2]), c.a = _mm256_set1_ps(d.color[3]);
+  c.a = _mm256_set1_ps(d.color[3]);
   c.stride0 = d.w[0] + 1, c.stride1 = d.w[1] + 1;
   c.t0 = d.texels[0];
   c.t1 = d.texels[1];
