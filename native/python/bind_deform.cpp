@@ -86,12 +86,12 @@ void bind_deform(py::module_& m) {
                py::gil_scoped_release release;
                thread_local Points2 U;
                deformer_solve_transforms(d, T, U);
-               // U keeps the float32 positions as written (what the shape key holds), which
-               // the count is made on.
+               // With the count, U takes back the float32 positions as written (what the shape
+               // key holds), which it is made on.
                for (Eigen::Index i = 0; i < U.rows(); ++i) {
                  dst[3 * i] = static_cast<float>(U(i, 0));
                  dst[3 * i + 1] = static_cast<float>(U(i, 1));
-                 U(i, 0) = dst[3 * i], U(i, 1) = dst[3 * i + 1];
+                 if (count_inverted) U(i, 0) = dst[3 * i], U(i, 1) = dst[3 * i + 1];
                }
                if (count_inverted) inverted = count_inverted_triangles(d.rest_areas, U, d.triangles);
              }

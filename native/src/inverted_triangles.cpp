@@ -81,9 +81,8 @@ std::vector<int> inverted_triangles(const Points2& V, const Points2& U, const Tr
 
 int count_inverted_triangles(const Points2& V, const Points2& U, const Triangles3& F, double min_fraction) {
   check_fraction(min_fraction);
-  int count = 0;
-  for_each_ratio(V, U, F, [&](Eigen::Index, double ratio) { count += !(ratio > min_fraction); });
-  return count;
+  check_sizes(V, U);
+  return count_inverted_triangles(rest_areas(V, F), U, F, min_fraction);
 }
 
 double smallest_area_ratio(const Points2& V, const Points2& U, const Triangles3& F) {
