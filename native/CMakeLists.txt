@@ -23,6 +23,7 @@ add_library(livecanvas_core STATIC
   src/feature_warp.cpp
   src/deformer.cpp
   src/particles.cpp
+  src/carried_stamps.cpp
   src/weighted_voronoi_stipples.cpp
   src/parallel_tiles.cpp
   src/draw_dots.cpp

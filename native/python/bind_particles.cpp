@@ -1,6 +1,7 @@
 #include "bind.h"
 #include "converters.h"
 
+#include "livecanvas/carried_stamps.h"
 #include "livecanvas/particles.h"
 
 namespace livecanvas::python {
@@ -81,6 +82,23 @@ void bind_particles(py::module_& m) {
         py::arg("vertices"), py::arg("triangles"), py::arg("particles"), py::arg("indices") = py::none(),
         "(P, 2) positions of the particles on the mesh with these vertex positions; with indices, (K, 2) of "
         "the particles at those indices, in that order.");
+  m.def("carried_stamps",
+        [](const Points2& vertices, const Tris& triangles, const StampAxes& jacobians,
+           const Eigen::Ref<const Eigen::VectorXi>& triangle, const Eigen::Ref<const Barycentric>& barycentric,
+           const Eigen::Ref<const StampAxes>& rest) {
+          Points2 centers;
+          StampAxes axes;
+          {
+            py::gil_scoped_release release;
+            carried_stamps(vertices, triangles, jacobians, triangle, barycentric, rest, centers, axes);
+          }
+          return py::make_tuple(std::move(centers), std::move(axes));
+        },
+        py::arg("vertices"), py::arg("triangles"), py::arg("jacobians"), py::arg("triangle"), py::arg("barycentric"),
+        py::arg("rest"),
+        "(centers (K, 2), axes (K, 4)) of stamps riding the mesh: each centre the barycentric image of its "
+        "particle in vertices, each rest rectangle (cos·length, sin·length, cos·width, sin·width) carried by its "
+        "triangle's map (jacobians from triangle_jacobians) to (ux, uy, vx, vy).");
   m.def("triangle_jacobians", [](const Points2& rest, const Points2& deformed, const Tris& triangles) {
           py::gil_scoped_release release;
           return triangle_jacobians(rest, deformed, triangles);

@@ -92,12 +92,24 @@ void bind_raster(py::module_& m) {
         "BRUSH-type stamps: stamp i covers centers[i] + s·u + t·v (axes[i] = ux, uy, vx, vy; s, t in [-1/2, 1/2]), "
         "textured (bilinear, mipmapped) and tinted by colors[i], composited in order.");
   m.def("composite_over",
-        [](FrameArray dst, FrameArray src, int threads) {
+        [](FrameArray dst, FrameArray src, int threads, const py::object& below) {
           Frame d = frame_of(dst), s = frame_of(src);
+          if (below.is_none()) {
+            py::gil_scoped_release release;
+            composite_over(d, s, threads);
+            return;
+          }
+          const Image b = Image::ensure(below);
+          if (!b) throw std::invalid_argument("below must be a float32 array (H, W, 4)");
+          check_image(b, "below");
+          // Only read: a frame kept read-only (the paper) is composited under without a copy.
+          const Frame under{static_cast<int>(b.shape(1)), static_cast<int>(b.shape(0)), const_cast<float*>(b.data())};
           py::gil_scoped_release release;
-          composite_over(d, s, threads);
+          composite_over(under, s, threads, d);
         },
-        py::arg("dst"), py::arg("src"), py::arg("threads") = 0, "dst = src over dst, premultiplied RGBA frames.");
+        py::arg("dst"), py::arg("src"), py::arg("threads") = 0, py::arg("below") = py::none(),
+        "dst = src over dst, premultiplied RGBA frames; with below, dst = src over below (dst's old pixels "
+        "unread).");
   m.def("draw_strokes",
         [](FrameArray frame, Points2 points, Eigen::VectorXd widths, const py::object& first, Colors colors,
            int threads) {

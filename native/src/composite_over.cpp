@@ -28,30 +28,79 @@ void over_span(float* __restrict dst, const float* __restrict src, std::size_t p
   }
 }
 
+// out = src + below·(1 − src.a): over_span reading its destination from elsewhere.
+void over_span_into(float* __restrict out, const float* __restrict below, const float* __restrict src, std::size_t pixels) {
+  for (std::size_t p = 0; p < pixels; ++p) {
+    const float* s = src + 4 * p;
+    const float* b = below + 4 * p;
+    float* d = out + 4 * p;
+    const float keep = 1.0f - s[3];
+    d[0] = s[0] + b[0] * keep;
+    d[1] = s[1] + b[1] * keep;
+    d[2] = s[2] + b[2] * keep;
+    d[3] = s[3] + b[3] * keep;
+  }
+}
+
+// Whether two frames of one size have pixels in common.
+bool share_pixels(const Frame& a, const Frame& b) {
+  const auto a0 = reinterpret_cast<std::uintptr_t>(a.rgba), b0 = reinterpret_cast<std::uintptr_t>(b.rgba);
+  const std::uintptr_t bytes = static_cast<std::uintptr_t>(a.width) * static_cast<std::uintptr_t>(a.height) * 4 * sizeof(float);
+  return a0 < b0 + bytes && b0 < a0 + bytes;
+}
+
+void check_same_size(const Frame& a, const char* a_name, const Frame& src) {
+  if (a.width != src.width || a.height != src.height)
+    throw std::invalid_argument(std::string("composite_over needs frames of one size: ") + a_name + " is " +
+                                std::to_string(a.width) + " by " + std::to_string(a.height) + ", src " +
+                                std::to_string(src.width) + " by " + std::to_string(src.height));
+}
+
+// span(first float, pixels) over bands of whole rows, handed out one at a time, so that a
+// thread that is slowed down (or never starts) leaves its share to the others. 32 rows of 4K
+// are 2 MB: far more work than handing one out costs. Which thread does a band has no effect
+// on its pixels.
+template <class Span>
+void in_bands(const Frame& frame, int workers, Span span) {
+  constexpr std::size_t kBandRows = 32;
+  const std::size_t width = static_cast<std::size_t>(frame.width);
+  draw_detail::parallel_ranges(static_cast<std::size_t>(frame.height), kBandRows, workers,
+                               [&](int, std::size_t j0, std::size_t j1) { span(4 * j0 * width, (j1 - j0) * width); });
+}
+
+int workers_for(int threads) {
+  DrawSettings settings;
+  settings.threads = threads;
+  return draw_detail::thread_count(settings);
+}
+
 }  // namespace
 
 void composite_over(Frame& dst, const Frame& src, int threads) {
   draw_detail::check_frame(dst);
   draw_detail::check_frame(src);
-  if (dst.width != src.width || dst.height != src.height)
-    throw std::invalid_argument("composite_over needs frames of one size: dst is " + std::to_string(dst.width) + " by " +
-                                std::to_string(dst.height) + ", src " + std::to_string(src.width) + " by " +
-                                std::to_string(src.height));
-  DrawSettings settings;
-  settings.threads = threads;
-  const int workers = draw_detail::thread_count(settings);
-  const std::size_t pixels = static_cast<std::size_t>(dst.width) * static_cast<std::size_t>(dst.height);
-  const auto d0 = reinterpret_cast<std::uintptr_t>(dst.rgba), s0 = reinterpret_cast<std::uintptr_t>(src.rgba);
-  const std::uintptr_t bytes = pixels * 4 * sizeof(float);
-  if (d0 < s0 + bytes && s0 < d0 + bytes) throw std::invalid_argument("composite_over: src and dst share pixels");
+  check_same_size(dst, "dst", src);
+  const int workers = workers_for(threads);
+  if (share_pixels(dst, src)) throw std::invalid_argument("composite_over: src and dst share pixels");
+  in_bands(dst, workers, [&](std::size_t first, std::size_t pixels) { over_span(dst.rgba + first, src.rgba + first, pixels); });
+}
 
-  // Bands of whole rows, handed out one at a time, so that a thread that is slowed down (or
-  // never starts) leaves its share to the others. 32 rows of 4K are 2 MB: far more work than
-  // handing one out costs. Which thread does a band has no effect on its pixels.
-  constexpr std::size_t kBandRows = 32;
-  const std::size_t width = static_cast<std::size_t>(dst.width);
-  draw_detail::parallel_ranges(static_cast<std::size_t>(dst.height), kBandRows, workers, [&](int, std::size_t j0, std::size_t j1) {
-    over_span(dst.rgba + 4 * j0 * width, src.rgba + 4 * j0 * width, (j1 - j0) * width);
+void composite_over(const Frame& below, const Frame& src, int threads, Frame& out) {
+  draw_detail::check_frame(below);
+  draw_detail::check_frame(src);
+  draw_detail::check_frame(out);
+  check_same_size(below, "the frame below", src);
+  check_same_size(out, "out", src);
+  const int workers = workers_for(threads);
+  if (share_pixels(out, src) || share_pixels(below, src))
+    throw std::invalid_argument("composite_over: src shares pixels with the frame below or out");
+  if (below.rgba == out.rgba) {
+    in_bands(out, workers, [&](std::size_t first, std::size_t pixels) { over_span(out.rgba + first, src.rgba + first, pixels); });
+    return;
+  }
+  if (share_pixels(below, out)) throw std::invalid_argument("composite_over: the frame below and out share some pixels");
+  in_bands(out, workers, [&](std::size_t first, std::size_t pixels) {
+    over_span_into(out.rgba + first, below.rgba + first, src.rgba + first, pixels);
   });
 }
 

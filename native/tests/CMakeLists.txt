@@ -8,6 +8,7 @@ add_executable(livecanvas_tests
   test_composite_faces.cpp
   test_deformers.cpp
   test_particles.cpp
+  test_carried_stamps.cpp
   test_cancel.cpp
   test_weighted_voronoi_stipples.cpp
   test_draw_dots_lines.cpp

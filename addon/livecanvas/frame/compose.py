@@ -24,8 +24,7 @@ class Layers:
         if paper is None:
             return self.strokes
         out = np.empty_like(self.strokes) if out is None else out
-        np.copyto(out, paper)
-        native.module().composite_over(out, self.strokes, threads)  # the strokes over the paper
+        native.module().composite_over(out, self.strokes, threads, below=paper)  # the paper read, not copied
         return out
 
 

@@ -17,4 +17,14 @@ namespace livecanvas {
 //   then.
 void composite_over(Frame& dst, const Frame& src, int threads);
 
+// The same with the result in a frame of its own, so a frame kept from one render to the next
+// (the paper) is read, never copied first:
+//   below    the frame underneath (premultiplied), the size of src; it may be out itself
+//   src      the layer on top, sharing no pixels with below or out
+// Output:
+//   out      out = src + below·(1 − src.a), bit for bit what copying below into out and
+//            compositing src over it gives
+// Throws as above, and when below and out share some pixels without being the same frame.
+void composite_over(const Frame& below, const Frame& src, int threads, Frame& out);
+
 }  // namespace livecanvas

@@ -21,15 +21,16 @@ def draw(f):
         keep = f.visible_in_order(p)
         if len(keep) == 0:
             continue
-        rectangles, colors = _rest_stamps(f, key, p, keep)
-        axes = strokes.carried_axes(f.jacobians[p["triangle"][keep]], rectangles)
-        calls.append(Stamps(f.positions(p, keep), axes, colors, np.zeros(len(keep), np.int32), (name,)))
+        rest, colors, triangle, barycentric = _rest_stamps(f, key, p, keep)
+        centers, axes = f.lc.carried_stamps(f.pixels, f.rest.triangles, f.jacobians, triangle, barycentric, rest)
+        calls.append(Stamps(centers, axes, colors, np.zeros(len(keep), np.int32), (name,)))
     return calls
 
 
 def _rest_stamps(f, key, p, keep):
-    """The stamps' rest-space rectangles (strokes.rest_rectangles) and premultiplied colours:
-    what a drag or a scrub leaves as it is. Made again when a setting, the particles, the
+    """The stamps' rest-space rectangles ((K, 4) rows of strokes.rest_rectangles), premultiplied
+    colours, and their particles' triangles and barycentric coordinates gathered in draw order:
+    what a drag or a scrub leaves as it is, read in order by carried_stamps each frame. Made again when a setting, the particles, the
     visible particles or the colour and angle sources (the references' cached arrays, compared
     by identity and kept alive here) change."""
     s = f.stroke
@@ -48,18 +49,19 @@ def _rest_stamps(f, key, p, keep):
         c_values, c_sources, c_keep, result = cached
         if (c_values == values and all(_same(a, b) for a, b in zip(c_sources, sources))
                 and len(c_keep) == len(keep) and np.array_equal(c_keep, keep)):
-            return result[:4], result[4]
+            return result
     work_counts.note("brush stamps at rest")
     random = p["random"][keep]
     base = np.full(len(keep), float(s.angle)) if not s.follow_reference else angle_source[keep]
     angles = strokes.particle_angles(base, random, s.angle_jitter)
     size = strokes.jittered(np.full(len(keep), s.size), random[:, strokes.SIZE], s.size_jitter)
-    rectangles = strokes.rest_rectangles(angles, size * s.aspect, size)
+    rest = strokes.columns(*strokes.rest_rectangles(angles, size * s.aspect, size))
     colors = strokes.premultiplied(f.stroke_colors(key, p, keep))
-    for array in (*rectangles, colors):
+    result = (rest, colors, p["triangle"][keep], p["barycentric"][keep])
+    for array in result:
         array.flags.writeable = False  # shared by every frame until remade
-    _rest.put(cache_key, (values, sources, keep, (*rectangles, colors)))
-    return rectangles, colors
+    _rest.put(cache_key, (values, sources, keep, result))
+    return result
 
 
 def _same(a, b):
