@@ -80,8 +80,13 @@ void bind_raster(py::module_& m) {
            py::arg("images"), "From (H, W, 4) float32 premultiplied linear RGBA images, row 0 at the bottom.")
       .def("__len__", [](const TextureSet& s) { return s.textures.size(); });
   m.def("draw_stamps",
-        [](FrameArray frame, const Points2& centers, const Eigen::Matrix<double, Eigen::Dynamic, 4, Eigen::RowMajor>& axes,
-           const Colors& colors, const Eigen::VectorXi& texture_index, const TextureSet& textures, int threads) {
+        // Ref: C-contiguous arrays of the right types are read where they lie (a 100k-stamp
+        // frame's are 6.8 MB, and copies into fresh memory cost 3 ms of page faults); others
+        // are converted.
+        [](FrameArray frame, const Eigen::Ref<const Points2>& centers,
+           const Eigen::Ref<const Eigen::Matrix<double, Eigen::Dynamic, 4, Eigen::RowMajor>>& axes,
+           const Eigen::Ref<const Colors>& colors, const Eigen::Ref<const Eigen::VectorXi>& texture_index,
+           const TextureSet& textures, int threads) {
           Frame f = frame_of(frame);
           const DrawSettings s = with_threads(threads);
           py::gil_scoped_release release;

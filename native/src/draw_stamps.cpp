@@ -932,9 +932,10 @@ bool make_stamp(const Row2& center, const Row4& axes, const RowC& color, const M
 
 }  // namespace
 
-void draw_stamps(const Points2& centers, const Eigen::Matrix<double, Eigen::Dynamic, 4, Eigen::RowMajor>& axes,
-                 const Eigen::Matrix<float, Eigen::Dynamic, 4, Eigen::RowMajor>& colors,
-                 const Eigen::VectorXi& texture_index, const std::vector<MipTexture>& textures,
+void draw_stamps(const Eigen::Ref<const Points2>& centers,
+                 const Eigen::Ref<const Eigen::Matrix<double, Eigen::Dynamic, 4, Eigen::RowMajor>>& axes,
+                 const Eigen::Ref<const Eigen::Matrix<float, Eigen::Dynamic, 4, Eigen::RowMajor>>& colors,
+                 const Eigen::Ref<const Eigen::VectorXi>& texture_index, const std::vector<MipTexture>& textures,
                  const DrawSettings& settings, Frame& frame) {
   // Everything is checked before the frame is touched.
   const Eigen::Index n = centers.rows();

@@ -71,9 +71,10 @@ constexpr double kMinStampArea = 1e-6;
 //   texture indices out of range, malformed textures, more than 50M stamps, a negative
 //   thread count or a frame without pixels (or larger than 32768 px per side); the frame is
 //   untouched then.
-void draw_stamps(const Points2& centers, const Eigen::Matrix<double, Eigen::Dynamic, 4, Eigen::RowMajor>& axes,
-                 const Eigen::Matrix<float, Eigen::Dynamic, 4, Eigen::RowMajor>& colors,
-                 const Eigen::VectorXi& texture_index, const std::vector<MipTexture>& textures,
+void draw_stamps(const Eigen::Ref<const Points2>& centers,
+                 const Eigen::Ref<const Eigen::Matrix<double, Eigen::Dynamic, 4, Eigen::RowMajor>>& axes,
+                 const Eigen::Ref<const Eigen::Matrix<float, Eigen::Dynamic, 4, Eigen::RowMajor>>& colors,
+                 const Eigen::Ref<const Eigen::VectorXi>& texture_index, const std::vector<MipTexture>& textures,
                  const DrawSettings& settings, Frame& frame);
 
 // Gives back the buffer of prepared stamps that the calling thread keeps from one
