@@ -19,8 +19,11 @@ _rest_inverses = BoundedCache("bind pose inverses", max_bytes=1 << 20, size=lamb
 
 def mesh_arrays(mesh):
     """(V, 3) float64 vertex positions and (F, 3) int32 triangles of a mesh."""
-    vertices = np.empty(len(mesh.vertices) * 3, dtype=np.float64)
+    # Read as Blender keeps them (float32: one bulk copy; a float64 array is filled point by
+    # point, 30 times slower), then widened, which is exact.
+    vertices = np.empty(len(mesh.vertices) * 3, dtype=np.float32)
     mesh.vertices.foreach_get("co", vertices)
+    vertices = vertices.astype(np.float64)
     mesh.calc_loop_triangles()
     triangles = np.empty(len(mesh.loop_triangles) * 3, dtype=np.int32)
     mesh.loop_triangles.foreach_get("vertices", triangles)

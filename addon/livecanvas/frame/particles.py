@@ -73,6 +73,7 @@ def pass_particles(obj, index, images, problems, seed_offset=0):
     # Draw order: each particle keeps its place in the stack for the whole shot (Litwinowicz
     # 1997), set by its own random `order` attribute, not by where it happens to be.
     particles["draw_order"] = np.argsort(particles["random"][:, 3], kind="stable").astype(np.int64)
+    particles["draw_order"].flags.writeable = False  # handed to styles as it is (visible_in_order)
     return key, _particles.put(key, particles)
 
 

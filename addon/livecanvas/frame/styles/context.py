@@ -23,6 +23,7 @@ class ObjectFrame:
         self.lc = native.module()
         self.rest = obj.rest
         self.visible = np.all(in_front[self.rest.triangles], axis=1)
+        self.all_visible = bool(self.visible.all())
         self.jacobians = self.lc.triangle_jacobians(self.rest.xy, pixels, self.rest.triangles)
         self.scales = strokes.triangle_scales(self.jacobians)
         self.visible_triangles = None  # set by the caller: the evaluated triangles in front
@@ -39,8 +40,11 @@ class ObjectFrame:
         return particles.object_particles(self.object, self.images, self.problems, self.seed_offset())
 
     def visible_in_order(self, p):
-        """Indices of a pass's particles on triangles in front of the camera, in draw order."""
+        """Indices of a pass's particles on triangles in front of the camera, in draw order (the
+        pass's own read-only draw_order when every triangle is)."""
         order = p["draw_order"]
+        if self.all_visible:  # the whole mesh in front of the camera, as a 2D drawing mostly is
+            return order
         return order[self.visible[p["triangle"][order]]]
 
     def positions(self, p, keep):
