@@ -1,0 +1,88 @@
+"""The native module's frame-path bindings give the numbers the add-on's numpy code gave before
+them, to the bit: a BRUSH frame's stamps (carried_stamps), the paper under the strokes
+(composite_over's below) and the stamps read in place (draw_stamps)."""
+import numpy as np
+
+from livecanvas import native
+from livecanvas.core import strokes
+
+
+def _scene(count=20000, seed=3):
+    lc = native.module()
+    rect = np.array([[0.0, 0.0], [4.0, 0.0], [4.0, 2.0], [0.0, 2.0]])
+    mesh = lc.mesh_region([rect], vertex_budget=400, seed=1)
+    rest, triangles = mesh["vertices"], mesh["triangles"]
+    x, y = rest[:, 0], rest[:, 1]
+    pixels = np.stack([100.0 + 130.0 * x - 25.0 * y + 6.0 * x * y, 80.0 + 20.0 * x + 140.0 * y - 3.0 * x * x], axis=1)
+    particles = lc.particles("UNIFORM", rest, triangles, count, seed)
+    rng = np.random.default_rng(seed)
+    keep = rng.permutation(count)[: count // 2]  # a draw order of half of them
+    angles = rng.uniform(-3.2, 3.2, len(keep))
+    lengths = rng.uniform(0.02, 0.2, len(keep))
+    return lc, rest, triangles, pixels, particles, keep, strokes.rest_rectangles(angles, lengths, 0.4 * lengths)
+
+
+def test_carried_stamps_are_the_particles_mapped_and_the_rectangles_carried_by_numpy():
+    lc, rest, triangles, pixels, particles, keep, rectangles = _scene()
+    jacobians = lc.triangle_jacobians(rest, pixels, triangles)
+    centers, axes = lc.carried_stamps(pixels, triangles, jacobians, particles["triangle"][keep],
+                                      particles["barycentric"][keep], strokes.columns(*rectangles))
+    expected_centers = lc.map_particles(pixels, triangles, particles, indices=keep)
+    expected_axes = strokes.carried_axes(jacobians[particles["triangle"][keep]], rectangles)
+    assert centers.tobytes() == expected_centers.tobytes()
+    assert axes.tobytes() == expected_axes.tobytes()
+
+
+def test_carried_stamps_refuses_a_triangle_the_mesh_does_not_have():
+    lc, rest, triangles, pixels, particles, keep, rectangles = _scene(count=200)
+    jacobians = lc.triangle_jacobians(rest, pixels, triangles)
+    triangle = particles["triangle"][keep].copy()
+    triangle[3] = len(triangles)
+    try:
+        lc.carried_stamps(pixels, triangles, jacobians, triangle, particles["barycentric"][keep],
+                          strokes.columns(*rectangles))
+    except ValueError as error:
+        assert f"stamp 3 names triangle {len(triangles)}" in str(error)
+    else:
+        raise AssertionError("an out-of-range triangle was accepted")
+
+
+def test_the_paper_below_gives_the_bits_of_copying_it_first_and_is_only_read():
+    lc = native.module()
+    rng = np.random.default_rng(5)
+    paper = np.ones((90, 160, 4), np.float32)
+    paper[:, :, :3] = rng.uniform(0.6, 1.0, (90, 160, 3))
+    paper.flags.writeable = False  # as frame/paper.py keeps it
+    alpha = rng.uniform(0.0, 1.0, (90, 160, 1)).astype(np.float32) * (rng.uniform(size=(90, 160, 1)) > 0.3)
+    layer = (rng.uniform(size=(90, 160, 4)).astype(np.float32) * alpha)
+    layer[:, :, 3:] = alpha
+    copied = paper.copy()
+    lc.composite_over(copied, layer, 2)
+    out = np.full((90, 160, 4), 7.0, np.float32)
+    lc.composite_over(out, layer, 2, below=paper)
+    assert out.tobytes() == copied.tobytes()
+    assert np.all(paper[:, :, 3] == 1.0)
+    try:
+        lc.composite_over(out, layer, 2, below=paper[:, :80])
+    except ValueError as error:
+        assert "the frame below is 80 by 90" in str(error)
+    else:
+        raise AssertionError("a smaller frame below was accepted")
+
+
+def test_stamps_read_in_place_or_converted_draw_the_same_frame():
+    lc = native.module()
+    rng = np.random.default_rng(7)
+    n = 300
+    centers = rng.uniform(0, 64, (n, 2))
+    axes = np.column_stack([rng.uniform(3, 9, n), rng.uniform(-2, 2, n), rng.uniform(-2, 2, n), rng.uniform(2, 6, n)])
+    colors = rng.uniform(0, 0.5, (n, 4)).astype(np.float32)
+    index = np.zeros(n, np.int32)
+    textures = lc.TextureSet([np.ones((8, 8, 4), np.float32)])
+    in_place = np.zeros((64, 64, 4), np.float32)
+    lc.draw_stamps(in_place, centers, axes, colors, index, textures, threads=2)
+    converted = np.zeros((64, 64, 4), np.float32)
+    lc.draw_stamps(converted, np.asfortranarray(centers), np.hstack([axes, axes])[:, :4], colors.astype(np.float64),
+                   index.astype(np.int64), textures, threads=2)
+    assert in_place.any()
+    assert converted.tobytes() == in_place.tobytes()
