@@ -28,7 +28,11 @@ def test_carried_stamps_are_the_particles_mapped_and_the_rectangles_carried_by_n
     centers, axes = lc.carried_stamps(pixels, triangles, jacobians, particles["triangle"][keep],
                                       particles["barycentric"][keep], strokes.columns(*rectangles))
     expected_centers = lc.map_particles(pixels, triangles, particles, indices=keep)
-    expected_axes = strokes.carried_axes(jacobians[particles["triangle"][keep]], rectangles)
+    # What the add-on computed in numpy before: u = J·(c, s)·length, v = J·(−s, c)·width.
+    j = jacobians[particles["triangle"][keep]]
+    cl, sl, cw, sw = rectangles
+    expected_axes = strokes.columns(j[:, 0] * cl + j[:, 1] * sl, j[:, 2] * cl + j[:, 3] * sl,
+                                    j[:, 1] * cw - j[:, 0] * sw, j[:, 3] * cw - j[:, 2] * sw)
     assert centers.tobytes() == expected_centers.tobytes()
     assert axes.tobytes() == expected_axes.tobytes()
 

@@ -92,6 +92,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       for (auto& p : other) p = in.byte() < 250 ? in.unit() : static_cast<float>(in.number(1e3));
       Frame src{in.flag() ? w : in.range(0, 48), h, other.data()};
       fuzz::expect_clean([&] { composite_over(frame, src, settings.threads); });
+      // Into a frame of its own: below apart, below the frame itself, or overlapping it.
+      std::vector<float> below_pixels(static_cast<std::size_t>(w) * h * 4 + 8, 0.5f);
+      const int shift = in.range(0, 2);
+      Frame below{w, in.flag() ? h : in.range(0, 48), shift == 2 ? pixels.data() + 4 : below_pixels.data()};
+      if (shift == 1) below = frame;
+      fuzz::expect_clean([&] { composite_over(below, src, settings.threads, frame); });
       break;
     }
   }

@@ -3,6 +3,7 @@
 // location and mapping) on arbitrary small meshes: degenerate and flipped triangles, handles
 // on one vertex or repeated, NaN targets and maps.
 #include "fuzz_input.h"
+#include "livecanvas/carried_stamps.h"
 #include "livecanvas/deformer.h"
 #include "livecanvas/inverted_triangles.h"
 #include "livecanvas/particles.h"
@@ -66,6 +67,22 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       map_particles(in.flag() ? V : in.points(nv, 8.0), F, p, positions);
       fuzz::expect_clean([&] { triangle_jacobians(V, in.points(nv + (in.flag() ? 1 : 0), 8.0), F); });
       fuzz::expect_clean([&] { locate_particles(V, F, in.points(in.range(0, 20), 8.0), seed); });
+      fuzz::expect_clean([&] {
+        // Stamps on arbitrary triangles (some out of range), maps and rectangles.
+        const int k = in.range(0, 12);
+        Eigen::VectorXi triangle(k);
+        Barycentric bary(k, 3);
+        StampAxes rest(k, 4), maps(F.rows() + (in.flag() ? 1 : 0), 4);
+        for (int i = 0; i < k; ++i) {
+          triangle(i) = in.range(-1, static_cast<int>(F.rows()));
+          for (int c = 0; c < 3; ++c) bary(i, c) = in.number(1.0);
+          for (int c = 0; c < 4; ++c) rest(i, c) = in.number(1e3);
+        }
+        for (Eigen::Index i = 0; i < maps.size(); ++i) maps.data()[i] = in.number(1e3);
+        Points2 centers;
+        StampAxes axes;
+        carried_stamps(in.flag() ? V : in.points(nv, 8.0), F, maps, triangle, bary, rest, centers, axes);
+      });
     });
   }
   return 0;

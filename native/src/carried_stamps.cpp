@@ -3,6 +3,14 @@
 #include <stdexcept>
 #include <string>
 
+// The sums of products rounded twice, as numpy rounds them (the add-on computed these in numpy
+// before, and a frame's bits stay those), even where the target has fused multiply-adds.
+#if defined(__clang__)
+#pragma clang fp contract(off)
+#elif defined(__GNUC__)
+#pragma GCC optimize("fp-contract=off")
+#endif
+
 namespace livecanvas {
 
 namespace {

@@ -86,26 +86,12 @@ def particle_angles(base, random, jitter):
     return np.asarray(base, dtype=np.float64) + jitter * (2.0 * np.asarray(random[:, ANGLE], np.float64) - 1.0)
 
 
-def oriented_axes(jacobians, angles, lengths, widths):
-    """(N, 4) stamp axes (u, v) in pixels of rest-space rectangles lengths × widths turned by
-    angles: u along the stroke, v across it, both carried by the triangle's map."""
-    return carried_axes(jacobians, rest_rectangles(angles, lengths, widths))
-
-
 def rest_rectangles(angles, lengths, widths):
     """(cos·length, sin·length, cos·width, sin·width) of rest-space rectangles lengths × widths
-    turned by angles: the part of oriented_axes that does not change as the mesh moves."""
+    turned by angles: the part of a stamp's axes that does not change as the mesh moves (the
+    native carried_stamps carries them by the triangles' maps each frame)."""
     c, s = np.cos(angles), np.sin(angles)
     return c * lengths, s * lengths, c * widths, s * widths
-
-
-def carried_axes(jacobians, rectangles):
-    """(N, 4) stamp axes of rest_rectangles carried by the triangles' maps (N, 2, 2)."""
-    j = np.asarray(jacobians, dtype=np.float64).reshape(-1, 4)
-    cl, sl, cw, sw = rectangles
-    # u = J·(c, s)·length, v = J·(−s, c)·width
-    return columns(j[:, 0] * cl + j[:, 1] * sl, j[:, 2] * cl + j[:, 3] * sl,
-                   j[:, 1] * cw - j[:, 0] * sw, j[:, 3] * cw - j[:, 2] * sw)
 
 
 def line_strokes(centers, jacobians, angles, lengths, widths_px, taper):

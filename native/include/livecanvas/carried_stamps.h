@@ -26,7 +26,7 @@ using Barycentric = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
 //                map_particles gives
 //   axes         #K by 4 (ux, uy, vx, vy): u = J·(cos, sin)·length along the stroke,
 //                v = J·(−sin, cos)·width across it, each sum of products rounded as
-//                (a·b) + (c·d), so the numbers are those of the add-on's numpy carried_axes
+//                (a·b) + (c·d), as numpy computes the same sums (no fused multiply-add)
 // Throws std::invalid_argument for mismatched row counts, an index out of range or a
 //   non-finite vertex; the outputs are untouched then.
 void carried_stamps(const Points2& V, const Triangles3& F, const StampAxes& J,

@@ -22,7 +22,7 @@ def draw(f):
         if len(keep) == 0:
             continue
         rest, colors, triangle, barycentric = _rest_stamps(f, key, p, keep)
-        centers, axes = f.lc.carried_stamps(f.pixels, f.rest.triangles, f.jacobians, triangle, barycentric, rest)
+        centers, axes = f.carried_stamps(triangle, barycentric, rest)
         calls.append(Stamps(centers, axes, colors, np.zeros(len(keep), np.int32), (name,)))
     return calls
 

@@ -51,6 +51,13 @@ class ObjectFrame:
         """(K, 2) pixel positions of the pass's particles at indices keep, in that order."""
         return self.lc.map_particles(self.pixels, self.rest.triangles, p, indices=keep)
 
+    def carried_stamps(self, triangle, barycentric, rest):
+        """(K, 2) pixel centres and (K, 4) axes of stamps riding the mesh: particles on triangle
+        (K,) at barycentric (K, 3), their rest-space rectangles rest (K, 4) (rows of
+        strokes.rest_rectangles) carried by the triangles' maps, u = J·(c, s)·length along the
+        stroke and v = J·(−s, c)·width across it; the centres are the numbers of positions."""
+        return self.lc.carried_stamps(self.pixels, self.rest.triangles, self.jacobians, triangle, barycentric, rest)
+
     def colors(self, key, p):
         """(P, 4) straight linear RGBA of all the pass's particles from the references."""
         return references.particle_colors(self.object, key, p, self.images, self.problems)

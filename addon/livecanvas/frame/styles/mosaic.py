@@ -50,6 +50,7 @@ def _tiles(f, reference):
     if len(keep) == 0:
         return []
     side = np.full(len(keep), s.tile_size * (1.0 - s.grout))
-    axes = strokes.oriented_axes(f.jacobians[tiles["triangle"][keep]], tiles["rest_angle"][keep], side, side)
-    return [Stamps(f.positions(tiles, keep), axes, strokes.premultiplied(f.stroke_colors(key, tiles, keep)),
+    rest = strokes.columns(*strokes.rest_rectangles(tiles["rest_angle"][keep], side, side))
+    centers, axes = f.carried_stamps(tiles["triangle"][keep], tiles["barycentric"][keep], rest)
+    return [Stamps(centers, axes, strokes.premultiplied(f.stroke_colors(key, tiles, keep)),
                    np.zeros(len(keep), np.int32), ("tile_square",))]

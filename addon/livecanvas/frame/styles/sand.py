@@ -17,8 +17,8 @@ def draw(f):
         dark = (f.darkness(key, p, keep) > s.threshold).astype(np.int32)  # texture 1 = dark sand
         angles = 2.0 * np.pi * random[:, strokes.ANGLE].astype(np.float64)
         size = strokes.jittered(np.full(len(keep), s.size), random[:, strokes.SIZE], s.size_jitter)
-        axes = strokes.oriented_axes(f.jacobians[p["triangle"][keep]], angles, size, size)
+        centers, axes = f.carried_stamps(p["triangle"][keep], p["barycentric"][keep],
+                                         strokes.columns(*strokes.rest_rectangles(angles, size, size)))
         tint = np.tile(np.float32([1.0, 1.0, 1.0, s.opacity]), (len(keep), 1))  # the sand's own colours
-        calls.append(Stamps(f.positions(p, keep), axes, strokes.premultiplied(tint), dark,
-                            ("sand_light", "sand_dark")))
+        calls.append(Stamps(centers, axes, strokes.premultiplied(tint), dark, ("sand_light", "sand_dark")))
     return calls
