@@ -55,33 +55,32 @@ void bind_particles(py::module_& m) {
         "'source' gives the index of the point each particle came from.");
   m.def("map_particles", [](const Points2& vertices, const Tris& triangles, const py::dict& particles, py::object indices) {
           Points2 out;
-          if (indices.is_none()) {
-            const Particles p = particles_from_dict(particles);
-            py::gil_scoped_release release;
-            map_particles(vertices, triangles, p, out);
-            return out;
-          }
-          // Some particles, in the order given: read from the dict's arrays in place (a frame
-          // maps its visible particles in draw order without gathering them first).
+          // Read from the dict's arrays in place: all of them in order, or some in the order
+          // given (a frame maps its visible particles in draw order without gathering them).
           require_particle_arrays(particles, {"triangle", "barycentric"});
           using Bary = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
           const auto tri = py::array_t<int, py::array::c_style | py::array::forcecast>::ensure(particles["triangle"]);
           const auto bary = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(particles["barycentric"]);
-          const auto idx = py::array_t<int, py::array::c_style | py::array::forcecast>::ensure(indices);
           if (!tri || tri.ndim() != 1) throw std::invalid_argument("particles' 'triangle' must be a 1-D integer array");
           if (!bary || bary.ndim() != 2 || bary.shape(1) != 3)
             throw std::invalid_argument("particles' 'barycentric' must have shape (P, 3)");
-          if (!idx || idx.ndim() != 1) throw std::invalid_argument("indices must be a 1-D integer array");
           const Eigen::Map<const Eigen::VectorXi> t(tri.data(), tri.shape(0));
           const Eigen::Map<const Bary> b(bary.data(), bary.shape(0), 3);
+          if (indices.is_none()) {
+            py::gil_scoped_release release;
+            map_particle_arrays(vertices, triangles, t, b, out);
+            return out;
+          }
+          const auto idx = py::array_t<int, py::array::c_style | py::array::forcecast>::ensure(indices);
+          if (!idx || idx.ndim() != 1) throw std::invalid_argument("indices must be a 1-D integer array");
           const Eigen::Map<const Eigen::VectorXi> k(idx.data(), idx.shape(0));
           py::gil_scoped_release release;
           map_particle_subset(vertices, triangles, t, b, k, out);
           return out;
         },
         py::arg("vertices"), py::arg("triangles"), py::arg("particles"), py::arg("indices") = py::none(),
-        "(P, 2) positions of the particles on the mesh with these vertex positions; with indices, (K, 2) of "
-        "the particles at those indices, in that order.");
+        "(P, 2) positions of the particles on the mesh with these vertex positions (only their 'triangle' and "
+        "'barycentric' arrays are read); with indices, (K, 2) of the particles at those indices, in that order.");
   m.def("carried_stamps",
         [](const Points2& vertices, const Tris& triangles, const StampAxes& jacobians,
            const Eigen::Ref<const Eigen::VectorXi>& triangle, const Eigen::Ref<const Barycentric>& barycentric,

@@ -323,6 +323,14 @@ void map_particles(const Points2& V, const Triangles3& F, const Particles& parti
   map_checked(V, F, particles.triangle.data(), particles.barycentric.data(), n, [](Eigen::Index k) { return k; }, positions);
 }
 
+void map_particle_arrays(const Points2& V, const Triangles3& F, const Eigen::Ref<const Eigen::VectorXi>& triangle,
+                         const Eigen::Ref<const Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>>& barycentric,
+                         Points2& positions) {
+  const Eigen::Index n = triangle.size();
+  if (barycentric.rows() != n) throw std::invalid_argument("map particles: barycentric rows do not match");
+  map_checked(V, F, triangle.data(), barycentric.data(), n, [](Eigen::Index k) { return k; }, positions);
+}
+
 void map_particle_subset(const Points2& V, const Triangles3& F, const Eigen::Ref<const Eigen::VectorXi>& triangle,
                          const Eigen::Ref<const Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>>& barycentric,
                          const Eigen::Ref<const Eigen::VectorXi>& indices, Points2& positions) {

@@ -164,6 +164,22 @@ TEST(Particles, SubsetMappingEqualsMappingAllThenPicking) {
   EXPECT_THROW(map_particle_subset(m.vertices, m.triangles, p.triangle, p.barycentric, bad, some), std::invalid_argument);
 }
 
+TEST(Particles, MappingArraysInPlaceEqualsMappingTheParticles) {
+  const RegionMesh m = square_mesh(300);
+  const Particles p = uniform_particles(m.vertices, m.triangles, 3000, 7);
+  const Points2 all = positions(m.vertices, m.triangles, p);
+  Points2 in_place;
+  map_particle_arrays(m.vertices, m.triangles, p.triangle, p.barycentric, in_place);
+  ASSERT_EQ(in_place.rows(), all.rows());
+  EXPECT_EQ(in_place, all);
+  Eigen::VectorXi bad = p.triangle;
+  bad(9) = -1;
+  EXPECT_TRUE(refused_with([&] { map_particle_arrays(m.vertices, m.triangles, bad, p.barycentric, in_place); },
+                           {"particle 9 names triangle -1"}));
+  EXPECT_TRUE(refused_with([&] { map_particle_arrays(m.vertices, m.triangles, p.triangle, p.barycentric.topRows(5), in_place); },
+                           {"barycentric rows do not match"}));
+}
+
 TEST(Particles, LocateFindsTheTriangleAndBarycentricsOfPoints) {
   const RegionMesh m = square_mesh(300);
   const Particles p = uniform_particles(m.vertices, m.triangles, 3000, 8);

@@ -78,6 +78,16 @@ Particles locate_particles(const Points2& layout, const Triangles3& F, const Poi
 // Throws std::invalid_argument when a particle names a triangle that F does not have.
 void map_particles(const Points2& V, const Triangles3& F, const Particles& particles, Points2& positions);
 
+// map_particles of every particle in order, read where they lie (a caller's arrays, no copy):
+//   triangle     #P triangle of each particle
+//   barycentric  #P by 3 barycentric coordinates
+// Output:
+//   positions    #P by 2
+// Throws std::invalid_argument for a triangle out of range or mismatched lengths.
+void map_particle_arrays(const Points2& V, const Triangles3& F, const Eigen::Ref<const Eigen::VectorXi>& triangle,
+                         const Eigen::Ref<const Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>>& barycentric,
+                         Points2& positions);
+
 // map_particles for some of the particles, read where they lie (a caller's arrays, no copy):
 //   triangle     #P triangle of each particle
 //   barycentric  #P by 3 barycentric coordinates

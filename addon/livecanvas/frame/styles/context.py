@@ -51,6 +51,11 @@ class ObjectFrame:
         """(K, 2) pixel positions of the pass's particles at indices keep, in that order."""
         return self.lc.map_particles(self.pixels, self.rest.triangles, p, indices=keep)
 
+    def positions_at(self, triangle, barycentric):
+        """(K, 2) pixel positions of points at barycentric (K, 3) in their rest triangles
+        triangle (K,), read in order: the numbers of positions for the same points."""
+        return self.lc.map_particles(self.pixels, self.rest.triangles, {"triangle": triangle, "barycentric": barycentric})
+
     def carried_stamps(self, triangle, barycentric, rest):
         """(K, 2) pixel centres and (K, 4) axes of stamps riding the mesh: particles on triangle
         (K,) at barycentric (K, 3), their rest-space rectangles rest (K, 4) (rows of

@@ -45,6 +45,7 @@ def _plan(f, reference):
         "particles": located,
         "point_index": point_index,
         "point_triangle": np.asarray(located["triangle"])[point_index],  # each point's rest triangle
+        "point_barycentric": np.asarray(located["barycentric"])[point_index],  # and where in it
         "first": np.concatenate([[0], np.cumsum(lengths[complete])]).astype(np.int64),
         "radius": np.asarray(planned["radius"])[complete] / plan.px_per_rest,  # rest units
     }
@@ -76,8 +77,12 @@ def _draw_plan(f, reference):
         point_kept = np.repeat(stroke_visible, lengths)
         lengths = lengths[chosen]
     sub_first = np.concatenate([[0], np.cumsum(lengths)]).astype(np.int32)
-    # Only the kept control points are mapped, straight into stroke order.
-    points = f.positions(p, idx[point_kept])
+    # Only the kept control points are mapped, straight into stroke order: all of them read in
+    # order from the plan's own copy when every stroke is kept.
+    if isinstance(point_kept, slice):
+        points = f.positions_at(triangle, plan["point_barycentric"])
+    else:
+        points = f.positions(p, idx[point_kept])
     widths = 2.0 * np.repeat(plan["radius"][chosen], lengths) * f.scales[triangle[point_kept]]
     points, widths, sub_first = f.lc.smooth_strokes(np.ascontiguousarray(points, np.float64), widths, sub_first, 2)
     colors = f.stroke_colors(key, p, starts[chosen])  # each stroke the colour under its start
