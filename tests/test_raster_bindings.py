@@ -25,8 +25,10 @@ def _scene(count=20000, seed=3):
 def test_carried_stamps_are_the_particles_mapped_and_the_rectangles_carried_by_numpy():
     lc, rest, triangles, pixels, particles, keep, rectangles = _scene()
     jacobians = lc.triangle_jacobians(rest, pixels, triangles)
-    centers, axes = lc.carried_stamps(pixels, triangles, jacobians, particles["triangle"][keep],
-                                      particles["barycentric"][keep], strokes.columns(*rectangles))
+    inputs = [particles["triangle"][keep], particles["barycentric"][keep], strokes.columns(*rectangles)]
+    for array in inputs:
+        array.flags.writeable = False  # as BRUSH keeps them from frame to frame
+    centers, axes = lc.carried_stamps(pixels, triangles, jacobians, *inputs)
     expected_centers = lc.map_particles(pixels, triangles, particles, indices=keep)
     # What the add-on computed in numpy before: u = J·(c, s)·length, v = J·(−s, c)·width.
     j = jacobians[particles["triangle"][keep]]
@@ -60,18 +62,31 @@ def test_the_paper_below_gives_the_bits_of_copying_it_first_and_is_only_read():
     alpha = rng.uniform(0.0, 1.0, (90, 160, 1)).astype(np.float32) * (rng.uniform(size=(90, 160, 1)) > 0.3)
     layer = (rng.uniform(size=(90, 160, 4)).astype(np.float32) * alpha)
     layer[:, :, 3:] = alpha
+    paper_before = paper.tobytes()
     copied = paper.copy()
     lc.composite_over(copied, layer, 2)
     out = np.full((90, 160, 4), 7.0, np.float32)
     lc.composite_over(out, layer, 2, below=paper)
     assert out.tobytes() == copied.tobytes()
-    assert np.all(paper[:, :, 3] == 1.0)
+    assert paper.tobytes() == paper_before
+    in_place = paper.copy()  # below may be dst itself: then it is composite_over in place
+    lc.composite_over(in_place, layer, 2, below=in_place)
+    assert in_place.tobytes() == copied.tobytes()
+    for below, message in ((paper[:, :80], "the frame below is 80 by 90"), (out[1:], "the frame below is 160 by 89"),
+                           (layer, "src shares pixels")):
+        try:
+            lc.composite_over(out, layer, 2, below=below)
+        except ValueError as error:
+            assert message in str(error)
+        else:
+            raise AssertionError(f"{message}: accepted")
+    overlapping = np.zeros((91, 160, 4), np.float32)
     try:
-        lc.composite_over(out, layer, 2, below=paper[:, :80])
+        lc.composite_over(overlapping[1:], layer, 2, below=overlapping[:90])
     except ValueError as error:
-        assert "the frame below is 80 by 90" in str(error)
+        assert "share some pixels" in str(error)
     else:
-        raise AssertionError("a smaller frame below was accepted")
+        raise AssertionError("a frame below overlapping dst was accepted")
 
 
 def test_stamps_read_in_place_or_converted_draw_the_same_frame():
@@ -83,9 +98,13 @@ def test_stamps_read_in_place_or_converted_draw_the_same_frame():
     colors = rng.uniform(0, 0.5, (n, 4)).astype(np.float32)
     index = np.zeros(n, np.int32)
     textures = lc.TextureSet([np.ones((8, 8, 4), np.float32)])
+    for array in (centers, axes, colors, index):
+        array.flags.writeable = False  # as BRUSH keeps its colours from frame to frame
     in_place = np.zeros((64, 64, 4), np.float32)
     lc.draw_stamps(in_place, centers, axes, colors, index, textures, threads=2)
     converted = np.zeros((64, 64, 4), np.float32)
+    # Other layouts and types: converted (Fortran order, float64 colours, int64 indices), or
+    # read in place with a row stride (every other group of four columns).
     lc.draw_stamps(converted, np.asfortranarray(centers), np.hstack([axes, axes])[:, :4], colors.astype(np.float64),
                    index.astype(np.int64), textures, threads=2)
     assert in_place.any()

@@ -90,7 +90,7 @@ void composite_over(const Frame& below, const Frame& src, int threads, Frame& ou
   draw_detail::check_frame(src);
   draw_detail::check_frame(out);
   check_same_size(below, "the frame below", src);
-  check_same_size(out, "out", src);
+  check_same_size(out, "dst", src);  // the frame written, as the Python binding names it
   const int workers = workers_for(threads);
   if (share_pixels(out, src) || share_pixels(below, src))
     throw std::invalid_argument("composite_over: src shares pixels with the frame below or out");

@@ -11,6 +11,14 @@
 #include <string>
 #include <vector>
 
+// The sums of products rounded twice on every target, as numpy and the other builds round
+// them: carried_stamps (BRUSH's stamps) gives the positions map_particles gives, to the bit.
+#if defined(__clang__)
+#pragma clang fp contract(off)
+#elif defined(__GNUC__)
+#pragma GCC optimize("fp-contract=off")
+#endif
+
 namespace livecanvas {
 namespace {
 
@@ -288,31 +296,44 @@ Particles locate_particles(const Points2& layout, const Triangles3& F, const Poi
 
 namespace {
 
-// positions[k] = the barycentric image of particle at(k), for k < count; inputs checked.
+// positions[k] = the barycentric image of particle at(k), for k < count, of `particles`.
+// Each index is checked as it is read, once, and positions is only written when all are
+// good: the arrays may be a caller's numpy buffers read with the GIL released, where a value
+// checked in one pass could have changed by the next.
 template <class At>
-void map_checked(const Points2& V, const Triangles3& F, const int* tri, const double* bary, Eigen::Index count, At at,
-                 Points2& positions) {
+void map_checked(const Points2& V, const Triangles3& F, const int* tri, const double* bary, Eigen::Index particles,
+                 Eigen::Index count, At at, Points2& positions) {
   for (Eigen::Index i = 0; i < F.size(); ++i)
     if (F.data()[i] < 0 || F.data()[i] >= V.rows()) throw std::invalid_argument("map particles: a triangle names a vertex out of range");
-  for (Eigen::Index k = 0; k < count; ++k) {
-    const Eigen::Index j = at(k);
-    if (tri[j] < 0 || tri[j] >= F.rows())
-      throw std::invalid_argument("map particles: particle " + std::to_string(j) + " names triangle " + std::to_string(tri[j]) +
-                                  " of a mesh with " + std::to_string(F.rows()));
-  }
-  positions.resize(count, 2);
+  Points2 mapped(count, 2);
   const int* f = F.data();
   const double* v = V.data();
-  double* out = positions.data();
+  double* out = mapped.data();
   // One pass, three gathers per particle: the cost of reading the particles.
   for (Eigen::Index k = 0; k < count; ++k) {
     const Eigen::Index j = at(k);
-    const int* c = f + 3 * tri[j];
+    if (j < 0 || j >= particles)
+      throw std::invalid_argument("map particles: index " + std::to_string(j) + " is out of range for " +
+                                  std::to_string(particles) + " particles");
+    const int t = tri[j];
+    if (t < 0 || t >= F.rows())
+      throw std::invalid_argument("map particles: particle " + std::to_string(j) + " names triangle " + std::to_string(t) +
+                                  " of a mesh with " + std::to_string(F.rows()));
+    const int* c = f + 3 * t;
     const double* w = bary + 3 * j;
     const double *a = v + 2 * c[0], *b = v + 2 * c[1], *d = v + 2 * c[2];
     out[2 * k] = w[0] * a[0] + w[1] * b[0] + w[2] * d[0];
     out[2 * k + 1] = w[0] * a[1] + w[1] * b[1] + w[2] * d[1];
   }
+  positions.swap(mapped);
+}
+
+using BarycentricRef = Eigen::Ref<const Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>>;
+
+// map_checked reads the rows as one contiguous array.
+void check_contiguous(const BarycentricRef& barycentric) {
+  if (barycentric.rows() > 0 && barycentric.outerStride() != 3)
+    throw std::invalid_argument("map particles: the barycentric rows must be one contiguous array");
 }
 
 }  // namespace
@@ -320,7 +341,7 @@ void map_checked(const Points2& V, const Triangles3& F, const int* tri, const do
 void map_particles(const Points2& V, const Triangles3& F, const Particles& particles, Points2& positions) {
   const Eigen::Index n = particles.size();
   if (particles.barycentric.rows() != n) throw std::invalid_argument("map particles: barycentric rows do not match");
-  map_checked(V, F, particles.triangle.data(), particles.barycentric.data(), n, [](Eigen::Index k) { return k; }, positions);
+  map_checked(V, F, particles.triangle.data(), particles.barycentric.data(), n, n, [](Eigen::Index k) { return k; }, positions);
 }
 
 void map_particle_arrays(const Points2& V, const Triangles3& F, const Eigen::Ref<const Eigen::VectorXi>& triangle,
@@ -328,7 +349,8 @@ void map_particle_arrays(const Points2& V, const Triangles3& F, const Eigen::Ref
                          Points2& positions) {
   const Eigen::Index n = triangle.size();
   if (barycentric.rows() != n) throw std::invalid_argument("map particles: barycentric rows do not match");
-  map_checked(V, F, triangle.data(), barycentric.data(), n, [](Eigen::Index k) { return k; }, positions);
+  check_contiguous(barycentric);
+  map_checked(V, F, triangle.data(), barycentric.data(), n, n, [](Eigen::Index k) { return k; }, positions);
 }
 
 void map_particle_subset(const Points2& V, const Triangles3& F, const Eigen::Ref<const Eigen::VectorXi>& triangle,
@@ -336,15 +358,10 @@ void map_particle_subset(const Points2& V, const Triangles3& F, const Eigen::Ref
                          const Eigen::Ref<const Eigen::VectorXi>& indices, Points2& positions) {
   const Eigen::Index n = triangle.size();
   if (barycentric.rows() != n) throw std::invalid_argument("map particles: barycentric rows do not match");
-  // Ref<const VectorXi> may have an inner stride; the loop below reads contiguous arrays.
-  if (triangle.innerStride() != 1 || indices.innerStride() != 1)
-    throw std::invalid_argument("map particles: triangle and index arrays must be contiguous");
+  check_contiguous(barycentric);
   const int* idx = indices.data();
-  for (Eigen::Index k = 0; k < indices.size(); ++k)
-    if (idx[k] < 0 || idx[k] >= n)
-      throw std::invalid_argument("map particles: index " + std::to_string(idx[k]) + " is out of range for " +
-                                  std::to_string(n) + " particles");
-  map_checked(V, F, triangle.data(), barycentric.data(), indices.size(), [idx](Eigen::Index k) { return idx[k]; }, positions);
+  map_checked(V, F, triangle.data(), barycentric.data(), n, indices.size(), [idx](Eigen::Index k) { return idx[k]; },
+              positions);
 }
 
 Eigen::Matrix<double, Eigen::Dynamic, 4, Eigen::RowMajor> triangle_jacobians(const Points2& rest, const Points2& deformed,

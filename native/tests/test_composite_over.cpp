@@ -102,7 +102,7 @@ TEST(CompositeOver, IntoItsOwnFrameRefusesMismatchedOrOverlappingFrames) {
   const std::vector<float> before = out.px;
   Frame b = below.frame(), s = src.frame(), o = out.frame(), sm = small.frame();
   EXPECT_TRUE(refused_with([&] { composite_over(sm, s, 1, o); }, {"the frame below is 4 by 3"}));
-  EXPECT_TRUE(refused_with([&] { composite_over(b, s, 1, sm); }, {"out is 4 by 3"}));
+  EXPECT_TRUE(refused_with([&] { composite_over(b, s, 1, sm); }, {"dst is 4 by 3"}));
   EXPECT_TRUE(refused_with([&] { composite_over(b, o, 1, o); }, {"src shares pixels"}));
   EXPECT_TRUE(refused_with([&] { composite_over(s, s, 1, o); }, {"src shares pixels"}));
   Frame part_a{4, 4, big.px.data()}, part_b{4, 4, big.px.data() + 8};

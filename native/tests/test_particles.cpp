@@ -178,6 +178,17 @@ TEST(Particles, MappingArraysInPlaceEqualsMappingTheParticles) {
                            {"particle 9 names triangle -1"}));
   EXPECT_TRUE(refused_with([&] { map_particle_arrays(m.vertices, m.triangles, p.triangle, p.barycentric.topRows(5), in_place); },
                            {"barycentric rows do not match"}));
+  // Rows with a stride (three columns of a wider array) are refused, not read as if packed.
+  Eigen::Matrix<double, Eigen::Dynamic, 4, Eigen::RowMajor> wide(p.size(), 4);
+  wide.leftCols<3>() = p.barycentric;
+  const Eigen::Ref<const Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>> strided = wide.leftCols<3>();
+  EXPECT_TRUE(refused_with([&] { map_particle_arrays(m.vertices, m.triangles, p.triangle, strided, in_place); },
+                           {"one contiguous array"}));
+  Eigen::VectorXi pick(2);
+  pick << 0, 1;
+  EXPECT_TRUE(refused_with([&] { map_particle_subset(m.vertices, m.triangles, p.triangle, strided, pick, in_place); },
+                           {"one contiguous array"}));
+  EXPECT_EQ(in_place, all);  // untouched by the refusals
 }
 
 TEST(Particles, LocateFindsTheTriangleAndBarycentricsOfPoints) {

@@ -1,5 +1,6 @@
-"""Per-frame stroke geometry from particles already mapped to pixels: dots, oriented lines and
-stamps. A stroke's shape is defined in rest space and carried by its triangle's affine map.
+"""Stroke geometry from particles: dots, oriented lines, and the rest-space rectangles of stamps
+(which the native carried_stamps carries to pixels each frame). A stroke's shape is defined in
+rest space and carried by its triangle's affine map.
 
 Pure numpy. Everything a dot looks like comes from its particle's own random attributes and
 its reference colour, both fixed at birth, and from its triangle's current affine map — so a

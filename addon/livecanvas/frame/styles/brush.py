@@ -30,9 +30,9 @@ def draw(f):
 def _rest_stamps(f, key, p, keep):
     """The stamps' rest-space rectangles ((K, 4) rows of strokes.rest_rectangles), premultiplied
     colours, and their particles' triangles and barycentric coordinates gathered in draw order:
-    what a drag or a scrub leaves as it is, read in order by carried_stamps each frame. Made again when a setting, the particles, the
-    visible particles or the colour and angle sources (the references' cached arrays, compared
-    by identity and kept alive here) change."""
+    what a drag or a scrub leaves as it is, read in order by carried_stamps each frame. Made
+    again when a setting, the particles, the visible particles or the colour and angle sources
+    (the references' cached arrays, compared by identity and kept alive here) change."""
     s = f.stroke
     settings = f.object.settings
     # The arrays the colours and angles come from; asking for them also reports their problems.

@@ -30,6 +30,7 @@ def _plan(f, reference):
     located = plan.locate(tiles["centers"], seed)
     located["rest_angle"] = np.asarray(tiles["angles"])[located["source"]]  # the plan is in rest space
     located["draw_order"] = np.arange(len(located["triangle"]))  # tiles do not overlap: any order
+    located["draw_order"].flags.writeable = False  # handed to the frame as it is (visible_in_order)
     return key, _plans.put(key, located)
 
 
