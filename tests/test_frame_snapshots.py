@@ -72,3 +72,20 @@ def test_a_snapshot_of_another_format_is_refused(tmp_path):
     np.savez(str(path), **arrays)
     with pytest.raises(ValueError, match="format 99"):
         snapshot_file.load(str(path))
+
+
+def test_painterly_colours_kept_for_a_drag_are_remade_when_their_settings_change():
+    path = os.path.join(HERE, "painterly.npz")
+    cache.clear_all()
+    snapshot = snapshot_file.load(path)
+    first = render.render_pixels(snapshot).copy()
+    assert np.array_equal(render.render_pixels(snapshot), first)  # the strokes' colours kept
+    stroke = snapshot.objects[0].settings.stroke
+    opacity = stroke.opacity
+    stroke.opacity = 0.5 * opacity
+    fainter = render.render_pixels(snapshot).copy()
+    assert (fainter != first).any(axis=2).sum() > 1000
+    stroke.opacity = opacity
+    assert np.array_equal(render.render_pixels(snapshot), first)
+    cache.clear_all()
+    assert np.array_equal(render.render_pixels(snapshot_file.load(path)), first)  # the same as made afresh

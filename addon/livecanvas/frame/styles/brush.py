@@ -7,6 +7,7 @@ from .. import references, textures
 from ..cache import BoundedCache
 from ...core import strokes, work_counts
 from ...core.draw_calls import Stamps
+from .context import same_source
 
 # (object name, pass key) → what its stamps keep while only the mesh moves (see _rest_stamps).
 _rest = BoundedCache("brush stamps at rest", max_bytes=256 << 20, max_entries=64,
@@ -34,10 +35,8 @@ def _rest_stamps(f, key, p, keep):
     again when a setting, the particles, the visible particles or the colour and angle sources
     (the references' cached arrays, compared by identity and kept alive here) change."""
     s = f.stroke
-    settings = f.object.settings
     # The arrays the colours and angles come from; asking for them also reports their problems.
-    color_source = (f.colors(key, p) if len(settings.references) else tuple(settings.color)) \
-        if s.use_reference_color else tuple(s.pencil_color)
+    color_source = f.color_source(key, p)
     angle_source = (references.edge_angles(f.object, key, p, f.images, f.problems) if s.follow_reference
                     else float(s.angle))
     values = (s.angle_jitter, s.size, s.size_jitter, s.aspect, s.color_jitter, s.opacity, s.use_reference_color,
@@ -47,7 +46,7 @@ def _rest_stamps(f, key, p, keep):
     cached = _rest.get(cache_key)
     if cached is not None:
         c_values, c_sources, c_keep, result = cached
-        if (c_values == values and all(_same(a, b) for a, b in zip(c_sources, sources))
+        if (c_values == values and all(same_source(a, b) for a, b in zip(c_sources, sources))
                 and len(c_keep) == len(keep) and np.array_equal(c_keep, keep)):
             return result
     work_counts.note("brush stamps at rest")
@@ -62,10 +61,3 @@ def _rest_stamps(f, key, p, keep):
         array.flags.writeable = False  # shared by every frame until remade
     _rest.put(cache_key, (values, sources, keep, result))
     return result
-
-
-def _same(a, b):
-    """The same array object, or equal plain values."""
-    if isinstance(a, np.ndarray) or isinstance(b, np.ndarray) or isinstance(a, dict) or isinstance(b, dict):
-        return a is b
-    return a == b

@@ -63,6 +63,15 @@ class ObjectFrame:
         stroke and v = J·(−s, c)·width across it; the centres are the numbers of positions."""
         return self.lc.carried_stamps(self.pixels, self.rest.triangles, self.jacobians, triangle, barycentric, rest)
 
+    def color_source(self, key, p):
+        """What stroke_colors takes its colours from: the references' (P, 4) array (cached, so
+        the same object while they stay), the object's colour or the pencil's. Asking for it also
+        reports the references' problems."""
+        s, settings = self.stroke, self.settings
+        if not s.use_reference_color:
+            return tuple(s.pencil_color)
+        return self.colors(key, p) if len(settings.references) else tuple(settings.color)
+
     def colors(self, key, p):
         """(P, 4) straight linear RGBA of all the pass's particles from the references."""
         return references.particle_colors(self.object, key, p, self.images, self.problems)
@@ -98,3 +107,11 @@ class FlatFrame:
     def __init__(self, obj, pixels, visible_triangles):
         self.object, self.settings = obj, obj.settings
         self.pixels, self.visible_triangles = pixels, visible_triangles
+
+
+def same_source(a, b):
+    """The same array object, or equal plain values: how kept results compare the sources they
+    were made from (an array is remade, not changed in place, when its source changes)."""
+    if isinstance(a, np.ndarray) or isinstance(b, np.ndarray) or isinstance(a, dict) or isinstance(b, dict):
+        return a is b
+    return a == b

@@ -6,11 +6,16 @@ import numpy as np
 
 from .. import planning
 from ..cache import BoundedCache
+from .context import same_source
 from ...core import strokes
 from ...core import work_counts
 from ...core.draw_calls import Blend, Strokes
 
 _plans = BoundedCache("painterly plans", max_bytes=256 << 20, max_entries=16)
+# (object name, plan key) → the premultiplied colour of every stroke of a plan: what a drag or
+# a scrub leaves as it is while the colour settings and their source stay.
+_colors = BoundedCache("painterly stroke colours", max_bytes=64 << 20, max_entries=16,
+                       size=lambda entry: entry[3].nbytes)
 
 
 def _plan(f, reference):
@@ -85,5 +90,24 @@ def _draw_plan(f, reference):
         points = f.positions(p, idx[point_kept])
     widths = 2.0 * np.repeat(plan["radius"][chosen], lengths) * f.scales[triangle[point_kept]]
     points, widths, sub_first = f.lc.smooth_strokes(np.ascontiguousarray(points, np.float64), widths, sub_first, 2)
-    colors = f.stroke_colors(key, p, starts[chosen])  # each stroke the colour under its start
-    return [Strokes(points, widths, sub_first, strokes.premultiplied(colors))]
+    return [Strokes(points, widths, sub_first, _stroke_colors(f, key, plan, starts, chosen))]
+
+
+def _stroke_colors(f, key, plan, starts, chosen):
+    """Premultiplied colours of the chosen strokes, each the colour under its start: kept for
+    the whole plan while every stroke is drawn and the colour settings and their source (the
+    references' cached arrays, compared by identity) stay, made afresh otherwise."""
+    p = plan["particles"]
+    if not isinstance(chosen, slice):
+        return strokes.premultiplied(f.stroke_colors(key, p, starts[chosen]))
+    s = f.stroke
+    values = (s.use_reference_color, tuple(s.pencil_color), s.color_jitter, s.opacity)
+    source = f.color_source(key, p)
+    cache_key = (f.object.name, key)
+    cached = _colors.get(cache_key)
+    if cached is not None and cached[0] == values and cached[1] is plan and same_source(cached[2], source):
+        return cached[3]
+    colors = strokes.premultiplied(f.stroke_colors(key, p, starts))
+    colors.flags.writeable = False  # shared by every frame until remade
+    _colors.put(cache_key, (values, plan, source, colors))
+    return colors
