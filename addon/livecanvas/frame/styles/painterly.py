@@ -15,7 +15,7 @@ _plans = BoundedCache("painterly plans", max_bytes=256 << 20, max_entries=16)
 # (object name, plan key) → the premultiplied colour of every stroke of a plan: what a drag or
 # a scrub leaves as it is while the colour settings and their source stay.
 _colors = BoundedCache("painterly stroke colours", max_bytes=64 << 20, max_entries=16,
-                       size=lambda entry: entry[3].nbytes)
+                       size=lambda entry: entry[1].nbytes + entry[3].nbytes)
 
 
 def _plan(f, reference):
@@ -105,9 +105,10 @@ def _stroke_colors(f, key, plan, starts, chosen):
     source = f.color_source(key, p)
     cache_key = (f.object.name, key)
     cached = _colors.get(cache_key)
-    if cached is not None and cached[0] == values and cached[1] is plan and same_source(cached[2], source):
+    # The plan by its own `first` array (made with it): the entry keeps no evicted plan alive.
+    if cached is not None and cached[0] == values and cached[1] is plan["first"] and same_source(cached[2], source):
         return cached[3]
     colors = strokes.premultiplied(f.stroke_colors(key, p, starts))
     colors.flags.writeable = False  # shared by every frame until remade
-    _colors.put(cache_key, (values, plan, source, colors))
+    _colors.put(cache_key, (values, plan["first"], source, colors))
     return colors
