@@ -17,6 +17,7 @@ add_library(livecanvas_core STATIC
   src/intelligent_scissors.cpp
   src/trace_alpha_contours.cpp
   src/composite_faces.cpp
+  src/check_mesh.cpp
   src/handles.cpp
   src/arap.cpp
   src/thin_plate_spline.cpp

@@ -1,5 +1,7 @@
 #include "livecanvas/arap.h"
 
+#include "check_mesh.h"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -87,8 +89,7 @@ void arap_precompute(const Points2& V, const Triangles3& F, const std::vector<in
   if (settings.max_iterations < 0) throw std::invalid_argument("ARAP: max_iterations must not be negative");
   if (!(settings.min_area_ratio > 0.0 && settings.min_area_ratio < 1.0))
     throw std::invalid_argument("ARAP: min_area_ratio must lie strictly between 0 and 1");
-  for (Eigen::Index i = 0; i < F.size(); ++i)
-    if (F.data()[i] < 0 || F.data()[i] >= n) throw std::invalid_argument("ARAP: a triangle names a vertex out of range");
+  mesh_detail::check_triangles(n, F, "ARAP");
   data = ArapData();
   data.settings = settings;
   data.vertex_count = n;

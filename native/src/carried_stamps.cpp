@@ -1,16 +1,13 @@
 #include "livecanvas/carried_stamps.h"
 
+#include "check_mesh.h"
+
 #include <stdexcept>
 #include <string>
 
-// The sums of products rounded twice, as numpy rounds them (the add-on computed the axes in
-// numpy before, and a frame's bits stay those) and as particles.cpp rounds the centres, even
-// where the target has fused multiply-adds.
-#if defined(__clang__)
-#pragma clang fp contract(off)
-#elif defined(__GNUC__)
-#pragma GCC optimize("fp-contract=off")
-#endif
+// The axes as numpy rounded them (the add-on made them in numpy before, and a frame's bits stay
+// those), the centres as particles.cpp rounds them.
+#include "no_fused_multiply_add.h"
 
 namespace livecanvas {
 
@@ -25,11 +22,7 @@ void check_inputs(const Points2& V, const Triangles3& F, const StampAxes& J, con
   if (J.rows() != F.rows())
     throw std::invalid_argument("carried stamps: " + std::to_string(J.rows()) + " triangle maps for " + std::to_string(F.rows()) +
                                 " triangles");
-  if (!V.allFinite()) throw std::invalid_argument("carried stamps: a vertex position is not finite");
-  for (Eigen::Index i = 0; i < F.size(); ++i)
-    if (F.data()[i] < 0 || F.data()[i] >= V.rows())
-      throw std::invalid_argument("carried stamps: a triangle names vertex " + std::to_string(F.data()[i]) + " of " +
-                                  std::to_string(V.rows()));
+  mesh_detail::check_mesh(V, F, "carried stamps");
 }
 
 }  // namespace

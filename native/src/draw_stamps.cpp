@@ -22,13 +22,8 @@
 #include <immintrin.h>
 #endif
 
-// Every path below must give the same bits: no fused multiply-adds (which round once where
-// the others round twice), even where the target has them (AVX-512, -march=native builds).
-#if defined(__clang__)
-#pragma clang fp contract(off)
-#elif defined(__GNUC__)
-#pragma GCC optimize("fp-contract=off")
-#endif
+// Every path below must give the same bits: no fused multiply-adds.
+#include "no_fused_multiply_add.h"
 
 namespace livecanvas {
 

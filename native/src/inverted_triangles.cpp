@@ -1,5 +1,7 @@
 #include "livecanvas/inverted_triangles.h"
 
+#include "check_mesh.h"
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -44,9 +46,7 @@ void check_fraction(double min_fraction) {
 }  // namespace
 
 RestAreas rest_areas(const Points2& V, const Triangles3& F) {
-  for (Eigen::Index i = 0; i < F.size(); ++i)
-    if (F.data()[i] < 0 || F.data()[i] >= V.rows())
-      throw std::invalid_argument("inverted_triangles: a triangle names a vertex out of range");
+  mesh_detail::check_triangles(V.rows(), F, "inverted_triangles");
   RestAreas out;
   out.vertex_count = V.rows();
   out.twice = Eigen::VectorXd::Zero(F.rows());

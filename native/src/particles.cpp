@@ -2,6 +2,8 @@
 
 #include "livecanvas/deterministic_random.h"
 
+#include "check_mesh.h"
+
 #include <Eigen/LU>
 
 #include <algorithm>
@@ -11,25 +13,15 @@
 #include <string>
 #include <vector>
 
-// The sums of products rounded twice on every target, as numpy and the other builds round
-// them: carried_stamps (BRUSH's stamps) gives the positions map_particles gives, to the bit.
-#if defined(__clang__)
-#pragma clang fp contract(off)
-#elif defined(__GNUC__)
-#pragma GCC optimize("fp-contract=off")
-#endif
+// carried_stamps (BRUSH's stamps) gives the positions map_particles gives, to the bit.
+#include "no_fused_multiply_add.h"
 
 namespace livecanvas {
 namespace {
 
-constexpr std::int64_t kMaxParticles = 50'000'000;
+using mesh_detail::check_mesh;
 
-void check_mesh(const Points2& V, const Triangles3& F, const char* what) {
-  if (!V.allFinite()) throw std::invalid_argument(std::string(what) + ": a vertex is not finite");
-  for (Eigen::Index i = 0; i < F.size(); ++i)
-    if (F.data()[i] < 0 || F.data()[i] >= V.rows())
-      throw std::invalid_argument(std::string(what) + ": a triangle names a vertex out of range");
-}
+constexpr std::int64_t kMaxParticles = 50'000'000;
 
 void check_count(std::int64_t count) {
   if (count < 0 || count > kMaxParticles)
@@ -303,8 +295,7 @@ namespace {
 template <class At>
 void map_checked(const Points2& V, const Triangles3& F, const int* tri, const double* bary, Eigen::Index particles,
                  Eigen::Index count, At at, Points2& positions) {
-  for (Eigen::Index i = 0; i < F.size(); ++i)
-    if (F.data()[i] < 0 || F.data()[i] >= V.rows()) throw std::invalid_argument("map particles: a triangle names a vertex out of range");
+  mesh_detail::check_triangles(V.rows(), F, "map particles");
   Points2 mapped(count, 2);
   const int* f = F.data();
   const double* v = V.data();

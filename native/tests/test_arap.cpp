@@ -1,5 +1,7 @@
 #include "livecanvas/arap.h"
 
+#include "invalid_argument.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -99,7 +101,8 @@ TEST(Arap, RefusesMalformedInputs) {
   EXPECT_THROW(arap_precompute(bad, g.F, {0, 8}, d), std::invalid_argument);
   Triangles3 out_of_range = g.F;
   out_of_range(0, 0) = 99;
-  EXPECT_THROW(arap_precompute(g.V, out_of_range, {0, 8}, d), std::invalid_argument);
+  EXPECT_TRUE(livecanvas::test::refused_with([&] { arap_precompute(g.V, out_of_range, {0, 8}, d); },
+                                             {"ARAP: triangle 0 names vertex 99 of 9"}));
   arap_precompute(g.V, g.F, {0, 8}, d);
   Points2 U;
   EXPECT_THROW(arap_solve(d, Points2(3, 2), U), std::invalid_argument);

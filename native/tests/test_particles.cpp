@@ -224,7 +224,10 @@ TEST(Particles, BadInputIsRefusedClearly) {
   EXPECT_THROW(uniform_particles(m.vertices, m.triangles, 60'000'000, 1), std::invalid_argument);
   Points2 bad = m.vertices;
   bad(0, 0) = std::nan("");
-  EXPECT_THROW(uniform_particles(bad, m.triangles, 10, 1), std::invalid_argument);
+  EXPECT_TRUE(refused_with([&] { uniform_particles(bad, m.triangles, 10, 1); }, {"uniform particles", "vertex 0 is not finite"}));
+  Triangles3 wrong = m.triangles;
+  wrong(2, 1) = -4;
+  EXPECT_TRUE(refused_with([&] { uniform_particles(m.vertices, wrong, 10, 1); }, {"triangle 2 names vertex -4 of"}));
   Points2 flat(3, 2);
   flat << 0, 0, 1, 0, 2, 0;
   Triangles3 one(1, 3);
