@@ -13,27 +13,16 @@ namespace livecanvas {
 
 namespace {
 
-// dst = src + dst·(1 − src.a) over `pixels` pixels. __restrict (the buffers never overlap,
-// composite_over checks) and the fixed four-channel body let the compiler keep it in SIMD
-// registers; the loop is bound by memory, not arithmetic.
-void over_span(float* __restrict dst, const float* __restrict src, std::size_t pixels) {
+// out = src + below·(1 − src.a) over `pixels` pixels, where below is out itself when kInPlace
+// (and the below argument unused). One body, two instantiations, so that each keeps __restrict
+// on pointers that never overlap (composite_over checks) and the fixed four-channel body stays
+// in SIMD registers; the loop is bound by memory, not arithmetic.
+template <bool kInPlace>
+void over_span(float* __restrict out, const float* __restrict below, const float* __restrict src, std::size_t pixels) {
   for (std::size_t p = 0; p < pixels; ++p) {
     const float* s = src + 4 * p;
-    float* d = dst + 4 * p;
-    const float keep = 1.0f - s[3];
-    d[0] = s[0] + d[0] * keep;
-    d[1] = s[1] + d[1] * keep;
-    d[2] = s[2] + d[2] * keep;
-    d[3] = s[3] + d[3] * keep;
-  }
-}
-
-// out = src + below·(1 − src.a): over_span reading its destination from elsewhere.
-void over_span_into(float* __restrict out, const float* __restrict below, const float* __restrict src, std::size_t pixels) {
-  for (std::size_t p = 0; p < pixels; ++p) {
-    const float* s = src + 4 * p;
-    const float* b = below + 4 * p;
     float* d = out + 4 * p;
+    const float* b = kInPlace ? d : below + 4 * p;
     const float keep = 1.0f - s[3];
     d[0] = s[0] + b[0] * keep;
     d[1] = s[1] + b[1] * keep;
@@ -82,7 +71,8 @@ void composite_over(Frame& dst, const Frame& src, int threads) {
   check_same_size(dst, "dst", src);
   const int workers = workers_for(threads);
   if (share_pixels(dst, src)) throw std::invalid_argument("composite_over: src and dst share pixels");
-  in_bands(dst, workers, [&](std::size_t first, std::size_t pixels) { over_span(dst.rgba + first, src.rgba + first, pixels); });
+  in_bands(dst, workers,
+           [&](std::size_t first, std::size_t pixels) { over_span<true>(dst.rgba + first, nullptr, src.rgba + first, pixels); });
 }
 
 void composite_over(const Frame& below, const Frame& src, int threads, Frame& out) {
@@ -95,12 +85,13 @@ void composite_over(const Frame& below, const Frame& src, int threads, Frame& ou
   if (share_pixels(out, src) || share_pixels(below, src))
     throw std::invalid_argument("composite_over: src shares pixels with the frame below or out");
   if (below.rgba == out.rgba) {
-    in_bands(out, workers, [&](std::size_t first, std::size_t pixels) { over_span(out.rgba + first, src.rgba + first, pixels); });
+    in_bands(out, workers,
+             [&](std::size_t first, std::size_t pixels) { over_span<true>(out.rgba + first, nullptr, src.rgba + first, pixels); });
     return;
   }
   if (share_pixels(below, out)) throw std::invalid_argument("composite_over: the frame below and out share some pixels");
   in_bands(out, workers, [&](std::size_t first, std::size_t pixels) {
-    over_span_into(out.rgba + first, below.rgba + first, src.rgba + first, pixels);
+    over_span<false>(out.rgba + first, below.rgba + first, src.rgba + first, pixels);
   });
 }
 
