@@ -142,6 +142,7 @@ struct Stamp {
   int w[2];
   float blend;        // weight of the second level, in [0, 1)
   bool grey;          // texels are MipTexture::padded_grey's, for stamp_avx2_grey
+  bool grey_texels;   // every texel's r, g, b and a are the same bits (its texture has grey planes)
   int ci, cj;
   double offx, offy;  // ½ − fx, ½ − fy: pixel centre i is at dx = (i − ci) + offx
   SpanEdge s, t;      // the inside test, −½ <= s < ½ and −½ <= t < ½
@@ -625,7 +626,7 @@ LIVECANVAS_AVX512_INLINE __mmask16 in_span4(__m512 dx, __m512 lo, __m512 hi) {
 
 // The stamp's constants for pixels4, in 512-bit registers.
 struct Consts512 {
-  __m512 A, M, B, C, color, zero, one, blend;
+  __m512 A, M, B, C, color, alpha, zero, one, blend;
   __m512i stride;
   int up0, up1;
   const float* t0;
@@ -633,31 +634,35 @@ struct Consts512 {
 };
 
 // Four pixels of one row at offsets dx (lane q: pixel k + q), composited at px where
-// in_span (all four bits of a pixel's lanes) says, the others untouched.
-template <bool Two>
+// in_span (all four bits of a pixel's lanes) says, the others untouched. Grey: the texels'
+// four channels are the same bits (Stamp::grey_texels), and so are the sample's, so src.a in
+// every lane is texel · colour.a: a multiply in place of a broadcast, which would wait for
+// the shuffle units.
+template <bool Two, bool Grey>
 LIVECANVAS_AVX512_INLINE void pixels4(const Consts512& c, __m512 dx, __m512 row, float* px, __mmask16 in_span) {
   const __m512 xy = _mm512_min_ps(_mm512_max_ps(_mm512_add_ps(_mm512_mul_ps(c.A, dx), row), c.zero), c.M);
   const __m512i whole = _mm512_cvttps_epi32(xy);
   const __m512 frac = _mm512_sub_ps(xy, _mm512_cvtepi32_ps(whole));
-  // Per pixel: offsets (o, o, o', o') in floats, steps (sx, sy, sx', sy').
-  const __m512i prod = _mm512_mullo_epi32(whole, c.stride);
-  const __m512i at = _mm512_slli_epi32(_mm512_add_epi32(prod, _mm512_shuffle_epi32(prod, static_cast<_MM_PERM_ENUM>(0xB1))), 2);
-  // Through memory: left alone, the compiler turns this store and the four loads below into
-  // lane extracts, which wait for the same shuffle units as the texels' inserts and shuffles,
-  // the loop's busiest; a store and four loads take the load units instead.
+  // Per pixel, in floats: (x·4, y·4·(w + 1), x'·4, y'·4·(w' + 1)), each texel's offset the sum
+  // of a pair. Through memory, and summed there: left alone, the compiler turns this store and
+  // the loads below into lane extracts, and a shuffle would pair the lanes; both wait for the
+  // same shuffle units as the texels' inserts and shuffles, the loop's busiest, where a store,
+  // loads and scalar adds take the load units and the integer ones instead.
   alignas(64) int o[16];
-  _mm512_store_si512(o, at);
+  _mm512_store_si512(o, _mm512_mullo_epi32(whole, c.stride));
   __asm__("" : "+m"(o));
-  __m512 texel = bilinear4(c.t0, o[0], o[4], o[8], o[12], c.up0, _mm512_permute_ps(frac, 0x00), _mm512_permute_ps(frac, 0x55));
+  __m512 texel = bilinear4(c.t0, o[0] + o[1], o[4] + o[5], o[8] + o[9], o[12] + o[13], c.up0, _mm512_permute_ps(frac, 0x00),
+                           _mm512_permute_ps(frac, 0x55));
   if (Two) {
-    const __m512 other =
-        bilinear4(c.t1, o[2], o[6], o[10], o[14], c.up1, _mm512_permute_ps(frac, 0xAA), _mm512_permute_ps(frac, 0xFF));
+    const __m512 other = bilinear4(c.t1, o[2] + o[3], o[6] + o[7], o[10] + o[11], o[14] + o[15], c.up1,
+                                   _mm512_permute_ps(frac, 0xAA), _mm512_permute_ps(frac, 0xFF));
     texel = _mm512_add_ps(texel, _mm512_mul_ps(_mm512_sub_ps(other, texel), c.blend));
   }
   const __m512 src = _mm512_mul_ps(texel, c.color);
   // Every pixel of the span, as stamp_portable (a transparent texel's too).
   const __m512 dst = _mm512_maskz_loadu_ps(in_span, px);
-  const __m512 out = _mm512_add_ps(src, _mm512_mul_ps(dst, _mm512_sub_ps(c.one, _mm512_permute_ps(src, 0xFF))));
+  const __m512 alpha = Grey ? _mm512_mul_ps(texel, c.alpha) : _mm512_permute_ps(src, 0xFF);
+  const __m512 out = _mm512_add_ps(src, _mm512_mul_ps(dst, _mm512_sub_ps(c.one, alpha)));
   _mm512_mask_storeu_ps(px, in_span, out);
 }
 
@@ -665,7 +670,7 @@ LIVECANVAS_AVX512_INLINE void pixels4(const Consts512& c, __m512 dx, __m512 row,
 // pixels are independent, so the CPU overlaps their long chains of dependent steps, and a
 // stamp's rows end (a branch the CPU cannot predict) half as often. Every pixel's value
 // depends on its dx and dy alone, so the pairing changes no bit.
-template <bool Two>
+template <bool Two, bool Grey>
 __attribute__((target("avx512f"))) void stamp_avx512(const Stamp& d, int x0, int x1, int y0, int y1, const Frame& frame) {
   Consts512 c;
   c.A = _mm512_broadcast_f32x4(_mm_load_ps(d.A));
@@ -673,10 +678,11 @@ __attribute__((target("avx512f"))) void stamp_avx512(const Stamp& d, int x0, int
   c.B = _mm512_broadcast_f32x4(_mm_load_ps(d.B));
   c.C = _mm512_broadcast_f32x4(_mm_load_ps(d.C));
   c.color = _mm512_broadcast_f32x4(_mm_load_ps(d.color));
+  c.alpha = _mm512_set1_ps(d.color[3]);
   c.zero = _mm512_setzero_ps(), c.one = _mm512_set1_ps(1.0f);
   c.blend = _mm512_set1_ps(d.blend);
-  // Per lane, like (x, y, x', y'): the padded levels' row strides.
-  c.stride = _mm512_broadcast_i32x4(_mm_setr_epi32(1, d.w[0] + 1, 1, d.w[1] + 1));
+  // Per lane, like (x, y, x', y'): a texel's and the padded levels' rows' steps, in floats.
+  c.stride = _mm512_broadcast_i32x4(_mm_setr_epi32(4, 4 * (d.w[0] + 1), 4, 4 * (d.w[1] + 1)));
   c.up0 = 4 * (d.w[0] + 1), c.up1 = 4 * (d.w[1] + 1);
   c.t0 = d.texels[0];
   c.t1 = d.texels[1];
@@ -707,8 +713,8 @@ __attribute__((target("avx512f"))) void stamp_avx512(const Stamp& d, int x0, int
     // one: rows are short (a 20 px stamp's are), and the lanes beyond a span read clamped
     // texels and touch no pixel.
     for (int k = kmin; k <= kmax; k += 4, px0 += 16, px1 += 16, dx = _mm512_add_ps(dx, four)) {
-      pixels4<Two>(c, dx, row0, px0, in_span4(dx, lo0, hi0));
-      pixels4<Two>(c, dx, row1, px1, in_span4(dx, lo1, hi1));
+      pixels4<Two, Grey>(c, dx, row0, px0, in_span4(dx, lo0, hi0));
+      pixels4<Two, Grey>(c, dx, row1, px1, in_span4(dx, lo1, hi1));
     }
   }
 }
@@ -750,7 +756,9 @@ void draw_stamp_in_tile(const Stamp& d, int tx0, int tx1, int ty0, int ty1, cons
   using draw_detail::StampLoop;
   switch (loop_that_runs(limit)) {
     case StampLoop::Best:
-      return two ? stamp_avx512<true>(d, x0, x1, y0, y1, frame) : stamp_avx512<false>(d, x0, x1, y0, y1, frame);
+      if (d.grey_texels)
+        return two ? stamp_avx512<true, true>(d, x0, x1, y0, y1, frame) : stamp_avx512<false, true>(d, x0, x1, y0, y1, frame);
+      return two ? stamp_avx512<true, false>(d, x0, x1, y0, y1, frame) : stamp_avx512<false, false>(d, x0, x1, y0, y1, frame);
     case StampLoop::Avx2:
       if (d.grey) return two ? stamp_avx2_grey<true>(d, x0, x1, y0, y1, frame) : stamp_avx2_grey<false>(d, x0, x1, y0, y1, frame);
       return two ? stamp_avx2<true>(d, x0, x1, y0, y1, frame) : stamp_avx2<false>(d, x0, x1, y0, y1, frame);
@@ -789,6 +797,7 @@ void check_texture(const MipTexture& tex, std::size_t t) {
 struct PaddedLevels {
   std::vector<const float*> rgba;
   std::vector<const float*> grey;  // empty unless stamp_avx2_grey draws this texture's stamps
+  bool grey_texels = false;        // the texture has grey planes (see Stamp::grey_texels)
 };
 
 // Whether stamps of a texture with grey planes are drawn by stamp_avx2_grey: where the AVX2
@@ -918,6 +927,7 @@ bool make_stamp(const Row2& center, const Row4& axes, const RowC& color, const M
   }
   const auto second = static_cast<std::size_t>(std::min(level + 1, last));
   d.grey = !padded.grey.empty();
+  d.grey_texels = padded.grey_texels;
   const std::vector<const float*>& planes = d.grey ? padded.grey : padded.rgba;
   set_level(d, 0, tex.levels[static_cast<std::size_t>(level)], planes[static_cast<std::size_t>(level)], sa, sb, ta, tb);
   set_level(d, 1, tex.levels[second], planes[second], sa, sb, ta, tb);
@@ -954,7 +964,7 @@ void draw_stamps(const Eigen::Ref<const Points2>& centers,
   std::vector<std::vector<float>> padded_here;  // for textures without their own
   for (std::size_t t = 0; t < textures.size(); ++t) {
     const MipTexture& tex = textures[t];
-    bool grey = grey_loop && tex.padded_grey.size() == tex.levels.size();
+    bool grey = tex.padded_grey.size() == tex.levels.size();
     for (std::size_t k = 0; k < tex.levels.size(); ++k) {
       const Texture& level = tex.levels[k];
       const std::size_t texels = (static_cast<std::size_t>(level.width) + 1) * (static_cast<std::size_t>(level.height) + 1);
@@ -966,7 +976,8 @@ void draw_stamps(const Eigen::Ref<const Points2>& centers,
       }
       grey = grey && tex.padded_grey[k].size() == texels;
     }
-    if (grey)
+    padded[t].grey_texels = grey;
+    if (grey && grey_loop)
       for (const std::vector<float>& plane : tex.padded_grey) padded[t].grey.push_back(plane.data());
   }
   for (Eigen::Index i = 0; i < n; ++i) {

@@ -383,8 +383,9 @@ TEST(StampLoops, AxisAlignedAndNearlyFlatEdgesGiveTheSameBits) {
 }
 
 TEST(StampLoops, GreyBrushesGiveTheBitsOfTheirRgbaTexels) {
-  // A grey texture's stamps are drawn from one channel where the AVX2 loop runs: the same
-  // bits as every loop reading all four, over a frame that already holds a picture with
+  // A grey texture's stamps are drawn from one channel where the AVX2 loop runs, and with
+  // src.a made by a multiply where the AVX-512 loop does: the same bits as every loop reading
+  // all four channels, over a frame that already holds a picture with
   // negative zeros in it (a stamp's transparent texels make them +0 in every loop alike, and
   // they stay where no stamp covers them).
   std::vector<MipTexture> grey = disc_textures(true);
