@@ -1,5 +1,6 @@
 #include "livecanvas/draw_stamps.h"
 
+#include "huge_page_array.h"
 #include "parallel_tiles.h"
 
 #include <algorithm>
@@ -827,7 +828,7 @@ void set_level(Stamp& d, int slot, const Texture& t, const float* padded, double
 constexpr std::size_t kKeptStampBytes = std::size_t{128} << 20;
 
 struct KeptStamps {
-  std::unique_ptr<Stamp[]> block;
+  draw_detail::HugePageArray<Stamp> block;
   std::size_t count = 0;
   std::vector<StampBox> boxes;
 };
@@ -839,17 +840,17 @@ KeptStamps& kept_stamps() {
 
 struct StampBuffer {
   Stamp* stamps;
-  std::unique_ptr<Stamp[]> once;  // a call too large to keep
+  draw_detail::HugePageArray<Stamp> once;  // a call too large to keep
   explicit StampBuffer(std::size_t count) {
     KeptStamps& kept = kept_stamps();
     if (count * sizeof(Stamp) > kKeptStampBytes) {
-      once.reset(new Stamp[count]);
+      once = draw_detail::HugePageArray<Stamp>(count);
       stamps = once.get();
       return;
     }
     if (count > kept.count) {
       kept.block.reset();  // the old block goes back before the new one is taken
-      kept.block.reset(new Stamp[count]);
+      kept.block = draw_detail::HugePageArray<Stamp>(count);
       kept.count = count;
     }
     stamps = kept.block.get();
@@ -1026,7 +1027,7 @@ void draw_stamps(const Eigen::Ref<const Points2>& centers,
   // The stamps' boxes again, side by side: binning reads 16 bytes a stamp instead of a line of
   // each of them (kept like the stamps, so that no call pays fresh pages for them).
   std::vector<StampBox> once_boxes;  // for a call too large to keep its stamps
-  std::vector<StampBox>& kept_boxes = buffer.once ? once_boxes : kept_stamps().boxes;
+  std::vector<StampBox>& kept_boxes = buffer.once.get() ? once_boxes : kept_stamps().boxes;
   if (kept_boxes.size() < count) kept_boxes.resize(count);
   StampBox* const boxes = kept_boxes.data();
   draw_detail::parallel_ranges(static_cast<std::size_t>(n), kChunk, threads, [&](int c, std::size_t i0, std::size_t i1) {

@@ -6,8 +6,10 @@
 #include "livecanvas/draw_dots.h"
 
 #include <malloc.h>
+#include <unistd.h>
 
 #include <cstddef>
+#include <cstdio>
 #include <vector>
 
 namespace livecanvas::test {
@@ -17,6 +19,17 @@ namespace livecanvas::test {
 inline std::size_t heap_in_use() {
   const struct mallinfo2 info = mallinfo2();
   return info.uordblks + info.hblkhd;
+}
+
+// Bytes of address space the process has mapped (/proc/self/statm's first field): blocks the
+// draw calls keep outside malloc (stamps on huge pages) show here, and go when unmapped.
+inline std::size_t mapped_bytes() {
+  std::size_t pages = 0;
+  if (std::FILE* f = std::fopen("/proc/self/statm", "r")) {
+    if (std::fscanf(f, "%zu", &pages) != 1) pages = 0;
+    std::fclose(f);
+  }
+  return pages * static_cast<std::size_t>(sysconf(_SC_PAGESIZE));
 }
 
 // The sanitizers' allocators keep freed memory in quarantine, and glibc's counts do not
