@@ -103,23 +103,22 @@ inline V4 split_floor(V4 a, int whole[4]) {
 // a > 0, k0_lo + q·dy < k <= k0_hi + q·dy for a < 0 (dividing by a flips the sides).
 struct SpanEdge {
   double k0_lo, k0_hi, q;
-  bool negative;
 };
 
 // The condition's edge for a != 0 (a == 0 is a condition on rows, see row_range).
-SpanEdge span_edge(double a, double b, double lo, double hi, double offx) {
+SpanEdge span_edge(double a, double b, double lo, double hi, double offx, bool& negative) {
   SpanEdge e;
-  e.negative = a < 0.0;
+  negative = a < 0.0;
   // With a, lo, hi the unnormalised s·D, ±D/2 (see draw_stamps), a stamp of round size
   // gets exact bounds here: a 40 px square's edges are at exactly ±20.
-  e.k0_lo = (e.negative ? hi : lo) / a - offx;
-  e.k0_hi = (e.negative ? lo : hi) / a - offx;
+  e.k0_lo = (negative ? hi : lo) / a - offx;
+  e.k0_hi = (negative ? lo : hi) / a - offx;
   e.q = -b / a;
   return e;
 }
 
 // A condition met by every pixel (its rows are limited by row_range instead).
-SpanEdge always() { return SpanEdge{-1e300, 1e300, 0.0, false}; }
+SpanEdge always() { return SpanEdge{-1e300, 1e300, 0.0}; }
 
 // Narrows rows [y0, y1] (offsets kj = j − cj, dy = kj + offy) to those with lo <= b·dy < hi.
 void row_range(double b, double lo, double hi, double offy, int& y0, int& y1) {
@@ -132,8 +131,9 @@ void row_range(double b, double lo, double hi, double offy, int& y0, int& y1) {
 
 // A visible stamp in its own pixel frame: the centre is pixel (ci, cj) plus (fx, fy) in
 // [0, 1)², both exact, so anything computed from (i − ci) and the fraction is the same for
-// the stamp moved by whole pixels.
-struct Stamp {
+// the stamp moved by whole pixels. Three cache lines, on a line of its own: a tile reads its
+// stamps from all over the array.
+struct alignas(64) Stamp {
   // Texel coordinates of the pixel centre at offset (dx, dy) from the centre, in texels from
   // the centre of texel 0, for the two mip levels: (X, Y, X', Y') = A·dx + (B·dy + C),
   // clamped to [0, M] (the edge texels).
@@ -144,11 +144,15 @@ struct Stamp {
   float blend;        // weight of the second level, in [0, 1)
   bool grey;          // texels are MipTexture::padded_grey's, for stamp_avx2_grey
   bool grey_texels;   // every texel's r, g, b and a are the same bits (its texture has grey planes)
+  bool s_negative, t_negative;  // the edges' a < 0 (see SpanEdge)
   int ci, cj;
-  double offx, offy;  // ½ − fx, ½ − fy: pixel centre i is at dx = (i − ci) + offx
+  // ½ − fx, ½ − fy: pixel centre i is at dx = (i − ci) + offx. Multiples of 1/256 in
+  // (−½, ½]: exact in float, and so in every double computed from them as before.
+  float offx, offy;
   SpanEdge s, t;      // the inside test, −½ <= s < ½ and −½ <= t < ½
   int x0, x1, y0, y1; // pixels its bounding box touches, clipped to the frame
 };
+static_assert(sizeof(Stamp) == 192, "a stamp is three cache lines");
 // A stamp's pixel box (as in Stamp), for binning.
 struct StampBox {
   int x0, x1, y0, y1;
@@ -179,7 +183,7 @@ inline int ceil_int(double x) {
 
 // Narrows [kmin, kmax] to the pixel centres of the row at dy that meet condition e (empty
 // when kmin > kmax after). A function of dy and the stamp alone, like everything per pixel.
-inline void clip_span(const SpanEdge& e, double dy, int& kmin, int& kmax) {
+inline void clip_span(const SpanEdge& e, bool negative, double dy, int& kmin, int& kmax) {
   // Clamped to the box first, so that the conversions to int cannot overflow.
   const double lo_box = static_cast<double>(kmin) - 1.0, hi_box = static_cast<double>(kmax) + 1.0;
   const double lo = e.k0_lo + e.q * dy, hi = e.k0_hi + e.q * dy;
@@ -189,8 +193,8 @@ inline void clip_span(const SpanEdge& e, double dy, int& kmin, int& kmax) {
   }
   const double klo = std::clamp(lo, lo_box, hi_box);
   const double khi = std::clamp(hi, lo_box, hi_box);
-  kmin = std::max(kmin, e.negative ? floor_int(klo) + 1 : ceil_int(klo));
-  kmax = std::min(kmax, e.negative ? floor_int(khi) : ceil_int(khi) - 1);
+  kmin = std::max(kmin, negative ? floor_int(klo) + 1 : ceil_int(klo));
+  kmax = std::min(kmax, negative ? floor_int(khi) : ceil_int(khi) - 1);
 }
 
 // Bilinear sample at texel (x, y) + (fx, fy) of a w by h level, padded (MipTexture::padded:
@@ -238,8 +242,8 @@ inline void span_pixel(const Stamp& d, const Consts& c, V4 dx, V4 row, float* px
 inline bool row_span(const Stamp& d, int j, int x0, int x1, int& kmin, int& kmax) {
   const double dy = static_cast<double>(j - d.cj) + d.offy;
   kmin = x0 - d.ci, kmax = x1 - d.ci;
-  clip_span(d.s, dy, kmin, kmax);
-  clip_span(d.t, dy, kmin, kmax);
+  clip_span(d.s, d.s_negative, dy, kmin, kmax);
+  clip_span(d.t, d.t_negative, dy, kmin, kmax);
   return kmin <= kmax;
 }
 
@@ -338,7 +342,7 @@ LIVECANVAS_AVX2_INLINE __m256 in_span2(__m256 dx, __m256 lo, __m256 hi) {
 // rather than to the whole one (clamped bounds only differ where the span is empty), so all
 // four are clamped to the same box.
 struct RowPairSpans {
-  __m256d k0_lo, k0_hi, q, negative;  // lanes: (s, t, s, t), negative all bits where e.negative
+  __m256d k0_lo, k0_hi, q, negative;  // lanes: (s, t, s, t), negative all bits where the edge's is
   __m256d box_lo, box_hi;             // kmin − 1, kmax + 1 of the columns [x0, x1]
   __m128i kmin, kmax;                 // x0 − ci, x1 − ci
   double offy;
@@ -350,7 +354,7 @@ LIVECANVAS_AVX2_INLINE RowPairSpans row_pair_spans(const Stamp& d, int x0, int x
   r.k0_lo = _mm256_setr_pd(d.s.k0_lo, d.t.k0_lo, d.s.k0_lo, d.t.k0_lo);
   r.k0_hi = _mm256_setr_pd(d.s.k0_hi, d.t.k0_hi, d.s.k0_hi, d.t.k0_hi);
   r.q = _mm256_setr_pd(d.s.q, d.t.q, d.s.q, d.t.q);
-  const double ns = d.s.negative ? -1.0 : 0.0, nt = d.t.negative ? -1.0 : 0.0;
+  const double ns = d.s_negative ? -1.0 : 0.0, nt = d.t_negative ? -1.0 : 0.0;
   r.negative = _mm256_cmp_pd(_mm256_setr_pd(ns, nt, ns, nt), _mm256_setzero_pd(), _CMP_NEQ_OQ);
   const int kmin = x0 - d.ci, kmax = x1 - d.ci;
   r.box_lo = _mm256_set1_pd(static_cast<double>(kmin) - 1.0);
@@ -868,8 +872,8 @@ bool make_stamp(const Row2& center, const Row4& axes, const RowC& color, const M
   double fx, fy;
   split(center(0), d.ci, fx);
   split(center(1), d.cj, fy);
-  d.offx = 0.5 - fx;
-  d.offy = 0.5 - fy;
+  d.offx = static_cast<float>(0.5 - fx);  // exact (see Stamp)
+  d.offy = static_cast<float>(0.5 - fy);
   // Box of pixel centres within the half-extents, in the stamp's own frame, then placed.
   // In double, clamped to the frame before the conversion: a close-up's stamp may be far
   // larger than the frame.
@@ -887,16 +891,17 @@ bool make_stamp(const Row2& center, const Row4& axes, const RowC& color, const M
   const double sign = det > 0.0 ? 1.0 : -1.0, D = std::abs(det);
   const double as = sign * vy, bs = -sign * vx, at = -sign * uy, bt = sign * ux;
   d.s = always(), d.t = always();
+  d.s_negative = d.t_negative = false;
   int ry0 = d.y0 - d.cj, ry1 = d.y1 - d.cj;
   // An edge whose slope is below 1e-12 of its rise is a row condition: dividing by a
   // coefficient that small (a denormal axis component, found by fuzz_draw_calls) overflows.
   const auto slanted = [](double a, double b) { return std::abs(a) > 1e-12 * std::abs(b); };
   if (slanted(as, bs))
-    d.s = span_edge(as, bs, -0.5 * D, 0.5 * D, d.offx);
+    d.s = span_edge(as, bs, -0.5 * D, 0.5 * D, d.offx, d.s_negative);
   else
     row_range(bs, -0.5 * D, 0.5 * D, d.offy, ry0, ry1);
   if (slanted(at, bt))
-    d.t = span_edge(at, bt, -0.5 * D, 0.5 * D, d.offx);
+    d.t = span_edge(at, bt, -0.5 * D, 0.5 * D, d.offx, d.t_negative);
   else
     row_range(bt, -0.5 * D, 0.5 * D, d.offy, ry0, ry1);
   d.y0 = d.cj + ry0, d.y1 = d.cj + ry1;

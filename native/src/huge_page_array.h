@@ -49,7 +49,7 @@ class HugePageArray {
     data_ = reinterpret_cast<T*>(aligned);
     madvise(data_, bytes_, MADV_HUGEPAGE);  // advice only: refused or ignored, 4 KB pages
 #else
-    data_ = static_cast<T*>(::operator new(bytes_));
+    data_ = static_cast<T*>(::operator new(bytes_, std::align_val_t{alignof(T)}));
 #endif
   }
   HugePageArray(const HugePageArray&) = delete;
@@ -72,7 +72,7 @@ class HugePageArray {
 #if defined(LIVECANVAS_HUGE_PAGE_ARRAY_MMAP)
     munmap(data_, bytes_);
 #else
-    ::operator delete(data_);
+    ::operator delete(data_, std::align_val_t{alignof(T)});
 #endif
     data_ = nullptr;
   }
