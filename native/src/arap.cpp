@@ -85,11 +85,10 @@ Eigen::SparseMatrix<Scalar> to_sparse(const Pattern& p, const std::vector<Scalar
 void arap_precompute(const Points2& V, const Triangles3& F, const std::vector<int>& constrained, ArapData& data,
                      const ArapSettings& settings) {
   const int n = static_cast<int>(V.rows());
-  if (!V.allFinite()) throw std::invalid_argument("ARAP: a rest vertex is not finite");
   if (settings.max_iterations < 0) throw std::invalid_argument("ARAP: max_iterations must not be negative");
   if (!(settings.min_area_ratio > 0.0 && settings.min_area_ratio < 1.0))
     throw std::invalid_argument("ARAP: min_area_ratio must lie strictly between 0 and 1");
-  mesh_detail::check_triangles(n, F, "ARAP");
+  mesh_detail::check_mesh(V, F, "ARAP");
   data = ArapData();
   data.settings = settings;
   data.vertex_count = n;

@@ -131,8 +131,8 @@ void row_range(double b, double lo, double hi, double offy, int& y0, int& y1) {
 
 // A visible stamp in its own pixel frame: the centre is pixel (ci, cj) plus (fx, fy) in
 // [0, 1)², both exact, so anything computed from (i − ci) and the fraction is the same for
-// the stamp moved by whole pixels. Three cache lines, on a line of its own: a tile reads its
-// stamps from all over the array.
+// the stamp moved by whole pixels. Three cache lines, starting on a line of its own: a tile
+// reads its stamps from all over the array.
 struct alignas(64) Stamp {
   // Texel coordinates of the pixel centre at offset (dx, dy) from the centre, in texels from
   // the centre of texel 0, for the two mip levels: (X, Y, X', Y') = A·dx + (B·dy + C),
@@ -257,7 +257,7 @@ inline float* pixel_at(const Frame& frame, int i, int j) {
 template <bool Two>
 void stamp_portable(const Stamp& d, int x0, int x1, int y0, int y1, const Frame& frame) {
   const Consts c(d);
-  const float offx = static_cast<float>(d.offx), offy = static_cast<float>(d.offy);
+  const float offx = d.offx, offy = d.offy;
   for (int j = y0; j <= y1; ++j) {
     int kmin, kmax;
     if (!row_span(d, j, x0, x1, kmin, kmax)) continue;
@@ -431,7 +431,7 @@ __attribute__((target("avx2"))) void stamp_avx2(const Stamp& d, int x0, int x1, 
   c.t1 = d.texels[1];
   const __m256 two = _mm256_set1_ps(2.0f);
   const __m256 halves = _mm256_setr_ps(0, 0, 0, 0, 1, 1, 1, 1);
-  const float offx = static_cast<float>(d.offx), offy = static_cast<float>(d.offy);
+  const float offx = d.offx, offy = d.offy;
   RowPairs rows(d, x0, x1, y0);
   for (int j = y0; j <= y1; j += 2) {
     int kmin0, kmax0, kmin1, kmax1;
@@ -531,7 +531,7 @@ template <bool Two>
 LIVECANVAS_AVX2_INLINE void grey_row(const ConstsGrey& c, const Stamp& d, const __m256i* pick, __m256 lanes, int j, int kmin,
                                      int kmax, const Frame& frame) {
   const __m256 eight = _mm256_set1_ps(8.0f);
-  const float offx = static_cast<float>(d.offx), offy = static_cast<float>(d.offy);
+  const float offx = d.offx, offy = d.offy;
   // B·dy + C per coordinate, in the same float operations as the RGBA loops' lanes.
   const float dyf = static_cast<float>(j - d.cj) + offy;
   float row[4];
@@ -693,7 +693,7 @@ __attribute__((target("avx512f"))) void stamp_avx512(const Stamp& d, int x0, int
   c.t1 = d.texels[1];
   const __m512 four = _mm512_set1_ps(4.0f);
   const __m512 lanes = _mm512_setr_ps(0, 0, 0, 0, 1, 1, 1, 1, 2, 2, 2, 2, 3, 3, 3, 3);
-  const float offx = static_cast<float>(d.offx), offy = static_cast<float>(d.offy);
+  const float offx = d.offx, offy = d.offy;
   RowPairs rows(d, x0, x1, y0);
   for (int j = y0; j <= y1; j += 2) {
     int kmin0, kmax0, kmin1, kmax1;
@@ -827,7 +827,7 @@ void set_level(Stamp& d, int slot, const Texture& t, const float* padded, double
 
 // Room for a call's prepared stamps. Not value-initialised: every entry is written before
 // it is read. A frame's worth (tens of MB at 100k stamps) is kept by the calling thread for
-// its next call, only ever growing, up to kKeptStampBytes (~550k stamps): fresh pages every
+// its next call, only ever growing, up to kKeptStampBytes (~700k stamps): fresh pages every
 // frame cost a page fault per 4 KB.
 constexpr std::size_t kKeptStampBytes = std::size_t{128} << 20;
 
@@ -854,8 +854,9 @@ struct StampBuffer {
     }
     if (count > kept.count) {
       kept.block.reset();  // the old block goes back before the new one is taken
+      kept.count = 0;      // as it stands should the allocation below throw
       kept.block = draw_detail::HugePageArray<Stamp>(count);
-      kept.count = count;
+      kept.count = kept.block.capacity();  // a frame a little larger fits too
     }
     stamps = kept.block.get();
   }

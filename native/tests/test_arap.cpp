@@ -98,7 +98,7 @@ TEST(Arap, RefusesMalformedInputs) {
   ArapData d;
   Points2 bad = g.V;
   bad(3, 0) = std::nan("");
-  EXPECT_THROW(arap_precompute(bad, g.F, {0, 8}, d), std::invalid_argument);
+  EXPECT_TRUE(livecanvas::test::refused_with([&] { arap_precompute(bad, g.F, {0, 8}, d); }, {"ARAP: vertex 3 is not finite"}));
   Triangles3 out_of_range = g.F;
   out_of_range(0, 0) = 99;
   EXPECT_TRUE(livecanvas::test::refused_with([&] { arap_precompute(g.V, out_of_range, {0, 8}, d); },

@@ -730,11 +730,11 @@ TEST(StampBuffers, ReleaseGivesTheKeptStampsBack) {
   const Scene s = random_scene(100000, 300, 200, 3, 17);
   Image img(300, 200);
   draw(s, tex, img, 1);
-  // The stamps are kept in a mapping of their own (on huge pages), the rest on the heap.
-  const auto in_use = [] { return heap_in_use() + mapped_bytes(); };
-  const std::size_t kept = in_use();
+  // The stamps are kept in a mapping of their own (on huge pages): ~19 MB of address space,
+  // which the heap is a part of too.
+  const std::size_t kept = mapped_bytes();
   draw(s, tex, img, 1);
-  EXPECT_LT(in_use(), kept + (1u << 20)) << "a second frame reuses the kept buffer";
+  EXPECT_LT(mapped_bytes(), kept + (1u << 20)) << "a second frame reuses the kept buffer";
   release_kept_stamps();
-  EXPECT_GT(kept, in_use() + (4u << 20)) << "the prepared stamps' buffer should be given back";
+  EXPECT_GT(kept, mapped_bytes() + (16u << 20)) << "the prepared stamps' buffer should be given back";
 }

@@ -56,7 +56,9 @@ struct MipTexture {
   std::vector<std::vector<float>> padded;
   // For a grey texture (every texel's r, g, b and a the same bits: a white brush,
   // premultiplied), each padded level's one channel, (w + 1) by (h + 1) floats; else empty.
-  // Made by build_mipmaps; draw_stamps' AVX2 loop then reads a quarter of the texels.
+  // Made by build_mipmaps; draw_stamps' AVX2 loop then reads a quarter of the texels, and its
+  // AVX-512 loop takes src.a from any channel. Both trust it: a MipTexture edited by hand
+  // must clear it unless its levels stay grey, or those loops' bits differ from the others'.
   std::vector<std::vector<float>> padded_grey;
 };
 
