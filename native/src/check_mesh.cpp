@@ -15,10 +15,15 @@ void check_triangles(Eigen::Index vertex_count, const Triangles3& F, const char*
   }
 }
 
-void check_mesh(const Points2& V, const Triangles3& F, const char* what) {
+void check_vertices(const Points2& V, const char* what, const char* noun) {
   if (!V.allFinite())  // the row named only on the way out
     for (Eigen::Index r = 0; r < V.rows(); ++r)
-      if (!V.row(r).allFinite()) throw std::invalid_argument(std::string(what) + ": vertex " + std::to_string(r) + " is not finite");
+      if (!V.row(r).allFinite())
+        throw std::invalid_argument(std::string(what) + ": " + noun + " " + std::to_string(r) + " is not finite");
+}
+
+void check_mesh(const Points2& V, const Triangles3& F, const char* what) {
+  check_vertices(V, what);
   check_triangles(V.rows(), F, what);
 }
 

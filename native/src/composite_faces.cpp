@@ -1,5 +1,7 @@
 #include "livecanvas/composite_faces.h"
 
+#include "check_mesh.h"
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -114,10 +116,7 @@ void composite_faces(const Points2& V,
   if (frame.width <= 0 || frame.height <= 0 || !frame.rgba) throw std::invalid_argument("the frame has no pixels");
   if (frame.width > 32768 || frame.height > 32768) throw std::invalid_argument("frames larger than 32768 px per side are not supported");
   if (colors.rows() != F.rows()) throw std::invalid_argument("need one colour per triangle");
-  for (Eigen::Index i = 0; i < V.size(); ++i)
-    if (!std::isfinite(V.data()[i])) throw std::invalid_argument("vertex " + std::to_string(i / 2) + " has a non-finite coordinate");
-  for (Eigen::Index i = 0; i < F.size(); ++i)
-    if (F.data()[i] < 0 || F.data()[i] >= V.rows()) throw std::invalid_argument("triangle " + std::to_string(i / 3) + " has a vertex index out of range");
+  mesh_detail::check_mesh(V, F, "composite faces");
   for (Eigen::Index i = 0; i < colors.size(); ++i)
     if (!std::isfinite(colors.data()[i])) throw std::invalid_argument("triangle " + std::to_string(i / 4) + " has a non-finite colour");
   if (F.rows() == 0) return;

@@ -17,7 +17,7 @@ double twice_signed_area(const Points2& P, const Triangles3& F, Eigen::Index t) 
 
 void check_sizes(const Points2& V, const Points2& U) {
   if (V.rows() != U.rows())
-    throw std::invalid_argument("inverted_triangles: " + std::to_string(V.rows()) + " rest vertices but " +
+    throw std::invalid_argument("inverted triangles: " + std::to_string(V.rows()) + " rest vertices but " +
                                 std::to_string(U.rows()) + " deformed ones");
 }
 
@@ -25,7 +25,7 @@ void check_sizes(const Points2& V, const Points2& U) {
 template <typename Visit>
 void for_each_ratio(const RestAreas& rest, const Points2& U, const Triangles3& F, Visit visit) {
   if (U.rows() != rest.vertex_count || F.rows() != rest.twice.size())
-    throw std::invalid_argument("inverted_triangles: the deformed mesh (" + std::to_string(U.rows()) + " vertices, " +
+    throw std::invalid_argument("inverted triangles: the deformed mesh (" + std::to_string(U.rows()) + " vertices, " +
                                 std::to_string(F.rows()) + " triangles) is not the rest mesh (" +
                                 std::to_string(rest.vertex_count) + ", " + std::to_string(rest.twice.size()) + ")");
   for (Eigen::Index t = 0; t < F.rows(); ++t)
@@ -40,13 +40,13 @@ void for_each_ratio(const Points2& V, const Points2& U, const Triangles3& F, Vis
 
 void check_fraction(double min_fraction) {
   if (!(min_fraction < 1.0))  // also refuses NaN
-    throw std::invalid_argument("inverted_triangles: min_fraction must be below 1 (the rest area ratio)");
+    throw std::invalid_argument("inverted triangles: min_fraction must be below 1 (the rest area ratio)");
 }
 
 }  // namespace
 
 RestAreas rest_areas(const Points2& V, const Triangles3& F) {
-  mesh_detail::check_triangles(V.rows(), F, "inverted_triangles");
+  mesh_detail::check_triangles(V.rows(), F, "inverted triangles");
   RestAreas out;
   out.vertex_count = V.rows();
   out.twice = Eigen::VectorXd::Zero(F.rows());

@@ -359,7 +359,7 @@ Eigen::Matrix<double, Eigen::Dynamic, 4, Eigen::RowMajor> triangle_jacobians(con
                                                                              const Triangles3& F) {
   if (rest.rows() != deformed.rows()) throw std::invalid_argument("triangle jacobians: rest and deformed vertex counts differ");
   check_mesh(rest, F, "triangle jacobians");
-  if (!deformed.allFinite()) throw std::invalid_argument("triangle jacobians: a deformed vertex is not finite");
+  mesh_detail::check_vertices(deformed, "triangle jacobians", "deformed vertex");
   Eigen::Matrix<double, Eigen::Dynamic, 4, Eigen::RowMajor> J(F.rows(), 4);
   for (Eigen::Index t = 0; t < F.rows(); ++t) {
     Eigen::Matrix2d R, D;

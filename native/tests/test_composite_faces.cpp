@@ -1,6 +1,8 @@
 #include "livecanvas/composite_faces.h"
 #include "livecanvas/mesh_region.h"
 
+#include "invalid_argument.h"
+
 #include <gtest/gtest.h>
 #include <vector>
 
@@ -98,6 +100,11 @@ TEST(CompositeFaces, RejectsNaNAndLeavesFrameUntouched) {
   v << 0, 0, 1, std::nan(""), 0, 1;
   F3 f(1, 3);
   f << 0, 1, 2;
-  EXPECT_THROW(composite_faces(v, f, solid(1, 1, 1, 1), 4, frame), std::invalid_argument);
+  EXPECT_TRUE(livecanvas::test::refused_with([&] { composite_faces(v, f, solid(1, 1, 1, 1), 4, frame); },
+                                             {"composite faces: vertex 1 is not finite"}));
+  v(1, 1) = 0.0;
+  f(0, 2) = 3;
+  EXPECT_TRUE(livecanvas::test::refused_with([&] { composite_faces(v, f, solid(1, 1, 1, 1), 4, frame); },
+                                             {"composite faces: triangle 0 names vertex 3 of 3"}));
   for (float p : px) EXPECT_EQ(p, 0.5f);
 }

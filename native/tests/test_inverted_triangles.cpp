@@ -1,5 +1,7 @@
 #include "livecanvas/inverted_triangles.h"
 
+#include "invalid_argument.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -81,8 +83,10 @@ TEST(InvertedTriangles, RefusesMalformedInputs) {
   EXPECT_THROW(inverted_triangles(s.V, Points2(3, 2), s.F), std::invalid_argument);
   Triangles3 bad = s.F;
   bad(1, 2) = 4;
-  EXPECT_THROW(count_inverted_triangles(s.V, s.V, bad), std::invalid_argument);
-  EXPECT_THROW(inverted_triangles(s.V, s.V, s.F, 1.0), std::invalid_argument);
+  EXPECT_TRUE(livecanvas::test::refused_with([&] { count_inverted_triangles(s.V, s.V, bad); },
+                                             {"inverted triangles: triangle 1 names vertex 4 of 4"}));
+  EXPECT_TRUE(livecanvas::test::refused_with([&] { inverted_triangles(s.V, s.V, s.F, 1.0); },
+                                             {"inverted triangles: min_fraction must be below 1"}));
   EXPECT_THROW(inverted_triangles(s.V, s.V, s.F, std::nan("")), std::invalid_argument);
 }
 

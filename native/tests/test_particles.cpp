@@ -131,6 +131,10 @@ TEST(Particles, MappingFollowsTheDeformedTriangles) {
   EXPECT_LT((J.col(1).array() + 0.4).abs().maxCoeff(), 1e-9);
   EXPECT_LT((J.col(2).array() - 0.2).abs().maxCoeff(), 1e-9);
   EXPECT_LT((J.col(3).array() - 0.8).abs().maxCoeff(), 1e-9);
+  Points2 lost = moved;
+  lost(5, 1) = std::nan("");
+  EXPECT_TRUE(livecanvas::test::refused_with([&] { triangle_jacobians(m.vertices, lost, m.triangles); },
+                                             {"triangle jacobians: deformed vertex 5 is not finite"}));
   Particles broken = p;
   broken.triangle(7) = static_cast<int>(m.triangles.rows());
   Points2 out;
