@@ -89,3 +89,22 @@ def test_painterly_colours_kept_for_a_drag_are_remade_when_their_settings_change
     assert np.array_equal(render.render_pixels(snapshot), first)
     cache.clear_all()
     assert np.array_equal(render.render_pixels(snapshot_file.load(path)), first)  # the same as made afresh
+
+
+@pytest.mark.parametrize("want_index", [False, True])
+def test_a_frame_drawn_into_kept_buffers_holding_garbage_is_the_frame_drawn_fresh(want_index):
+    # Kept buffers hold the last frame: the first stamps drawn clear what they cover as they
+    # draw (blank), tiles no stamp reaches included, and other draw calls clear it first.
+    from livecanvas.frame.buffers import FrameBuffers
+
+    buffers = FrameBuffers()
+    for name in ("brush.npz", "mosaic.npz", "painterly.npz", "brush.npz"):
+        snapshot = snapshot_file.load(os.path.join(HERE, name))
+        fresh = render.render_layers(snapshot, want_index=want_index)
+        for slot in ("strokes", "object"):
+            buffers.get(slot, fresh.layers.strokes.shape).fill(np.nan)
+        kept = render.render_layers(snapshot, want_index=want_index, buffers=buffers)
+        assert kept.layers.strokes is buffers.get("strokes", fresh.layers.strokes.shape)
+        assert np.array_equal(kept.layers.strokes, fresh.layers.strokes), name
+        if want_index:
+            assert np.array_equal(kept.layers.index, fresh.layers.index), name

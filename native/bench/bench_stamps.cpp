@@ -75,18 +75,22 @@ double mean_alpha(const std::vector<float>& px) {
   return sum / static_cast<double>(px.size() / 4);
 }
 
-// Clearing the frame is outside the timing on both sides (paused), so only drawing counts.
-void stamps_ours(benchmark::State& state, int threads) {
+// How a frame is cleared between draws. Untimed (paused): only drawing counts, as on Cairo's
+// side. Timed: a pass of its own over the frame first, as before draw_stamps had `blank`. Blank:
+// draw_stamps clears each tile as it draws it, as the add-on's frames do.
+enum class Clear { Untimed, Timed, Blank };
+
+void stamps_ours(benchmark::State& state, int threads, Clear clear = Clear::Untimed) {
   const StampScene& s = stamp_scene();
   std::vector<float> px(static_cast<std::size_t>(kW) * kH * 4);
   Frame frame{kW, kH, px.data()};
   DrawSettings settings;
   settings.threads = threads;
   for (auto _ : state) {
-    state.PauseTiming();
-    std::fill(px.begin(), px.end(), 0.0f);
-    state.ResumeTiming();
-    draw_stamps(s.centers, s.axes, s.colors, s.index, s.textures, settings, frame);
+    if (clear == Clear::Untimed) state.PauseTiming();
+    if (clear != Clear::Blank) std::fill(px.begin(), px.end(), 0.0f);
+    if (clear == Clear::Untimed) state.ResumeTiming();
+    draw_stamps(s.centers, s.axes, s.colors, s.index, s.textures, settings, frame, clear == Clear::Blank);
     benchmark::DoNotOptimize(px.data());
     benchmark::ClobberMemory();
   }
@@ -98,6 +102,8 @@ void stamps_ours(benchmark::State& state, int threads) {
 }  // namespace
 
 static void BM_stamps_1080p_100k_ours(benchmark::State& state) { stamps_ours(state, 0); }
+static void BM_stamps_1080p_100k_ours_fill_then_draw(benchmark::State& state) { stamps_ours(state, 0, Clear::Timed); }
+static void BM_stamps_1080p_100k_ours_blank(benchmark::State& state) { stamps_ours(state, 0, Clear::Blank); }
 static void BM_stamps_1080p_100k_ours_1thread(benchmark::State& state) { stamps_ours(state, 1); }
 // The loop a CPU without AVX-512 runs (most desktop CPUs): the same picture, for the record.
 static void BM_stamps_1080p_100k_ours_avx2(benchmark::State& state) {
@@ -241,6 +247,8 @@ static void BM_composite_4k_memcpy(benchmark::State& state) {
 }
 
 BENCHMARK(BM_stamps_1080p_100k_ours)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_stamps_1080p_100k_ours_fill_then_draw)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_stamps_1080p_100k_ours_blank)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_stamps_1080p_100k_ours_1thread)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_stamps_1080p_100k_ours_avx2)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_stamps_1080p_100k_cairo)->Unit(benchmark::kMillisecond);

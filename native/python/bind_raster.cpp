@@ -86,16 +86,17 @@ void bind_raster(py::module_& m) {
         [](FrameArray frame, const Eigen::Ref<const Points2>& centers,
            const Eigen::Ref<const Eigen::Matrix<double, Eigen::Dynamic, 4, Eigen::RowMajor>>& axes,
            const Eigen::Ref<const Colors>& colors, const Eigen::Ref<const Eigen::VectorXi>& texture_index,
-           const TextureSet& textures, int threads) {
+           const TextureSet& textures, int threads, bool blank) {
           Frame f = frame_of(frame);
           const DrawSettings s = with_threads(threads);
           py::gil_scoped_release release;
-          draw_stamps(centers, axes, colors, texture_index, textures.textures, s, f);
+          draw_stamps(centers, axes, colors, texture_index, textures.textures, s, f, blank);
         },
         py::arg("frame"), py::arg("centers"), py::arg("axes"), py::arg("colors"), py::arg("texture_index"),
-        py::arg("textures"), py::arg("threads") = 0,
+        py::arg("textures"), py::arg("threads") = 0, py::arg("blank") = false,
         "BRUSH-type stamps: stamp i covers centers[i] + s·u + t·v (axes[i] = ux, uy, vx, vy; s, t in [-1/2, 1/2]), "
-        "textured (bilinear, mipmapped) and tinted by colors[i], composited in order.");
+        "textured (bilinear, mipmapped) and tinted by colors[i], composited in order. blank=True: the frame is "
+        "taken as transparent whatever it holds, and every pixel is written (cleared as it is drawn).");
   m.def("composite_over",
         [](FrameArray dst, FrameArray src, int threads, const py::object& below) {
           Frame d = frame_of(dst), s = frame_of(src);

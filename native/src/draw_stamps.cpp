@@ -948,7 +948,7 @@ void draw_stamps(const Eigen::Ref<const Points2>& centers,
                  const Eigen::Ref<const Eigen::Matrix<double, Eigen::Dynamic, 4, Eigen::RowMajor>>& axes,
                  const Eigen::Ref<const Eigen::Matrix<float, Eigen::Dynamic, 4, Eigen::RowMajor>>& colors,
                  const Eigen::Ref<const Eigen::VectorXi>& texture_index, const std::vector<MipTexture>& textures,
-                 const DrawSettings& settings, Frame& frame) {
+                 const DrawSettings& settings, Frame& frame, bool blank) {
   // Everything is checked before the frame is touched.
   const Eigen::Index n = centers.rows();
   if (n > kMaxDrawPrimitives)
@@ -1027,7 +1027,10 @@ void draw_stamps(const Eigen::Ref<const Points2>& centers,
   });
   for (int c = 0; c < chunks; ++c) offset[c + 1] += offset[c];
   const std::size_t count = offset.back();
-  if (count == 0) return;
+  if (count == 0) {
+    if (blank) std::fill_n(frame.rgba, static_cast<std::size_t>(w) * static_cast<std::size_t>(h) * 4, 0.0f);
+    return;
+  }
   StampBuffer buffer(count);
   Stamp* const stamps = buffer.stamps;
   // The stamps' boxes again, side by side: binning reads 16 bytes a stamp instead of a line of
@@ -1061,7 +1064,10 @@ void draw_stamps(const Eigen::Ref<const Points2>& centers,
   draw_detail::run_tiles(bins, threads, [&](int t) {
     int tx0, tx1, ty0, ty1;
     grid.bounds(t, tx0, tx1, ty0, ty1);
-    draw_detail::prefetch_tile(frame, tx0, tx1, ty0, ty1);
+    if (blank)
+      draw_detail::clear_tile(frame, tx0, tx1, ty0, ty1);
+    else
+      draw_detail::prefetch_tile(frame, tx0, tx1, ty0, ty1);
     const std::size_t end = bins.first[t + 1];
     for (std::size_t k = bins.first[t]; k < end; ++k) {
 #if defined(__GNUC__)
@@ -1073,7 +1079,7 @@ void draw_stamps(const Eigen::Ref<const Points2>& centers,
 #endif
       draw_stamp_in_tile(stamps[bins.items[k]], tx0, tx1, ty0, ty1, frame, limit);
     }
-  });
+  }, blank);
 }
 
 void release_kept_stamps() {

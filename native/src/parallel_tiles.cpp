@@ -46,11 +46,11 @@ void parallel_chunks(int chunks, int threads, const std::function<void(int)>& wo
   if (cancelled(flag)) throw Cancelled();
 }
 
-void run_tiles(const TileBins& bins, int threads, const std::function<void(int)>& work) {
+void run_tiles(const TileBins& bins, int threads, const std::function<void(int)>& work, bool every_tile) {
   const auto load = [&](int t) { return bins.first[t + 1] - bins.first[t]; };
   std::vector<int> todo;
   for (std::size_t t = 0; t + 1 < bins.first.size(); ++t)
-    if (load(static_cast<int>(t)) > 0) todo.push_back(static_cast<int>(t));
+    if (every_tile || load(static_cast<int>(t)) > 0) todo.push_back(static_cast<int>(t));
   // Busiest tiles first, so that no thread is left with a heavy tile at the end. Which thread
   // does a tile has no effect on its pixels.
   std::stable_sort(todo.begin(), todo.end(), [&](int p, int q) { return load(p) > load(q); });

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <cstring>
 #include <functional>
 #include <vector>
 
@@ -117,13 +118,19 @@ TileBins bin_by_box(const TileGrid& grid, const Primitive* primitives, std::size
   });
 }
 
-// Runs work(t) once for every tile t whose bin is not empty, on up to `threads` threads
-// (fewer if threads cannot be started); each tile is done wholly by one thread. work must
-// not throw.
-void run_tiles(const TileBins& bins, int threads, const std::function<void(int)>& work);
+// Runs work(t) once for every tile t whose bin is not empty (every tile where every_tile
+// says), on up to `threads` threads (fewer if threads cannot be started); each tile is done
+// wholly by one thread. work must not throw.
+void run_tiles(const TileBins& bins, int threads, const std::function<void(int)>& work, bool every_tile = false);
 
 // Asks for the tile's pixels to be brought into cache: a tile's rows lie far apart in the
 // frame, and waiting for them one miss at a time costs more than the drawing.
+// Sets the tile's pixels to 0 (transparent).
+inline void clear_tile(const Frame& frame, int tx0, int tx1, int ty0, int ty1) {
+  const std::size_t bytes = static_cast<std::size_t>(tx1 - tx0 + 1) * 4 * sizeof(float);
+  for (int j = ty0; j <= ty1; ++j) std::memset(frame.rgba + (static_cast<std::size_t>(j) * frame.width + tx0) * 4, 0, bytes);
+}
+
 inline void prefetch_tile(const Frame& frame, int tx0, int tx1, int ty0, int ty1) {
 #if defined(__GNUC__)
   for (int j = ty0; j <= ty1; ++j) {

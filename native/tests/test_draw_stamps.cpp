@@ -314,6 +314,36 @@ TEST(StampThreads, BitIdenticalForAnyThreadCount) {
   EXPECT_EQ(std::memcmp(one.px.data(), seven.px.data(), one.px.size() * sizeof(float)), 0);
 }
 
+TEST(StampBlank, ABlankFrameGivesTheBitsOfAZeroedOneWhateverItHeld) {
+  // Stamps on part of the frame only (the tiles no stamp reaches are cleared too), on one,
+  // two and seven threads (128 and 64 px tiles), over a frame holding NaN and over one
+  // holding colour; and a call whose stamps all miss the frame clears it all.
+  const std::vector<MipTexture> tex = scene_textures();
+  Scene s = random_scene(3000, 517, 389, 3, 11);
+  s.c.col(0) = s.c.col(0) * 0.4;  // the left 40 % or so: the right-hand tiles have no stamp
+  Image zeroed(517, 389);
+  draw(s, tex, zeroed, 2);
+  EXPECT_GT(zeroed.total(3), 1000.0);
+  EXPECT_EQ(zeroed.total(3), zeroed.total(3));  // no NaN came through
+  for (const int n : {1, 2, 7})
+    for (const float held : {std::nanf(""), 0.75f}) {
+      Image blank(517, 389, held);
+      Frame f = blank.frame();
+      draw_stamps(s.c, s.ax, s.col, s.idx, tex, threads(n), f, true);
+      EXPECT_EQ(std::memcmp(zeroed.px.data(), blank.px.data(), zeroed.px.size() * sizeof(float)), 0) << n << " threads, held " << held;
+    }
+  Scene away = s;
+  away.c.array() += 5000.0;
+  Image cleared(517, 389, 0.75f);
+  Frame f = cleared.frame();
+  draw_stamps(away.c, away.ax, away.col, away.idx, tex, threads(2), f, true);
+  EXPECT_EQ(cleared.total(0) + cleared.total(3), 0.0);
+  Image kept(517, 389, 0.75f);
+  Frame g = kept.frame();
+  draw_stamps(away.c, away.ax, away.col, away.idx, tex, threads(2), g);  // not blank: left as it was
+  EXPECT_DOUBLE_EQ(kept.total(3), 0.75 * 517 * 389);
+}
+
 TEST(StampThreads, ManySmallStampsBinnedInRunsGiveTheSameBits) {
   // Stamps are binned in runs counted and filled in parallel, at least 16,384 a run and about
   // two runs a thread: of these 100,000, 73,849 reach the frame, in 2 runs on one thread,

@@ -8,7 +8,7 @@ from ..core.errors import LiveCanvasError
 from . import textures
 
 
-def _fresh(slot, shape):
+def _fresh(slot, shape, zero=True):
     return np.zeros(shape, np.float32)
 
 
@@ -28,8 +28,9 @@ class Layers:
         return out
 
 
-def _draw_item(lc, frame, item, samples, threads, images):
-    _draw_calls(lc, frame, item.calls, samples, threads, images)
+def _draw_item(lc, frame, item, samples, threads, images, blank=False):
+    if not _draw_calls(lc, frame, item.calls, samples, threads, images, blank):
+        frame.fill(0.0)  # nothing drawn: still cleared
 
 
 def _hide_behind(lc, strokes, item, samples, coverage):
@@ -41,8 +42,15 @@ def _hide_behind(lc, strokes, item, samples, coverage):
     strokes *= 1.0 - coverage[:, :, 3:4]
 
 
-def _draw_calls(lc, frame, calls, samples, threads, images):
+def _draw_calls(lc, frame, calls, samples, threads, images, blank=False):
+    """Draws the calls in order into frame. blank: frame's pixels are stale, to be taken as
+    transparent: stamps drawn first clear them as they draw (native draw_stamps, blank=True),
+    sparing a pass over the frame's memory; any other call first clears them. Returns False
+    where the frame is still blank (no call drew)."""
     for call in calls:
+        if blank and not (isinstance(call, Stamps) and len(call.centers)):
+            frame.fill(0.0)
+            blank = False
         if isinstance(call, Blend):
             mix = np.zeros_like(frame)
             for layer_calls, weight in call.layers:
@@ -62,12 +70,14 @@ def _draw_calls(lc, frame, calls, samples, threads, images):
         elif isinstance(call, Stamps):
             if len(call.centers):
                 lc.draw_stamps(frame, call.centers, call.axes, call.colors, call.texture_index,
-                               textures.texture_set(call.textures, images), threads=threads)
+                               textures.texture_set(call.textures, images), threads=threads, blank=blank)
+                blank = False
         elif isinstance(call, Strokes):
             if len(call.first) > 1:
                 lc.draw_strokes(frame, call.points, call.widths, call.first, call.colors, threads=threads)
         else:
             raise LiveCanvasError(f"unknown draw call {type(call).__name__}")
+    return not blank
 
 
 def draw_layers(lc, items, width, height, samples, threads, images, want_index=False, should_stop=None,
@@ -75,8 +85,11 @@ def draw_layers(lc, items, width, height, samples, threads, images, want_index=F
     """Layers of one frame from draw items in draw order; None when should_stop() says so.
     buffers: a FrameBuffers to draw into (its earlier frames are overwritten), or None for
     new arrays. images: the snapshot's, for stamps textured by Blender images."""
-    frame = (lambda slot, shape: buffers.get(slot, shape, zero=True)) if buffers is not None else _fresh
-    strokes = frame("strokes", (height, width, 4))
+    frame = (lambda slot, shape, zero=True: buffers.get(slot, shape, zero=zero)) if buffers is not None else _fresh
+    # The strokes' old pixels are left for the first item's drawing to clear (see _draw_calls)
+    # where nothing reads them before: no Hide Behind first, no object layers to add up.
+    blank = bool(items) and not items[0].hides_behind and not want_index
+    strokes = frame("strokes", (height, width, 4), zero=not blank)
     index = frame("index", (height, width)) if want_index else None
     for number, item in enumerate(items):
         if should_stop is not None and should_stop():
@@ -87,12 +100,12 @@ def draw_layers(lc, items, width, height, samples, threads, images, want_index=F
             if item.hides_behind:
                 _hide_behind(lc, strokes, item, samples, frame("coverage", strokes.shape))
             if index is None:
-                _draw_item(lc, strokes, item, samples, threads, images)
+                _draw_item(lc, strokes, item, samples, threads, images, blank=blank and number == 0)
             else:
                 # The object alone, then over the rest: where it covers at least half a pixel,
                 # the pixel is its.
-                layer = frame("object", strokes.shape)
-                _draw_item(lc, layer, item, samples, threads, images)
+                layer = frame("object", strokes.shape, zero=False)
+                _draw_item(lc, layer, item, samples, threads, images, blank=True)
                 strokes *= 1.0 - layer[:, :, 3:4]
                 strokes += layer
                 index[layer[:, :, 3] >= 0.5] = float(item.pass_index)

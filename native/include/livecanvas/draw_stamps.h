@@ -64,6 +64,11 @@ constexpr double kMinStampArea = 1e-6;
 //                  Texel values are not re-checked here (load_texture, texture_from_pixels
 //                  and build_mipmaps only make finite ones).
 //   settings       thread count (>= 0)
+//   blank          false: the stamps are composited over what the frame holds; true: the
+//                  frame is taken as transparent (0) whatever it holds, and every pixel is
+//                  written, each tile cleared by the thread that draws it while it is in that
+//                  core's cache (the same bits as zeroing the frame first, without a pass of its
+//                  own over the frame's memory)
 // Output:
 //   frame          stamp i is composited over it after stamps 0 … i−1 (index 0 is at the
 //                  bottom): out = src + out·(1 − src.a) per channel, src = texel × colour
@@ -75,7 +80,7 @@ void draw_stamps(const Eigen::Ref<const Points2>& centers,
                  const Eigen::Ref<const Eigen::Matrix<double, Eigen::Dynamic, 4, Eigen::RowMajor>>& axes,
                  const Eigen::Ref<const Eigen::Matrix<float, Eigen::Dynamic, 4, Eigen::RowMajor>>& colors,
                  const Eigen::Ref<const Eigen::VectorXi>& texture_index, const std::vector<MipTexture>& textures,
-                 const DrawSettings& settings, Frame& frame);
+                 const DrawSettings& settings, Frame& frame, bool blank = false);
 
 // Gives back the buffer of prepared stamps that the calling thread keeps from one
 // draw_stamps call to the next (up to 128 MB; fresh memory each frame costs a page fault per
