@@ -62,7 +62,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         for (int k = 0; k < 4; ++k) axes(i, k) = in.number(in.flag() ? 40.0 : 1e8);
       Eigen::VectorXi index(n);
       for (int i = 0; i < n; ++i) index(i) = in.range(-1, 1);
-      fuzz::expect_clean([&] { draw_stamps(centres, axes, colours(in, n), index, textures, settings, frame); });
+      const bool blank = in.flag();
+      fuzz::expect_clean([&] { draw_stamps(centres, axes, colours(in, n), index, textures, settings, frame, blank); });
       break;
     }
     case 3: {
