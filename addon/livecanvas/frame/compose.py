@@ -9,7 +9,7 @@ from . import textures
 
 
 def _fresh(slot, shape, zero=True):
-    return np.zeros(shape, np.float32)
+    return np.zeros(shape, np.float32) if zero else np.empty(shape, np.float32)
 
 
 class Layers:
