@@ -42,12 +42,15 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const int n = in.range(0, 24);
   const double reach = in.flag() ? 64.0 : 1e4;  // on the frame, or far off and huge
   switch (in.range(0, 5)) {
-    case 0:
-      fuzz::expect_clean([&] { draw_dots(in.points(n, reach), sizes(in, n, 40.0), colours(in, n), settings, frame); });
+    case 0: {
+      const bool blank = in.flag();
+      fuzz::expect_clean([&] { draw_dots(in.points(n, reach), sizes(in, n, 40.0), colours(in, n), settings, frame, blank); });
       break;
+    }
     case 1: {
       const Points2 a = in.points(n, reach), b = in.points(n, reach);
-      fuzz::expect_clean([&] { draw_lines(a, b, sizes(in, n, 20.0), colours(in, n), settings, frame); });
+      const bool blank = in.flag();
+      fuzz::expect_clean([&] { draw_lines(a, b, sizes(in, n, 20.0), colours(in, n), settings, frame, blank); });
       break;
     }
     case 2: {
@@ -75,7 +78,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       for (int k = 0; k < strokes; ++k) s.first.push_back(in.range(-1, n + 1));
       if (strokes == 0 && in.flag()) s.first.clear();
       s.colors = colours(in, strokes);
-      fuzz::expect_clean([&] { draw_strokes(s, settings, frame); });
+      const bool blank = in.flag();
+      fuzz::expect_clean([&] { draw_strokes(s, settings, frame, blank); });
       break;
     }
     case 4: {

@@ -37,24 +37,29 @@ struct TextureSet {
 
 void bind_raster(py::module_& m) {
   m.def("draw_dots",
-        [](FrameArray frame, const Points2& centers, const Eigen::VectorXd& radii, const Colors& colors, int threads) {
+        [](FrameArray frame, const Points2& centers, const Eigen::VectorXd& radii, const Colors& colors, int threads,
+           bool blank) {
           Frame f = frame_of(frame);
           const DrawSettings s = with_threads(threads);
           py::gil_scoped_release release;
-          draw_dots(centers, radii, colors, s, f);
+          draw_dots(centers, radii, colors, s, f, blank);
         },
         py::arg("frame"), py::arg("centers"), py::arg("radii"), py::arg("colors"), py::arg("threads") = 0,
+        py::arg("blank") = false,
         "DOTS style: antialiased discs (exact area coverage) composited in order over a premultiplied RGBA frame "
-        "(H, W, 4) float32, row 0 at the bottom; pixels; bit-identical for any thread count (0 = all cores).");
+        "(H, W, 4) float32, row 0 at the bottom; pixels; bit-identical for any thread count (0 = all cores). "
+        "blank=True (here and in the other draw calls): the frame is taken as transparent whatever it holds, "
+        "and every pixel is written (cleared as it is drawn).");
   m.def("draw_lines",
         [](FrameArray frame, const Points2& a, const Points2& b, const Eigen::VectorXd& widths, const Colors& colors,
-           int threads) {
+           int threads, bool blank) {
           Frame f = frame_of(frame);
           const DrawSettings s = with_threads(threads);
           py::gil_scoped_release release;
-          draw_lines(a, b, widths, colors, s, f);
+          draw_lines(a, b, widths, colors, s, f, blank);
         },
         py::arg("frame"), py::arg("a"), py::arg("b"), py::arg("widths"), py::arg("colors"), py::arg("threads") = 0,
+        py::arg("blank") = false,
         "MESH style: antialiased butt-capped lines a[i] → b[i] composited in order over the frame.");
   m.def("load_texture", [](const std::string& path) {
           Texture t;
@@ -118,7 +123,7 @@ void bind_raster(py::module_& m) {
         "unread).");
   m.def("draw_strokes",
         [](FrameArray frame, Points2 points, Eigen::VectorXd widths, const py::object& first, Colors colors,
-           int threads) {
+           int threads, bool blank) {
           Frame f = frame_of(frame);
           // The converted arrays are moved in, not copied again (a PAINTERLY frame's are ~9 MB).
           Strokes strokes;
@@ -128,10 +133,10 @@ void bind_raster(py::module_& m) {
           strokes.colors = std::move(colors);
           const DrawSettings s = with_threads(threads);
           py::gil_scoped_release release;
-          draw_strokes(strokes, s, f);
+          draw_strokes(strokes, s, f, blank);
         },
         py::arg("frame"), py::arg("points"), py::arg("widths"), py::arg("first"), py::arg("colors"),
-        py::arg("threads") = 0,
+        py::arg("threads") = 0, py::arg("blank") = false,
         "Polyline strokes (stroke k = points[first[k]:first[k+1]], width per point), each the union of its "
         "round-capped segments, composited in order.");
   m.def("composite_faces",

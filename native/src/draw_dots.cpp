@@ -119,7 +119,7 @@ void draw_dot_in_tile(const Dot& d, int tx0, int tx1, int ty0, int ty1, Frame& f
 
 void draw_dots(const Points2& centers, const Eigen::VectorXd& radii,
                const Eigen::Matrix<float, Eigen::Dynamic, 4, Eigen::RowMajor>& colors,
-               const DrawSettings& settings, Frame& frame) {
+               const DrawSettings& settings, Frame& frame, bool blank) {
   // Everything is checked before the frame is touched.
   const Eigen::Index n = centers.rows();
   if (n > kMaxDrawPrimitives)
@@ -171,7 +171,10 @@ void draw_dots(const Points2& centers, const Eigen::VectorXd& radii,
     for (int k = 0; k < 4; ++k) d.color[k] = colors(i, k);
     dots.push_back(d);
   }
-  if (dots.empty()) return;
+  if (dots.empty()) {
+    if (blank) draw_detail::clear_frame(frame);
+    return;
+  }
 
   // Bins in dot order: each tile composites its dots bottom to top.
   const draw_detail::TileGrid grid(w, h);
@@ -180,7 +183,7 @@ void draw_dots(const Points2& centers, const Eigen::VectorXd& radii,
   draw_detail::run_tiles(bins, threads, [&](int t) {
     int tx0, tx1, ty0, ty1;
     grid.bounds(t, tx0, tx1, ty0, ty1);
-    draw_detail::prefetch_tile(frame, tx0, tx1, ty0, ty1);
+    draw_detail::ready_tile(frame, tx0, tx1, ty0, ty1, blank);
     const std::size_t end = bins.first[t + 1];
     for (std::size_t k = bins.first[t]; k < end; ++k) {
 #if defined(__GNUC__)
@@ -189,7 +192,7 @@ void draw_dots(const Points2& centers, const Eigen::VectorXd& radii,
 #endif
       draw_dot_in_tile(dots[bins.items[k]], tx0, tx1, ty0, ty1, frame);
     }
-  });
+  }, blank);
 }
 
 }  // namespace livecanvas

@@ -192,7 +192,7 @@ void draw_line_in_tile(const Line& l, int tx0, int tx1, int ty0, int ty1, Frame&
 
 void draw_lines(const Points2& a, const Points2& b, const Eigen::VectorXd& widths,
                 const Eigen::Matrix<float, Eigen::Dynamic, 4, Eigen::RowMajor>& colors,
-                const DrawSettings& settings, Frame& frame) {
+                const DrawSettings& settings, Frame& frame, bool blank) {
   // Everything is checked before the frame is touched.
   const Eigen::Index n = a.rows();
   if (n > kMaxDrawPrimitives)
@@ -270,7 +270,10 @@ void draw_lines(const Points2& a, const Points2& b, const Eigen::VectorXd& width
     for (int k = 0; k < 4; ++k) l.color[k] = colors(i, k);
     lines.push_back(l);
   }
-  if (lines.empty()) return;
+  if (lines.empty()) {
+    if (blank) draw_detail::clear_frame(frame);
+    return;
+  }
 
   // Bins in line order. Per band of tile rows only the tiles under the line's span there are
   // listed, so a long diagonal line is not given every tile of its bounding box.
@@ -294,7 +297,7 @@ void draw_lines(const Points2& a, const Points2& b, const Eigen::VectorXd& width
   draw_detail::run_tiles(bins, threads, [&](int t) {
     const int tx0 = (t % tiles_x) * T, ty0 = (t / tiles_x) * T;
     const int tx1 = std::min(tx0 + T, w) - 1, ty1 = std::min(ty0 + T, h) - 1;
-    draw_detail::prefetch_tile(frame, tx0, tx1, ty0, ty1);
+    draw_detail::ready_tile(frame, tx0, tx1, ty0, ty1, blank);
     const std::size_t end = bins.first[t + 1];
     for (std::size_t k = bins.first[t]; k < end; ++k) {
 #if defined(__GNUC__)
@@ -306,7 +309,7 @@ void draw_lines(const Points2& a, const Points2& b, const Eigen::VectorXd& width
 #endif
       draw_line_in_tile(lines[bins.items[k]], tx0, tx1, ty0, ty1, frame);
     }
-  });
+  }, blank);
 }
 
 }  // namespace livecanvas

@@ -1028,7 +1028,7 @@ void draw_stamps(const Eigen::Ref<const Points2>& centers,
   for (int c = 0; c < chunks; ++c) offset[c + 1] += offset[c];
   const std::size_t count = offset.back();
   if (count == 0) {
-    if (blank) std::fill_n(frame.rgba, static_cast<std::size_t>(w) * static_cast<std::size_t>(h) * 4, 0.0f);
+    if (blank) draw_detail::clear_frame(frame);
     return;
   }
   StampBuffer buffer(count);
@@ -1064,10 +1064,7 @@ void draw_stamps(const Eigen::Ref<const Points2>& centers,
   draw_detail::run_tiles(bins, threads, [&](int t) {
     int tx0, tx1, ty0, ty1;
     grid.bounds(t, tx0, tx1, ty0, ty1);
-    if (blank)
-      draw_detail::clear_tile(frame, tx0, tx1, ty0, ty1);
-    else
-      draw_detail::prefetch_tile(frame, tx0, tx1, ty0, ty1);
+    draw_detail::ready_tile(frame, tx0, tx1, ty0, ty1, blank);
     const std::size_t end = bins.first[t + 1];
     for (std::size_t k = bins.first[t]; k < end; ++k) {
 #if defined(__GNUC__)

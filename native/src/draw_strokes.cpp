@@ -584,7 +584,7 @@ void release_kept_segments() {
   kept.capacity = 0;
 }
 
-void draw_strokes(const Strokes& strokes, const DrawSettings& settings, Frame& frame) {
+void draw_strokes(const Strokes& strokes, const DrawSettings& settings, Frame& frame, bool blank) {
   // Everything is checked before the frame is touched.
   const Points2& P = strokes.points;
   const Eigen::Index np = P.rows(), ns = strokes.colors.rows();
@@ -671,7 +671,10 @@ void draw_strokes(const Strokes& strokes, const DrawSettings& settings, Frame& f
   for (const Stroke& s : cut)
     if (s.seg_begin != s.seg_end) visible.push_back(s);
   std::vector<Stroke>().swap(cut);
-  if (visible.empty()) return;
+  if (visible.empty()) {
+    if (blank) draw_detail::clear_frame(frame);
+    return;
+  }
 
   // Bins in stroke order. Per band of tile rows only the tiles under a segment's span there
   // are listed, so a long diagonal stroke is not given every tile of its bounding box. Each
@@ -750,7 +753,7 @@ void draw_strokes(const Strokes& strokes, const DrawSettings& settings, Frame& f
   draw_detail::run_tiles(bins, threads, [&](int t) {
     const int tx0 = (t % tiles_x) * T, ty0 = (t / tiles_x) * T;
     const int tx1 = std::min(tx0 + T, w) - 1, ty1 = std::min(ty0 + T, h) - 1;
-    draw_detail::prefetch_tile(frame, tx0, tx1, ty0, ty1);
+    draw_detail::ready_tile(frame, tx0, tx1, ty0, ty1, blank);
     TileLayers tile(tx0, tx1, ty0, ty1);
     tile.cutoff = kUnseen / std::max(brightest_stroke, brightest_in_tile(frame, tx0, tx1, ty0, ty1));
     const std::size_t begin = bins.first[t];
@@ -764,7 +767,7 @@ void draw_strokes(const Strokes& strokes, const DrawSettings& settings, Frame& f
       tile.gather(visible[static_cast<std::size_t>(p.stroke)].color, ry0, ry1);
     }
     tile.composite_over(frame);
-  });
+  }, blank);
 }
 
 }  // namespace livecanvas

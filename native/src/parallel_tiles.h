@@ -131,6 +131,11 @@ inline void clear_tile(const Frame& frame, int tx0, int tx1, int ty0, int ty1) {
   for (int j = ty0; j <= ty1; ++j) std::memset(frame.rgba + (static_cast<std::size_t>(j) * frame.width + tx0) * 4, 0, bytes);
 }
 
+// Sets every pixel of the frame to 0: a blank frame's draw call with nothing to draw.
+inline void clear_frame(const Frame& frame) {
+  std::memset(frame.rgba, 0, static_cast<std::size_t>(frame.width) * static_cast<std::size_t>(frame.height) * 4 * sizeof(float));
+}
+
 inline void prefetch_tile(const Frame& frame, int tx0, int tx1, int ty0, int ty1) {
 #if defined(__GNUC__)
   for (int j = ty0; j <= ty1; ++j) {
@@ -141,6 +146,15 @@ inline void prefetch_tile(const Frame& frame, int tx0, int tx1, int ty0, int ty1
 #else
   (void)frame, (void)tx0, (void)tx1, (void)ty0, (void)ty1;
 #endif
+}
+
+// A tile made ready for its thread to draw in: on a blank frame (the draw calls' `blank`, see
+// draw_stamps.h) cleared, which brings it into that core's cache; else prefetched.
+inline void ready_tile(const Frame& frame, int tx0, int tx1, int ty0, int ty1, bool blank) {
+  if (blank)
+    clear_tile(frame, tx0, tx1, ty0, ty1);
+  else
+    prefetch_tile(frame, tx0, tx1, ty0, ty1);
 }
 
 // Premultiplied "over" of colour src at coverage cov onto one pixel.

@@ -12,6 +12,7 @@ add_executable(livecanvas_tests
   test_cancel.cpp
   test_weighted_voronoi_stipples.cpp
   test_draw_dots_lines.cpp
+  test_blank_frames.cpp
   test_draw_stamps.cpp
   test_draw_strokes.cpp
   test_painterly_strokes.cpp

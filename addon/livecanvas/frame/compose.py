@@ -44,14 +44,14 @@ def _hide_behind(lc, strokes, item, samples, coverage):
 
 def _draw_calls(lc, frame, calls, samples, threads, images, blank=False):
     """Draws the calls in order into frame. blank: frame's pixels are stale, to be taken as
-    transparent: stamps drawn first clear them as they draw (native draw_stamps, blank=True),
-    sparing a pass over the frame's memory; any other call first clears them. Returns False
-    where the frame is still blank (no call drew)."""
+    transparent: the first stamps, dots, lines or strokes drawn clear them as they draw (the
+    native draw calls' blank=True), sparing a pass over the frame's memory; faces and blends
+    clear them first. Returns False where the frame is still blank (no call drew)."""
     for call in calls:
-        if blank and not (isinstance(call, Stamps) and len(call.centers)):
-            frame.fill(0.0)
-            blank = False
         if isinstance(call, Blend):
+            if blank:
+                frame.fill(0.0)
+                blank = False
             mix = np.zeros_like(frame)
             for layer_calls, weight in call.layers:
                 layer = np.zeros_like(frame)
@@ -60,13 +60,18 @@ def _draw_calls(lc, frame, calls, samples, threads, images, blank=False):
             lc.composite_over(frame, mix, threads)
         elif isinstance(call, Faces):
             if len(call.triangles):
+                if blank:
+                    frame.fill(0.0)
+                    blank = False
                 lc.composite_faces(frame, call.pixels, call.triangles, call.colors, samples)
         elif isinstance(call, Dots):
             if len(call.radii):
-                lc.draw_dots(frame, call.centers, call.radii, call.colors, threads=threads)
+                lc.draw_dots(frame, call.centers, call.radii, call.colors, threads=threads, blank=blank)
+                blank = False
         elif isinstance(call, Lines):
             if len(call.widths):
-                lc.draw_lines(frame, call.a, call.b, call.widths, call.colors, threads=threads)
+                lc.draw_lines(frame, call.a, call.b, call.widths, call.colors, threads=threads, blank=blank)
+                blank = False
         elif isinstance(call, Stamps):
             if len(call.centers):
                 lc.draw_stamps(frame, call.centers, call.axes, call.colors, call.texture_index,
@@ -74,7 +79,8 @@ def _draw_calls(lc, frame, calls, samples, threads, images, blank=False):
                 blank = False
         elif isinstance(call, Strokes):
             if len(call.first) > 1:
-                lc.draw_strokes(frame, call.points, call.widths, call.first, call.colors, threads=threads)
+                lc.draw_strokes(frame, call.points, call.widths, call.first, call.colors, threads=threads, blank=blank)
+                blank = False
         else:
             raise LiveCanvasError(f"unknown draw call {type(call).__name__}")
     return not blank

@@ -35,6 +35,8 @@ constexpr double kMaxDrawRadius = 1e6;  // px, also the largest line width
 //   colors    #N by 4 premultiplied linear RGBA; (0, 0, 0, 0) draws nothing (a colour with
 //             alpha 0 but some RGB adds light, as premultiplied "over" says)
 //   settings  thread count (>= 0)
+//   blank     false: drawn over what the frame holds; true: the frame is taken as transparent
+//             whatever it holds and every pixel is written, as in draw_stamps.h
 // Output:
 //   frame     disc i is composited over it after discs 0 … i−1 (index 0 is at the bottom):
 //             out = src·cov + out·(1 − src.a·cov) per channel, cov = area of disc ∩ pixel
@@ -43,6 +45,6 @@ constexpr double kMaxDrawRadius = 1e6;  // px, also the largest line width
 //   32768 px per side); the frame is untouched then.
 void draw_dots(const Points2& centers, const Eigen::VectorXd& radii,
                const Eigen::Matrix<float, Eigen::Dynamic, 4, Eigen::RowMajor>& colors,
-               const DrawSettings& settings, Frame& frame);
+               const DrawSettings& settings, Frame& frame, bool blank = false);
 
 }  // namespace livecanvas

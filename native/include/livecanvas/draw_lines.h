@@ -26,6 +26,8 @@ namespace livecanvas {
 //   widths    #N line widths in pixels, finite and in [0, 1e6]; 0 draws nothing
 //   colors    #N by 4 premultiplied linear RGBA; (0, 0, 0, 0) draws nothing
 //   settings  thread count (>= 0)
+//   blank     false: drawn over what the frame holds; true: the frame is taken as transparent
+//             whatever it holds and every pixel is written, as in draw_stamps.h
 // Output:
 //   frame     line i is composited over it after lines 0 … i−1 (index 0 is at the bottom):
 //             out = src·cov + out·(1 − src.a·cov) per channel, cov = area of line ∩ pixel
@@ -34,6 +36,6 @@ namespace livecanvas {
 //   32768 px per side); the frame is untouched then.
 void draw_lines(const Points2& a, const Points2& b, const Eigen::VectorXd& widths,
                 const Eigen::Matrix<float, Eigen::Dynamic, 4, Eigen::RowMajor>& colors,
-                const DrawSettings& settings, Frame& frame);
+                const DrawSettings& settings, Frame& frame, bool blank = false);
 
 }  // namespace livecanvas

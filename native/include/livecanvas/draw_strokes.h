@@ -47,6 +47,8 @@ struct Strokes {
 // Inputs:
 //   strokes   the strokes (see Strokes); at most 50M points and 50M strokes
 //   settings  thread count (>= 0)
+//   blank     false: drawn over what the frame holds; true: the frame is taken as transparent
+//             whatever it holds and every pixel is written, as in draw_stamps.h
 // Output:
 //   frame     stroke k is composited over it after strokes 0 … k−1 (index 0 is at the bottom):
 //             out = src·cov + out·(1 − src.a·cov) per channel, cov = coverage of the stroke
@@ -56,7 +58,7 @@ struct Strokes {
 // Throws std::invalid_argument for mismatched sizes, bad offsets, non-finite values, widths
 //   out of range, too many points or strokes, a negative thread count or a frame without
 //   pixels (or larger than 32768 px per side); the frame is untouched then.
-void draw_strokes(const Strokes& strokes, const DrawSettings& settings, Frame& frame);
+void draw_strokes(const Strokes& strokes, const DrawSettings& settings, Frame& frame, bool blank = false);
 
 // Gives back the segment buffer that the calling thread keeps from one draw_strokes call to
 // the next (up to 64 MB; fresh memory each frame costs a page fault per 4 KB): for when
