@@ -93,8 +93,9 @@ def test_painterly_colours_kept_for_a_drag_are_remade_when_their_settings_change
 
 @pytest.mark.parametrize("want_index", [False, True])
 def test_a_frame_drawn_into_kept_buffers_holding_garbage_is_the_frame_drawn_fresh(want_index):
-    # Kept buffers hold the last frame: the first stamps drawn clear what they cover as they
-    # draw (blank), tiles no stamp reaches included, and other draw calls clear it first.
+    # Kept buffers hold the last frame: the first stamps, dots, lines or strokes drawn clear it
+    # as they draw (blank), tiles nothing reaches included; faces and blends clear it first.
+    # NaN never equals itself, so any pixel left uncleared fails the comparison.
     from livecanvas.frame.buffers import FrameBuffers
 
     buffers = FrameBuffers()

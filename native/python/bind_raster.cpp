@@ -60,7 +60,8 @@ void bind_raster(py::module_& m) {
         },
         py::arg("frame"), py::arg("a"), py::arg("b"), py::arg("widths"), py::arg("colors"), py::arg("threads") = 0,
         py::arg("blank") = false,
-        "MESH style: antialiased butt-capped lines a[i] → b[i] composited in order over the frame.");
+        "MESH style: antialiased butt-capped lines a[i] → b[i] composited in order over the frame (blank: as "
+        "draw_dots).");
   m.def("load_texture", [](const std::string& path) {
           Texture t;
           {
@@ -138,7 +139,7 @@ void bind_raster(py::module_& m) {
         py::arg("frame"), py::arg("points"), py::arg("widths"), py::arg("first"), py::arg("colors"),
         py::arg("threads") = 0, py::arg("blank") = false,
         "Polyline strokes (stroke k = points[first[k]:first[k+1]], width per point), each the union of its "
-        "round-capped segments, composited in order.");
+        "round-capped segments, composited in order (blank: as draw_dots).");
   m.def("composite_faces",
         [](FrameArray frame, const Points2& vertices, const Tris& triangles, const Colors& colors, int samples_per_axis) {
           Frame f = frame_of(frame);

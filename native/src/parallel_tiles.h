@@ -123,8 +123,6 @@ TileBins bin_by_box(const TileGrid& grid, const Primitive* primitives, std::size
 // wholly by one thread. work must not throw.
 void run_tiles(const TileBins& bins, int threads, const std::function<void(int)>& work, bool every_tile = false);
 
-// Asks for the tile's pixels to be brought into cache: a tile's rows lie far apart in the
-// frame, and waiting for them one miss at a time costs more than the drawing.
 // Sets the tile's pixels to 0 (transparent).
 inline void clear_tile(const Frame& frame, int tx0, int tx1, int ty0, int ty1) {
   const std::size_t bytes = static_cast<std::size_t>(tx1 - tx0 + 1) * 4 * sizeof(float);
@@ -136,6 +134,8 @@ inline void clear_frame(const Frame& frame) {
   std::memset(frame.rgba, 0, static_cast<std::size_t>(frame.width) * static_cast<std::size_t>(frame.height) * 4 * sizeof(float));
 }
 
+// Asks for the tile's pixels to be brought into cache: a tile's rows lie far apart in the
+// frame, and waiting for them one miss at a time costs more than the drawing.
 inline void prefetch_tile(const Frame& frame, int tx0, int tx1, int ty0, int ty1) {
 #if defined(__GNUC__)
   for (int j = ty0; j <= ty1; ++j) {

@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstring>
 #include <functional>
+#include <stdexcept>
 #include <vector>
 
 using namespace livecanvas;
@@ -111,4 +112,24 @@ TEST(BlankFrames, StrokesGiveTheBitsOfAZeroedFrame) {
     const Draw draw = [&](const DrawSettings& settings, Frame& f, bool blank) { draw_strokes(s, settings, f, blank); };
     reach > 0.0 ? expect_blank_is_zeroed(draw) : expect_nothing_drawn_clears_only_a_blank_frame(draw);
   }
+}
+
+TEST(BlankFrames, BadInputLeavesABlankFrameUntouched) {
+  // Every check comes before the first tile is cleared: a refused call changes no pixel.
+  Image frame(kW, kH, 0.75f);
+  Frame f = frame.frame();
+  Points2 centers(2, 2);
+  centers << 10.0, 10.0, std::nan(""), 20.0;
+  const Eigen::VectorXd radii = Eigen::VectorXd::Constant(2, 3.0);
+  const Colors colors = Colors::Constant(2, 4, 0.5f);
+  EXPECT_THROW(draw_dots(centers, radii, colors, threads(2), f, true), std::invalid_argument);
+  EXPECT_THROW(draw_lines(centers, centers, radii, colors, threads(2), f, true), std::invalid_argument);
+  Strokes s;
+  s.points = centers;
+  s.widths = radii;
+  s.first = {0, 2};
+  s.colors = Colors::Constant(1, 4, 0.5f);
+  EXPECT_THROW(draw_strokes(s, threads(2), f, true), std::invalid_argument);
+  EXPECT_DOUBLE_EQ(frame.total(3), 0.75 * kW * kH);
+  EXPECT_DOUBLE_EQ(frame.total(0), 0.75 * kW * kH);
 }

@@ -66,9 +66,9 @@ constexpr double kMinStampArea = 1e-6;
 //   settings       thread count (>= 0)
 //   blank          false: the stamps are composited over what the frame holds; true: the
 //                  frame is taken as transparent (0) whatever it holds, and every pixel is
-//                  written, each tile cleared by the thread that draws it while it is in that
-//                  core's cache (the same bits as zeroing the frame first, without a pass of its
-//                  own over the frame's memory)
+//                  written, each tile cleared by the thread that draws it, which brings it into
+//                  that core's cache (the same bits as zeroing the frame first, without a pass
+//                  of its own over the frame's memory)
 // Output:
 //   frame          stamp i is composited over it after stamps 0 … i−1 (index 0 is at the
 //                  bottom): out = src + out·(1 − src.a) per channel, src = texel × colour
