@@ -171,19 +171,13 @@ void draw_dots(const Points2& centers, const Eigen::VectorXd& radii,
     for (int k = 0; k < 4; ++k) d.color[k] = colors(i, k);
     dots.push_back(d);
   }
-  if (dots.empty()) {
-    if (blank) draw_detail::clear_frame(frame);
-    return;
-  }
+  if (dots.empty()) return draw_detail::nothing_to_draw(frame, blank);
 
   // Bins in dot order: each tile composites its dots bottom to top.
   const draw_detail::TileGrid grid(w, h);
   const draw_detail::TileBins bins = draw_detail::bin_by_box(grid, dots.data(), dots.size(), threads);
 
-  draw_detail::run_tiles(bins, threads, [&](int t) {
-    int tx0, tx1, ty0, ty1;
-    grid.bounds(t, tx0, tx1, ty0, ty1);
-    draw_detail::ready_tile(frame, tx0, tx1, ty0, ty1, blank);
+  draw_detail::draw_tiles(frame, grid, bins, threads, blank, [&](int t, int tx0, int tx1, int ty0, int ty1) {
     const std::size_t end = bins.first[t + 1];
     for (std::size_t k = bins.first[t]; k < end; ++k) {
 #if defined(__GNUC__)
@@ -192,7 +186,7 @@ void draw_dots(const Points2& centers, const Eigen::VectorXd& radii,
 #endif
       draw_dot_in_tile(dots[bins.items[k]], tx0, tx1, ty0, ty1, frame);
     }
-  }, blank);
+  });
 }
 
 }  // namespace livecanvas

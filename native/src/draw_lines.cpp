@@ -270,16 +270,13 @@ void draw_lines(const Points2& a, const Points2& b, const Eigen::VectorXd& width
     for (int k = 0; k < 4; ++k) l.color[k] = colors(i, k);
     lines.push_back(l);
   }
-  if (lines.empty()) {
-    if (blank) draw_detail::clear_frame(frame);
-    return;
-  }
+  if (lines.empty()) return draw_detail::nothing_to_draw(frame, blank);
 
   // Bins in line order. Per band of tile rows only the tiles under the line's span there are
   // listed, so a long diagonal line is not given every tile of its bounding box.
   constexpr int T = draw_detail::kTile;
-  const int tiles_x = (w + T - 1) / T, tiles_y = (h + T - 1) / T;
-  const draw_detail::TileBins bins = draw_detail::bin_by_tile(tiles_x * tiles_y, lines.size(), threads, [&](std::size_t k, auto&& add) {
+  const draw_detail::TileGrid grid(w, h, T);
+  const draw_detail::TileBins bins = draw_detail::bin_by_tile(grid.count(), lines.size(), threads, [&](std::size_t k, auto&& add) {
     const Line& l = lines[k];
     const Edges edges(l.quad);
     for (int ty = l.y0 / T; ty <= l.y1 / T; ++ty) {
@@ -290,14 +287,11 @@ void draw_lines(const Points2& a, const Points2& b, const Eigen::VectorXd& width
       std::int64_t first, last;
       span_pixels(xmin, xmax, first, last);
       const std::int64_t c0 = std::max<std::int64_t>(l.x0, l.ox + first), c1 = std::min<std::int64_t>(l.x1, l.ox + last);
-      for (std::int64_t tx = c0 / T; tx <= c1 / T && c0 <= c1; ++tx) add(ty * tiles_x + static_cast<int>(tx));
+      for (std::int64_t tx = c0 / T; tx <= c1 / T && c0 <= c1; ++tx) add(ty * grid.tiles_x + static_cast<int>(tx));
     }
   });
 
-  draw_detail::run_tiles(bins, threads, [&](int t) {
-    const int tx0 = (t % tiles_x) * T, ty0 = (t / tiles_x) * T;
-    const int tx1 = std::min(tx0 + T, w) - 1, ty1 = std::min(ty0 + T, h) - 1;
-    draw_detail::ready_tile(frame, tx0, tx1, ty0, ty1, blank);
+  draw_detail::draw_tiles(frame, grid, bins, threads, blank, [&](int t, int tx0, int tx1, int ty0, int ty1) {
     const std::size_t end = bins.first[t + 1];
     for (std::size_t k = bins.first[t]; k < end; ++k) {
 #if defined(__GNUC__)
@@ -309,7 +303,7 @@ void draw_lines(const Points2& a, const Points2& b, const Eigen::VectorXd& width
 #endif
       draw_line_in_tile(lines[bins.items[k]], tx0, tx1, ty0, ty1, frame);
     }
-  }, blank);
+  });
 }
 
 }  // namespace livecanvas

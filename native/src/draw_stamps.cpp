@@ -1027,10 +1027,7 @@ void draw_stamps(const Eigen::Ref<const Points2>& centers,
   });
   for (int c = 0; c < chunks; ++c) offset[c + 1] += offset[c];
   const std::size_t count = offset.back();
-  if (count == 0) {
-    if (blank) draw_detail::clear_frame(frame);
-    return;
-  }
+  if (count == 0) return draw_detail::nothing_to_draw(frame, blank);
   StampBuffer buffer(count);
   Stamp* const stamps = buffer.stamps;
   // The stamps' boxes again, side by side: binning reads 16 bytes a stamp instead of a line of
@@ -1061,10 +1058,7 @@ void draw_stamps(const Eigen::Ref<const Points2>& centers,
   const draw_detail::TileGrid grid(w, h, side);
   const draw_detail::TileBins bins = draw_detail::bin_by_box(grid, boxes, count, threads);
 
-  draw_detail::run_tiles(bins, threads, [&](int t) {
-    int tx0, tx1, ty0, ty1;
-    grid.bounds(t, tx0, tx1, ty0, ty1);
-    draw_detail::ready_tile(frame, tx0, tx1, ty0, ty1, blank);
+  draw_detail::draw_tiles(frame, grid, bins, threads, blank, [&](int t, int tx0, int tx1, int ty0, int ty1) {
     const std::size_t end = bins.first[t + 1];
     for (std::size_t k = bins.first[t]; k < end; ++k) {
 #if defined(__GNUC__)
@@ -1076,7 +1070,7 @@ void draw_stamps(const Eigen::Ref<const Points2>& centers,
 #endif
       draw_stamp_in_tile(stamps[bins.items[k]], tx0, tx1, ty0, ty1, frame, limit);
     }
-  }, blank);
+  });
 }
 
 void release_kept_stamps() {

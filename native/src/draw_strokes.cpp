@@ -671,10 +671,7 @@ void draw_strokes(const Strokes& strokes, const DrawSettings& settings, Frame& f
   for (const Stroke& s : cut)
     if (s.seg_begin != s.seg_end) visible.push_back(s);
   std::vector<Stroke>().swap(cut);
-  if (visible.empty()) {
-    if (blank) draw_detail::clear_frame(frame);
-    return;
-  }
+  if (visible.empty()) return draw_detail::nothing_to_draw(frame, blank);
 
   // Bins in stroke order. Per band of tile rows only the tiles under a segment's span there
   // are listed, so a long diagonal stroke is not given every tile of its bounding box. Each
@@ -682,7 +679,8 @@ void draw_strokes(const Strokes& strokes, const DrawSettings& settings, Frame& f
   // depend on which thread makes it), then binned in order. A stroke is listed once per tile
   // it touches, as a piece: the run of its segments that touch the tile and their box there,
   // so that a tile reads only those segments of a long stroke.
-  const int tiles_x = (w + T - 1) / T, tiles_y = (h + T - 1) / T;
+  const draw_detail::TileGrid grid(w, h, T);
+  const std::size_t tiles = static_cast<std::size_t>(grid.count());
   // Each chunk of strokes lists its strokes' pieces in stroke order, in one vector.
   constexpr std::size_t kStrokesPerChunk = 256;
   const int chunks = draw_detail::chunk_count(visible.size(), kStrokesPerChunk);
@@ -691,7 +689,7 @@ void draw_strokes(const Strokes& strokes, const DrawSettings& settings, Frame& f
     // slot[t]: where tile t's piece of the current stroke is in its list, or −1 (all −1
     // again after each stroke; kept per thread, as a large frame has many tiles).
     thread_local std::vector<int> slot;
-    if (slot.size() != static_cast<std::size_t>(tiles_x) * tiles_y) slot.assign(static_cast<std::size_t>(tiles_x) * tiles_y, -1);
+    if (slot.size() != tiles) slot.assign(tiles, -1);
     std::vector<Piece>& list = chunk_pieces[static_cast<std::size_t>(c)];
     for (std::size_t k = k0; k < k1; ++k) {
       const std::size_t stroke_first = list.size();
@@ -706,7 +704,7 @@ void draw_strokes(const Strokes& strokes, const DrawSettings& settings, Frame& f
           centre_range(lo, hi, fx, lx);
           const std::int64_t c0 = std::max<std::int64_t>(s.x0, s.ox + fx), c1 = std::min<std::int64_t>(s.x1, s.ox + lx);
           for (std::int64_t tx = c0 / T; c0 <= c1 && tx <= c1 / T; ++tx) {
-            const int t = ty * tiles_x + static_cast<int>(tx);
+            const int t = ty * grid.tiles_x + static_cast<int>(tx);
             const int bx0 = static_cast<int>(tx) * T, by0 = ty * T;
             const auto x0 = static_cast<std::uint8_t>(std::max(s.x0, bx0) - bx0);
             const auto x1 = static_cast<std::uint8_t>(std::min(s.x1, bx0 + T - 1) - bx0);
@@ -730,7 +728,7 @@ void draw_strokes(const Strokes& strokes, const DrawSettings& settings, Frame& f
   // The pieces laid out tile by tile, each tile's in stroke order (chunks in order, and each
   // chunk's list in stroke order), so that a tile reads its own contiguously.
   draw_detail::TileBins bins;  // first only: the items are the pieces
-  bins.first.assign(static_cast<std::size_t>(tiles_x) * tiles_y + 1, 0);
+  bins.first.assign(tiles + 1, 0);
   for (const std::vector<Piece>& list : chunk_pieces)
     for (const Piece& p : list) ++bins.first[static_cast<std::size_t>(p.tile) + 1];
   for (std::size_t t = 0; t + 1 < bins.first.size(); ++t) bins.first[t + 1] += bins.first[t];
@@ -750,10 +748,7 @@ void draw_strokes(const Strokes& strokes, const DrawSettings& settings, Frame& f
       for (int ch = 0; ch < 3; ++ch) brightest_stroke = std::max(brightest_stroke, v.color[ch] / v.color[3]);
 
   // Each tile composites its strokes front to back (the last one first): see TileLayers.
-  draw_detail::run_tiles(bins, threads, [&](int t) {
-    const int tx0 = (t % tiles_x) * T, ty0 = (t / tiles_x) * T;
-    const int tx1 = std::min(tx0 + T, w) - 1, ty1 = std::min(ty0 + T, h) - 1;
-    draw_detail::ready_tile(frame, tx0, tx1, ty0, ty1, blank);
+  draw_detail::draw_tiles(frame, grid, bins, threads, blank, [&](int t, int tx0, int tx1, int ty0, int ty1) {
     TileLayers tile(tx0, tx1, ty0, ty1);
     tile.cutoff = kUnseen / std::max(brightest_stroke, brightest_in_tile(frame, tx0, tx1, ty0, ty1));
     const std::size_t begin = bins.first[t];
@@ -767,7 +762,7 @@ void draw_strokes(const Strokes& strokes, const DrawSettings& settings, Frame& f
       tile.gather(visible[static_cast<std::size_t>(p.stroke)].color, ry0, ry1);
     }
     tile.composite_over(frame);
-  }, blank);
+  });
 }
 
 }  // namespace livecanvas

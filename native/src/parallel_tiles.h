@@ -157,6 +157,26 @@ inline void ready_tile(const Frame& frame, int tx0, int tx1, int ty0, int ty1, b
     prefetch_tile(frame, tx0, tx1, ty0, ty1);
 }
 
+// The draw calls' tile loop: runs draw(t, x0, x1, y0, y1) for every tile t of the grid whose
+// bin is not empty, with its inclusive pixel bounds, after making the tile ready (ready_tile)
+// in the thread that draws it. On a blank frame every tile is visited, so that those nothing
+// reaches are cleared too. draw must not throw.
+template <class Draw>
+void draw_tiles(const Frame& frame, const TileGrid& grid, const TileBins& bins, int threads, bool blank, const Draw& draw) {
+  run_tiles(bins, threads, [&](int t) {
+    int x0, x1, y0, y1;
+    grid.bounds(t, x0, x1, y0, y1);
+    ready_tile(frame, x0, x1, y0, y1, blank);
+    draw(t, x0, x1, y0, y1);
+  }, blank);
+}
+
+// A draw call that found nothing to draw: a blank frame is cleared (it promised a transparent
+// frame whatever it held), any other is left as it is.
+inline void nothing_to_draw(const Frame& frame, bool blank) {
+  if (blank) clear_frame(frame);
+}
+
 // Premultiplied "over" of colour src at coverage cov onto one pixel.
 inline void over(float* dst, const float* src, float cov) {
   const float keep = 1.0f - src[3] * cov;
