@@ -18,19 +18,25 @@ namespace {
 
 constexpr int kPlanW = 960, kPlanH = 540, kScale = 2;
 
+// The picture both benchmarks plan on, w x h RGBA: smooth colour waves, opaque.
+std::vector<float> painted_picture(int w, int h) {
+  std::vector<float> picture(static_cast<std::size_t>(w) * h * 4);
+  for (int j = 0; j < h; ++j) {
+    for (int i = 0; i < w; ++i) {
+      const double x = (i + 0.5) / w, y = (j + 0.5) / h;
+      float* p = picture.data() + (static_cast<std::size_t>(j) * w + i) * 4;
+      p[0] = static_cast<float>(0.5 + 0.4 * std::sin(9 * x + 3 * y));
+      p[1] = static_cast<float>(0.5 + 0.4 * std::sin(5 * y - 4 * x * x));
+      p[2] = static_cast<float>(0.45 + 0.3 * x);
+      p[3] = 1.0f;
+    }
+  }
+  return picture;
+}
+
 const Strokes& frame_strokes() {
   static const Strokes strokes = [] {
-    std::vector<float> picture(static_cast<std::size_t>(kPlanW) * kPlanH * 4);
-    for (int j = 0; j < kPlanH; ++j) {
-      for (int i = 0; i < kPlanW; ++i) {
-        const double x = (i + 0.5) / kPlanW, y = (j + 0.5) / kPlanH;
-        float* p = picture.data() + (static_cast<std::size_t>(j) * kPlanW + i) * 4;
-        p[0] = static_cast<float>(0.5 + 0.4 * std::sin(9 * x + 3 * y));
-        p[1] = static_cast<float>(0.5 + 0.4 * std::sin(5 * y - 4 * x * x));
-        p[2] = static_cast<float>(0.45 + 0.3 * x);
-        p[3] = 1.0f;
-      }
-    }
+    const std::vector<float> picture = painted_picture(kPlanW, kPlanH);
     PainterlySettings settings;
     settings.brush_radii = {15.0, 7.2, 3.6};
     const PainterlyStrokes planned = painterly_strokes(picture.data(), kPlanW, kPlanH, nullptr, settings);
@@ -84,3 +90,21 @@ BENCHMARK(BM_painterly_strokes_1080p)->Unit(benchmark::kMillisecond);
 
 static void BM_painterly_strokes_1080p_1thread(benchmark::State& state) { draw_frame(state, 1); }
 BENCHMARK(BM_painterly_strokes_1080p_1thread)->Unit(benchmark::kMillisecond);
+
+// painterly_plan_2048: planning (not drawing) the strokes of a 2048 x 2048 picture with brushes
+// of radius 245, 123 and 61 px: the default brushes (0.12, 0.06, 0.03 rest units) on a
+// two-unit region at the Plan Resolution of 2048, which PAINTERLY does again whenever one of
+// its settings changes. Its blurs have σ above the sampled kernel's limit and run the box
+// cascade (box_gaussian_blur.h). Reported, no peer.
+static void BM_painterly_plan_2048(benchmark::State& state) {
+  constexpr int n = 2048;
+  const std::vector<float> picture = painted_picture(n, n);
+  PainterlySettings settings;
+  settings.brush_radii = {245.0, 123.0, 61.0};
+  for (auto _ : state) {
+    const PainterlyStrokes planned = painterly_strokes(picture.data(), n, n, nullptr, settings);
+    benchmark::DoNotOptimize(planned.points.data());
+    state.counters["strokes"] = static_cast<double>(planned.radius.size());
+  }
+}
+BENCHMARK(BM_painterly_plan_2048)->Unit(benchmark::kMillisecond)->Iterations(3);

@@ -1,7 +1,9 @@
 // Everything that reads a picture: alpha tracing (Mesh from Image), the intelligent scissors,
-// the mosaic and painterly planners and the weighted Voronoi stipples, on small images of
-// arbitrary pixels (NaN, negative and huge values included) with arbitrary settings.
+// the mosaic and painterly planners (and the box blur of the latter's wide brushes) and the
+// weighted Voronoi stipples, on small images of arbitrary pixels (NaN, negative and huge values
+// included) with arbitrary settings.
 #include "fuzz_input.h"
+#include "livecanvas/box_gaussian_blur.h"
 #include "livecanvas/intelligent_scissors.h"
 #include "livecanvas/mosaic_tiles.h"
 #include "livecanvas/painterly_strokes.h"
@@ -81,6 +83,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         (void)p;
       });
       fuzz::expect_clean([&] { smooth_stroke(in.points(in.range(0, 8)), in.range(-1, 6)); });
+      // The blur of the wide brushes on its own, at any σ, with 0 to 4 of the 4 channels read.
+      fuzz::expect_clean([&] {
+        std::vector<float> pixels = rgba;
+        box_gaussian_blur(pixels.empty() ? nullptr : pixels.data(), w, h, in.range(0, 4), in.number(64.0));
+      });
       break;
     }
     default: {

@@ -1,5 +1,6 @@
 #include "livecanvas/painterly_strokes.h"
 
+#include "livecanvas/box_gaussian_blur.h"
 #include "livecanvas/cancel.h"
 
 #include "livecanvas/deterministic_random.h"
@@ -27,6 +28,12 @@ constexpr float kMaxValue = 1e6f;  // largest reference channel value accepted
 // constant everywhere), so this only has to sit above float noise.
 constexpr double kVanishingGradient = 1e-6;
 constexpr float kFar = std::numeric_limits<float>::infinity();  // the unpainted canvas's error
+// Blurs with σ up to this (px) sample the Gaussian (6σ + 1 taps per pixel and pass); wider
+// ones run the box cascade of box_gaussian_blur.h, whose cost does not grow with σ.
+constexpr double kWidestSampledSigma = 8.0;
+// Alpha the box cascade leaves where it should leave none is ~1e-16 of the alpha around; a
+// Gaussian's own tail is this small only past 5σ, where the sampled kernel (±3σ) gives 0.
+constexpr float kBoxResidueAlpha = 1e-6f;
 
 // An image of `channels` floats per pixel, row-major, row 0 at the bottom.
 struct Image {
@@ -59,9 +66,40 @@ std::vector<float> gaussian_kernel(double sigma, int cap) {
 // full-size temporary is needed (fresh pages cost more than the blur itself).
 void blur_reference(const float* src, double sigma, Image& ref, std::vector<float>& lum) {
   const int w = ref.w, h = ref.h;
+  const std::size_t n = static_cast<std::size_t>(w) * 4;
+  // Straight colour back from the blurred premultiplied row, and its luminance; alpha at or
+  // below `clear` is transparent.
+  const auto unpremultiply = [&](int j, float clear) {
+    float* dst = ref.at(0, j);
+    float* l = &lum[static_cast<std::size_t>(j) * w];
+    for (int i = 0; i < w; ++i) {
+      float* c = dst + static_cast<std::size_t>(i) * 4;
+      const float a = c[3];
+      if (a > clear) {
+        c[0] /= a, c[1] /= a, c[2] /= a;
+      } else {
+        c[0] = c[1] = c[2] = 0.0f;
+        if (clear > 0.0f) c[3] = 0.0f;
+      }
+      l[i] = 0.2126f * c[0] + 0.7152f * c[1] + 0.0722f * c[2];
+    }
+  };
+  if (sigma > kWidestSampledSigma) {
+    // A wide kernel: the box cascade, whose cost does not grow with σ.
+    for (std::size_t p = 0; p < static_cast<std::size_t>(h) * w; ++p) {
+      const float* q = src + 4 * p;
+      float* o = &ref.v[4 * p];
+      o[0] = q[0] * q[3], o[1] = q[1] * q[3], o[2] = q[2] * q[3], o[3] = q[3];
+    }
+    box_gaussian_blur(ref.v.data(), w, h, 4, sigma);
+    // Where the blur should give 0 (transparent, far from anything opaque) the cascade's
+    // running sums may leave residues of ~1e-16, which divided by each other are arbitrary
+    // colours: alpha up to kBoxResidueAlpha is transparent, as the sampled kernel gives 0 there.
+    for (int j = 0; j < h; ++j) unpremultiply(j, kBoxResidueAlpha);
+    return;
+  }
   const std::vector<float> k = sigma > 0.05 ? gaussian_kernel(sigma, std::max(w, h)) : std::vector<float>{1.0f};
   const int r = static_cast<int>(k.size() / 2);
-  const std::size_t n = static_cast<std::size_t>(w) * 4;
   const int ring_rows = std::min(2 * r + 1, h);  // the rows one output row reads are distinct mod this
   std::vector<float> ring(static_cast<std::size_t>(ring_rows) * n), pad(static_cast<std::size_t>(w + 2 * r) * 4);
   const auto horizontal = [&](int y) {
@@ -91,17 +129,7 @@ void blur_reference(const float* src, double sigma, Image& ref, std::vector<floa
       const float* s = ring_row(j + t);
       for (std::size_t m = 0; m < n; ++m) dst[m] += wt * s[m];
     }
-    float* l = &lum[static_cast<std::size_t>(j) * w];
-    for (int i = 0; i < w; ++i) {
-      float* c = dst + static_cast<std::size_t>(i) * 4;
-      const float a = c[3];
-      if (a > 0.0f) {
-        c[0] /= a, c[1] /= a, c[2] /= a;
-      } else {
-        c[0] = c[1] = c[2] = 0.0f;
-      }
-      l[i] = 0.2126f * c[0] + 0.7152f * c[1] + 0.0722f * c[2];
-    }
+    unpremultiply(j, 0.0f);
   }
 }
 

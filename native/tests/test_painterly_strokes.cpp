@@ -144,6 +144,36 @@ TEST(PainterlyFlat, FlatReferenceGivesOnlyFirstLayerStrokesOfThatColour) {
   }
 }
 
+TEST(PainterlyWideBrush, FlatAndTransparentPartsStaySoUnderTheBoxBlur) {
+  // Brushes wide enough for the box cascade (σ = 40 and 20 px): a cut-out reference, opaque
+  // speckle on the left fifth and transparent elsewhere, as a character painted on nothing.
+  // Far from the speckle the blur must leave transparent black, not its sums' rounding
+  // residues divided by each other; every stroke's colour stays within the reference's.
+  const int w = 500, h = 120;
+  const std::vector<float> img = make_image(w, h, [](double x, double y) {
+    if (x >= 100) return std::array<float, 4>{0.9f, 0.2f, 0.6f, 0.0f};  // colour under zero alpha
+    const auto speck = static_cast<float>((static_cast<int>(x * 7.0 + y * 13.0) * 2654435761u % 1000u) / 999.0);
+    return std::array<float, 4>{speck, 1.0f - speck, 0.5f * speck, 1.0f};
+  });
+  PainterlySettings s;
+  s.brush_radii = {40.0, 20.0};
+  const PainterlyStrokes p = painterly_strokes(img.data(), w, h, nullptr, s);
+  ASSERT_GT(stroke_count(p), 0);
+  int far = 0;
+  for (int k = 0; k < stroke_count(p); ++k) {
+    for (int c = 0; c < 4; ++c) {
+      EXPECT_GE(p.colors(k, c), 0.0f) << "stroke " << k;
+      EXPECT_LE(p.colors(k, c), 1.0f + 1e-5f) << "stroke " << k;
+    }
+    // Started well past the speckle's reach (4σ of the widest brush): transparent black.
+    if (p.points(p.first[k], 0) > 100 + 4 * 40 + 0.5) {
+      ++far;
+      EXPECT_EQ(p.colors.row(k), Eigen::RowVector4f::Zero()) << "stroke " << k;
+    }
+  }
+  EXPECT_GT(far, 0);
+}
+
 TEST(PainterlyEdge, StrokesRunAlongASharpEdge) {
   // Strokes go perpendicular to the luminance gradient. Across a vertical edge the gradient
   // is horizontal, so strokes near it run vertically; across a horizontal edge, horizontally.

@@ -6,8 +6,10 @@
 // nothing here draws into a frame.
 //
 // For each brush radius R1 > … > Rn (largest first) the reference is blurred (Gaussian,
-// σ = fσ·Ri), and a grid of step fg·Ri is laid over the image. Wherever the mean colour error
-// between the canvas painted so far and the blurred reference over a cell exceeds T, a stroke
+// σ = fσ·Ri: the sampled kernel up to σ = 8 px, the box cascade of box_gaussian_blur.h above,
+// so that large brushes at high resolutions cost no more per pixel), and a grid of step fg·Ri
+// is laid over the image. Wherever the mean colour error between the canvas painted so far and
+// the blurred reference over a cell exceeds T, a stroke
 // starts at the cell's pixel of largest error, takes the blurred colour there and follows the
 // direction perpendicular to the luminance gradient (along edges and isophotes) in steps of
 // Ri. The canvas starts "infinitely far" from every colour, so the first layer paints all the
