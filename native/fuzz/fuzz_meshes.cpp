@@ -67,6 +67,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       map_particles(in.flag() ? V : in.points(nv, 8.0), F, p, positions);
       fuzz::expect_clean([&] { triangle_jacobians(V, in.points(nv + (in.flag() ? 1 : 0), 8.0), F); });
       fuzz::expect_clean([&] { locate_particles(V, F, in.points(in.range(0, 20), 8.0), seed); });
+      fuzz::expect_clean([&] { locate_points(V, F, in.points(in.range(0, 20), 8.0), in.range(-1, 3)); });
       fuzz::expect_clean([&] {
         // Stamps on arbitrary triangles (some out of range), maps and rectangles.
         const int k = in.range(0, 12);

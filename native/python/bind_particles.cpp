@@ -53,6 +53,21 @@ void bind_particles(py::module_& m) {
         py::arg("layout"), py::arg("triangles"), py::arg("points"), py::arg("seed"),
         "Particles at points of a 2D layout of the mesh (per-vertex UVs, say); points outside are dropped; "
         "'source' gives the index of the point each particle came from.");
+  m.def("locate_points", [](const Points2& layout, const Tris& triangles, const Points2& points, int threads) {
+          LocatedPoints located;
+          {
+            py::gil_scoped_release release;
+            located = locate_points(layout, triangles, points, threads);
+          }
+          py::dict d;
+          d["point"] = py::cast(std::move(located.point));
+          d["triangle"] = py::cast(std::move(located.triangle));
+          d["barycentric"] = py::cast(std::move(located.barycentric));
+          return d;
+        },
+        py::arg("layout"), py::arg("triangles"), py::arg("points"), py::arg("threads") = 0,
+        "Where points of a 2D layout of the mesh lie on it, in point order: a dict of 'point' (the index of "
+        "each point found inside a triangle), 'triangle' and 'barycentric' (K, 3); on threads (0 = all cores).");
   m.def("map_particles", [](const Points2& vertices, const Tris& triangles, const py::dict& particles, py::object indices) {
           Points2 out;
           // Read from the dict's arrays in place: all of them in order, or some in the order

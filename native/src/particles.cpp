@@ -3,6 +3,7 @@
 #include "livecanvas/deterministic_random.h"
 
 #include "check_mesh.h"
+#include "parallel_tiles.h"
 
 #include <Eigen/LU>
 
@@ -230,13 +231,16 @@ Particles select_by_tone(const Particles& particles, const Eigen::VectorXf& dark
   return out;
 }
 
-Particles locate_particles(const Points2& layout, const Triangles3& F, const Points2& points, std::uint64_t seed,
-                           Eigen::VectorXi* source) {
-  check_mesh(layout, F, "locate particles");
-  if (!points.allFinite()) throw std::invalid_argument("locate particles: a point is not finite");
-  if (points.rows() > kMaxParticles) throw std::invalid_argument("locate particles: too many points");
-  Particles out;
-  if (source) source->resize(0);
+namespace {
+
+// locate_points, its refusals beginning with `what` (the name of the function called).
+LocatedPoints locate_points_for(const Points2& layout, const Triangles3& F, const Points2& points, int threads,
+                                const std::string& what) {
+  check_mesh(layout, F, what.c_str());
+  if (!points.allFinite()) throw std::invalid_argument(what + ": a point is not finite");
+  if (points.rows() > kMaxParticles) throw std::invalid_argument(what + ": too many points");
+  const int thread_count = draw_detail::thread_count(DrawSettings{threads});
+  LocatedPoints out;
   if (F.rows() == 0 || points.rows() == 0) return out;
   Eigen::Matrix<double, Eigen::Dynamic, 4, Eigen::RowMajor> boxes(F.rows(), 4);
   double mean_side = 0.0;
@@ -249,39 +253,73 @@ Particles locate_particles(const Points2& layout, const Triangles3& F, const Poi
   const Eigen::RowVector4d bounds(boxes.col(0).minCoeff(), boxes.col(1).minCoeff(), boxes.col(2).maxCoeff(),
                                   boxes.col(3).maxCoeff());
   const Grid grid = bin_boxes(boxes, std::max(mean_side, 1e-12), bounds);
-  resize(out, points.rows());
-  std::vector<int> from(points.rows());
-  DeterministicRandom random(seed);
-  Eigen::Index k = 0;
-  for (Eigen::Index i = 0; i < points.rows(); ++i) {
-    const double px = points(i, 0), py = points(i, 1);
-    if (px < bounds(0) || px > bounds(2) || py < bounds(1) || py > bounds(3)) continue;
-    const int c = grid.cy(py) * grid.nx + grid.cx(px);
-    for (int e = grid.start[c]; e < grid.start[c + 1]; ++e) {
-      const int t = grid.items[e];
-      const Eigen::RowVector2d a = layout.row(F(t, 0)), b = layout.row(F(t, 1)), d = layout.row(F(t, 2));
-      const double det = (b(0) - a(0)) * (d(1) - a(1)) - (b(1) - a(1)) * (d(0) - a(0));
-      if (det == 0.0) continue;
-      const double u = ((px - a(0)) * (d(1) - a(1)) - (py - a(1)) * (d(0) - a(0))) / det;
-      const double v = ((b(0) - a(0)) * (py - a(1)) - (b(1) - a(1)) * (px - a(0))) / det;
-      const double tol = -1e-12;  // a point on a shared edge belongs to the first triangle found
-      if (u < tol || v < tol || u + v > 1.0 - tol) continue;
-      out.triangle(k) = t;
-      out.barycentric.row(k) << 1.0 - u - v, u, v;
-      fill_attributes(random, out, k);
-      from[k] = static_cast<int>(i);
-      ++k;
-      break;
+  // Runs of points are located in parallel, each into its own list, and joined in point order.
+  struct Found {
+    int point, triangle;
+    double u, v;
+  };
+  const std::size_t count = static_cast<std::size_t>(points.rows()), chunk = 16384;
+  std::vector<std::vector<Found>> runs(draw_detail::chunk_count(count, chunk));
+  draw_detail::parallel_ranges(count, chunk, thread_count, [&](int r, std::size_t begin, std::size_t end) {
+    std::vector<Found>& found = runs[r];
+    found.reserve(end - begin);
+    for (std::size_t i = begin; i < end; ++i) {
+      const Eigen::Index p = static_cast<Eigen::Index>(i);
+      const double px = points(p, 0), py = points(p, 1);
+      if (px < bounds(0) || px > bounds(2) || py < bounds(1) || py > bounds(3)) continue;
+      const int c = grid.cy(py) * grid.nx + grid.cx(px);
+      for (int e = grid.start[c]; e < grid.start[c + 1]; ++e) {
+        const int t = grid.items[e];
+        const Eigen::RowVector2d a = layout.row(F(t, 0)), b = layout.row(F(t, 1)), d = layout.row(F(t, 2));
+        const double det = (b(0) - a(0)) * (d(1) - a(1)) - (b(1) - a(1)) * (d(0) - a(0));
+        if (det == 0.0) continue;
+        const double u = ((px - a(0)) * (d(1) - a(1)) - (py - a(1)) * (d(0) - a(0))) / det;
+        const double v = ((b(0) - a(0)) * (py - a(1)) - (b(1) - a(1)) * (px - a(0))) / det;
+        const double tol = -1e-12;  // a point on a shared edge belongs to the first triangle found
+        if (u < tol || v < tol || u + v > 1.0 - tol) continue;
+        found.push_back({static_cast<int>(i), t, u, v});
+        break;
+      }
     }
-  }
-  out.triangle.conservativeResize(k);
-  out.barycentric.conservativeResize(k, 3);
-  out.random.conservativeResize(k, kAttributeCount);
+  });
+  std::size_t total = 0;
+  for (const auto& run : runs) total += run.size();
+  out.point.resize(static_cast<Eigen::Index>(total));
+  out.triangle.resize(static_cast<Eigen::Index>(total));
+  out.barycentric.resize(static_cast<Eigen::Index>(total), 3);
+  Eigen::Index k = 0;
+  for (const auto& run : runs)
+    for (const Found& f : run) {
+      out.point(k) = f.point;
+      out.triangle(k) = f.triangle;
+      out.barycentric.row(k) << 1.0 - f.u - f.v, f.u, f.v;
+      ++k;
+    }
+  return out;
+}
+
+}  // namespace
+
+LocatedPoints locate_points(const Points2& layout, const Triangles3& F, const Points2& points, int threads) {
+  return locate_points_for(layout, F, points, threads, "locate points");
+}
+
+Particles locate_particles(const Points2& layout, const Triangles3& F, const Points2& points, std::uint64_t seed,
+                           Eigen::VectorXi* source) {
+  const LocatedPoints located = locate_points_for(layout, F, points, 0, "locate particles");
+  const Eigen::Index k = located.point.size();
+  Particles out;
+  resize(out, k);
+  out.triangle = located.triangle;
+  out.barycentric = located.barycentric;
+  // The random attributes drawn in point order, as when the points were located one by one.
+  DeterministicRandom random(seed);
+  for (Eigen::Index j = 0; j < k; ++j) fill_attributes(random, out, j);
   std::vector<Eigen::Index> moved_from;
   Particles sorted = sorted_by_triangle(out, static_cast<int>(F.rows()), &moved_from);
   if (source) {
     source->resize(k);
-    for (Eigen::Index j = 0; j < k; ++j) (*source)(j) = from[moved_from[j]];
+    for (Eigen::Index j = 0; j < k; ++j) (*source)(j) = located.point(moved_from[j]);
   }
   return sorted;
 }

@@ -222,6 +222,38 @@ TEST(Particles, LocateFindsTheTriangleAndBarycentricsOfPoints) {
   EXPECT_LT(worst, 1e-12);
 }
 
+TEST(Particles, LocatedPointsAreTheLocatedParticlesInPointOrderOnAnyThreadCount) {
+  const RegionMesh m = square_mesh(300);
+  // A grid of 300 × 300 points over and around the square (several runs of points), some outside.
+  Points2 points(90000, 2);
+  for (int j = 0; j < 300; ++j)
+    for (int i = 0; i < 300; ++i) points.row(j * 300 + i) << -0.1 + 1.2 * (i + 0.5) / 300, -0.1 + 1.2 * (j + 0.5) / 300;
+  Eigen::VectorXi source;
+  const Particles particles = locate_particles(m.vertices, m.triangles, points, 1, &source);
+  const LocatedPoints located = locate_points(m.vertices, m.triangles, points, 1);
+  ASSERT_EQ(located.point.size(), particles.size());
+  ASSERT_LT(located.point.size(), 90000);  // the points outside are left out
+  EXPECT_TRUE(std::is_sorted(located.point.data(), located.point.data() + located.point.size()));
+  std::vector<Eigen::Index> at(90000, -1);  // where each point's particle went
+  for (Eigen::Index k = 0; k < source.size(); ++k) at[source(k)] = k;
+  for (Eigen::Index k = 0; k < located.point.size(); ++k) {
+    const Eigen::Index p = at[located.point(k)];
+    ASSERT_GE(p, 0) << "point " << located.point(k) << " has no particle";
+    ASSERT_EQ(located.triangle(k), particles.triangle(p));
+    ASSERT_EQ(std::memcmp(&located.barycentric(k, 0), &particles.barycentric(p, 0), 3 * sizeof(double)), 0);
+  }
+  for (int threads : {2, 7}) {
+    const LocatedPoints again = locate_points(m.vertices, m.triangles, points, threads);
+    EXPECT_EQ(again.point, located.point) << threads << " threads";
+    EXPECT_EQ(again.triangle, located.triangle) << threads << " threads";
+    EXPECT_EQ(std::memcmp(again.barycentric.data(), located.barycentric.data(), located.barycentric.size() * sizeof(double)), 0);
+  }
+  EXPECT_TRUE(refused_with([&] { locate_points(m.vertices, m.triangles, points, -1); }, {"thread count must be >= 0"}));
+  points(5, 1) = std::nan("");
+  EXPECT_TRUE(refused_with([&] { locate_points(m.vertices, m.triangles, points); }, {"locate points: a point is not finite"}));
+  EXPECT_TRUE(refused_with([&] { locate_particles(m.vertices, m.triangles, points, 1); }, {"locate particles: a point is not finite"}));
+}
+
 TEST(Particles, BadInputIsRefusedClearly) {
   const RegionMesh m = square_mesh(100);
   EXPECT_THROW(uniform_particles(m.vertices, m.triangles, -1, 1), std::invalid_argument);

@@ -65,7 +65,7 @@ class PlanImage:
         centres = np.stack([lo[0] + (ii.ravel() + 0.5) * self.step, lo[1] + (jj.ravel() + 0.5) * self.step], axis=1)
         lc = native.module()
         # Where each pixel centre lies on the mesh, and so where it looks at the reference.
-        located = lc.locate_particles(rest.xy, rest.triangles, centres, 0)
+        located = lc.locate_points(rest.xy, rest.triangles, centres)
         rgba = np.zeros((len(centres), 4), np.float32)
         if len(located["triangle"]):
             if reference.kind == "COLOR":
@@ -74,7 +74,7 @@ class PlanImage:
                 uv = ref_math.barycentric_uv(references.loop_uvs(rest, reference.uv_map), rest.triangle_loops,
                                              located["triangle"], located["barycentric"])
                 colours = self._sample(obj, reference, uv, images, problems, what)
-            rgba[located["source"]] = colours
+            rgba[located["point"]] = colours
         self.rgba = np.ascontiguousarray(rgba.reshape(self.height, self.width, 4))
         mask = np.zeros((self.height, self.width, 4), dtype=np.float32)
         lc.composite_faces(mask, (rest.xy - lo) / self.step, rest.triangles,

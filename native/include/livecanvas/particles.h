@@ -57,6 +57,24 @@ Particles blue_noise_particles(const Points2& V, const Triangles3& F, std::int64
 // its own `keep` attribute and its tone, so it flickers in and out only when its tone moves.
 Particles select_by_tone(const Particles& particles, const Eigen::VectorXf& darkness, double coverage);
 
+// Points of a 2D layout of the mesh found on it, in point order: point(k) lies in
+// triangle(k) at barycentric(k) (points outside every triangle are left out).
+struct LocatedPoints {
+  Eigen::VectorXi point;                                                 // #K
+  Eigen::VectorXi triangle;                                              // #K
+  Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor> barycentric;  // #K by 3
+};
+
+// Inputs:
+//   layout   #V by 2 positions of the mesh's vertices in some 2D layout (UVs, rest pose)
+//   F        #F by 3 triangles
+//   points   #P by 2 points in that layout
+//   threads  0 = all cores; the same result on any count
+// Returns where each point inside a triangle lies (a point on an edge shared by two triangles
+// belongs to the one listed first). locate_particles is this with random attributes, sorted;
+// a lookup (a plan's picture of the reference) needs neither.
+LocatedPoints locate_points(const Points2& layout, const Triangles3& F, const Points2& points, int threads = 0);
+
 // Inputs:
 //   layout  #V by 2 positions of the mesh's vertices in some 2D layout (UVs, rest pose)
 //   F       #F by 3 triangles
