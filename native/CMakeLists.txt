@@ -34,6 +34,7 @@ add_library(livecanvas_core STATIC
   src/load_texture.cpp
   src/draw_strokes.cpp
   src/smooth_strokes.cpp
+  src/bilinear_samples.cpp
   src/box_gaussian_blur.cpp
   src/painterly_strokes.cpp
   src/mosaic_tiles.cpp

@@ -1,6 +1,7 @@
 """The native module's frame-path bindings give the numbers the add-on's numpy code gave before
 them, to the bit: a BRUSH frame's stamps (carried_stamps), the paper under the strokes
-(composite_over's below) and the stamps read in place (draw_stamps)."""
+(composite_over's below), the stamps read in place (draw_stamps) and the reference samples
+(bilinear_samples)."""
 import numpy as np
 
 from livecanvas import native
@@ -109,3 +110,46 @@ def test_stamps_read_in_place_or_converted_draw_the_same_frame():
                    index.astype(np.int64), textures, threads=2)
     assert in_place.any()
     assert converted.tobytes() == in_place.tobytes()
+
+
+def test_bilinear_samples_are_the_numpy_samples_to_the_bit_on_any_thread_count():
+    from livecanvas.core import references
+
+    lc = native.module()
+    rng = np.random.default_rng(11)
+    for height, width in ((37, 53), (1, 9), (6, 1), (1, 1), (256, 300), (2, 40000)):  # wider than frames go
+        pixels = rng.uniform(-0.5, 4.0, (height, width, 4)).astype(np.float32)
+        uv = np.concatenate([
+            rng.uniform(-0.3, 1.3, (5000, 2)),                        # inside and past the edges
+            (rng.integers(0, 2 * width + 1, (200, 2)) / (2.0 * width)),  # on pixel centres and borders
+            [[np.inf, 0.5], [-np.inf, 0.5], [0.5, np.inf], [-1e300, 1e300], [0.0, 1.0], [1.0, 0.0]],
+        ])
+        want = references.sample_image_bilinear(pixels, uv)
+        for threads in (1, 2, 7):
+            got = lc.bilinear_samples(pixels, uv, threads=threads)
+            assert got.dtype == np.float32 and got.shape == (len(uv), 4)
+            assert np.array_equal(got, want), (height, width, threads)
+
+
+def test_bilinear_samples_refuse_what_they_cannot_sample():
+    lc = native.module()
+    pixels = np.zeros((4, 4, 4), np.float32)
+    for uv, message in (([[0.5, np.nan]], "texture coordinate 0 is not a number"),
+                        (np.zeros((3, 2)), None)):
+        if message is None:
+            assert lc.bilinear_samples(pixels, uv).shape == (3, 4)
+            continue
+        try:
+            lc.bilinear_samples(pixels, uv)
+        except ValueError as error:
+            assert message in str(error)
+        else:
+            raise AssertionError("a NaN coordinate was sampled")
+    for bad, message in ((np.zeros((4, 4, 3), np.float32), "the image must be an array (H, W, 4)"),
+                         (np.zeros((0, 4, 4), np.float32), "image size must be in [1, 1048576] per side, got 4 by 0")):
+        try:
+            lc.bilinear_samples(bad, [[0.5, 0.5]])
+        except ValueError as error:
+            assert message in str(error), str(error)
+        else:
+            raise AssertionError("a bad image was sampled")

@@ -1,6 +1,7 @@
 #include "bind.h"
 #include "converters.h"
 
+#include "livecanvas/bilinear_samples.h"
 #include "livecanvas/mosaic_tiles.h"
 #include "livecanvas/painterly_strokes.h"
 #include "livecanvas/smooth_strokes.h"
@@ -31,6 +32,24 @@ Reference reference_of(const Image& reference, const py::object& mask) {
 }  // namespace
 
 void bind_planning(py::module_& m) {
+  m.def("bilinear_samples",
+        [](const Image& image, const Points2& uv, int threads) {
+          check_image(image, "the image");
+          if (image.shape(0) > kMaxBilinearSide || image.shape(1) > kMaxBilinearSide)
+            throw std::invalid_argument("bilinear samples: image size must be in [1, 1048576] per side, got " +
+                                        std::to_string(image.shape(1)) + " by " + std::to_string(image.shape(0)));
+          Samples4 out;
+          {
+            py::gil_scoped_release release;
+            out = bilinear_samples(image.data(), static_cast<int>(image.shape(1)), static_cast<int>(image.shape(0)), uv,
+                                   threads);
+          }
+          return out;
+        },
+        py::arg("image"), py::arg("uv"), py::arg("threads") = 0,
+        "Bilinear samples (N, 4) float32 of an image (H, W, 4), row 0 at the bottom, at texture coordinates "
+        "uv (N, 2): (0, 0) its bottom-left corner, (1, 1) its top-right, the edge pixels extended beyond; "
+        "the bits of core/references.py sample_image_bilinear, on threads (0 = all cores).");
   m.def("weighted_voronoi_stipples",
         [](py::array_t<float, py::array::c_style | py::array::forcecast> density, int count, int iterations,
            std::uint64_t seed) {

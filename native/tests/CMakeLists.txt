@@ -17,6 +17,7 @@ add_executable(livecanvas_tests
   test_draw_strokes.cpp
   test_painterly_strokes.cpp
   test_box_gaussian_blur.cpp
+  test_bilinear_samples.cpp
   test_mosaic_tiles.cpp
   test_points.cpp
   test_region.cpp

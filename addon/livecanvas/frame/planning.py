@@ -88,7 +88,7 @@ class PlanImage:
             if image is None:
                 problems.missing(references.no_pixels_message(obj, reference), f"{what} is planned on a flat grey")
                 return np.tile(np.float32([0.5, 0.5, 0.5, 1.0]), (len(uv), 1))
-            return ref_math.sample_image_bilinear(image.pixels, uv)
+            return references.sample_image(image.pixels, uv)
         return ref_math.sample_gradient(reference.kind, uv, reference.color, reference.color_b,
                                         reference.gradient_start, reference.gradient_end)
 

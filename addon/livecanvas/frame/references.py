@@ -58,6 +58,16 @@ def loop_uvs(rest, name):
     return uv
 
 
+def sample_image(pixels, uv):
+    """Bilinear samples (N, 4) of a reference image at UVs: core/references.py's
+    sample_image_bilinear bit for bit, natively on all cores (a plan samples every pixel of its
+    picture, millions at a high Plan Resolution)."""
+    uv = np.ascontiguousarray(uv, dtype=np.float64).reshape(-1, 2)
+    if np.isnan(uv).any():
+        raise LiveCanvasError("its reference's UV map has coordinates that are not numbers; project the reference again")
+    return native.module().bilinear_samples(pixels, uv)
+
+
 def image_of(reference, images):
     """The reference's ImageData, or None where it has no pixels to read."""
     return images.get(reference.image) if reference.image is not None else None
@@ -100,7 +110,7 @@ def reference_samples(obj, reference, particles_key, particles, images, problems
     work_counts.note("sample reference")
     uv = ref_math.barycentric_uv(uv_loops, rest.triangle_loops, particles["triangle"], particles["barycentric"])
     if pixels is not None:
-        samples = ref_math.sample_image_bilinear(pixels, uv)
+        samples = sample_image(pixels, uv)
     else:
         samples = ref_math.sample_gradient(reference.kind, uv, reference.color, reference.color_b,
                                            reference.gradient_start, reference.gradient_end)
@@ -163,7 +173,7 @@ def edge_angles(obj, particles_key, particles, images, problems):
             return np.full(count, fallback)
         pixels = image.pixels
         step = 1.0 / max(pixels.shape[:2])
-        sample = lambda at: ref_math.luminance(ref_math.sample_image_bilinear(pixels, at))  # noqa: E731
+        sample = lambda at: ref_math.luminance(sample_image(pixels, at))  # noqa: E731
     else:
         step = 1.0 / 512.0
         sample = lambda at: ref_math.luminance(ref_math.sample_gradient(  # noqa: E731
