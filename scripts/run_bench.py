@@ -24,8 +24,8 @@ import blender_matrix  # noqa: E402
 # The native benchmarks that have a peer, run again as repetitions in random order: ours and
 # the peer's then sample the same moments of a shared machine, whose speed drifts by half within
 # minutes, and their medians are what the ratios compare.
-PAIRED = ("^BM_(stamps_1080p_100k_(ours|ours_1thread|ours_avx2|cairo)|lloyd_(ours|cgal)_10k|"
-          "composite_4k_(ours|memcpy)|particle_map_1m(_memcpy)?)$")
+PAIRED = ("^BM_(stamps_1080p_100k_(ours|ours_1thread|ours_avx2|cairo)|faces_1080p_(ours|ours_1thread|cairo)|"
+          "lloyd_(ours|cgal)_10k|composite_4k_(ours|memcpy)|particle_map_1m(_memcpy)?)$")
 PAIRED_REPETITIONS = 5
 
 
@@ -45,6 +45,17 @@ def native_results(build, out):
     assert not missing, f"no interleaved median for {sorted(missing)}"
     runs.update(medians)
     ms = lambda name: runs[name]["real_time"]  # units are milliseconds (set in the bench)
+
+    def against_cairo(prefix, variants):
+        """prefix_ours against prefix_cairo, and each prefix_ours_<variant> against it too."""
+        peer = ms(prefix + "_cairo")
+        out = {"ours_ms": round(ms(prefix + "_ours"), 3), "peer_ms": round(peer, 3),
+               "speedup": round(peer / ms(prefix + "_ours"), 3)}
+        for variant in variants:
+            ours = ms(f"{prefix}_ours_{variant}")
+            out[f"ours_{variant}_ms"], out[f"speedup_{variant}"] = round(ours, 3), round(peer / ours, 3)
+        return out
+
     ours, peer = runs["BM_lloyd_ours_10k"], runs["BM_lloyd_cgal_10k"]
     stipple_ms = ms("BM_stipple_lloyd_1mpx_20k")
     stamps = runs["BM_stamps_1080p_100k_ours"]
@@ -52,18 +63,20 @@ def native_results(build, out):
     memcpy_gbs = runs["BM_composite_4k_memcpy"]["bytes_per_second"] / 1e9
     return {
         "stamps_1080p_100k": {
-            "ours_ms": round(ms("BM_stamps_1080p_100k_ours"), 3),
-            "peer_ms": round(ms("BM_stamps_1080p_100k_cairo"), 3),
-            "speedup": round(ms("BM_stamps_1080p_100k_cairo") / ms("BM_stamps_1080p_100k_ours"), 3),
-            "ours_1thread_ms": round(ms("BM_stamps_1080p_100k_ours_1thread"), 3),
-            "speedup_1thread": round(ms("BM_stamps_1080p_100k_cairo") / ms("BM_stamps_1080p_100k_ours_1thread"), 3),
-            # The AVX2 loop, which CPUs without AVX-512 run (the same bits).
-            "ours_avx2_ms": round(ms("BM_stamps_1080p_100k_ours_avx2"), 3),
-            "speedup_avx2": round(ms("BM_stamps_1080p_100k_cairo") / ms("BM_stamps_1080p_100k_ours_avx2"), 3),
+            # The AVX2 loop is what CPUs without AVX-512 run (the same bits).
+            **against_cairo("BM_stamps_1080p_100k", ("1thread", "avx2")),
             "notes": (f"100k oriented, bilinear-textured (mipmapped) stamps 6-30 px into a 1920x1080 float frame on "
                       f"{int(stamps.get('threads', 0))} threads, against Cairo (ARGB32, bilinear, one thread) drawing "
                       "the same stamps with the brush as a mask; medians of 5 repetitions interleaved with the peer's; "
                       "target >= 12 (AVX2 loop >= 8)"),
+        },
+        "faces_1080p": {
+            **against_cairo("BM_faces_1080p", ("1thread",)),
+            "notes": (f"FACES: {int(runs['BM_faces_1080p_ours']['triangles'])} triangles of a mesh filling a "
+                      f"1920x1080 float frame, each its own colour, 16 samples a pixel, on "
+                      f"{int(runs['BM_faces_1080p_ours']['threads'])} threads, against Cairo (ARGB32, "
+                      "antialiased) filling the same triangles one by one; medians of 5 repetitions interleaved "
+                      "with the peer's; reported"),
         },
         "composite_4k": {
             "ours_ms": round(ms("BM_composite_4k_ours"), 3),

@@ -1,7 +1,7 @@
 """The native module's frame-path bindings give the numbers the add-on's numpy code gave before
 them, to the bit: a BRUSH frame's stamps (carried_stamps), the paper under the strokes
 (composite_over's below), the stamps read in place (draw_stamps) and the reference samples
-(bilinear_samples)."""
+(bilinear_samples); and filled faces (composite_faces) give the same bits on any thread count."""
 import numpy as np
 
 from livecanvas import native
@@ -153,3 +153,24 @@ def test_bilinear_samples_refuse_what_they_cannot_sample():
             assert message in str(error), str(error)
         else:
             raise AssertionError("a bad image was sampled")
+
+
+def test_faces_give_the_same_bits_on_any_thread_count_and_refuse_a_negative_one():
+    lc, rest, triangles, pixels, *_ = _scene(count=10)
+    colors = np.random.default_rng(5).uniform(0.1, 1.0, (len(triangles), 4)).astype(np.float32)
+    colors[:, :3] *= colors[:, 3:]
+    frames = []
+    for threads in (1, 2, 5, 0):
+        frame = np.full((400, 640, 4), 0.25, np.float32)
+        lc.composite_faces(frame, pixels, triangles, colors, 4, threads)
+        frames.append(frame)
+    assert frames[0][200, 300, 3] > 0.3 and (frames[0][0, 0] == 0.25).all()  # the mesh covers the middle only
+    assert all(frame.tobytes() == frames[0].tobytes() for frame in frames[1:])
+    frame = np.zeros((40, 40, 4), np.float32)
+    try:
+        lc.composite_faces(frame, pixels, triangles, colors, 4, -1)
+    except ValueError as error:
+        assert "thread count must be >= 0" in str(error)
+    else:
+        raise AssertionError("a negative thread count was taken")
+    assert not frame.any()

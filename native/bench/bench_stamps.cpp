@@ -9,6 +9,8 @@
 #include <benchmark/benchmark.h>
 #include <cairo.h>
 
+#include "cairo_clear.h"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -140,11 +142,7 @@ static void BM_stamps_1080p_100k_cairo(benchmark::State& state) {
   cairo_t* cr = cairo_create(target);
   for (auto _ : state) {
     state.PauseTiming();
-    cairo_save(cr);
-    cairo_set_operator(cr, CAIRO_OPERATOR_CLEAR);
-    cairo_paint(cr);
-    cairo_restore(cr);
-    cairo_surface_flush(target);
+    clear_cairo_target(cr, target);
     state.ResumeTiming();
     for (int i = 0; i < kStamps; ++i) {
       // Brush pixel (px, py) from its top → centre + (px/64 − ½)·u + ((64 − py)/64 − ½)·v in

@@ -89,7 +89,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       for (int i = 0; i < faces; ++i)
         for (int k = 0; k < 3; ++k) f(i, k) = in.range(-1, n);
       const int samples = in.range(0, 9);
-      fuzz::expect_clean([&] { composite_faces(v, f, colours(in, faces), samples, frame); });
+      fuzz::expect_clean([&] { composite_faces(v, f, colours(in, faces), samples, frame, settings.threads); });
       break;
     }
     default: {

@@ -141,15 +141,17 @@ void bind_raster(py::module_& m) {
         "Polyline strokes (stroke k = points[first[k]:first[k+1]], width per point), each the union of its "
         "round-capped segments, composited in order (blank: as draw_dots).");
   m.def("composite_faces",
-        [](FrameArray frame, const Points2& vertices, const Tris& triangles, const Colors& colors, int samples_per_axis) {
+        [](FrameArray frame, const Points2& vertices, const Tris& triangles, const Colors& colors, int samples_per_axis,
+           int threads) {
           Frame f = frame_of(frame);
           py::gil_scoped_release release;
-          composite_faces(vertices, triangles, colors, samples_per_axis, f);
+          composite_faces(vertices, triangles, colors, samples_per_axis, f, threads);
         },
         py::arg("frame"), py::arg("vertices"), py::arg("triangles"), py::arg("colors"),
-        py::arg("samples_per_axis") = 4,
+        py::arg("samples_per_axis") = 4, py::arg("threads") = 0,
         "FACES style: composite flat-filled, antialiased triangles over a premultiplied RGBA "
-        "frame (H, W, 4) float32, row 0 at the bottom; vertices in pixels.");
+        "frame (H, W, 4) float32, row 0 at the bottom; vertices in pixels; on threads (0 = all cores), "
+        "the same bits on any count.");
 }
 
 }  // namespace livecanvas::python

@@ -4,6 +4,10 @@
 #include "invalid_argument.h"
 
 #include <gtest/gtest.h>
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <random>
 #include <vector>
 
 using namespace livecanvas;
@@ -106,5 +110,152 @@ TEST(CompositeFaces, RejectsNaNAndLeavesFrameUntouched) {
   f(0, 2) = 3;
   EXPECT_TRUE(livecanvas::test::refused_with([&] { composite_faces(v, f, solid(1, 1, 1, 1), 4, frame); },
                                              {"composite faces: triangle 0 names vertex 3 of 3"}));
+  for (float p : px) EXPECT_EQ(p, 0.5f);
+}
+
+namespace {
+
+// The definition of the coverage, sample by sample, as a reference for the row runs of
+// composite_faces: snap to 1/256 px, test every sample of the triangle's pixel box against the
+// three edge functions (top-left rule), add count / samples × colour in triangle order, then
+// composite the layer "over" the frame. Triangles must lie within 1024 px of the frame.
+void faces_by_every_sample(const Points2& V, const F3& F, const C4& colors, int spa, Frame& frame) {
+  const double sub = 256.0, step = sub / spa;
+  std::vector<float> layer(static_cast<std::size_t>(frame.width) * frame.height * 4, 0.0f);
+  for (Eigen::Index f = 0; f < F.rows(); ++f) {
+    double x[3], y[3];
+    for (int i = 0; i < 3; ++i) {
+      x[i] = std::nearbyint(V(F(f, i), 0) * sub);
+      y[i] = std::nearbyint(V(F(f, i), 1) * sub);
+    }
+    const double area = (x[1] - x[0]) * (y[2] - y[0]) - (y[1] - y[0]) * (x[2] - x[0]);
+    if (area == 0.0) continue;
+    if (area < 0.0) {
+      std::swap(x[1], x[2]);
+      std::swap(y[1], y[2]);
+    }
+    const int px0 = std::max(0, static_cast<int>(std::floor(std::min({x[0], x[1], x[2]}) / sub)));
+    const int px1 = std::min(frame.width - 1, static_cast<int>(std::floor(std::max({x[0], x[1], x[2]}) / sub)));
+    const int py0 = std::max(0, static_cast<int>(std::floor(std::min({y[0], y[1], y[2]}) / sub)));
+    const int py1 = std::min(frame.height - 1, static_cast<int>(std::floor(std::max({y[0], y[1], y[2]}) / sub)));
+    for (int py = py0; py <= py1; ++py)
+      for (int px = px0; px <= px1; ++px) {
+        int count = 0;
+        for (int sy = 0; sy < spa; ++sy)
+          for (int sx = 0; sx < spa; ++sx) {
+            const double sxp = px * sub + (sx + 0.5) * step, syp = py * sub + (sy + 0.5) * step;
+            bool in = true;
+            for (int i = 0; i < 3; ++i) {
+              const int j = (i + 1) % 3;
+              const double ex = x[j] - x[i], ey = y[j] - y[i];
+              const double e = ex * (syp - y[i]) - ey * (sxp - x[i]);
+              in = in && (e > 0.0 || (e == 0.0 && (ey < 0.0 || (ey == 0.0 && ex < 0.0))));
+            }
+            count += in;
+          }
+        if (!count) continue;
+        float* dst = &layer[(static_cast<std::size_t>(py) * frame.width + px) * 4];
+        const float w = count * (1.0f / static_cast<float>(spa * spa));
+        for (int k = 0; k < 4; ++k) dst[k] += w * colors(f, k);
+      }
+  }
+  for (std::size_t p = 0; p < layer.size(); p += 4) {
+    float* src = &layer[p];
+    if (src[3] == 0.0f) continue;
+    if (src[3] > 1.0f) {
+      const float s = 1.0f / src[3];
+      for (int k = 0; k < 4; ++k) src[k] *= s;
+    }
+    const float keep = 1.0f - src[3];
+    for (int k = 0; k < 4; ++k) frame.rgba[p + k] = src[k] + frame.rgba[p + k] * keep;
+  }
+}
+
+// Random triangles over a w × h frame: big and small, slivers, some off the frame's edges,
+// vertices often on the 1/16-px lattice so that samples fall exactly on edges and corners,
+// and a fan of triangles sharing edges.
+void random_faces(int w, int h, unsigned seed, Points2& V, F3& F, C4& colors) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const int n = 60;
+  V.resize(3 * n + 9, 2);
+  F.resize(n + 8, 3);
+  colors.resize(n + 8, 4);
+  for (int t = 0; t < n; ++t) {
+    const double size = t % 3 == 0 ? 0.5 + 2.0 * u(rng) : 4.0 + 30.0 * u(rng);
+    const double cx = -8.0 + (w + 16.0) * u(rng), cy = -8.0 + (h + 16.0) * u(rng);
+    for (int i = 0; i < 3; ++i) {
+      double x = cx + size * (u(rng) - 0.5), y = cy + size * (u(rng) - 0.5);
+      if (t % 2 == 0) x = std::round(x * 16.0) / 16.0, y = std::round(y * 16.0) / 16.0;
+      V.row(3 * t + i) << x, y;
+    }
+    F.row(t) << 3 * t, 3 * t + 1, 3 * t + 2;
+  }
+  // A fan around a centre on the pixel lattice: eight triangles with shared edges.
+  const int c = 3 * n;
+  V.row(c) << w / 2.0, h / 2.0;
+  for (int i = 0; i < 8; ++i) V.row(c + 1 + i) << w / 2.0 + 9.0 * std::cos(i * M_PI / 4), h / 2.0 + 9.0 * std::sin(i * M_PI / 4);
+  for (int i = 0; i < 8; ++i) F.row(n + i) << c, c + 1 + i, c + 1 + (i + 1) % 8;
+  for (Eigen::Index t = 0; t < colors.rows(); ++t) {
+    const float a = static_cast<float>(0.2 + 0.8 * u(rng));
+    colors.row(t) << a * static_cast<float>(u(rng)), a * static_cast<float>(u(rng)), a * static_cast<float>(u(rng)), a;
+  }
+}
+
+}  // namespace
+
+TEST(CompositeFaces, RowRunsGiveTheBitsOfTestingEverySampleOnAnyThreadCount) {
+  const int w = 77, h = 53;  // several bands, the last one short
+  for (unsigned seed = 1; seed <= 6; ++seed) {
+    Points2 V;
+    F3 F;
+    C4 colors;
+    random_faces(w, h, seed, V, F, colors);
+    for (int spa : {1, 2, 4, 8}) {
+      std::vector<float> expected(w * h * 4, 0.0f);
+      for (int i = 0; i < w * h; ++i) expected[i * 4 + 1] = expected[i * 4 + 3] = 0.5f;  // under a half-transparent green
+      std::vector<float> base = expected;
+      Frame reference{w, h, expected.data()};
+      faces_by_every_sample(V, F, colors, spa, reference);
+      for (int threads : {1, 2, 7}) {
+        std::vector<float> px = base;
+        Frame frame{w, h, px.data()};
+        composite_faces(V, F, colors, spa, frame, threads);
+        int differ = 0;
+        for (std::size_t i = 0; i < px.size(); ++i) differ += std::memcmp(&px[i], &expected[i], sizeof(float)) != 0;
+        EXPECT_EQ(differ, 0) << "seed " << seed << ", " << spa << " samples per axis, " << threads << " threads";
+      }
+    }
+  }
+}
+
+TEST(CompositeFaces, ClippedTrianglesGiveTheSameBitsOnAnyThreadCount) {
+  const int w = 64, h = 40;
+  Points2 v(6, 2);
+  v << -1e6, -3e5, 2e6, 10.3, -5e5, 4e6, 10.2, 5.7, 50.1, 33.3, 3e5, -2e5;
+  F3 f(2, 3);
+  f << 0, 1, 2, 3, 4, 5;
+  const C4 colors = solid(2, 0.3f, 0.6f, 0.9f, 0.7f);
+  std::vector<float> one(w * h * 4, 0.0f);
+  Frame first{w, h, one.data()};
+  composite_faces(v, f, colors, 4, first, 1);
+  for (int threads : {2, 7}) {
+    std::vector<float> px(w * h * 4, 0.0f);
+    Frame frame{w, h, px.data()};
+    composite_faces(v, f, colors, 4, frame, threads);
+    EXPECT_EQ(std::memcmp(px.data(), one.data(), px.size() * sizeof(float)), 0) << threads << " threads";
+  }
+  EXPECT_FLOAT_EQ(one[(20 * w + 30) * 4 + 3], 0.7f);  // the huge triangle covers the middle
+}
+
+TEST(CompositeFaces, RejectsANegativeThreadCount) {
+  std::vector<float> px(4 * 4 * 4, 0.5f);
+  Frame frame{4, 4, px.data()};
+  Points2 v(3, 2);
+  v << 0, 0, 4, 0, 0, 4;
+  F3 f(1, 3);
+  f << 0, 1, 2;
+  EXPECT_TRUE(livecanvas::test::refused_with([&] { composite_faces(v, f, solid(1, 1, 1, 1), 4, frame, -1); },
+                                             {"thread count must be >= 0"}));
   for (float p : px) EXPECT_EQ(p, 0.5f);
 }

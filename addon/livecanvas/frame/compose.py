@@ -33,13 +33,22 @@ def _draw_item(lc, frame, item, samples, threads, images, blank=False):
         frame.fill(0.0)  # nothing drawn: still cleared
 
 
-def _hide_behind(lc, strokes, item, samples, coverage):
+def _hide_behind(lc, strokes, item, samples, threads, coverage):
     """Clears what is drawn so far where the item's mesh covers (Hide Behind): an overlapping
     part drawn before it no longer shows through its strokes. coverage: a zeroed scratch frame."""
     if len(item.triangles) == 0:
         return
-    lc.composite_faces(coverage, item.pixels, item.triangles, np.ones((len(item.triangles), 4), np.float32), samples)
+    lc.composite_faces(coverage, item.pixels, item.triangles, np.ones((len(item.triangles), 4), np.float32), samples,
+                       threads)
     strokes *= 1.0 - coverage[:, :, 3:4]
+
+
+def _clear_if_blank(frame, blank):
+    """For a call that composites over what the frame holds (faces, blends): a blank frame is
+    cleared first. Returns False, as the frame is no longer blank either way."""
+    if blank:
+        frame.fill(0.0)
+    return False
 
 
 def _draw_calls(lc, frame, calls, samples, threads, images, blank=False):
@@ -49,9 +58,7 @@ def _draw_calls(lc, frame, calls, samples, threads, images, blank=False):
     clear them first. Returns False where the frame is still blank (no call drew)."""
     for call in calls:
         if isinstance(call, Blend):
-            if blank:
-                frame.fill(0.0)
-                blank = False
+            blank = _clear_if_blank(frame, blank)
             mix = np.zeros_like(frame)
             for layer_calls, weight in call.layers:
                 layer = np.zeros_like(frame)
@@ -60,10 +67,8 @@ def _draw_calls(lc, frame, calls, samples, threads, images, blank=False):
             lc.composite_over(frame, mix, threads)
         elif isinstance(call, Faces):
             if len(call.triangles):
-                if blank:
-                    frame.fill(0.0)
-                    blank = False
-                lc.composite_faces(frame, call.pixels, call.triangles, call.colors, samples)
+                blank = _clear_if_blank(frame, blank)
+                lc.composite_faces(frame, call.pixels, call.triangles, call.colors, samples, threads)
         elif isinstance(call, Dots):
             if len(call.radii):
                 lc.draw_dots(frame, call.centers, call.radii, call.colors, threads=threads, blank=blank)
@@ -104,7 +109,7 @@ def draw_layers(lc, items, width, height, samples, threads, images, want_index=F
             progress(number, len(items), item.name)
         try:
             if item.hides_behind:
-                _hide_behind(lc, strokes, item, samples, frame("coverage", strokes.shape))
+                _hide_behind(lc, strokes, item, samples, threads, frame("coverage", strokes.shape))
             if index is None:
                 _draw_item(lc, strokes, item, samples, threads, images, blank=blank and number == 0)
             else:

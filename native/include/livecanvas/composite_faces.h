@@ -23,13 +23,14 @@ struct Frame {
 //   F                  #F by 3 vertex indices, either winding
 //   colors             #F by 4 premultiplied linear RGBA, one per triangle
 //   samples_per_axis   1, 2, 4 or 8 (samples per pixel = its square)
+//   threads            0 = all cores; the same bits on any count
 // Output:
 //   frame              the object's coverage layer is composited over it
-// Throws std::invalid_argument for non-finite coordinates, bad indices or sample counts; the
-//   frame is untouched then.
+// Throws std::invalid_argument for non-finite coordinates, bad indices, sample or thread counts;
+//   the frame is untouched then.
 void composite_faces(const Points2& V,
                      const Eigen::Matrix<int, Eigen::Dynamic, 3, Eigen::RowMajor>& F,
                      const Eigen::Matrix<float, Eigen::Dynamic, 4, Eigen::RowMajor>& colors,
-                     int samples_per_axis, Frame& frame);
+                     int samples_per_axis, Frame& frame, int threads = 0);
 
 }  // namespace livecanvas
