@@ -98,15 +98,17 @@ def _faults_of_a_zeroed_frame(pages):
 
 def _resident_growth_of_a_zeroed_frame(pages):
     """How many 4 KB pages the process's resident memory grows by while a np.zeros block of
-    `pages` pages is filled: about all of them where the block's memory had gone back to the OS,
-    none where it was kept. (Counted in resident memory, not faults: memory numpy once advised
-    for huge pages faults back in per 2 MB.)"""
+    `pages` pages is made and filled: about all of them where the block's memory had gone back
+    to the OS, none where it was kept. (Counted in resident memory, not faults: memory numpy once
+    advised for huge pages faults back in per 2 MB. Counted from before np.zeros: where glibc's
+    self-adjusting mmap threshold had risen above the block's size before it was fixed, the block
+    comes from the heap, and calloc clears it there, faulting trimmed pages back in itself.)"""
     def resident():
         with open("/proc/self/statm") as f:
             return int(f.read().split()[1]) * os.sysconf("SC_PAGE_SIZE") // 4096
 
-    block = np.zeros(pages * 1024, np.float32)
     before = resident()
+    block = np.zeros(pages * 1024, np.float32)
     block.fill(1.0)
     growth = resident() - before
     del block
