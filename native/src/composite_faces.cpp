@@ -185,9 +185,7 @@ std::vector<Snapped> snap_triangles(const Points2& V, const Eigen::Matrix<int, E
   const double gx0 = -1024.0, gy0 = -1024.0, gx1 = frame.width + 1024.0, gy1 = frame.height + 1024.0;
   static_assert(kGuard > 32768.0 + 1024.0, "guard band must hold the largest frame");
   const std::size_t count = static_cast<std::size_t>(F.rows()), chunk = 4096;
-  std::vector<std::vector<Snapped>> runs(draw_detail::chunk_count(count, chunk));
-  draw_detail::parallel_ranges(count, chunk, threads, [&](int r, std::size_t begin, std::size_t end) {
-    std::vector<Snapped>& out = runs[r];
+  auto snap_run = [&](std::size_t begin, std::size_t end, std::vector<Snapped>& out) {
     Snapped s;
     for (std::size_t f = begin; f < end; ++f) {
       const P2 a = V.row(F(f, 0)).transpose(), b = V.row(F(f, 1)).transpose(), c = V.row(F(f, 2)).transpose();
@@ -203,13 +201,8 @@ std::vector<Snapped> snap_triangles(const Points2& V, const Eigen::Matrix<int, E
       for (std::size_t k = 1; k + 1 < poly.size(); ++k)
         if (snap_triangle(poly[0], poly[k], poly[k + 1], color, x0, y0, w, h, s)) out.push_back(s);
     }
-  });
-  std::vector<Snapped> all;
-  std::size_t total = 0;
-  for (const auto& r : runs) total += r.size();
-  all.reserve(total);
-  for (const auto& r : runs) all.insert(all.end(), r.begin(), r.end());
-  return all;
+  };
+  return draw_detail::joined(draw_detail::parallel_lists<Snapped>(count, chunk, threads, snap_run));
 }
 
 constexpr int kBandRows = 16;  // a band of a 1920-px layer is 480 KB: it stays in cache

@@ -65,6 +65,38 @@ void parallel_ranges(std::size_t count, std::size_t chunk, int threads, const Wo
   });
 }
 
+// Runs work(begin, end, list) for the runs of parallel_ranges, each run appending what it finds
+// to its own list, and returns the lists in run order: read in that order, they give the same
+// sequence whatever the thread count.
+template <class T, class Work>
+std::vector<std::vector<T>> parallel_lists(std::size_t count, std::size_t chunk, int threads, const Work& work) {
+  std::vector<std::vector<T>> lists(static_cast<std::size_t>(chunk_count(count, chunk)));
+  parallel_ranges(count, chunk, threads, [&](int c, std::size_t begin, std::size_t end) {
+    work(begin, end, lists[static_cast<std::size_t>(c)]);
+  });
+  return lists;
+}
+
+// How many items the lists hold together.
+template <class T>
+std::size_t total_size(const std::vector<std::vector<T>>& lists) {
+  std::size_t total = 0;
+  for (const auto& list : lists) total += list.size();
+  return total;
+}
+
+// The lists joined in order into one.
+template <class T>
+std::vector<T> joined(std::vector<std::vector<T>>&& lists) {
+  std::vector<T> all;
+  all.reserve(total_size(lists));
+  for (auto& list : lists) {
+    all.insert(all.end(), list.begin(), list.end());
+    std::vector<T>().swap(list);
+  }
+  return all;
+}
+
 // Bins primitives 0 … count−1 into `tiles` tiles on up to `threads` threads: visit(k, add)
 // must call add(t) for each tile t that primitive k touches, the same way each time (it is
 // called twice: to count, then to fill, so that the lists are allocated once), and may run on

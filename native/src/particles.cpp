@@ -259,9 +259,7 @@ LocatedPoints locate_points_for(const Points2& layout, const Triangles3& F, cons
     double u, v;
   };
   const std::size_t count = static_cast<std::size_t>(points.rows()), chunk = 16384;
-  std::vector<std::vector<Found>> runs(draw_detail::chunk_count(count, chunk));
-  draw_detail::parallel_ranges(count, chunk, thread_count, [&](int r, std::size_t begin, std::size_t end) {
-    std::vector<Found>& found = runs[r];
+  auto locate_run = [&](std::size_t begin, std::size_t end, std::vector<Found>& found) {
     found.reserve(end - begin);
     for (std::size_t i = begin; i < end; ++i) {
       const Eigen::Index p = static_cast<Eigen::Index>(i);
@@ -281,9 +279,9 @@ LocatedPoints locate_points_for(const Points2& layout, const Triangles3& F, cons
         break;
       }
     }
-  });
-  std::size_t total = 0;
-  for (const auto& run : runs) total += run.size();
+  };
+  const auto runs = draw_detail::parallel_lists<Found>(count, chunk, thread_count, locate_run);
+  const std::size_t total = draw_detail::total_size(runs);
   out.point.resize(static_cast<Eigen::Index>(total));
   out.triangle.resize(static_cast<Eigen::Index>(total));
   out.barycentric.resize(static_cast<Eigen::Index>(total), 3);
