@@ -1,7 +1,7 @@
 """The native module's frame-path bindings give the numbers the add-on's numpy code gave before
 them, to the bit: a BRUSH frame's stamps (carried_stamps), the paper under the strokes
-(composite_over's below), the stamps read in place (draw_stamps) and the reference samples
-(bilinear_samples); and filled faces (composite_faces) give the same bits on any thread count."""
+(composite_over's below), the stamps read in place (draw_stamps), the reference samples
+(bilinear_samples) and the UVs they are taken at (frame/references.py uvs_at); and filled faces (composite_faces) give the same bits on any thread count."""
 import numpy as np
 
 from livecanvas import native
@@ -129,6 +129,34 @@ def test_bilinear_samples_are_the_numpy_samples_to_the_bit_on_any_thread_count()
             got = lc.bilinear_samples(pixels, uv, threads=threads)
             assert got.dtype == np.float32 and got.shape == (len(uv), 4)
             assert np.array_equal(got, want), (height, width, threads)
+
+
+def test_uvs_at_points_are_the_numpy_uvs_to_the_bit():
+    from types import SimpleNamespace
+
+    from livecanvas.core import references
+    from livecanvas.frame.references import uvs_at
+
+    lc, rest, triangles, pixels, particles, _keep, _rectangles = _scene(count=30000, seed=5)
+    rng = np.random.default_rng(5)
+    # One loop per triangle corner, as Blender's UV maps have: a seam on every edge, some UVs
+    # negative or far past the image, some coordinates -0.0.
+    triangle_loops = np.arange(3 * len(triangles), dtype=np.int32).reshape(-1, 3)
+    loop_uv = rest[triangles.ravel()] / 4.0 + rng.normal(0.0, 0.01, (triangle_loops.size, 2))
+    loop_uv[::7] *= -3.0
+    loop_uv[::11] = -0.0
+    loop_uv[::13] *= 1e6
+    layout = SimpleNamespace(triangle_loops=triangle_loops)
+    located = lc.locate_points(rest, triangles, rng.uniform([-0.1, -0.1], [4.1, 2.1], (20000, 2)))
+    corners = np.repeat(np.arange(len(triangles), dtype=np.int32), 3)  # points on the corners themselves
+    at_corners = (corners, np.tile(np.eye(3), (len(triangles), 1)))
+    for triangle, barycentric in ((particles["triangle"], particles["barycentric"]),
+                                  (located["triangle"], located["barycentric"]), at_corners):
+        want = references.barycentric_uv(loop_uv, triangle_loops, triangle, barycentric)
+        got = uvs_at(layout, loop_uv, triangle, barycentric)
+        assert got.dtype == np.float64 and got.shape == (len(triangle), 2)
+        assert np.array_equal(got, want)  # -0.0 and 0.0 compare equal: their samples are the same
+    assert np.array_equal(uvs_at(layout, loop_uv, *at_corners), loop_uv)
 
 
 def test_bilinear_samples_refuse_what_they_cannot_sample():

@@ -71,8 +71,8 @@ class PlanImage:
             if reference.kind == "COLOR":
                 colours = np.tile(np.asarray(reference.color, np.float32), (len(located["triangle"]), 1))
             else:
-                uv = ref_math.barycentric_uv(references.loop_uvs(rest, reference.uv_map), rest.triangle_loops,
-                                             located["triangle"], located["barycentric"])
+                uv = references.uvs_at(rest, references.loop_uvs(rest, reference.uv_map), located["triangle"],
+                                       located["barycentric"])
                 colours = self._sample(obj, reference, uv, images, problems, what)
             rgba[located["point"]] = colours
         self.rgba = np.ascontiguousarray(rgba.reshape(self.height, self.width, 4))

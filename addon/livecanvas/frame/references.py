@@ -58,6 +58,16 @@ def loop_uvs(rest, name):
     return uv
 
 
+def uvs_at(rest, loop_uv, triangle, barycentric):
+    """(P, 2) UVs at points (P,) triangle, (P, 3) barycentric on the rest mesh: core/references.py's
+    barycentric_uv natively (a plan looks up every pixel of its picture). The UV map is the mesh
+    laid out with a vertex per loop, so the points are mapped onto that layout as particles onto
+    a deformed mesh: the same values, products rounded and added in numpy's order (a zero's sign
+    aside, which no sample sees)."""
+    return native.module().map_particles(loop_uv, rest.triangle_loops,
+                                         {"triangle": triangle, "barycentric": barycentric})
+
+
 def sample_image(pixels, uv):
     """Bilinear samples (N, 4) of a reference image at UVs: core/references.py's
     sample_image_bilinear bit for bit, natively on all cores (a plan samples every pixel of its
@@ -108,7 +118,7 @@ def reference_samples(obj, reference, particles_key, particles, images, problems
     if cached is not None:
         return cached
     work_counts.note("sample reference")
-    uv = ref_math.barycentric_uv(uv_loops, rest.triangle_loops, particles["triangle"], particles["barycentric"])
+    uv = uvs_at(rest, uv_loops, particles["triangle"], particles["barycentric"])
     if pixels is not None:
         samples = sample_image(pixels, uv)
     else:
@@ -165,7 +175,7 @@ def edge_angles(obj, particles_key, particles, images, problems):
         return cached
     work_counts.note("edge angles")
     loop_uv = loop_uvs(rest, reference.uv_map)
-    uv = ref_math.barycentric_uv(loop_uv, rest.triangle_loops, particles["triangle"], particles["barycentric"])
+    uv = uvs_at(rest, loop_uv, particles["triangle"], particles["barycentric"])
     if reference.kind == "IMAGE":
         image = image_of(reference, images)
         if image is None:
