@@ -78,6 +78,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       s.min_length = in.range(-1, 6);
       s.max_length = in.range(-1, 12);
       s.curvature_filter = in.number(1.0);
+      s.threads = in.range(-1, 3);
       fuzz::expect_clean([&] {
         const PainterlyStrokes p = painterly_strokes(rgba.empty() ? nullptr : rgba.data(), w, h, mask_ptr, s);
         (void)p;

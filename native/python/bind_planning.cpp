@@ -76,7 +76,7 @@ void bind_planning(py::module_& m) {
   m.def("painterly_strokes",
         [](const Image& reference, const py::object& mask, const std::vector<double>& brush_radii, double threshold,
            double blur_factor, double grid_factor, int min_length, int max_length, double curvature_filter,
-           std::uint64_t seed) {
+           std::uint64_t seed, int threads) {
           const Reference ref = reference_of(reference, mask);
           PainterlySettings s;
           s.brush_radii = brush_radii;
@@ -87,6 +87,7 @@ void bind_planning(py::module_& m) {
           s.max_length = max_length;
           s.curvature_filter = curvature_filter;
           s.seed = seed;
+          s.threads = threads;
           PainterlyStrokes r;
           {
             py::gil_scoped_release release;
@@ -103,8 +104,9 @@ void bind_planning(py::module_& m) {
         py::arg("reference"), py::arg("mask") = py::none(), py::arg("brush_radii") = std::vector<double>{8, 4, 2},
         py::arg("threshold") = 0.1, py::arg("blur_factor") = 1.0, py::arg("grid_factor") = 1.0,
         py::arg("min_length") = 4, py::arg("max_length") = 16, py::arg("curvature_filter") = 1.0, py::arg("seed") = 1,
+        py::arg("threads") = 0,
         "Hertzmann 1998 curved-stroke planning on a reference (H, W, 4) (straight linear RGBA, row 0 at the bottom): "
-        "{'points', 'first', 'radius', 'colors', 'layer'}, px.");
+        "{'points', 'first', 'radius', 'colors', 'layer'}, px; the same plan on any number of threads (0 = all cores).");
   m.def("smooth_stroke", [](const Points2& controls, int samples) { return smooth_stroke(controls, samples); },
         py::arg("controls"), py::arg("samples_per_segment"), "Catmull–Rom resampling through a stroke's control points.");
   m.def("smooth_strokes",

@@ -6,6 +6,8 @@
 #include "livecanvas/deterministic_random.h"
 #include "livecanvas/draw_dots.h"  // kMaxDrawPrimitives
 
+#include "parallel_tiles.h"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -63,8 +65,10 @@ std::vector<float> gaussian_kernel(double sigma, int cap) {
 // edges clamped. Both passes are sums of whole shifted rows (out = Σ w_t · row shifted by t)
 // in a fixed order of t, which the compiler vectorises and which gives the same bits every
 // run. The vertical pass reads the horizontal one from a ring of 2r + 1 rows, so no
-// full-size temporary is needed (fresh pages cost more than the blur itself).
-void blur_reference(const float* src, double sigma, Image& ref, std::vector<float>& lum) {
+// full-size temporary is needed (fresh pages cost more than the blur itself). Bands of rows
+// run on up to `threads` threads, each with its own ring (the 2r rows around a band are
+// blurred horizontally twice); every row is computed the same way whatever the banding.
+void blur_reference(const float* src, double sigma, int threads, Image& ref, std::vector<float>& lum) {
   const int w = ref.w, h = ref.h;
   const std::size_t n = static_cast<std::size_t>(w) * 4;
   // Straight colour back from the blurred premultiplied row, and its luminance; alpha at or
@@ -101,36 +105,43 @@ void blur_reference(const float* src, double sigma, Image& ref, std::vector<floa
   const std::vector<float> k = sigma > 0.05 ? gaussian_kernel(sigma, std::max(w, h)) : std::vector<float>{1.0f};
   const int r = static_cast<int>(k.size() / 2);
   const int ring_rows = std::min(2 * r + 1, h);  // the rows one output row reads are distinct mod this
-  std::vector<float> ring(static_cast<std::size_t>(ring_rows) * n), pad(static_cast<std::size_t>(w + 2 * r) * 4);
-  const auto horizontal = [&](int y) {
-    const float* row = src + static_cast<std::size_t>(y) * n;
-    for (int i = -r; i < w + r; ++i) {
-      const float* p = row + static_cast<std::size_t>(std::clamp(i, 0, w - 1)) * 4;
-      float* q = &pad[static_cast<std::size_t>(i + r) * 4];
-      q[0] = p[0] * p[3], q[1] = p[1] * p[3], q[2] = p[2] * p[3], q[3] = p[3];
-    }
-    float* dst = &ring[static_cast<std::size_t>(y % ring_rows) * n];
-    for (std::size_t m = 0; m < n; ++m) dst[m] = k[0] * pad[m];
-    for (int t = 1; t <= 2 * r; ++t) {
-      const float wt = k[t];
-      const float* s = &pad[static_cast<std::size_t>(t) * 4];
-      for (std::size_t m = 0; m < n; ++m) dst[m] += wt * s[m];
+  const auto band = [&](int j_begin, int j_end) {
+    std::vector<float> ring(static_cast<std::size_t>(ring_rows) * n), pad(static_cast<std::size_t>(w + 2 * r) * 4);
+    const auto horizontal = [&](int y) {
+      const float* row = src + static_cast<std::size_t>(y) * n;
+      for (int i = -r; i < w + r; ++i) {
+        const float* p = row + static_cast<std::size_t>(std::clamp(i, 0, w - 1)) * 4;
+        float* q = &pad[static_cast<std::size_t>(i + r) * 4];
+        q[0] = p[0] * p[3], q[1] = p[1] * p[3], q[2] = p[2] * p[3], q[3] = p[3];
+      }
+      float* dst = &ring[static_cast<std::size_t>(y % ring_rows) * n];
+      for (std::size_t m = 0; m < n; ++m) dst[m] = k[0] * pad[m];
+      for (int t = 1; t <= 2 * r; ++t) {
+        const float wt = k[t];
+        const float* s = &pad[static_cast<std::size_t>(t) * 4];
+        for (std::size_t m = 0; m < n; ++m) dst[m] += wt * s[m];
+      }
+    };
+    int next = std::max(0, j_begin - r);  // the next row of the horizontal pass
+    for (int j = j_begin; j < j_end; ++j) {
+      for (; next <= std::min(h - 1, j + r); ++next) horizontal(next);
+      float* dst = ref.at(0, j);
+      const auto ring_row = [&](int y) { return &ring[static_cast<std::size_t>(std::clamp(y, 0, h - 1) % ring_rows) * n]; };
+      const float* s0 = ring_row(j - r);
+      for (std::size_t m = 0; m < n; ++m) dst[m] = k[0] * s0[m];
+      for (int t = -r + 1; t <= r; ++t) {
+        const float wt = k[t + r];
+        const float* s = ring_row(j + t);
+        for (std::size_t m = 0; m < n; ++m) dst[m] += wt * s[m];
+      }
+      unpremultiply(j, 0.0f);
     }
   };
-  int next = 0;  // the next row of the horizontal pass
-  for (int j = 0; j < h; ++j) {
-    for (; next <= std::min(h - 1, j + r); ++next) horizontal(next);
-    float* dst = ref.at(0, j);
-    const auto ring_row = [&](int y) { return &ring[static_cast<std::size_t>(std::clamp(y, 0, h - 1) % ring_rows) * n]; };
-    const float* s0 = ring_row(j - r);
-    for (std::size_t m = 0; m < n; ++m) dst[m] = k[0] * s0[m];
-    for (int t = -r + 1; t <= r; ++t) {
-      const float wt = k[t + r];
-      const float* s = ring_row(j + t);
-      for (std::size_t m = 0; m < n; ++m) dst[m] += wt * s[m];
-    }
-    unpremultiply(j, 0.0f);
-  }
+  // One band per thread: a band's overlap costs 2r rows, so fewer, taller bands cost less.
+  const std::size_t rows = static_cast<std::size_t>(h), per_band = (rows + threads - 1) / threads;
+  draw_detail::parallel_ranges(rows, per_band, threads, [&](int, std::size_t j0, std::size_t j1) {
+    band(static_cast<int>(j0), static_cast<int>(j1));
+  });
 }
 
 inline double rgb_distance(const float* a, const float* b) {
@@ -278,6 +289,8 @@ void check_settings(const PainterlySettings& s) {
   if (s.min_length < 0 || s.min_length > s.max_length)
     throw std::invalid_argument("painterly_strokes: min_length must be in [0, max_length = " + std::to_string(s.max_length) +
                                 "], got " + std::to_string(s.min_length));
+  if (s.threads < 0)
+    throw std::invalid_argument("painterly_strokes: threads must be >= 0 (0 = all cores), got " + std::to_string(s.threads));
   if (!(s.curvature_filter >= 0.0 && s.curvature_filter <= 1.0))
     throw std::invalid_argument("painterly_strokes: curvature_filter must be in [0, 1], got " + std::to_string(s.curvature_filter));
 }
@@ -352,6 +365,7 @@ PainterlyStrokes painterly_strokes(const float* reference_rgba, int width, int h
     throw std::invalid_argument("painterly_strokes: image size must be in [1, 32768] per side, got " + std::to_string(width) +
                                 " by " + std::to_string(height));
   check_settings(s);
+  const int threads = draw_detail::thread_count(DrawSettings{s.threads});
   const int w = width, h = height;
   const std::size_t N = static_cast<std::size_t>(w) * h;
   // Bounded so that the alpha-weighted blur cannot overflow floats (HDR stays far below).
@@ -382,37 +396,42 @@ PainterlyStrokes painterly_strokes(const float* reference_rgba, int width, int h
 
   for (std::size_t layer = 0; layer < s.brush_radii.size(); ++layer) {
     const double r = s.brush_radii[layer];
-    blur_reference(reference_rgba, s.blur_factor * r, ref, lum);
+    blur_reference(reference_rgba, s.blur_factor * r, threads, ref, lum);
     const Layer L{ref, lum, canvas, allowed, r, s};
 
     // The grid: cells of g by g pixels (the last row and column may be narrower).
     const int g = static_cast<int>(std::clamp(std::round(s.grid_factor * r), 1.0, static_cast<double>(std::max(w, h))));
-    std::vector<PlannedStroke> planned;
-    for (int j0 = 0; j0 < h; j0 += g) {
-      throw_if_cancelled();
-      const int j1 = std::min(j0 + g, h);
-      for (int i0 = 0; i0 < w; i0 += g) {
-        const int i1 = std::min(i0 + g, w);
-        const double cx = 0.5 * (i0 + i1), cy = 0.5 * (j0 + j1);
-        const int ci = std::min(static_cast<int>(cx), i1 - 1), cj = std::min(static_cast<int>(cy), j1 - 1);
-        if (!allowed[static_cast<std::size_t>(cj) * w + ci]) continue;
-        // Mean error over the cell's allowed pixels, and its worst pixel (ties, such as the
-        // all-unpainted first layer, go to the pixel nearest the cell's centre).
-        double sum = 0.0, best = -1.0, best_d2 = 0.0;
-        int count = 0, bi = ci, bj = cj;
-        for (int j = j0; j < j1; ++j)
-          for (int i = i0; i < i1; ++i) {
-            const std::size_t p = static_cast<std::size_t>(j) * w + i;
-            if (!allowed[p]) continue;
-            const double e = canvas.id[p] >= 0 ? rgb_distance(ref.at(i, j), canvas.rgb(p)) : kFar;
-            sum += e;
-            ++count;
-            const double d2 = (i + 0.5 - cx) * (i + 0.5 - cx) + (j + 0.5 - cy) * (j + 0.5 - cy);
-            if (e > best || (e == best && d2 < best_d2)) best = e, best_d2 = d2, bi = i, bj = j;
-          }
-        if (sum / count > s.threshold) planned.push_back(make_stroke(L, bi, bj));
+    // Each row of cells reads only the blurred reference and the canvas of the layers before,
+    // so the rows plan in parallel, each into its own list, read back in row order.
+    const auto plan_rows = [&](std::size_t row_begin, std::size_t row_end, std::vector<PlannedStroke>& planned) {
+      for (int j0 = static_cast<int>(row_begin) * g; j0 < static_cast<int>(row_end) * g; j0 += g) {
+        const int j1 = std::min(j0 + g, h);
+        for (int i0 = 0; i0 < w; i0 += g) {
+          const int i1 = std::min(i0 + g, w);
+          const double cx = 0.5 * (i0 + i1), cy = 0.5 * (j0 + j1);
+          const int ci = std::min(static_cast<int>(cx), i1 - 1), cj = std::min(static_cast<int>(cy), j1 - 1);
+          if (!allowed[static_cast<std::size_t>(cj) * w + ci]) continue;
+          // Mean error over the cell's allowed pixels, and its worst pixel (ties, such as the
+          // all-unpainted first layer, go to the pixel nearest the cell's centre).
+          double sum = 0.0, best = -1.0, best_d2 = 0.0;
+          int count = 0, bi = ci, bj = cj;
+          for (int j = j0; j < j1; ++j)
+            for (int i = i0; i < i1; ++i) {
+              const std::size_t p = static_cast<std::size_t>(j) * w + i;
+              if (!allowed[p]) continue;
+              const double e = canvas.id[p] >= 0 ? rgb_distance(ref.at(i, j), canvas.rgb(p)) : kFar;
+              sum += e;
+              ++count;
+              const double d2 = (i + 0.5 - cx) * (i + 0.5 - cx) + (j + 0.5 - cy) * (j + 0.5 - cy);
+              if (e > best || (e == best && d2 < best_d2)) best = e, best_d2 = d2, bi = i, bj = j;
+            }
+          if (sum / count > s.threshold) planned.push_back(make_stroke(L, bi, bj));
+        }
       }
-    }
+    };
+    const std::size_t cell_rows = static_cast<std::size_t>((h + g - 1) / g);
+    std::vector<PlannedStroke> planned =
+        draw_detail::joined(draw_detail::parallel_lists<PlannedStroke>(cell_rows, 1, threads, plan_rows));
 
     // Hertzmann paints a layer's strokes in random order; Fisher–Yates with our own stream.
     for (std::size_t i = planned.size(); i > 1; --i) {

@@ -126,6 +126,31 @@ TEST(PainterlyDeterminism, SameSeedSameBitsOtherSeedOtherOrder) {
   EXPECT_EQ(la, lc);
 }
 
+TEST(PainterlyDeterminism, SameBitsOnAnyThreadCount) {
+  // Bands of blurred rows and rows of grid cells are split by the thread count: a plan with a
+  // box-blurred brush, sampled ones and one below σ = 0.05, masked or not, on images taller
+  // than wide, shorter than a kernel and than the thread count.
+  for (const auto& [w, h] : {std::pair{160, 120}, std::pair{37, 211}, std::pair{90, 5}, std::pair{3, 2}}) {
+    const std::vector<float> img = scene(w, h);
+    std::vector<float> mask(static_cast<std::size_t>(w) * h, 1.0f);
+    for (int j = 0; j < h; ++j)
+      for (int i = 0; i < w; ++i)
+        if ((i - w / 3) * (i - w / 3) + (j - h / 2) * (j - h / 2) < w * h / 9) mask[static_cast<std::size_t>(j) * w + i] = 0.0f;
+    PainterlySettings s;
+    s.brush_radii = {20, 6, 2.5, 1};
+    s.blur_factor = 0.5;  // σ 10 (the box cascade), 3, 1.25 and 0.5
+    for (const float* m : {static_cast<const float*>(nullptr), static_cast<const float*>(mask.data())}) {
+      s.threads = 1;
+      const PainterlyStrokes one = painterly_strokes(img.data(), w, h, m, s);
+      if (w * h > 1000) ASSERT_GT(stroke_count(one), 50);
+      for (const int threads : {2, 3, 7, 64, 0}) {
+        s.threads = threads;
+        EXPECT_TRUE(same_bits(one, painterly_strokes(img.data(), w, h, m, s))) << w << " x " << h << ", " << threads;
+      }
+    }
+  }
+}
+
 TEST(PainterlyFlat, FlatReferenceGivesOnlyFirstLayerStrokesOfThatColour) {
   const int w = 100, h = 75;
   const std::vector<float> img = make_image(w, h, [](double, double) { return std::array<float, 4>{0.3f, 0.5f, 0.2f, 1.0f}; });
@@ -309,6 +334,9 @@ TEST(PainterlyValidation, BadInputThrows) {
   s = good;
   s.curvature_filter = 1.5;
   throws(s, "curvature filter above 1");
+  s = good;
+  s.threads = -1;
+  throws(s, "negative thread count");
   EXPECT_THROW(painterly_strokes(img.data(), 0, h, nullptr, good), std::invalid_argument);
   EXPECT_THROW(painterly_strokes(img.data(), w, 0, nullptr, good), std::invalid_argument);
   EXPECT_THROW(painterly_strokes(img.data(), -3, h, nullptr, good), std::invalid_argument);

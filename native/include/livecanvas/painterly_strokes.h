@@ -50,6 +50,9 @@ struct PainterlySettings {
   double curvature_filter = 1.0;
   // Seeds the shuffle of each layer's stroke order.
   std::uint64_t seed = 1;
+  // Threads for the blurs and the grid cells' strokes (>= 0; 0 = hardware concurrency). Each
+  // row and each cell is its own, so the plan is the same for any count.
+  int threads = 0;
 };
 
 struct PainterlyStrokes {
