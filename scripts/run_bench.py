@@ -111,6 +111,23 @@ def native_results(build, out):
                       f"{int(runs['BM_painterly_strokes_1080p']['points'])} points after smoothing), the native "
                       "part of painterly_1080p; reported"),
         },
+        "painterly_plan_960": {
+            "ours_ms": round(ms("BM_painterly_plan_960"), 3),
+            "peer_ms": None,
+            "speedup": None,
+            "ours_1thread_ms": round(ms("BM_painterly_plan_960_1thread"), 3),
+            "notes": (f"painterly_strokes planning the strokes that painterly_strokes_1080p draws "
+                      f"({int(runs['BM_painterly_plan_960']['strokes'])} strokes) on a 960x540 picture, brushes "
+                      "15 / 7.2 / 3.6 px, on all cores (ours_ms) and on one thread (the same plan); reported"),
+        },
+        "painterly_plan_2048": {
+            "ours_ms": round(ms("BM_painterly_plan_2048"), 3),
+            "peer_ms": None,
+            "speedup": None,
+            "notes": (f"painterly_strokes planning {int(runs['BM_painterly_plan_2048']['strokes'])} strokes on a "
+                      "2048x2048 picture with the default brushes at a 2048-px Plan Resolution (245 / 123 / 61 px, "
+                      "box-cascade blurs), on all cores; reported"),
+        },
         "lloyd_10k_vs_cgal": {
             "ours_ms": round(ms("BM_lloyd_ours_10k"), 3),
             "peer_ms": round(ms("BM_lloyd_cgal_10k"), 3),

@@ -91,6 +91,27 @@ BENCHMARK(BM_painterly_strokes_1080p)->Unit(benchmark::kMillisecond);
 static void BM_painterly_strokes_1080p_1thread(benchmark::State& state) { draw_frame(state, 1); }
 BENCHMARK(BM_painterly_strokes_1080p_1thread)->Unit(benchmark::kMillisecond);
 
+// painterly_plan_960: planning (not drawing) the strokes that painterly_strokes_1080p draws: the
+// 960 x 540 picture, brushes of radius 15, 7.2 and 3.6 px (blurs by the sampled kernel), on all
+// cores and on one thread (the same plan either way). Reported, no peer.
+static void plan_960(benchmark::State& state, int threads) {
+  const std::vector<float> picture = painted_picture(kPlanW, kPlanH);
+  PainterlySettings settings;
+  settings.brush_radii = {15.0, 7.2, 3.6};
+  settings.threads = threads;
+  for (auto _ : state) {
+    const PainterlyStrokes planned = painterly_strokes(picture.data(), kPlanW, kPlanH, nullptr, settings);
+    benchmark::DoNotOptimize(planned.points.data());
+    state.counters["strokes"] = static_cast<double>(planned.radius.size());
+  }
+}
+
+static void BM_painterly_plan_960(benchmark::State& state) { plan_960(state, 0); }
+BENCHMARK(BM_painterly_plan_960)->Unit(benchmark::kMillisecond);
+
+static void BM_painterly_plan_960_1thread(benchmark::State& state) { plan_960(state, 1); }
+BENCHMARK(BM_painterly_plan_960_1thread)->Unit(benchmark::kMillisecond);
+
 // painterly_plan_2048: planning (not drawing) the strokes of a 2048 x 2048 picture with brushes
 // of radius 245, 123 and 61 px: the default brushes (0.12, 0.06, 0.03 rest units) on a
 // two-unit region at the Plan Resolution of 2048, which PAINTERLY does again whenever one of

@@ -1,7 +1,6 @@
 #include "livecanvas/painterly_strokes.h"
 
 #include "livecanvas/box_gaussian_blur.h"
-#include "livecanvas/cancel.h"
 
 #include "livecanvas/deterministic_random.h"
 #include "livecanvas/draw_dots.h"  // kMaxDrawPrimitives
@@ -166,18 +165,22 @@ inline bool centre_range(double lo, double hi, int n, int& first, int& last) {
   return first <= last;
 }
 
-// Fills one stroke into the canvas. The capsules of consecutive segments overlap heavily
-// (each step is one radius long, each capsule two radii wide), so their row spans are merged
-// per row before anything is written: a pixel of the stroke is written about once.
+// Fills one stroke into rows [row_begin, row_end) of the canvas. The capsules of consecutive
+// segments overlap heavily (each step is one radius long, each capsule two radii wide), so their
+// row spans are merged per row before anything is written: a pixel of the stroke is written
+// about once. What a row receives depends on that row alone, so bands of rows fill apart.
 class StrokeFiller {
  public:
-  explicit StrokeFiller(Canvas& c)
-      : c_(c), lo_(static_cast<std::size_t>(c.h), 1), hi_(static_cast<std::size_t>(c.h), 0), j_min_(c.h) {}
+  StrokeFiller(Canvas& c, int row_begin, int row_end)
+      : c_(c), row_begin_(row_begin), row_end_(row_end), lo_(static_cast<std::size_t>(c.h), 1),
+        hi_(static_cast<std::size_t>(c.h), 0), j_min_(c.h) {}
 
   // Adds the pixels whose centres lie within r of segment a → b (a point when a = b).
   void add_capsule(double ax, double ay, double bx, double by, double r) {
     int j0, j1;
     if (!centre_range(std::min(ay, by) - r, std::max(ay, by) + r, c_.h, j0, j1)) return;
+    j0 = std::max(j0, row_begin_), j1 = std::min(j1, row_end_ - 1);
+    if (j0 > j1) return;
     const double dx = bx - ax, dy = by - ay, len = std::sqrt(dx * dx + dy * dy);
     const double ux = len > 0.0 ? dx / len : 0.0, uy = len > 0.0 ? dy / len : 0.0;
     for (int j = j0; j <= j1; ++j) {
@@ -249,6 +252,7 @@ class StrokeFiller {
   }
 
   Canvas& c_;
+  int row_begin_, row_end_;
   std::vector<int> lo_, hi_;
   int j_min_ = 0, j_max_ = -1;
   std::vector<std::array<int, 3>> spilled_;
@@ -259,12 +263,39 @@ struct PlannedStroke {
   float color[4];
 };
 
-void paint_stroke(Canvas& c, StrokeFiller& filler, const PlannedStroke& s, double r) {
+// Fills stroke s, of radius r, with colour index k.
+void paint_stroke(StrokeFiller& filler, const PlannedStroke& s, double r, std::int32_t k) {
   const std::size_t n = s.xy.size() / 2;
   if (n == 1) filler.add_capsule(s.xy[0], s.xy[1], s.xy[0], s.xy[1], r);
-  for (std::size_t k = 0; k + 1 < n; ++k) filler.add_capsule(s.xy[2 * k], s.xy[2 * k + 1], s.xy[2 * k + 2], s.xy[2 * k + 3], r);
-  c.colors.push_back({s.color[0], s.color[1], s.color[2]});
-  filler.flush(static_cast<std::int32_t>(c.colors.size() - 1));
+  for (std::size_t i = 0; i + 1 < n; ++i) filler.add_capsule(s.xy[2 * i], s.xy[2 * i + 1], s.xy[2 * i + 2], s.xy[2 * i + 3], r);
+  filler.flush(k);
+}
+
+// Paints a layer's strokes, of radius r, into the canvas in order, the first taking colour index
+// `first_color`. Every pixel sees the strokes in the same order whichever band of rows fills it,
+// so bands paint in parallel (each skipping the strokes that miss its rows), giving the bits of
+// painting one stroke after another. In batches, so that a cancel stops it soon (parallel_chunks
+// starts no band once the flag is set).
+void paint_layer(Canvas& c, const std::vector<PlannedStroke>& strokes, double r, std::int32_t first_color, int threads) {
+  std::vector<std::array<double, 2>> rows(strokes.size());  // each stroke's y extent, radius included
+  for (std::size_t k = 0; k < strokes.size(); ++k) {
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    for (std::size_t i = 1; i < strokes[k].xy.size(); i += 2) lo = std::min(lo, strokes[k].xy[i]), hi = std::max(hi, strokes[k].xy[i]);
+    rows[k] = {lo - r, hi + r};
+  }
+  const std::size_t band = std::max<std::size_t>(8, (static_cast<std::size_t>(c.h) + 4 * threads - 1) / (4 * threads));
+  constexpr std::size_t kBatch = 2048;
+  for (std::size_t begin = 0; begin < strokes.size(); begin += kBatch) {
+    const std::size_t end = std::min(strokes.size(), begin + kBatch);
+    draw_detail::parallel_ranges(static_cast<std::size_t>(c.h), band, threads, [&](int, std::size_t j0, std::size_t j1) {
+      StrokeFiller filler(c, static_cast<int>(j0), static_cast<int>(j1));
+      for (std::size_t k = begin; k < end; ++k) {
+        // Rows whose centres lie in [lo, hi] meet the stroke (centre_range's test).
+        if (rows[k][1] - 0.5 < static_cast<double>(j0) || rows[k][0] - 0.5 > static_cast<double>(j1) - 1.0) continue;
+        paint_stroke(filler, strokes[k], r, first_color + static_cast<std::int32_t>(k));
+      }
+    });
+  }
 }
 
 void check_settings(const PainterlySettings& s) {
@@ -384,7 +415,6 @@ PainterlyStrokes painterly_strokes(const float* reference_rgba, int width, int h
   Canvas canvas;
   canvas.w = w, canvas.h = h;
   canvas.id.assign(N, -1);
-  StrokeFiller filler(canvas);
   DeterministicRandom rng(s.seed);
   PainterlyStrokes out;
   std::vector<double> xy;
@@ -438,20 +468,20 @@ PainterlyStrokes painterly_strokes(const float* reference_rgba, int width, int h
       const auto k = static_cast<std::size_t>(rng.uniform() * static_cast<double>(i));
       std::swap(planned[i - 1], planned[std::min(k, i - 1)]);
     }
-    for (std::size_t done = 0; done < planned.size(); ++done) {
-      const PlannedStroke& k = planned[done];
-      if (done % 256 == 0) throw_if_cancelled();
+    const auto first_color = static_cast<std::int32_t>(canvas.colors.size());
+    for (const PlannedStroke& k : planned) {
       // Offsets are ints, and draw_strokes takes at most kMaxDrawPrimitives points.
       if (xy.size() / 2 + k.xy.size() / 2 > static_cast<std::size_t>(kMaxDrawPrimitives))
         throw std::invalid_argument("painterly_strokes: the plan would exceed " + std::to_string(kMaxDrawPrimitives) +
                                     " control points; use larger brushes or a coarser grid");
-      paint_stroke(canvas, filler, k, r);
+      canvas.colors.push_back({k.color[0], k.color[1], k.color[2]});
       xy.insert(xy.end(), k.xy.begin(), k.xy.end());
       colors.insert(colors.end(), k.color, k.color + 4);
       radius.push_back(r);
       out.layer.push_back(static_cast<int>(layer));
       out.first.push_back(static_cast<int>(xy.size() / 2));
     }
+    paint_layer(canvas, planned, r, first_color, threads);
   }
 
   const auto np = static_cast<Eigen::Index>(xy.size() / 2), ns = static_cast<Eigen::Index>(radius.size());

@@ -10,6 +10,7 @@
 #include <cstddef>
 #include <cstring>
 #include <functional>
+#include <iterator>
 #include <vector>
 
 namespace livecanvas {
@@ -91,7 +92,8 @@ std::vector<T> joined(std::vector<std::vector<T>>&& lists) {
   std::vector<T> all;
   all.reserve(total_size(lists));
   for (auto& list : lists) {
-    all.insert(all.end(), list.begin(), list.end());
+    // Moved, not copied: items such as planned strokes own their own vectors.
+    all.insert(all.end(), std::make_move_iterator(list.begin()), std::make_move_iterator(list.end()));
     std::vector<T>().swap(list);
   }
   return all;

@@ -127,7 +127,8 @@ TEST(PainterlyDeterminism, SameSeedSameBitsOtherSeedOtherOrder) {
 }
 
 TEST(PainterlyDeterminism, SameBitsOnAnyThreadCount) {
-  // Bands of blurred rows and rows of grid cells are split by the thread count: a plan with a
+  // Bands of blurred rows, rows of grid cells and bands of painted rows are split by the thread
+  // count (the painted bands' edges move with it): a plan with a
   // box-blurred brush, sampled ones and one below σ = 0.05, masked or not, on images taller
   // than wide, shorter than a kernel and than the thread count.
   for (const auto& [w, h] : {std::pair{160, 120}, std::pair{37, 211}, std::pair{90, 5}, std::pair{3, 2}}) {
