@@ -87,7 +87,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       // The blur of the wide brushes on its own, at any σ, with 0 to 4 of the 4 channels read.
       fuzz::expect_clean([&] {
         std::vector<float> pixels = rgba;
-        box_gaussian_blur(pixels.empty() ? nullptr : pixels.data(), w, h, in.range(0, 4), in.number(64.0));
+        box_gaussian_blur(pixels.empty() ? nullptr : pixels.data(), w, h, in.range(0, 4), in.number(64.0),
+                          in.range(-1, 3));
       });
       break;
     }

@@ -1,5 +1,7 @@
 #include "livecanvas/box_gaussian_blur.h"
 
+#include "parallel_tiles.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
@@ -73,7 +75,7 @@ std::vector<int> box_widths_for_gaussian(double sigma, int passes) {
   return widths;
 }
 
-void box_gaussian_blur(float* pixels, int width, int height, int channels, double sigma) {
+void box_gaussian_blur(float* pixels, int width, int height, int channels, double sigma, int threads) {
   if (!pixels) throw std::invalid_argument("box Gaussian blur: the pixels are null");
   if (width < 1 || height < 1 || width > kMaxSide || height > kMaxSide)
     throw std::invalid_argument("box Gaussian blur: image size must be in [1, 32768] per side, got " + std::to_string(width) +
@@ -82,6 +84,8 @@ void box_gaussian_blur(float* pixels, int width, int height, int channels, doubl
     throw std::invalid_argument("box Gaussian blur: channels must be in [1, 16], got " + std::to_string(channels));
   if (!std::isfinite(sigma) || sigma < 0.0)
     throw std::invalid_argument("box Gaussian blur: sigma must be finite and >= 0, got " + std::to_string(sigma));
+  if (threads < 0)
+    throw std::invalid_argument("box Gaussian blur: threads must be >= 0 (0 = all cores), got " + std::to_string(threads));
   // Past the image's size the edge-extended image is all the kernel sees for most of its taps;
   // the cap keeps the padded signals within a few times the image.
   const std::vector<int> widths = box_widths_for_gaussian(std::min(sigma, static_cast<double>(std::max(width, height))));
@@ -90,35 +94,57 @@ void box_gaussian_blur(float* pixels, int width, int height, int channels, doubl
   if (pad == 0) return;
 
   const std::size_t C = static_cast<std::size_t>(channels), W = static_cast<std::size_t>(width);
-  // Both axes' buffers at their largest before any pixel changes: running out of memory
-  // leaves the pixels as they were.
-  const std::size_t most = (std::max(W, static_cast<std::size_t>(height)) + 2 * pad) * static_cast<std::size_t>(kBlock) * C;
-  std::vector<double> a, b, sum(static_cast<std::size_t>(kBlock) * C);
-  a.reserve(most);
-  b.reserve(most);
+  const std::size_t longest = std::max(W, static_cast<std::size_t>(height));
+  // Each block of rows or columns is blurred on its own, so runs of blocks go to the threads,
+  // each with its own buffers: the same bits on any thread count.
+  const int slots = std::min(draw_detail::thread_count(DrawSettings{threads}), draw_detail::chunk_count(longest, kBlock));
+  // Every thread's buffers at their largest before any pixel changes: running out of memory
+  // leaves the pixels as they were, and the threads never allocate.
+  const std::size_t most = (longest + 2 * pad) * static_cast<std::size_t>(kBlock) * C;
+  struct Scratch {
+    std::vector<double> a, b, sum;
+  };
+  std::vector<Scratch> scratch(static_cast<std::size_t>(slots));
+  for (Scratch& buffers : scratch) {
+    buffers.a.reserve(most);
+    buffers.b.reserve(most);
+    buffers.sum.resize(static_cast<std::size_t>(kBlock) * C);
+  }
+  // Blurs the `group` members first … first + group − 1 side by side with one thread's buffers.
+  const auto blur_block = [&](std::vector<double>& a, std::vector<double>& b, std::vector<double>& sum,
+                              std::size_t count, std::size_t first, std::size_t group, auto&& at) {
+    const std::size_t lanes = group * C, total = count + 2 * pad;
+    a.resize(total * lanes);
+    b.resize(total * lanes);
+    for (std::size_t s = 0; s < total; ++s) {
+      const std::size_t from = s < pad ? 0 : std::min(s - pad, count - 1);  // the edges extended
+      for (std::size_t k = 0; k < group; ++k) {
+        const float* p = at(from, first + k);
+        for (std::size_t c = 0; c < C; ++c) a[s * lanes + k * C + c] = p[c];
+      }
+    }
+    cascade(a, b, total, lanes, widths, sum);
+    for (std::size_t s = 0; s < count; ++s)
+      for (std::size_t k = 0; k < group; ++k) {
+        float* p = at(s, first + k);
+        for (std::size_t c = 0; c < C; ++c) p[c] = static_cast<float>(a[(s + pad) * lanes + k * C + c]);
+      }
+  };
   // One axis: `count` samples along each of `members` rows or columns, kBlock of them side by
   // side per cascade; at(s, k) is where sample s of member k starts in pixels.
   const auto blur_axis = [&](std::size_t count, std::size_t members, auto&& at) {
-    for (std::size_t first = 0; first < members; first += kBlock) {
-      const std::size_t group = std::min<std::size_t>(kBlock, members - first);
-      const std::size_t lanes = group * C, total = count + 2 * pad;
-      a.resize(total * lanes);
-      b.resize(total * lanes);
-      for (std::size_t s = 0; s < total; ++s) {
-        const std::size_t from = s < pad ? 0 : std::min(s - pad, count - 1);  // the edges extended
-        for (std::size_t k = 0; k < group; ++k) {
-          const float* p = at(from, first + k);
-          for (std::size_t c = 0; c < C; ++c) a[s * lanes + k * C + c] = p[c];
-        }
+    const std::size_t blocks = static_cast<std::size_t>(draw_detail::chunk_count(members, kBlock));
+    const std::size_t per_slot = (blocks + static_cast<std::size_t>(slots) - 1) / static_cast<std::size_t>(slots);
+    draw_detail::parallel_ranges(blocks, per_slot, slots, [&](int slot, std::size_t block_begin, std::size_t block_end) {
+      std::vector<double>& a = scratch[static_cast<std::size_t>(slot)].a;
+      std::vector<double>& b = scratch[static_cast<std::size_t>(slot)].b;
+      std::vector<double>& sum = scratch[static_cast<std::size_t>(slot)].sum;
+      for (std::size_t first = block_begin * kBlock; first < std::min(members, block_end * kBlock); first += kBlock) {
+        blur_block(a, b, sum, count, first, std::min<std::size_t>(kBlock, members - first), at);
       }
-      cascade(a, b, total, lanes, widths, sum);
-      for (std::size_t s = 0; s < count; ++s)
-        for (std::size_t k = 0; k < group; ++k) {
-          float* p = at(s, first + k);
-          for (std::size_t c = 0; c < C; ++c) p[c] = static_cast<float>(a[(s + pad) * lanes + k * C + c]);
-        }
-    }
+    });
   };
+
   // Along the rows (samples are columns, members rows), then along the columns.
   blur_axis(W, static_cast<std::size_t>(height), [&](std::size_t s, std::size_t row) {
     return pixels + (row * W + s) * C;

@@ -94,7 +94,7 @@ void blur_reference(const float* src, double sigma, int threads, Image& ref, std
       float* o = &ref.v[4 * p];
       o[0] = q[0] * q[3], o[1] = q[1] * q[3], o[2] = q[2] * q[3], o[3] = q[3];
     }
-    box_gaussian_blur(ref.v.data(), w, h, 4, sigma);
+    box_gaussian_blur(ref.v.data(), w, h, 4, sigma, threads);
     // Where the blur should give 0 (transparent, far from anything opaque) the cascade's
     // running sums may leave residues of ~1e-16, which divided by each other are arbitrary
     // colours: alpha up to kBoxResidueAlpha is transparent, as the sampled kernel gives 0 there.

@@ -6,6 +6,7 @@
 #include <numeric>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "invalid_argument.h"
@@ -126,6 +127,23 @@ TEST(BoxGaussianBlur, SameBitsEveryRun) {
   EXPECT_EQ(a, b);
 }
 
+TEST(BoxGaussianBlur, SameBitsOnAnyThreadCount) {
+  // Blocks of 16 rows, then of 16 columns, split among the threads: sizes with a part block,
+  // fewer blocks than threads, and one row.
+  for (const auto& [w, h] : {std::pair{97, 61}, std::pair{33, 300}, std::pair{250, 1}}) {
+    std::vector<float> one(static_cast<std::size_t>(w) * h * 3);
+    for (std::size_t p = 0; p < one.size(); ++p) one[p] = static_cast<float>((p * 2654435761u) % 1000) / 999.0f;
+    const std::vector<float> original = one;
+    box_gaussian_blur(one.data(), w, h, 3, 9.5, 1);
+    ASSERT_NE(one, original);
+    for (const int threads : {2, 3, 7, 64, 0}) {
+      std::vector<float> image = original;
+      box_gaussian_blur(image.data(), w, h, 3, 9.5, threads);
+      EXPECT_EQ(image, one) << w << " x " << h << ", " << threads << " threads";
+    }
+  }
+}
+
 TEST(BoxGaussianBlur, BadInputThrowsClearlyAndLeavesThePixels) {
   std::vector<float> image(16, 0.5f);
   const std::vector<float> kept = image;
@@ -135,6 +153,7 @@ TEST(BoxGaussianBlur, BadInputThrowsClearlyAndLeavesThePixels) {
   EXPECT_TRUE(test::refused_with([&] { box_gaussian_blur(image.data(), 4, 4, 0, 2.0); }, {"channels must be in [1, 16], got 0"}));
   EXPECT_TRUE(test::refused_with([&] { box_gaussian_blur(image.data(), 4, 4, 1, std::nan("")); }, {"sigma must be finite and >= 0"}));
   EXPECT_TRUE(test::refused_with([&] { box_gaussian_blur(image.data(), 4, 4, 1, -1.0); }, {"sigma must be finite and >= 0, got -1"}));
+  EXPECT_TRUE(test::refused_with([&] { box_gaussian_blur(image.data(), 4, 4, 1, 2.0, -1); }, {"threads must be >= 0 (0 = all cores), got -1"}));
   EXPECT_EQ(image, kept);
   EXPECT_TRUE(test::refused_with([&] { box_widths_for_gaussian(1.0, 0); }, {"passes must be >= 1, got 0"}));
   EXPECT_TRUE(test::refused_with([&] { box_widths_for_gaussian(INFINITY); }, {"sigma must be in [0, 1e6], got inf"}));

@@ -25,6 +25,8 @@ std::vector<int> box_widths_for_gaussian(double sigma, int passes = kBoxPasses);
 //   channels  in [1, 16]
 //   sigma     the Gaussian's standard deviation in px: finite and >= 0 (0 leaves the pixels as
 //             they are); above max(width, height) it is taken as that
+//   threads   >= 0: blocks of rows, then of columns, are blurred on up to this many threads
+//             (0 = all cores), the same bits on any count
 // Output:
 //   pixels    each channel blurred along the rows, then along the columns, by the boxes of
 //             box_widths_for_gaussian(sigma), the image extended past its edges by its edge
@@ -32,10 +34,11 @@ std::vector<int> box_widths_for_gaussian(double sigma, int passes = kBoxPasses);
 //             summed afresh every box width, so a region of one value keeps exactly that value
 //             at three times the kernel's reach (3 Σ w/2) from anything else; nearer, a value
 //             that should be 0 may come out as a residue of ~1e-16 of the values around it.
-//             The same bits on every run.
-// Throws std::invalid_argument for a null pointer, sizes or channels out of range, or a bad
-//   sigma, and std::bad_alloc without the memory for two padded blocks of rows; pixels are
-//   untouched then.
-void box_gaussian_blur(float* pixels, int width, int height, int channels, double sigma);
+//             The same bits on every run and any thread count.
+// Throws std::invalid_argument for a null pointer, sizes or channels out of range, a bad sigma
+//   or a negative thread count, and std::bad_alloc without the memory for two padded blocks of
+//   rows per thread; pixels are untouched then. Cancelled (cancel.h) once the calling thread's
+//   flag is set, the pixels then part-blurred.
+void box_gaussian_blur(float* pixels, int width, int height, int channels, double sigma, int threads = 1);
 
 }  // namespace livecanvas
