@@ -1,6 +1,7 @@
 # The native library: no Blender and no Python headers here (bindings live in python/).
 add_library(livecanvas_core STATIC
   src/cancel.cpp
+  src/thread_limit.cpp
   src/region.cpp
   src/validate_region.cpp
   src/oriented_region.cpp

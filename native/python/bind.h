@@ -11,6 +11,6 @@ void bind_planning(pybind11::module_& m);   // stroke, tile and stipple planning
 void bind_raster(pybind11::module_& m);     // drawing into frames, compositing, textures
 void bind_host(pybind11::module_& m);       // the host process's memory
 void bind_scissors(pybind11::module_& m);   // intelligent scissors: features, live search, maps, loops
-void bind_cancel(pybind11::module_& m);     // stopping long work early (CancelFlag, Cancelled)
+void bind_cancel(pybind11::module_& m);     // the calling thread's scopes: CancelFlag, Cancelled, ThreadLimit
 
 }  // namespace livecanvas::python

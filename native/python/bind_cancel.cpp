@@ -1,8 +1,11 @@
 #include "bind.h"
 
 #include "livecanvas/cancel.h"
+#include "livecanvas/thread_limit.h"
 
 #include <memory>
+#include <stdexcept>
+#include <string>
 
 namespace py = pybind11;
 
@@ -14,6 +17,12 @@ namespace {
 struct PyCancelFlag {
   CancelFlag flag;
   std::unique_ptr<CancelScope> scope;
+};
+
+// A cap on "all cores" that Python makes current for the native calls inside a `with` block.
+struct PyThreadLimit {
+  int limit;
+  std::unique_ptr<ThreadLimitScope> scope;
 };
 
 }  // namespace
@@ -38,6 +47,31 @@ void bind_cancel(py::module_& m) {
         f.scope.reset();
         return false;
       });
+
+  py::class_<PyThreadLimit>(m, "ThreadLimit",
+                            "Caps the threads of native calls made inside `with ThreadLimit(n):` on this thread: "
+                            "a call given threads=0 (all cores) uses at most n; an explicit count is taken as asked. "
+                            "Results never depend on it, only the speed.")
+      .def(py::init([](int limit) {
+             if (limit < 1) throw std::invalid_argument("ThreadLimit: the limit must be >= 1, got " + std::to_string(limit));
+             return PyThreadLimit{limit, nullptr};
+           }),
+           py::arg("limit"))
+      .def_property_readonly("limit", [](const PyThreadLimit& t) { return t.limit; })
+      .def("__enter__",
+           [](PyThreadLimit& t) -> PyThreadLimit& {
+             if (t.scope) throw std::invalid_argument("ThreadLimit: already entered");
+             t.scope = std::make_unique<ThreadLimitScope>(t.limit);
+             return t;
+           },
+           py::return_value_policy::reference)
+      .def("__exit__", [](PyThreadLimit& t, const py::object&, const py::object&, const py::object&) {
+        t.scope.reset();
+        return false;
+      });
+  m.def("threads_for", &threads_for, py::arg("threads") = 0,
+        "The threads a native call given `threads` works on here: threads itself when > 0, for 0 all cores within "
+        "the current ThreadLimit.");
 }
 
 }  // namespace livecanvas::python

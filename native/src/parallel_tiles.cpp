@@ -1,6 +1,7 @@
 #include "parallel_tiles.h"
 
 #include "livecanvas/cancel.h"
+#include "livecanvas/thread_limit.h"
 
 #include <algorithm>
 #include <atomic>
@@ -18,13 +19,7 @@ void check_frame(const Frame& frame) {
     throw std::invalid_argument("frames larger than 32768 px per side are not supported");
 }
 
-int thread_count(const DrawSettings& settings) {
-  if (settings.threads < 0)
-    throw std::invalid_argument("thread count must be >= 0 (0 = hardware concurrency), got " + std::to_string(settings.threads));
-  // More threads than this only add start-up cost; the result is the same for any count.
-  if (settings.threads > 0) return std::min(settings.threads, 1024);
-  return static_cast<int>(std::clamp(std::thread::hardware_concurrency(), 1u, 1024u));
-}
+int thread_count(const DrawSettings& settings) { return threads_for(settings.threads); }
 
 void parallel_chunks(int chunks, int threads, const std::function<void(int)>& work) {
   std::atomic<int> next{0};

@@ -21,7 +21,7 @@ constexpr int kTile = 64;  // tile side in pixels
 // Throws std::invalid_argument unless the frame has pixels and at most 32768 per side.
 void check_frame(const Frame& frame);
 
-// settings.threads, or the hardware concurrency for 0 (at least 1); throws for negative.
+// threads_for(settings.threads) (thread_limit.h): all cores for 0, within the caller's limit.
 int thread_count(const DrawSettings& settings);
 
 // Primitives binned by tile, in primitive order: tile t lists items[first[t] .. first[t+1]).

@@ -1,10 +1,15 @@
 #include "livecanvas/cancel.h"
 #include "livecanvas/draw_dots.h"
 #include "livecanvas/painterly_strokes.h"
+#include "livecanvas/thread_limit.h"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <thread>
 #include <vector>
+
+#include "invalid_argument.h"
 
 using namespace livecanvas;
 
@@ -59,4 +64,27 @@ TEST(Cancel, APainterlyPlanStopsWhenTheFlagIsSet) {
   EXPECT_GT(painterly_strokes(reference.data(), w, h, nullptr, settings).radius.size(), 0u);
   flag.cancel();
   EXPECT_THROW(painterly_strokes(reference.data(), w, h, nullptr, settings), Cancelled);
+}
+
+TEST(ThreadLimit, CapsAllCoresForTheCallingThreadOnly) {
+  const int all = threads_for(0);
+  ASSERT_GE(all, 1);
+  EXPECT_EQ(current_thread_limit(), 0);
+  {
+    const ThreadLimitScope one(1);
+    EXPECT_EQ(threads_for(0), 1);
+    EXPECT_EQ(threads_for(5), 5);  // an explicit count is taken as asked
+    {
+      const ThreadLimitScope three(3);
+      EXPECT_EQ(threads_for(0), std::min(all, 3));
+    }
+    EXPECT_EQ(threads_for(0), 1);  // the outer limit back
+    int other = 0;
+    std::thread([&] { other = threads_for(0); }).join();
+    EXPECT_EQ(other, all);  // another thread has no limit
+  }
+  EXPECT_EQ(current_thread_limit(), 0);
+  EXPECT_EQ(threads_for(0), all);
+  EXPECT_TRUE(test::refused_with([] { const ThreadLimitScope none(0); }, {"thread limit must be >= 1, got 0"}));
+  EXPECT_TRUE(test::refused_with([] { threads_for(-2); }, {"thread count must be >= 0", "got -2"}));
 }

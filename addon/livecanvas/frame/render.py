@@ -2,6 +2,7 @@
 calls, drawn in order, then laid over the paper. F12, `blender -b`, the rendered viewport and
 pytest all render through here.
 """
+from contextlib import nullcontext
 from dataclasses import dataclass
 
 import numpy as np
@@ -98,10 +99,14 @@ def render_layers(snapshot, want_index=False, should_stop=None, progress=None, b
 def _render_layers(snapshot, want_index, should_stop, progress, buffers, skip_failed):
     problems = ReferenceProblem(snapshot.strict_references)
     missing_paper_image(snapshot.paper, snapshot.images, problems)
-    items = draw_items(snapshot, problems, skip_failed)
-    layers = draw_layers(native.module(), items, snapshot.width, snapshot.height, snapshot.samples,
-                         snapshot.threads, snapshot.images, want_index=want_index, should_stop=should_stop,
-                         progress=progress, buffers=buffers)
+    lc = native.module()
+    # The planning and sampling calls ask for all cores: within the render's own thread count
+    # (a farm that pins `blender -b -t N` gets N), as the drawing, which is given it.
+    with lc.ThreadLimit(snapshot.threads) if snapshot.threads > 0 else nullcontext():
+        items = draw_items(snapshot, problems, skip_failed)
+        layers = draw_layers(lc, items, snapshot.width, snapshot.height, snapshot.samples,
+                             snapshot.threads, snapshot.images, want_index=want_index, should_stop=should_stop,
+                             progress=progress, buffers=buffers)
     if layers is None:
         return None
     return Frame(layers, list(snapshot.left_out) + problems.messages, len(items))
