@@ -121,10 +121,10 @@ def native_results(build, out):
                       "15 / 7.2 / 3.6 px, on all cores (ours_ms) and on one thread (the same plan); reported"),
         },
         "painterly_plan_2048": {
-            "ours_ms": round(ms("BM_painterly_plan_2048"), 3),
+            "ours_ms": round(ms("BM_painterly_plan_2048/iterations:3"), 3),
             "peer_ms": None,
             "speedup": None,
-            "notes": (f"painterly_strokes planning {int(runs['BM_painterly_plan_2048']['strokes'])} strokes on a "
+            "notes": (f"painterly_strokes planning {int(runs['BM_painterly_plan_2048/iterations:3']['strokes'])} strokes on a "
                       "2048x2048 picture with the default brushes at a 2048-px Plan Resolution (245 / 123 / 61 px, "
                       "box-cascade blurs), on all cores; reported"),
         },
