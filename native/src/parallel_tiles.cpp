@@ -5,6 +5,9 @@
 
 #include <algorithm>
 #include <atomic>
+#include <exception>
+#include <mutex>
+#include <new>
 #include <stdexcept>
 #include <string>
 #include <system_error>
@@ -25,11 +28,30 @@ void parallel_chunks(int chunks, int threads, const std::function<void(int)>& wo
   std::atomic<int> next{0};
   // The caller's flag: the worker threads have none of their own.
   const CancelFlag* flag = current_cancel_flag();
+  // An exception escaping a std::thread ends the process: the first one is kept for the caller.
+  std::atomic<bool> failed{false};
+  std::exception_ptr error;
+  std::mutex error_mutex;
   auto worker = [&]() {
-    for (int c; !cancelled(flag) && (c = next.fetch_add(1, std::memory_order_relaxed)) < chunks;) work(c);
+    for (int c; !failed.load(std::memory_order_relaxed) && !cancelled(flag) &&
+                (c = next.fetch_add(1, std::memory_order_relaxed)) < chunks;) {
+      try {
+        work(c);
+      } catch (...) {
+        const std::lock_guard<std::mutex> lock(error_mutex);
+        if (!error) error = std::current_exception();
+        failed.store(true, std::memory_order_relaxed);
+      }
+    }
   };
   std::vector<std::thread> pool;
-  for (int t = 1; t < std::min(threads, chunks); ++t) {
+  int helpers = std::max(0, std::min(threads, chunks) - 1);
+  try {
+    pool.reserve(static_cast<std::size_t>(helpers));  // so that starting a thread cannot fail to store it
+  } catch (const std::bad_alloc&) {
+    helpers = 0;
+  }
+  for (int t = 0; t < helpers; ++t) {
     try {
       pool.emplace_back(worker);
     } catch (const std::system_error&) {
@@ -38,6 +60,7 @@ void parallel_chunks(int chunks, int threads, const std::function<void(int)>& wo
   }
   worker();
   for (std::thread& t : pool) t.join();
+  if (error) std::rethrow_exception(error);
   if (cancelled(flag)) throw Cancelled();
 }
 

@@ -48,8 +48,10 @@ struct TileGrid {
 
 // Runs work(c) for c = 0 … chunks−1 on up to `threads` threads (this one included; fewer if
 // threads cannot be started: running out of them is no error, the others take the chunks).
-// work must not throw. Which thread does a chunk must not change what it computes. Once the
-// calling thread's cancel flag is set (cancel.h) no chunk starts, and Cancelled is thrown.
+// Which thread does a chunk must not change what it computes. Once the calling thread's cancel
+// flag is set (cancel.h) no chunk starts, and Cancelled is thrown. Once work throws (bad_alloc
+// in a chunk's own buffers, say), no chunk starts, and that exception is thrown here after
+// every thread has finished; the chunks' results are then incomplete.
 void parallel_chunks(int chunks, int threads, const std::function<void(int)>& work);
 
 // How many runs of `chunk` indices (chunk > 0) cover the indices 0 … count−1.
@@ -154,7 +156,7 @@ TileBins bin_by_box(const TileGrid& grid, const Primitive* primitives, std::size
 
 // Runs work(t) once for every tile t whose bin is not empty (every tile where every_tile
 // says), on up to `threads` threads (fewer if threads cannot be started); each tile is done
-// wholly by one thread. work must not throw.
+// wholly by one thread. What work throws is thrown here, as parallel_chunks does.
 void run_tiles(const TileBins& bins, int threads, const std::function<void(int)>& work, bool every_tile = false);
 
 // Sets the tile's pixels to 0 (transparent).
@@ -194,7 +196,7 @@ inline void ready_tile(const Frame& frame, int tx0, int tx1, int ty0, int ty1, b
 // The draw calls' tile loop: runs draw(t, x0, x1, y0, y1) for every tile t of the grid whose
 // bin is not empty, with its inclusive pixel bounds, after making the tile ready (ready_tile)
 // in the thread that draws it. On a blank frame every tile is visited, so that those nothing
-// reaches are cleared too. draw must not throw.
+// reaches are cleared too. What draw throws is thrown here, as parallel_chunks does.
 template <class Draw>
 void draw_tiles(const Frame& frame, const TileGrid& grid, const TileBins& bins, int threads, bool blank, const Draw& draw) {
   run_tiles(bins, threads, [&](int t) {

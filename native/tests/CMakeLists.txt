@@ -10,6 +10,7 @@ add_executable(livecanvas_tests
   test_particles.cpp
   test_carried_stamps.cpp
   test_cancel.cpp
+  test_parallel_chunks.cpp
   test_weighted_voronoi_stipples.cpp
   test_draw_dots_lines.cpp
   test_blank_frames.cpp
@@ -38,6 +39,8 @@ add_executable(livecanvas_tests
 )
 # OpenImageIO: test_load_texture writes its own image files.
 target_link_libraries(livecanvas_tests PRIVATE livecanvas_core GTest::gtest_main PkgConfig::OIIO)
+# test_parallel_chunks tests the library's own thread pool (src/parallel_tiles.h), not public API.
+target_include_directories(livecanvas_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../src)
 include(GoogleTest)
 gtest_discover_tests(livecanvas_tests)
 
