@@ -26,10 +26,23 @@ def test_a_limit_caps_all_cores_on_this_thread_and_comes_off_after():
         with lc.ThreadLimit(1):
             raise RuntimeError("the limit comes off on the way out")
     assert lc.threads_for(0) == everything
-    with pytest.raises(ValueError, match="the limit must be >= 1, got 0"):
+    with pytest.raises(ValueError, match="thread limit must be >= 1, got 0"):
         lc.ThreadLimit(0)
     with pytest.raises(ValueError, match="thread count must be >= 0"):
         lc.threads_for(-1)
+
+
+@pytest.mark.parametrize("make", [lambda lc: lc.ThreadLimit(1), lambda lc: lc.CancelFlag()])
+def test_a_with_block_object_is_refused_while_open_and_reusable_after(make):
+    lc = native.module()
+    held = make(lc)
+    name = type(held).__name__
+    with held:
+        with pytest.raises(ValueError, match=f"{name}: already entered"):
+            with held:
+                pass
+    with held:  # closed on the way out, so it opens again
+        pass
 
 
 @pytest.mark.parametrize("threads", [1, 2])

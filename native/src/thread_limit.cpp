@@ -21,10 +21,12 @@ int threads_for(int threads) {
 
 int current_thread_limit() { return t_limit; }
 
-ThreadLimitScope::ThreadLimitScope(int limit) : previous_(t_limit) {
+int checked_thread_limit(int limit) {
   if (limit < 1) throw std::invalid_argument("thread limit must be >= 1, got " + std::to_string(limit));
-  t_limit = limit;
+  return limit;
 }
+
+ThreadLimitScope::ThreadLimitScope(int limit) : previous_(t_limit) { t_limit = checked_thread_limit(limit); }
 
 ThreadLimitScope::~ThreadLimitScope() { t_limit = previous_; }
 

@@ -15,6 +15,10 @@ int threads_for(int threads);
 // The calling thread's limit on "all cores", or 0 when none is current.
 int current_thread_limit();
 
+// `limit` when it can be a limit (>= 1); std::invalid_argument otherwise. ThreadLimitScope checks
+// with it, and so can a caller that holds a limit before making it current.
+int checked_thread_limit(int limit);
+
 // Makes `limit` (>= 1; std::invalid_argument otherwise) the calling thread's limit until the
 // scope ends; the limit before it comes back then. Threads the work starts are its own and need
 // none: they are given their counts.
