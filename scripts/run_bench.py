@@ -56,6 +56,13 @@ def native_results(build, out):
             out[f"ours_{variant}_ms"], out[f"speedup_{variant}"] = round(ours, 3), round(peer / ours, 3)
         return out
 
+    def reported(bench, notes, **extra):
+        """A bench with no peer: its time, and its one-thread time where a <bench>_1thread run exists."""
+        out = {"ours_ms": round(ms(bench), 3), "peer_ms": None, "speedup": None, **extra}
+        if bench + "_1thread" in runs:
+            out["ours_1thread_ms"] = round(ms(bench + "_1thread"), 3)
+        return {**out, "notes": notes}
+
     ours, peer = runs["BM_lloyd_ours_10k"], runs["BM_lloyd_cgal_10k"]
     stipple_ms = ms("BM_stipple_lloyd_1mpx_20k")
     stamps = runs["BM_stamps_1080p_100k_ours"]
@@ -93,41 +100,27 @@ def native_results(build, out):
             "notes": ("map_particles: 1M particles (triangle + barycentric) onto a deformed 10k-vertex mesh; peer: "
                       "memcpy of the same input arrays plus the output's bytes (the floor: mapping must read them)"),
         },
-        "stipple_lloyd_1mpx_20k": {
-            "ours_ms": round(stipple_ms, 3),
-            "peer_ms": None,
-            "speedup": None,
-            "iterations_per_second": round(1000.0 / stipple_ms, 1),
-            "notes": ("one weighted Voronoi stippling Lloyd iteration (Voronoi cells, exact row-integrated centroids) "
-                      "on a 1000 x 1000 density with 20k stipples, cells integrated on all threads; target >= 100 iterations per second"),
-        },
-        "painterly_strokes_1080p": {
-            "ours_ms": round(ms("BM_painterly_strokes_1080p"), 3),
-            "peer_ms": None,
-            "speedup": None,
-            "ours_1thread_ms": round(ms("BM_painterly_strokes_1080p_1thread"), 3),
-            "notes": (f"draw_strokes of a three-layer PAINTERLY frame's strokes at 1920x1080 "
-                      f"({int(runs['BM_painterly_strokes_1080p']['strokes'])} strokes, "
-                      f"{int(runs['BM_painterly_strokes_1080p']['points'])} points after smoothing), the native "
-                      "part of painterly_1080p; reported"),
-        },
-        "painterly_plan_960": {
-            "ours_ms": round(ms("BM_painterly_plan_960"), 3),
-            "peer_ms": None,
-            "speedup": None,
-            "ours_1thread_ms": round(ms("BM_painterly_plan_960_1thread"), 3),
-            "notes": (f"painterly_strokes planning the strokes that painterly_strokes_1080p draws "
-                      f"({int(runs['BM_painterly_plan_960']['strokes'])} strokes) on a 960x540 picture, brushes "
-                      "15 / 7.2 / 3.6 px, on all cores (ours_ms) and on one thread (the same plan); reported"),
-        },
-        "painterly_plan_2048": {
-            "ours_ms": round(ms("BM_painterly_plan_2048/iterations:3"), 3),
-            "peer_ms": None,
-            "speedup": None,
-            "notes": (f"painterly_strokes planning {int(runs['BM_painterly_plan_2048/iterations:3']['strokes'])} strokes on a "
-                      "2048x2048 picture with the default brushes at a 2048-px Plan Resolution (245 / 123 / 61 px, "
-                      "box-cascade blurs), on all cores; reported"),
-        },
+        "stipple_lloyd_1mpx_20k": reported(
+            "BM_stipple_lloyd_1mpx_20k",
+            "one weighted Voronoi stippling Lloyd iteration (Voronoi cells, exact row-integrated centroids) on a "
+            "1000 x 1000 density with 20k stipples, cells integrated on all threads; target >= 100 iterations per second",
+            iterations_per_second=round(1000.0 / stipple_ms, 1)),
+        "painterly_strokes_1080p": reported(
+            "BM_painterly_strokes_1080p",
+            f"draw_strokes of a three-layer PAINTERLY frame's strokes at 1920x1080 "
+            f"({int(runs['BM_painterly_strokes_1080p']['strokes'])} strokes, "
+            f"{int(runs['BM_painterly_strokes_1080p']['points'])} points after smoothing), the native "
+            "part of painterly_1080p; reported"),
+        "painterly_plan_960": reported(
+            "BM_painterly_plan_960",
+            f"painterly_strokes planning the strokes that painterly_strokes_1080p draws "
+            f"({int(runs['BM_painterly_plan_960']['strokes'])} strokes) on a 960x540 picture, brushes "
+            "15 / 7.2 / 3.6 px, on all cores (ours_ms) and on one thread (the same plan); reported"),
+        "painterly_plan_2048": reported(
+            "BM_painterly_plan_2048/iterations:3",
+            f"painterly_strokes planning {int(runs['BM_painterly_plan_2048/iterations:3']['strokes'])} strokes on a "
+            "2048x2048 picture with the default brushes at a 2048-px Plan Resolution (245 / 123 / 61 px, "
+            "box-cascade blurs), on all cores; reported"),
         "lloyd_10k_vs_cgal": {
             "ours_ms": round(ms("BM_lloyd_ours_10k"), 3),
             "peer_ms": round(ms("BM_lloyd_cgal_10k"), 3),
