@@ -172,8 +172,8 @@ inline bool centre_range(double lo, double hi, int n, int& first, int& last) {
 class StrokeFiller {
  public:
   StrokeFiller(Canvas& c, int row_begin, int row_end)
-      : c_(c), row_begin_(row_begin), row_end_(row_end), lo_(static_cast<std::size_t>(c.h), 1),
-        hi_(static_cast<std::size_t>(c.h), 0), j_min_(c.h) {}
+      : c_(c), row_begin_(row_begin), row_end_(row_end), lo_(static_cast<std::size_t>(row_end - row_begin), 1),
+        hi_(static_cast<std::size_t>(row_end - row_begin), 0), j_min_(row_end) {}
 
   // Adds the pixels whose centres lie within r of segment a → b (a point when a = b).
   void add_capsule(double ax, double ay, double bx, double by, double r) {
@@ -224,10 +224,12 @@ class StrokeFiller {
   // Writes the merged spans with colour index k and resets for the next stroke.
   void flush(std::int32_t k) {
     for (int j = j_min_; j <= j_max_; ++j) {
-      if (lo_[j] <= hi_[j]) fill(j, lo_[j], hi_[j], k);
-      lo_[j] = 1, hi_[j] = 0;
+      int& lo = lo_[j - row_begin_];
+      int& hi = hi_[j - row_begin_];
+      if (lo <= hi) fill(j, lo, hi, k);
+      lo = 1, hi = 0;
     }
-    j_min_ = c_.h, j_max_ = -1;
+    j_min_ = row_end_, j_max_ = -1;
     for (const auto& [j, i0, i1] : spilled_) fill(j, i0, i1, k);
     spilled_.clear();
   }
@@ -235,8 +237,8 @@ class StrokeFiller {
  private:
   void add_span(int j, int i0, int i1) {
     j_min_ = std::min(j_min_, j), j_max_ = std::max(j_max_, j);
-    int& lo = lo_[j];
-    int& hi = hi_[j];
+    int& lo = lo_[j - row_begin_];
+    int& hi = hi_[j - row_begin_];
     if (lo > hi) {
       lo = i0, hi = i1;
     } else if (i0 <= hi + 1 && i1 >= lo - 1) {
@@ -253,7 +255,7 @@ class StrokeFiller {
 
   Canvas& c_;
   int row_begin_, row_end_;
-  std::vector<int> lo_, hi_;
+  std::vector<int> lo_, hi_;  // the merged span of each of the band's rows, row_begin_ first
   int j_min_ = 0, j_max_ = -1;
   std::vector<std::array<int, 3>> spilled_;
 };
