@@ -59,8 +59,10 @@ def native_results(build, out):
     def reported(bench, notes, **extra):
         """A bench with no peer: its time, and its one-thread time where a <bench>_1thread run exists."""
         out = {"ours_ms": round(ms(bench), 3), "peer_ms": None, "speedup": None, **extra}
-        if bench + "_1thread" in runs:
-            out["ours_1thread_ms"] = round(ms(bench + "_1thread"), 3)
+        name, slash, options = bench.partition("/")  # a run name may carry options: <bench>/iterations:2
+        one_thread = name + "_1thread" + slash + options
+        if one_thread in runs:
+            out["ours_1thread_ms"] = round(ms(one_thread), 3)
         return {**out, "notes": notes}
 
     ours, peer = runs["BM_lloyd_ours_10k"], runs["BM_lloyd_cgal_10k"]
@@ -121,6 +123,11 @@ def native_results(build, out):
             f"painterly_strokes planning {int(runs['BM_painterly_plan_2048/iterations:3']['strokes'])} strokes on a "
             "2048x2048 picture with the default brushes at a 2048-px Plan Resolution (245 / 123 / 61 px, "
             "box-cascade blurs), on all cores; reported"),
+        "mosaic_tiles_2048": reported(
+            "BM_mosaic_tiles_2048/iterations:2",
+            f"mosaic_tiles placing {int(runs['BM_mosaic_tiles_2048/iterations:2']['tiles'])} 12-px tiles on a "
+            "2048x2048 reference of hard-edged bands and a disc, 20 relaxation steps, on all cores (ours_ms) and "
+            "on one thread (the same tiles); reported"),
         "lloyd_10k_vs_cgal": {
             "ours_ms": round(ms("BM_lloyd_ours_10k"), 3),
             "peer_ms": round(ms("BM_lloyd_cgal_10k"), 3),

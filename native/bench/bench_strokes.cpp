@@ -5,6 +5,7 @@
 // drawn by draw_strokes on 2 threads. The picture is the one scripts/bench_blender.py paints
 // for painterly_1080p, so the two see strokes alike. Reported, no peer.
 #include "livecanvas/draw_strokes.h"
+#include "livecanvas/mosaic_tiles.h"
 #include "livecanvas/painterly_strokes.h"
 
 #include <benchmark/benchmark.h>
@@ -129,3 +130,34 @@ static void BM_painterly_plan_2048(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_painterly_plan_2048)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+// mosaic_tiles_2048: MOSAIC's plan of a 2048 x 2048 reference with hard-edged bands and a disc,
+// 12-px tiles, 20 relaxation steps (what a MOSAIC layer does again whenever its reference or
+// tile settings change), on all cores and on one thread (the same tiles). Reported, no peer.
+static void mosaic_2048(benchmark::State& state, int threads) {
+  constexpr int n = 2048;
+  std::vector<float> picture(static_cast<std::size_t>(n) * n * 4);
+  for (int j = 0; j < n; ++j) {
+    for (int i = 0; i < n; ++i) {
+      const double x = static_cast<double>(i) / n, y = static_cast<double>(j) / n;
+      float* p = picture.data() + (static_cast<std::size_t>(j) * n + i) * 4;
+      p[0] = std::sin(17 * x) + std::cos(13 * y) > 0.3 ? 1.0f : 0.0f;
+      p[1] = (x - 0.5) * (x - 0.5) + (y - 0.5) * (y - 0.5) < 0.1 ? 1.0f : 0.0f;
+      p[2] = 0.3f;
+      p[3] = 1.0f;
+    }
+  }
+  MosaicSettings settings;
+  settings.tile_size = 12.0;
+  settings.iterations = 20;
+  settings.threads = threads;
+  for (auto _ : state) {
+    const MosaicTiles tiles = mosaic_tiles(picture.data(), n, n, nullptr, settings);
+    benchmark::DoNotOptimize(tiles.centers.data());
+    state.counters["tiles"] = static_cast<double>(tiles.centers.rows());
+  }
+}
+static void BM_mosaic_tiles_2048(benchmark::State& state) { mosaic_2048(state, 0); }
+BENCHMARK(BM_mosaic_tiles_2048)->Unit(benchmark::kMillisecond)->Iterations(2);
+static void BM_mosaic_tiles_2048_1thread(benchmark::State& state) { mosaic_2048(state, 1); }
+BENCHMARK(BM_mosaic_tiles_2048_1thread)->Unit(benchmark::kMillisecond)->Iterations(2);

@@ -64,6 +64,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       s.iterations = in.range(-1, 5);
       s.edge_threshold = in.number(1.0);
       s.seed = in.byte();
+      s.threads = in.range(-1, 3);
       fuzz::expect_clean([&] { mosaic_tiles(rgba.empty() ? nullptr : rgba.data(), w, h, mask_ptr, s); });
       fuzz::expect_clean([&] { mosaic_edge_pixels(rgba.empty() ? nullptr : rgba.data(), w, h, mask_ptr, in.number(1.0)); });
       break;

@@ -125,13 +125,14 @@ void bind_planning(py::module_& m) {
         "(points (Q, 2), widths (Q,), first (S + 1,) int32), as core/strokes.py smooth_strokes.");
   m.def("mosaic_tiles",
         [](const Image& reference, const py::object& mask, double tile_size, int iterations, double edge_threshold,
-           std::uint64_t seed) {
+           std::uint64_t seed, int threads) {
           const Reference ref = reference_of(reference, mask);
           MosaicSettings s;
           s.tile_size = tile_size;
           s.iterations = iterations;
           s.edge_threshold = edge_threshold;
           s.seed = seed;
+          s.threads = threads;
           MosaicTiles r;
           {
             py::gil_scoped_release release;
@@ -145,8 +146,9 @@ void bind_planning(py::module_& m) {
           return d;
         },
         py::arg("reference"), py::arg("mask") = py::none(), py::arg("tile_size") = 8.0, py::arg("iterations") = 20,
-        py::arg("edge_threshold") = 0.1, py::arg("seed") = 1,
-        "Hausner 2001 mosaic tiles on a reference (H, W, 4): {'centers' (N, 2) px, 'angles' (N,), 'colors', 'energy'}.");
+        py::arg("edge_threshold") = 0.1, py::arg("seed") = 1, py::arg("threads") = 0,
+        "Hausner 2001 mosaic tiles on a reference (H, W, 4): {'centers' (N, 2) px, 'angles' (N,), 'colors', 'energy'}; "
+        "the same tiles on any number of threads (0 = all cores).");
 }
 
 }  // namespace livecanvas::python

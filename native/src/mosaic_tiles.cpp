@@ -3,8 +3,12 @@
 #include "livecanvas/cancel.h"
 
 #include "livecanvas/deterministic_random.h"
+#include "livecanvas/thread_limit.h"
+
+#include "parallel_tiles.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstddef>
 #include <limits>
@@ -80,6 +84,7 @@ void check_settings(const MosaicSettings& s, int width, int height) {
   if (s.iterations < 0 || s.iterations > kMaxIterations) {
     fail("iterations must be in [0, 100000], got " + std::to_string(s.iterations));
   }
+  if (s.threads < 0) fail("threads must be >= 0 (0 = all cores), got " + std::to_string(s.threads));
   check_threshold(s.edge_threshold);
   const double squares = std::ceil(width / s.tile_size) * std::ceil(height / s.tile_size);
   if (squares > static_cast<double>(kMaxTiles)) {
@@ -451,8 +456,8 @@ void settle(TileSet& t, std::size_t k, double fallback_x, double fallback_y, con
 // the order offers arrive in beyond the sweep order itself).
 class Assigner {
  public:
-  Assigner(const std::vector<std::uint8_t>& state, const Raster& r, double reach)
-      : state_(state), r_(r), reach_(static_cast<float>(reach)), label_(r.size()), dist_(r.size()) {}
+  Assigner(const std::vector<std::uint8_t>& state, const Raster& r, double reach, int threads)
+      : state_(state), r_(r), reach_(static_cast<float>(reach)), threads_(threads), label_(r.size()), dist_(r.size()) {}
 
   const std::vector<int>& labels() const { return label_; }
 
@@ -465,11 +470,12 @@ class Assigner {
       const int i = static_cast<int>(t.x[k]), j = static_cast<int>(t.y[k]);
       offer(t, r_.at(i, j), static_cast<int>(k), i, j);
     }
-    for (int round = 0; round < kMaxSweepRounds; ++round) {
-      changed_ = false;
+    // A round would change nothing exactly when no pixel takes a neighbour's offer, which a
+    // read-only pass on all threads tells: the round that only confirms the sweeps settled
+    // (most assignments end with one) is skipped, and the labels are the same.
+    for (int round = 0; round < kMaxSweepRounds && takes_an_offer(t); ++round) {
       sweep_up(t);
       sweep_down(t);
-      if (!changed_) break;
     }
     double energy = 0.0;
     for (std::size_t p = 0; p < label_.size(); ++p) {
@@ -479,17 +485,47 @@ class Assigner {
   }
 
  private:
-  void offer(const TileSet& t, std::size_t p, int k, int i, int j) {
-    if (k < 0 || k == label_[p]) return;
+  // Whether pixel p = (i, j) would take tile k, at distance d, over the tile it has.
+  bool better(const TileSet& t, std::size_t p, int k, int i, int j, float& d) const {
+    if (k < 0 || k == label_[p]) return false;
     const double dx = i + 0.5 - t.x[k], dy = j + 0.5 - t.y[k];
     const double u = dx * t.cos[k] + dy * t.sin[k], v = -dx * t.sin[k] + dy * t.cos[k];
-    const float d = static_cast<float>(std::max(std::abs(u), std::abs(v)));
-    if (!(d <= reach_)) return;
-    if (d < dist_[p] || (d == dist_[p] && k < label_[p])) {
-      label_[p] = k;
-      dist_[p] = d;
-      changed_ = true;
-    }
+    d = static_cast<float>(std::max(std::abs(u), std::abs(v)));
+    if (!(d <= reach_)) return false;
+    return d < dist_[p] || (d == dist_[p] && k < label_[p]);
+  }
+
+  void offer(const TileSet& t, std::size_t p, int k, int i, int j) {
+    float d;
+    if (!better(t, p, k, i, j, d)) return;
+    label_[p] = k;
+    dist_[p] = d;
+  }
+
+  // Whether some free pixel would take one of its 4 neighbours' tiles. A round of sweeps offers
+  // every free pixel each neighbour's tile, so it changes something exactly then: the first
+  // such pixel it reaches, with nothing changed before, still has that offer.
+  bool takes_an_offer(const TileSet& t) const {
+    const int w = r_.w, h = r_.h;
+    std::atomic<bool> found{false};
+    const std::size_t rows = static_cast<std::size_t>(h);
+    const std::size_t band = std::max<std::size_t>(8, (rows + 4 * threads_ - 1) / (4 * threads_));
+    draw_detail::parallel_ranges(rows, band, threads_, [&](int, std::size_t j0, std::size_t j1) {
+      float d;
+      for (int j = static_cast<int>(j0); j < static_cast<int>(j1) && !found.load(std::memory_order_relaxed); ++j) {
+        const std::size_t row = r_.at(0, j);
+        for (int i = 0; i < w; ++i) {
+          const std::size_t p = row + i;
+          if (state_[p] != kFree) continue;
+          if ((i > 0 && better(t, p, label_[p - 1], i, j, d)) || (i + 1 < w && better(t, p, label_[p + 1], i, j, d)) ||
+              (j > 0 && better(t, p, label_[p - w], i, j, d)) || (j + 1 < h && better(t, p, label_[p + w], i, j, d))) {
+            found.store(true, std::memory_order_relaxed);
+            return;
+          }
+        }
+      }
+    });
+    return found.load();
   }
 
   // Bottom to top, each row from its left and lower neighbours, then from its right ones.
@@ -531,9 +567,9 @@ class Assigner {
   const std::vector<std::uint8_t>& state_;
   Raster r_;
   float reach_;
+  int threads_;
   std::vector<int> label_;
   std::vector<float> dist_;
-  bool changed_ = false;
 };
 
 // Per-tile sums over the cells of the last assignment, in pixel order.
@@ -644,7 +680,7 @@ MosaicTiles mosaic_tiles(const float* reference_rgba, int width, int height, con
   for (std::size_t k = 0; k < tiles.size(); ++k) settle(tiles, k, tiles.x[k], tiles.y[k], state, fields, r, tile);
 
   // Step 4.
-  Assigner assigner(state, r, kReachTiles * tile);
+  Assigner assigner(state, r, kReachTiles * tile, threads_for(settings.threads));
   MosaicTiles out;
   out.energy.reserve(static_cast<std::size_t>(settings.iterations) + 1);
   CellSums sums;

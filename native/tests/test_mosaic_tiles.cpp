@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <limits>
 #include <stdexcept>
@@ -263,4 +264,64 @@ TEST(MosaicTiles, RejectsBadInput) {
   MosaicSettings whole = s;
   whole.tile_size = 16.0;
   EXPECT_NO_THROW(mosaic_tiles(img.data(), 16, 16, nullptr, whole));
+}
+
+namespace {
+
+// Wavy bands and a ring: edges that curl, so that labels must spread around their ends and the
+// sweeps take more than one round to settle.
+std::vector<float> wavy_image(int w, int h) {
+  std::vector<float> rgba(static_cast<std::size_t>(w) * h * 4);
+  for (int j = 0; j < h; ++j) {
+    for (int i = 0; i < w; ++i) {
+      const double x = (i + 0.5) / w, y = (j + 0.5) / h;
+      const bool band = std::sin(17.0 * x) + std::cos(13.0 * y) > 0.3;
+      const bool ring = std::abs(std::hypot(x - 0.5, y - 0.5) - 0.3) < 0.02;
+      float* px = rgba.data() + 4 * (static_cast<std::size_t>(j) * w + i);
+      px[0] = band ? 1.0f : 0.0f;
+      px[1] = ring ? 1.0f : 0.0f;
+      px[2] = 0.3f;
+      px[3] = 1.0f;
+    }
+  }
+  return rgba;
+}
+
+// FNV-1a over the bits of every output.
+std::uint64_t bits_hash(const MosaicTiles& t) {
+  std::uint64_t h = 1469598103934665603ull;
+  auto add = [&](const void* data, std::size_t bytes) {
+    for (std::size_t b = 0; b < bytes; ++b) h = (h ^ static_cast<const unsigned char*>(data)[b]) * 1099511628211ull;
+  };
+  add(t.centers.data(), sizeof(double) * t.centers.size());
+  add(t.angles.data(), sizeof(double) * t.angles.size());
+  add(t.colors.data(), sizeof(float) * t.colors.size());
+  add(t.energy.data(), sizeof(double) * t.energy.size());
+  return h;
+}
+
+}  // namespace
+
+TEST(MosaicTiles, SameBitsOnAnyThreadCountAndAsTheSweepsRunInFull) {
+  constexpr int kW = 256, kH = 256;
+  const std::vector<float> img = wavy_image(kW, kH);
+  MosaicSettings s;
+  // Tiles as wide as the bands: here a second round of sweeps changes cells (one round is seen
+  // to give other tiles).
+  s.tile_size = 20.0;
+  s.iterations = 8;
+  s.threads = 1;
+  const MosaicTiles one = mosaic_tiles(img.data(), kW, kH, nullptr, s);
+  // Recorded from the build that ran every round of sweeps until one changed nothing (before
+  // the read-only check that skips that last round): the tiles, angles, colours and energies.
+  EXPECT_EQ(bits_hash(one), 0x3c1ae5629f805b45ull) << std::hex << bits_hash(one);
+  for (int threads : {2, 3, 7, 0}) {
+    s.threads = threads;
+    const MosaicTiles t = mosaic_tiles(img.data(), kW, kH, nullptr, s);
+    EXPECT_EQ(bits_hash(t), bits_hash(one)) << threads;
+  }
+  MosaicSettings bad = s;
+  bad.threads = -1;
+  EXPECT_NE(invalid_argument_message([&] { mosaic_tiles(img.data(), kW, kH, nullptr, bad); }).find("threads must be >= 0"),
+            std::string::npos);
 }

@@ -37,7 +37,7 @@
 //
 // Coordinates are pixels: x right, y up, pixel (i, j) covers [i, i+1] × [j, j+1], row 0 at
 // the bottom; pixel centres stand for their pixels. Deterministic: the same inputs give the
-// same bits (single-threaded, fixed orders, DeterministicRandom for the start).
+// same bits on any thread count (the sweeps in a fixed order, DeterministicRandom for the start).
 #include "livecanvas/points.h"
 
 #include <Eigen/Core>
@@ -57,6 +57,10 @@ struct MosaicSettings {
   double edge_threshold = 0.1;
   // Seed of the jittered start.
   std::uint64_t seed = 1;
+  // Threads (>= 0; 0 = all cores, within the caller's ThreadLimit) for the read-only checks of
+  // whether the label sweeps settled; the sweeps themselves run in order, so the tiles are the
+  // same for any count.
+  int threads = 0;
 };
 
 struct MosaicTiles {
