@@ -213,9 +213,21 @@ void distance_transform_line(const double* f, int n, double* out, std::vector<in
   }
 }
 
+// Runs work(begin, end) over runs of the indices 0 … count−1, about four runs a thread. Each
+// index (a row or a column) is computed on its own, so the runs give the bits of one loop.
+template <class Work>
+void for_lines(int count, int threads, const Work& work) {
+  const std::size_t n = static_cast<std::size_t>(count);
+  const std::size_t run = std::max<std::size_t>(1, (n + 4 * threads - 1) / (4 * threads));
+  draw_detail::parallel_ranges(n, run, threads, [&](int, std::size_t begin, std::size_t end) {
+    work(static_cast<int>(begin), static_cast<int>(end));
+  });
+}
+
 // Euclidean distance from every pixel centre to the nearest edge pixel centre (+∞ without
 // edges), exact, separable: columns, then rows.
-std::vector<double> distance_to_edges(const std::vector<std::uint8_t>& state, const Raster& r, bool& has_edges) {
+std::vector<double> distance_to_edges(const std::vector<std::uint8_t>& state, const Raster& r, int threads,
+                                      bool& has_edges) {
   const std::size_t n = r.size();
   std::vector<double> d(n);
   has_edges = false;
@@ -228,18 +240,24 @@ std::vector<double> distance_to_edges(const std::vector<std::uint8_t>& state, co
     return d;
   }
   const int longest = std::max(r.w, r.h);
-  std::vector<double> line(longest), out(longest), z(longest + 1);
-  std::vector<int> v(longest);
-  for (int i = 0; i < r.w; ++i) {
-    for (int j = 0; j < r.h; ++j) line[j] = d[r.at(i, j)];
-    distance_transform_line(line.data(), r.h, out.data(), v, z);
-    for (int j = 0; j < r.h; ++j) d[r.at(i, j)] = out[j];
-  }
-  for (int j = 0; j < r.h; ++j) {
-    double* row = d.data() + r.at(0, j);
-    distance_transform_line(row, r.w, out.data(), v, z);
-    for (int i = 0; i < r.w; ++i) row[i] = std::sqrt(out[i]);
-  }
+  for_lines(r.w, threads, [&](int i0, int i1) {
+    std::vector<double> line(longest), out(longest), z(longest + 1);
+    std::vector<int> v(longest);
+    for (int i = i0; i < i1; ++i) {
+      for (int j = 0; j < r.h; ++j) line[j] = d[r.at(i, j)];
+      distance_transform_line(line.data(), r.h, out.data(), v, z);
+      for (int j = 0; j < r.h; ++j) d[r.at(i, j)] = out[j];
+    }
+  });
+  for_lines(r.h, threads, [&](int j0, int j1) {
+    std::vector<double> out(longest), z(longest + 1);
+    std::vector<int> v(longest);
+    for (int j = j0; j < j1; ++j) {
+      double* row = d.data() + r.at(0, j);
+      distance_transform_line(row, r.w, out.data(), v, z);
+      for (int i = 0; i < r.w; ++i) row[i] = std::sqrt(out[i]);
+    }
+  });
   return d;
 }
 
@@ -256,25 +274,31 @@ void distance_gradient(const std::vector<double>& d, const Raster& r, int i, int
 
 // Box average of radius `radius`, separable, over the part of the window inside the image (so
 // the border is not pulled toward zero). Prefix sums: linear whatever the radius.
-void box_blur(std::vector<float>& img, const Raster& r, int radius) {
+void box_blur(std::vector<float>& img, const Raster& r, int radius, int threads) {
   std::vector<float> tmp(img.size());
-  std::vector<double> prefix(static_cast<std::size_t>(std::max(r.w, r.h)) + 1);
-  for (int j = 0; j < r.h; ++j) {
-    prefix[0] = 0.0;
-    for (int i = 0; i < r.w; ++i) prefix[i + 1] = prefix[i] + img[r.at(i, j)];
-    for (int i = 0; i < r.w; ++i) {
-      const int a = std::max(i - radius, 0), b = std::min(i + radius + 1, r.w);
-      tmp[r.at(i, j)] = static_cast<float>((prefix[b] - prefix[a]) / (b - a));
+  const std::size_t longest = static_cast<std::size_t>(std::max(r.w, r.h));
+  for_lines(r.h, threads, [&](int j0, int j1) {
+    std::vector<double> prefix(longest + 1);
+    for (int j = j0; j < j1; ++j) {
+      prefix[0] = 0.0;
+      for (int i = 0; i < r.w; ++i) prefix[i + 1] = prefix[i] + img[r.at(i, j)];
+      for (int i = 0; i < r.w; ++i) {
+        const int a = std::max(i - radius, 0), b = std::min(i + radius + 1, r.w);
+        tmp[r.at(i, j)] = static_cast<float>((prefix[b] - prefix[a]) / (b - a));
+      }
     }
-  }
-  for (int i = 0; i < r.w; ++i) {
-    prefix[0] = 0.0;
-    for (int j = 0; j < r.h; ++j) prefix[j + 1] = prefix[j] + tmp[r.at(i, j)];
-    for (int j = 0; j < r.h; ++j) {
-      const int a = std::max(j - radius, 0), b = std::min(j + radius + 1, r.h);
-      img[r.at(i, j)] = static_cast<float>((prefix[b] - prefix[a]) / (b - a));
+  });
+  for_lines(r.w, threads, [&](int i0, int i1) {
+    std::vector<double> prefix(longest + 1);
+    for (int i = i0; i < i1; ++i) {
+      prefix[0] = 0.0;
+      for (int j = 0; j < r.h; ++j) prefix[j + 1] = prefix[j] + tmp[r.at(i, j)];
+      for (int j = 0; j < r.h; ++j) {
+        const int a = std::max(j - radius, 0), b = std::min(j + radius + 1, r.h);
+        img[r.at(i, j)] = static_cast<float>((prefix[b] - prefix[a]) / (b - a));
+      }
     }
-  }
+  });
 }
 
 // Step 2: the distance field and the orientation field, the latter stored as the 4φ vector
@@ -285,35 +309,37 @@ struct Fields {
   std::vector<float> cos4, sin4;
 };
 
-Fields orientation_field(const std::vector<std::uint8_t>& state, const Raster& r, double tile) {
+Fields orientation_field(const std::vector<std::uint8_t>& state, const Raster& r, double tile, int threads) {
   Fields f;
   bool has_edges = false;
-  f.distance = distance_to_edges(state, r, has_edges);
+  f.distance = distance_to_edges(state, r, threads, has_edges);
   const std::size_t n = r.size();
   f.cos4.assign(n, 1.0f);
   f.sin4.assign(n, 0.0f);
   if (!has_edges) return f;
   // |∇d| e^{4iφ}: weighting by |∇d| lets the medial axis, where ∇d is small or cancels, count
   // less in the average.
-  for (int j = 0; j < r.h; ++j) {
-    for (int i = 0; i < r.w; ++i) {
-      double gx, gy;
-      distance_gradient(f.distance, r, i, j, gx, gy);
-      const double g2 = gx * gx + gy * gy;
-      const std::size_t p = r.at(i, j);
-      if (!(g2 > 0.0)) {
-        f.cos4[p] = f.sin4[p] = 0.0f;
-        continue;
+  for_lines(r.h, threads, [&](int j0, int j1) {
+    for (int j = j0; j < j1; ++j) {
+      for (int i = 0; i < r.w; ++i) {
+        double gx, gy;
+        distance_gradient(f.distance, r, i, j, gx, gy);
+        const double g2 = gx * gx + gy * gy;
+        const std::size_t p = r.at(i, j);
+        if (!(g2 > 0.0)) {
+          f.cos4[p] = f.sin4[p] = 0.0f;
+          continue;
+        }
+        const double c2 = gx * gx - gy * gy, s2 = 2.0 * gx * gy;  // |g|² e^{2iφ}
+        const double scale = 1.0 / (g2 * std::sqrt(g2));
+        f.cos4[p] = static_cast<float>((c2 * c2 - s2 * s2) * scale);
+        f.sin4[p] = static_cast<float>(2.0 * c2 * s2 * scale);
       }
-      const double c2 = gx * gx - gy * gy, s2 = 2.0 * gx * gy;  // |g|² e^{2iφ}
-      const double scale = 1.0 / (g2 * std::sqrt(g2));
-      f.cos4[p] = static_cast<float>((c2 * c2 - s2 * s2) * scale);
-      f.sin4[p] = static_cast<float>(2.0 * c2 * s2 * scale);
     }
-  }
+  });
   const int radius = std::max(1, static_cast<int>(std::lround(tile / 2.0)));
-  box_blur(f.cos4, r, radius);
-  box_blur(f.sin4, r, radius);
+  box_blur(f.cos4, r, radius, threads);
+  box_blur(f.sin4, r, radius, threads);
   const double full = kAlignedWithinTiles * tile;
   const double span = (kAxisAlignedBeyondTiles - kAlignedWithinTiles) * tile;
   for (std::size_t p = 0; p < n; ++p) {
@@ -663,7 +689,8 @@ MosaicTiles mosaic_tiles(const float* reference_rgba, int width, int height, con
   const double tile = settings.tile_size;
 
   const std::vector<std::uint8_t> state = classify_pixels(reference_rgba, mask, r, settings.edge_threshold);
-  const Fields fields = orientation_field(state, r, tile);
+  const int threads = threads_for(settings.threads);
+  const Fields fields = orientation_field(state, r, tile, threads);
 
   // Step 3: one uniform point per grid square; both coordinates are drawn for every square,
   // kept or not, so that the stream (and so every other square's point) does not depend on
@@ -680,7 +707,7 @@ MosaicTiles mosaic_tiles(const float* reference_rgba, int width, int height, con
   for (std::size_t k = 0; k < tiles.size(); ++k) settle(tiles, k, tiles.x[k], tiles.y[k], state, fields, r, tile);
 
   // Step 4.
-  Assigner assigner(state, r, kReachTiles * tile, threads_for(settings.threads));
+  Assigner assigner(state, r, kReachTiles * tile, threads);
   MosaicTiles out;
   out.energy.reserve(static_cast<std::size_t>(settings.iterations) + 1);
   CellSums sums;

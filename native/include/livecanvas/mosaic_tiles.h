@@ -57,9 +57,10 @@ struct MosaicSettings {
   double edge_threshold = 0.1;
   // Seed of the jittered start.
   std::uint64_t seed = 1;
-  // Threads (>= 0; 0 = all cores, within the caller's ThreadLimit) for the read-only checks of
-  // whether the label sweeps settled; the sweeps themselves run in order, so the tiles are the
-  // same for any count.
+  // Threads (>= 0; 0 = all cores, within the caller's ThreadLimit) for the distance and
+  // orientation fields (row by row, column by column) and the read-only checks of whether the
+  // label sweeps settled; the sweeps themselves run in order, so the tiles are the same for any
+  // count.
   int threads = 0;
 };
 
