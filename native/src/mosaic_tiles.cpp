@@ -218,7 +218,7 @@ void distance_transform_line(const double* f, int n, double* out, std::vector<in
 template <class Work>
 void for_lines(int count, int threads, const Work& work) {
   const std::size_t n = static_cast<std::size_t>(count);
-  const std::size_t run = std::max<std::size_t>(1, (n + 4 * threads - 1) / (4 * threads));
+  const std::size_t run = draw_detail::four_runs_a_thread(n, threads, 1);
   draw_detail::parallel_ranges(n, run, threads, [&](int, std::size_t begin, std::size_t end) {
     work(static_cast<int>(begin), static_cast<int>(end));
   });
@@ -535,7 +535,7 @@ class Assigner {
     const int w = r_.w, h = r_.h;
     std::atomic<bool> found{false};
     const std::size_t rows = static_cast<std::size_t>(h);
-    const std::size_t band = std::max<std::size_t>(8, (rows + 4 * threads_ - 1) / (4 * threads_));
+    const std::size_t band = draw_detail::four_runs_a_thread(rows, threads_, 8);
     draw_detail::parallel_ranges(rows, band, threads_, [&](int, std::size_t j0, std::size_t j1) {
       float d;
       for (int j = static_cast<int>(j0); j < static_cast<int>(j1) && !found.load(std::memory_order_relaxed); ++j) {

@@ -285,7 +285,7 @@ void paint_layer(Canvas& c, const std::vector<PlannedStroke>& strokes, double r,
     for (std::size_t i = 1; i < strokes[k].xy.size(); i += 2) lo = std::min(lo, strokes[k].xy[i]), hi = std::max(hi, strokes[k].xy[i]);
     rows[k] = {lo - r, hi + r};
   }
-  const std::size_t band = std::max<std::size_t>(8, (static_cast<std::size_t>(c.h) + 4 * threads - 1) / (4 * threads));
+  const std::size_t band = draw_detail::four_runs_a_thread(static_cast<std::size_t>(c.h), threads, 8);
   constexpr std::size_t kBatch = 2048;
   for (std::size_t begin = 0; begin < strokes.size(); begin += kBatch) {
     const std::size_t end = std::min(strokes.size(), begin + kBatch);

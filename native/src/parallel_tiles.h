@@ -57,6 +57,13 @@ void parallel_chunks(int chunks, int threads, const std::function<void(int)>& wo
 // How many runs of `chunk` indices (chunk > 0) cover the indices 0 … count−1.
 inline int chunk_count(std::size_t count, std::size_t chunk) { return static_cast<int>((count + chunk - 1) / chunk); }
 
+// The chunk that cuts `count` indices into about four runs a thread (threads >= 1), so that a run
+// slower than the others leaves no thread idle for long; at least `shortest` (>= 1) indices.
+inline std::size_t four_runs_a_thread(std::size_t count, int threads, std::size_t shortest) {
+  const std::size_t runs = 4 * static_cast<std::size_t>(threads);
+  return std::max(shortest, (count + runs - 1) / runs);
+}
+
 // Cuts the indices 0 … count−1 into runs of `chunk` (chunk > 0) and runs work(c, begin, end)
 // for each run c = [begin, end) through parallel_chunks: a run's results kept in its own slot
 // c and combined in run order afterwards depend on no thread count.
