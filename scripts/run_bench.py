@@ -113,6 +113,10 @@ def native_results(build, out):
             f"({int(runs['BM_painterly_strokes_1080p']['strokes'])} strokes, "
             f"{int(runs['BM_painterly_strokes_1080p']['points'])} points after smoothing), the native "
             "part of painterly_1080p; reported"),
+        "painterly_strokes_1080p_blank": reported(
+            "BM_painterly_strokes_1080p_blank",
+            "the same strokes on a blank frame, as the PAINTERLY style draws its layer (draw_strokes clears "
+            "each tile and gathers the colour in it); reported"),
         "painterly_plan_960": reported(
             "BM_painterly_plan_960",
             f"painterly_strokes planning the strokes that painterly_strokes_1080p draws "

@@ -69,15 +69,17 @@ const Strokes& frame_strokes() {
   return strokes;
 }
 
-void draw_frame(benchmark::State& state, int threads) {
+// blank: the frame is taken as transparent (as the style draws its layer), else it is
+// cleared and drawn over.
+void draw_frame(benchmark::State& state, int threads, bool blank = false) {
   const Strokes& strokes = frame_strokes();
   std::vector<float> pixels(1920u * 1080u * 4u);
   Frame frame{1920, 1080, pixels.data()};
   DrawSettings settings;
   settings.threads = threads;
   for (auto _ : state) {
-    std::fill(pixels.begin(), pixels.end(), 0.0f);
-    draw_strokes(strokes, settings, frame);
+    if (!blank) std::fill(pixels.begin(), pixels.end(), 0.0f);
+    draw_strokes(strokes, settings, frame, blank);
     benchmark::DoNotOptimize(pixels.data());
   }
   state.counters["strokes"] = static_cast<double>(strokes.colors.rows());
@@ -91,6 +93,13 @@ BENCHMARK(BM_painterly_strokes_1080p)->Unit(benchmark::kMillisecond);
 
 static void BM_painterly_strokes_1080p_1thread(benchmark::State& state) { draw_frame(state, 1); }
 BENCHMARK(BM_painterly_strokes_1080p_1thread)->Unit(benchmark::kMillisecond);
+
+// The same strokes on a blank frame, as PAINTERLY draws its layer (draw_strokes clears it).
+static void BM_painterly_strokes_1080p_blank(benchmark::State& state) { draw_frame(state, 2, true); }
+BENCHMARK(BM_painterly_strokes_1080p_blank)->Unit(benchmark::kMillisecond);
+
+static void BM_painterly_strokes_1080p_blank_1thread(benchmark::State& state) { draw_frame(state, 1, true); }
+BENCHMARK(BM_painterly_strokes_1080p_blank_1thread)->Unit(benchmark::kMillisecond);
 
 // painterly_plan_960: planning (not drawing) the strokes that painterly_strokes_1080p draws: the
 // 960 x 540 picture, brushes of radius 15, 7.2 and 3.6 px (blurs by the sampled kernel), on all

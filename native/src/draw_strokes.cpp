@@ -488,6 +488,10 @@ float brightest_in_tile(const Frame& frame, int tx0, int tx1, int ty0, int ty1) 
 // covered inside has transmittance exactly 0, and nothing beneath it is evaluated again; rows,
 // strokes and at last the whole tile with nothing left to see through are skipped. PAINTERLY
 // frames stack ~45 strokes on every pixel, most of them under others.
+//
+// On a blank frame (cleared before the tile is drawn) out = gathered + transmittance · 0 =
+// gathered, the same bits (the sums start at +0 and never become −0): the colour is then
+// gathered straight in the frame's pixels, and there is nothing to composite.
 struct TileLayers {
   int tx0, tx1, ty0, ty1;
   // The stroke's coverage, the maximum over its segments. Zero at every open pixel between
@@ -495,7 +499,9 @@ struct TileLayers {
   // never read again), so no stroke has to clear its box first.
   std::array<float, T * T> cov;
   std::array<float, T * T> through;  // transmittance left
-  std::array<float, T * T * 4> gathered;
+  std::array<float, T * T * 4> gathered;  // unused when gathered in the frame
+  float* frame_rgba;  // the blank frame the colour is gathered in, or null
+  std::size_t frame_row;  // its floats per row
   std::array<OpenBits, T> rows;  // open pixels, per row
   // Per row, the columns where the stroke's segments may have left coverage (a superset):
   // gather visits only those, and clears them.
@@ -503,14 +509,17 @@ struct TileLayers {
   std::array<OpenBits, T> full;  // per row, columns the stroke covers fully (a subset of touched)
   int open;  // pixels of the tile not hidden yet
 
-  TileLayers(int x0, int x1, int y0, int y1) : tx0(x0), tx1(x1), ty0(y0), ty1(y1) {
+  // in_frame: the frame, when it is blank (and this tile of it cleared) to gather in it.
+  TileLayers(int x0, int x1, int y0, int y1, Frame* in_frame)
+      : tx0(x0), tx1(x1), ty0(y0), ty1(y1), frame_rgba(in_frame ? in_frame->rgba : nullptr),
+        frame_row(in_frame ? static_cast<std::size_t>(in_frame->width) * 4 : 0) {
     cov.fill(0.0f);
     rows.fill(0);
     touched.fill(0);
     full.fill(0);
     for (int j = ty0; j <= ty1; ++j) {
       std::fill_n(through.data() + (j - ty0) * T, tx1 - tx0 + 1, 1.0f);
-      std::fill_n(gathered.data() + (j - ty0) * T * 4, 4 * (tx1 - tx0 + 1), 0.0f);
+      if (!frame_rgba) std::fill_n(gathered.data() + (j - ty0) * T * 4, 4 * (tx1 - tx0 + 1), 0.0f);
       rows[j - ty0] = columns(0, tx1 - tx0);
     }
     open = (tx1 - tx0 + 1) * (ty1 - ty0 + 1);
@@ -518,7 +527,10 @@ struct TileLayers {
 
   // Rows of these arrays, indexed by absolute pixel column.
   float* left(int j) { return through.data() + (j - ty0) * T - tx0; }
-  float* sum(int j) { return gathered.data() + (static_cast<std::ptrdiff_t>(j - ty0) * T - tx0) * 4; }
+  float* sum(int j) {
+    if (frame_rgba) return frame_rgba + static_cast<std::size_t>(j) * frame_row;
+    return gathered.data() + (static_cast<std::ptrdiff_t>(j - ty0) * T - tx0) * 4;
+  }
   float* coverage_row(int j) { return cov.data() + (j - ty0) * T - tx0; }
 
   // Whether every pixel of the box is hidden already.
@@ -562,8 +574,9 @@ struct TileLayers {
     }
   }
 
-  // out = gathered + transmittance · frame over the tile.
+  // out = gathered + transmittance · frame over the tile (already there when gathered in it).
   void composite_over(Frame& frame) {
+    if (frame_rgba) return;
     for (int j = ty0; j <= ty1; ++j) {
       float* row = frame.rgba + (static_cast<std::size_t>(j) * frame.width) * 4;
       const float* l = left(j);
@@ -748,12 +761,23 @@ void draw_strokes(const Strokes& strokes, const DrawSettings& settings, Frame& f
       for (int ch = 0; ch < 3; ++ch) brightest_stroke = std::max(brightest_stroke, v.color[ch] / v.color[3]);
 
   // Each tile composites its strokes front to back (the last one first): see TileLayers.
+  constexpr std::size_t kPrefetchPieces = 4;
   draw_detail::draw_tiles(frame, grid, bins, threads, blank, [&](int t, int tx0, int tx1, int ty0, int ty1) {
-    TileLayers tile(tx0, tx1, ty0, ty1);
-    tile.cutoff = kUnseen / std::max(brightest_stroke, brightest_in_tile(frame, tx0, tx1, ty0, ty1));
+    TileLayers tile(tx0, tx1, ty0, ty1, blank ? &frame : nullptr);
+    // A blank tile is cleared: its brightest value is brightest_in_tile's least, 1.
+    tile.cutoff = kUnseen / std::max(brightest_stroke, blank ? 1.0f : brightest_in_tile(frame, tx0, tx1, ty0, ty1));
     const std::size_t begin = bins.first[t];
     for (std::size_t k = bins.first[t + 1]; k > begin && tile.open > 0; --k) {
       const Piece& p = pieces[k - 1];
+#if defined(__GNUC__)
+      // The segments of a piece a few ahead lie anywhere in the segment buffer (stroke order):
+      // ask for them now, as waiting for each miss at its turn costs more than drawing it.
+      if (k - 1 >= begin + kPrefetchPieces) {
+        const char* ahead = reinterpret_cast<const char*>(segments + pieces[k - 1 - kPrefetchPieces].seg_first);
+        __builtin_prefetch(ahead);
+        __builtin_prefetch(ahead + sizeof(Segment) - 1);
+      }
+#endif
       const int rx0 = tx0 + p.x0, rx1 = tx0 + p.x1, ry0 = ty0 + p.y0, ry1 = ty0 + p.y1;  // its box in the tile
       if (tile.hidden(rx0, rx1, ry0, ry1)) continue;
       for (std::size_t g = p.seg_first; g <= p.seg_last; ++g)
