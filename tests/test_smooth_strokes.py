@@ -73,3 +73,25 @@ def test_offsets_are_taken_from_any_integer_array_or_sequence_and_nothing_else()
         lc.draw_strokes(frame, points, widths, first[None, :], colors)
     with pytest.raises(ValueError, match=r"first\[1\] = 4294967296 is out of range"):
         lc.smooth_strokes(points, widths, np.array([0, 2**32], np.int64), 2)
+
+
+def test_the_same_curves_on_any_thread_count_and_from_any_layout():
+    # Strokes are smoothed in runs of 512 on the threads: 3000 strokes make several runs.
+    # Arrays that cannot be read in place (strided, float32) are copied first: the same curves.
+    lc = native.module()
+    points, widths, first = random_strokes(7, count=3000)
+    expected = lc.smooth_strokes(points, widths, first, 2, threads=1)
+    assert len(expected[1]) > 10000
+    for threads in (2, 3, 7, 0):
+        got = lc.smooth_strokes(points, widths, first, 2, threads=threads)
+        assert all(np.array_equal(a, b) for a, b in zip(got, expected)), threads
+    wide = np.zeros((len(points), 3))
+    wide[:, :2] = points
+    for same in (wide[:, :2], np.asfortranarray(points)):
+        got = lc.smooth_strokes(same, widths[::1], first, 2)
+        assert all(np.array_equal(a, b) for a, b in zip(got, expected))
+    halves = (np.float32(0.5) * np.arange(len(points) * 2, dtype=np.float32)).reshape(-1, 2)
+    assert np.array_equal(lc.smooth_strokes(halves, widths, first, 2)[0],
+                          lc.smooth_strokes(halves.astype(np.float64), widths, first, 2)[0])
+    with pytest.raises(ValueError, match=r"threads must be >= 0 \(0 = all cores\), got -1"):
+        lc.smooth_strokes(points, widths, first, 2, threads=-1)

@@ -1,12 +1,13 @@
 // Everything that reads a picture: alpha tracing (Mesh from Image), the intelligent scissors,
-// the mosaic and painterly planners (and the box blur of the latter's wide brushes) and the
-// weighted Voronoi stipples, on small images of arbitrary pixels (NaN, negative and huge values
-// included) with arbitrary settings.
+// the mosaic and painterly planners (with the box blur of the latter's wide brushes and the
+// smoothing its strokes get every frame) and the weighted Voronoi stipples, on small images of
+// arbitrary pixels (NaN, negative and huge values included) with arbitrary settings.
 #include "fuzz_input.h"
 #include "livecanvas/box_gaussian_blur.h"
 #include "livecanvas/intelligent_scissors.h"
 #include "livecanvas/mosaic_tiles.h"
 #include "livecanvas/painterly_strokes.h"
+#include "livecanvas/smooth_strokes.h"
 #include "livecanvas/trace_alpha_contours.h"
 #include "livecanvas/weighted_voronoi_stipples.h"
 
@@ -85,6 +86,17 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         (void)p;
       });
       fuzz::expect_clean([&] { smooth_stroke(in.points(in.range(0, 8)), in.range(-1, 6)); });
+      // Many strokes at once, on -1 to 3 threads: offsets, widths and samples of any kind.
+      fuzz::expect_clean([&] {
+        const Points2 points = in.points(in.range(0, 24));
+        Eigen::VectorXd widths(in.flag() ? points.rows() : in.range(0, 24));
+        for (Eigen::Index i = 0; i < widths.size(); ++i) widths(i) = in.number(8.0);
+        std::vector<int> first{in.flag() ? 0 : in.range(-1, 2)};
+        for (int k = in.range(0, 6); k > 0; --k) first.push_back(first.back() + in.range(-1, 6));
+        if (in.flag()) first.push_back(static_cast<int>(points.rows()));
+        const SmoothedStrokes s = smooth_strokes(points, widths, first, in.range(-1, 4), in.range(-1, 3));
+        (void)s;
+      });
       // The blur of the wide brushes on its own, at any σ, with 0 to 4 of the 4 channels read.
       fuzz::expect_clean([&] {
         std::vector<float> pixels = rgba;

@@ -110,19 +110,22 @@ void bind_planning(py::module_& m) {
   m.def("smooth_stroke", [](const Points2& controls, int samples) { return smooth_stroke(controls, samples); },
         py::arg("controls"), py::arg("samples_per_segment"), "Catmull–Rom resampling through a stroke's control points.");
   m.def("smooth_strokes",
-        [](const Points2& points, const Eigen::VectorXd& widths, const py::object& first_in, int samples) {
+        // Eigen::Ref: float64 C-ordered arrays (what the styles pass) are read in place, others copied.
+        [](const Eigen::Ref<const Points2>& points, const Eigen::Ref<const Eigen::VectorXd>& widths,
+           const py::object& first_in, int samples, int threads) {
           const std::vector<int> first = to_offsets(first_in, "first");
           SmoothedStrokes r;
           {
             py::gil_scoped_release release;
-            r = smooth_strokes(points, widths, first, samples);
+            r = smooth_strokes(points, widths, first, samples, threads);
           }
           return py::make_tuple(std::move(r.points), std::move(r.widths),
                                 py::array_t<int>(static_cast<py::ssize_t>(r.first.size()), r.first.data()));
         },
-        py::arg("points"), py::arg("widths"), py::arg("first"), py::arg("samples_per_segment"),
+        py::arg("points"), py::arg("widths"), py::arg("first"), py::arg("samples_per_segment"), py::arg("threads") = 0,
         "Catmull-Rom curves through many strokes' control points, ends clamped, widths linear: "
-        "(points (Q, 2), widths (Q,), first (S + 1,) int32), as core/strokes.py smooth_strokes.");
+        "(points (Q, 2), widths (Q,), first (S + 1,) int32), as core/strokes.py smooth_strokes; threads 0 = all "
+        "cores (within a ThreadLimit), the same curves on any count.");
   m.def("mosaic_tiles",
         [](const Image& reference, const py::object& mask, double tile_size, int iterations, double edge_threshold,
            std::uint64_t seed, int threads) {

@@ -23,10 +23,11 @@ struct SmoothedStrokes {
 //   widths   #P width at each control point (finite)
 //   first    #S + 1 offsets into points, from 0 to #P, non-decreasing
 //   samples_per_segment  k in [1, 10000]
+//   threads  >= 0, 0 for all cores (thread_limit.h); the curves do not depend on it
 // Output: the sampled curves; control point i of a stroke is output point i·k of it, exactly.
 // Throws std::invalid_argument for mismatched sizes, bad offsets, non-finite values, k out of
-//   range, or more than 50M output points.
-SmoothedStrokes smooth_strokes(const Points2& points, const Eigen::VectorXd& widths, const std::vector<int>& first,
-                               int samples_per_segment);
+//   range, more than 50M output points, or a negative thread count.
+SmoothedStrokes smooth_strokes(const Eigen::Ref<const Points2>& points, const Eigen::Ref<const Eigen::VectorXd>& widths,
+                               const std::vector<int>& first, int samples_per_segment, int threads = 0);
 
 }  // namespace livecanvas
