@@ -490,8 +490,9 @@ float brightest_in_tile(const Frame& frame, int tx0, int tx1, int ty0, int ty1) 
 // frames stack ~45 strokes on every pixel, most of them under others.
 //
 // On a blank frame (cleared before the tile is drawn) out = gathered + transmittance · 0 =
-// gathered, the same bits (the sums start at +0 and never become −0): the colour is then
-// gathered straight in the frame's pixels, and there is nothing to composite.
+// gathered, the same bits (the sums start at +0 and never become −0; the transmittance stays
+// finite: in [0, 1] while every alpha is): the colour is then gathered straight in
+// the frame's pixels, and there is nothing to composite.
 struct TileLayers {
   int tx0, tx1, ty0, ty1;
   // The stroke's coverage, the maximum over its segments. Zero at every open pixel between
