@@ -705,43 +705,41 @@ void draw_strokes(const Strokes& strokes, const DrawSettings& settings, Frame& f
     thread_local std::vector<int> slot;
     if (slot.size() != tiles) slot.assign(tiles, -1);
     std::vector<Piece>& list = chunk_pieces[static_cast<std::size_t>(c)];
-    // Segment g of stroke k reaches pixels x0 … x1, y0 … y1 (absolute, inclusive) of tile (tx, ty).
-    const auto add_to_tile = [&](std::size_t k, std::size_t g, int tx, int ty, int x0, int x1, int y0, int y1) {
-      const int t = ty * grid.tiles_x + tx, bx0 = tx * T, by0 = ty * T;
-      const auto px0 = static_cast<std::uint8_t>(x0 - bx0), px1 = static_cast<std::uint8_t>(x1 - bx0);
-      const auto py0 = static_cast<std::uint8_t>(y0 - by0), py1 = static_cast<std::uint8_t>(y1 - by0);
-      // A stroke is composited once per pixel: each tile lists it once, as one piece.
-      if (slot[t] < 0) {
-        slot[t] = static_cast<int>(list.size());
-        list.push_back({static_cast<int>(k), t, static_cast<std::uint32_t>(g), static_cast<std::uint32_t>(g), px0, px1, py0, py1});
-        return;
-      }
-      Piece& m = list[static_cast<std::size_t>(slot[t])];
-      m.seg_last = static_cast<std::uint32_t>(g);  // segments come in order
-      m.x0 = std::min(m.x0, px0), m.x1 = std::max(m.x1, px1);
-      m.y0 = std::min(m.y0, py0), m.y1 = std::max(m.y1, py1);
-    };
     for (std::size_t k = k0; k < k1; ++k) {
       const std::size_t stroke_first = list.size();
       for (std::size_t g = visible[k].seg_begin; g < visible[k].seg_end; ++g) {
         const Segment& s = segments[g];
-        if (s.x0 / T == s.x1 / T && s.y0 / T == s.y1 / T && s.y0 > 0 && s.y1 < h - 1) {
-          // The box lies in one tile and is not cut by the frame's top or bottom: the band of
-          // its rows holds the whole segment, and the span below would be the box itself.
-          add_to_tile(k, g, s.x0 / T, s.y0 / T, s.x0, s.x1, s.y0, s.y1);
-          continue;
-        }
-        const double reach = segment_reach(s);
+        // A box in one band of tile rows, not cut by the frame's top or bottom: that band holds
+        // the whole segment, and its span is the box itself (most segments).
+        const bool one_band = s.y0 / T == s.y1 / T && s.y0 > 0 && s.y1 < h - 1;
         for (int ty = s.y0 / T; ty <= s.y1 / T; ++ty) {
           const int r0 = std::max(s.y0, ty * T), r1 = std::min(s.y1, ty * T + T - 1);
-          double lo, hi;
-          if (!band_span(s, reach, static_cast<double>(r0 - s.oy) + 0.5, static_cast<double>(r1 - s.oy) + 0.5, lo, hi)) continue;
-          std::int64_t fx, lx;
-          centre_range(lo, hi, fx, lx);
-          const std::int64_t c0 = std::max<std::int64_t>(s.x0, s.ox + fx), c1 = std::min<std::int64_t>(s.x1, s.ox + lx);
+          std::int64_t c0 = s.x0, c1 = s.x1;
+          if (!one_band) {
+            double lo, hi;
+            if (!band_span(s, segment_reach(s), static_cast<double>(r0 - s.oy) + 0.5, static_cast<double>(r1 - s.oy) + 0.5,
+                           lo, hi))
+              continue;
+            std::int64_t fx, lx;
+            centre_range(lo, hi, fx, lx);
+            c0 = std::max<std::int64_t>(s.x0, s.ox + fx), c1 = std::min<std::int64_t>(s.x1, s.ox + lx);
+          }
           for (std::int64_t tx = c0 / T; c0 <= c1 && tx <= c1 / T; ++tx) {
-            const int bx0 = static_cast<int>(tx) * T;
-            add_to_tile(k, g, static_cast<int>(tx), ty, std::max(s.x0, bx0), std::min(s.x1, bx0 + T - 1), r0, r1);
+            const int t = ty * grid.tiles_x + static_cast<int>(tx);
+            const int bx0 = static_cast<int>(tx) * T, by0 = ty * T;
+            const auto x0 = static_cast<std::uint8_t>(std::max(s.x0, bx0) - bx0);
+            const auto x1 = static_cast<std::uint8_t>(std::min(s.x1, bx0 + T - 1) - bx0);
+            const auto y0 = static_cast<std::uint8_t>(r0 - by0), y1 = static_cast<std::uint8_t>(r1 - by0);
+            // A stroke is composited once per pixel: each tile lists it once, as one piece.
+            if (slot[t] < 0) {
+              slot[t] = static_cast<int>(list.size());
+              list.push_back({static_cast<int>(k), t, static_cast<std::uint32_t>(g), static_cast<std::uint32_t>(g), x0, x1, y0, y1});
+              continue;
+            }
+            Piece& m = list[static_cast<std::size_t>(slot[t])];
+            m.seg_last = static_cast<std::uint32_t>(g);  // segments come in order
+            m.x0 = std::min(m.x0, x0), m.x1 = std::max(m.x1, x1);
+            m.y0 = std::min(m.y0, y0), m.y1 = std::max(m.y1, y1);
           }
         }
       }
